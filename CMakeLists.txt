@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.25)
+project(uavsec VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Mission simulator for secure UAV communications with a movable-antenna jammer")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(FeatureSummary)
+option(UAVSEC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(UAVSEC_BUILD_BENCHMARKS "Build the Google Benchmark targets (never run by the tests)" ON)
+option(UAVSEC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+add_feature_info(UAVSEC_BUILD_TESTS UAVSEC_BUILD_TESTS "unit and command-line tests")
+add_feature_info(UAVSEC_BUILD_BENCHMARKS UAVSEC_BUILD_BENCHMARKS "Google Benchmark timings")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings for every project target, not for the dependencies' headers.
+add_library(uavsec_warnings INTERFACE)
+target_compile_options(uavsec_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<BOOL:${UAVSEC_WARNINGS_AS_ERRORS}>:-Werror>)
+
+add_library(uavsec_core
+  models/array_response.cpp
+  models/channel.cpp
+  models/energy.cpp
+  models/plan.cpp
+  models/propulsion.cpp
+  models/rates.cpp
+  models/rotation.cpp
+  models/scenario.cpp
+  models/validation.cpp
+  planners/direct_path.cpp
+  sim/atomic_file.cpp
+  sim/evaluator.cpp
+  sim/plan_csv.cpp
+  sim/report_json.cpp
+  sim/scenario_yaml.cpp
+  sim/slot_scorer.cpp
+  sim/worst_case.cpp
+)
+add_library(uavsec::core ALIAS uavsec_core)
+target_include_directories(uavsec_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/uavsec>)
+target_compile_definitions(uavsec_core PUBLIC UAVSEC_VERSION="${PROJECT_VERSION}")
+target_link_libraries(uavsec_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json $<BUILD_INTERFACE:uavsec_warnings>)
+
+add_executable(uavsec tools/uavsec_main.cpp tools/report_table.cpp)
+target_link_libraries(uavsec PRIVATE uavsec::core CLI11::CLI11 nlohmann_json::nlohmann_json uavsec_warnings)
+
+install(TARGETS uavsec_core EXPORT uavsecTargets ARCHIVE DESTINATION lib)
+install(TARGETS uavsec RUNTIME DESTINATION bin)
+install(DIRECTORY models sim planners DESTINATION include/uavsec FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT uavsecTargets NAMESPACE uavsec:: DESTINATION lib/cmake/uavsec)
+
+if(UAVSEC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(UAVSEC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+feature_summary(WHAT ENABLED_FEATURES DISABLED_FEATURES)

@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// A mission plan: the UAV state at the slot boundaries n = 0..N, and the
+/// plan's feasibility rules (paper eqs. 13a-13d plus the conventions'
+/// tolerances). Plan-file I/O lives in sim/plan_csv.hpp.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "models/scenario.hpp"
+
+namespace uavsec {
+
+/// State at the end of slot n (row n of the plan file). Row 0 is the start;
+/// its beam is ignored.
+struct PlanRow {
+  double t_s{0.0};
+  Eigen::Vector3d q_m{Eigen::Vector3d::Zero()};      ///< q_J[n], world frame
+  Eigen::Vector3d phi_rad{Eigen::Vector3d::Zero()};  ///< (phi_x, phi_y, phi_z)
+  Eigen::VectorXcd w;                                ///< w_J[n], K = nx * ny entries
+};
+
+struct Plan {
+  std::vector<PlanRow> rows;  ///< rows[0..N]
+  int num_slots() const { return static_cast<int>(rows.size()) - 1; }
+};
+
+/// Tolerances of the conventions' "A valid plan".
+struct PlanTolerances {
+  double position_m{1e-6};  ///< endpoints, altitude, step length
+  double time_s{1e-6};      ///< t = n dt
+  double angle_box_rad{1e-12};
+  double angle_step_rad{1e-9};
+  double beam_norm{1e-9};
+};
+
+/// One broken constraint of one row.
+struct PlanViolation {
+  std::string constraint;  ///< "endpoint", "speed", "altitude", "angle_range", "angle_rate", "beam_norm", "time", "shape", "initial_angles", "phi_y", "finite"
+  int row{0};              ///< plan row n (0..N)
+  std::string detail;      ///< value and limit, human readable
+};
+
+/// Every violated constraint of `plan` under `scenario`, in row order; empty
+/// when the plan is valid. A plan of the wrong shape (row count, beam size)
+/// yields "shape" violations only, since nothing else can be checked.
+std::vector<PlanViolation> FindPlanViolations(const Scenario& scenario, const Plan& plan,
+                                              const PlanTolerances& tol = {});
+
+/// "row 3: speed: |q[3] - q[2]| = 15.2 m > V_max dt = 15 m" lines.
+std::string FormatViolations(const std::vector<PlanViolation>& violations);
+
+}  // namespace uavsec

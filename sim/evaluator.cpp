@@ -1,0 +1,74 @@
+#include "sim/evaluator.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "models/propulsion.hpp"
+#include "models/rates.hpp"
+
+namespace uavsec {
+
+Evaluator::Evaluator(const Scenario& scenario, EvaluatorOptions options)
+    : scorer_(scenario), options_((options.Validate(), options)) {}
+
+Evaluation Evaluator::Evaluate(const Plan& plan) const {
+  const Scenario& s = scorer_.scenario();
+  Evaluation ev;
+  ev.violations = FindPlanViolations(s, plan, options_.tolerances);
+  ev.valid = ev.violations.empty();
+  if (!ev.valid) return ev;
+
+  const double dt = s.dt_s();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  WorstCaseSearch search(scorer_, options_.worst_case_options);
+  EvaluationTotals& tot = ev.totals;
+  tot.max_worst_minus_bound_bps_per_hz = -std::numeric_limits<double>::infinity();
+  ev.slots.reserve(plan.num_slots());
+  for (int n = 1; n <= plan.num_slots(); ++n) {
+    const PlanRow& row = plan.rows[n];
+    const PlanRow& prev = plan.rows[n - 1];
+    SlotMetrics m;
+    m.n = n;
+    m.t_s = row.t_s;
+    m.speed_mps = (row.q_m - prev.q_m).norm() / dt;
+    m.propulsion_power_w = PropulsionPower_w(s.propulsion, m.speed_mps);
+    m.propulsion_energy_j = m.propulsion_power_w * dt;
+    m.rotation = RotateArray(s.ma_rotation, prev.phi_rad, row.phi_rad);
+
+    const SlotState slot = scorer_.PrepareSlot(row.q_m, row.phi_rad, row.w);
+    m.transmit_energy_j = TransmitEnergy_j(s.jammer.power_w, slot.beam_norm_sq, dt);
+    m.rate_user_bps_per_hz = scorer_.UserRate_bps_per_hz(slot);
+    m.rate_eve_bound_bps_per_hz = scorer_.EveRateBound_bps_per_hz(slot);
+    m.secrecy_rate_bound_bps_per_hz = SecrecyRate_bps_per_hz(m.rate_user_bps_per_hz, m.rate_eve_bound_bps_per_hz);
+    if (options_.worst_case) {
+      const WorstCaseResult worst = search.Find(slot);
+      m.rate_eve_worst_bps_per_hz = worst.rate_bps_per_hz;
+      m.worst_eve_position_m = worst.position_m;
+      m.worst_case_evaluations = worst.evaluations;
+      m.jamming_zeros = worst.jamming_zeros;
+      m.secrecy_rate_worst_bps_per_hz = SecrecyRate_bps_per_hz(m.rate_user_bps_per_hz, m.rate_eve_worst_bps_per_hz);
+      const double excess = m.rate_eve_worst_bps_per_hz - m.rate_eve_bound_bps_per_hz;
+      if (excess > tot.max_worst_minus_bound_bps_per_hz) {
+        tot.max_worst_minus_bound_bps_per_hz = excess;
+        tot.max_worst_minus_bound_slot = n;
+      }
+    } else {
+      m.rate_eve_worst_bps_per_hz = m.secrecy_rate_worst_bps_per_hz = nan;
+      m.worst_eve_position_m.setConstant(nan);
+    }
+
+    tot.propulsion_energy_j += m.propulsion_energy_j;
+    tot.ma_energy_j += m.rotation.energy_j;
+    tot.transmit_energy_j += m.transmit_energy_j;
+    tot.secrecy_bound_bit_per_hz += m.secrecy_rate_bound_bps_per_hz * dt;
+    tot.secrecy_worst_bit_per_hz += m.secrecy_rate_worst_bps_per_hz * dt;
+    ev.slots.push_back(m);
+  }
+  if (!options_.worst_case) tot.max_worst_minus_bound_bps_per_hz = nan;
+  tot.total_energy_j = tot.propulsion_energy_j + tot.ma_energy_j + tot.transmit_energy_j;
+  tot.see_bound_bit_per_hz_per_j = tot.secrecy_bound_bit_per_hz / tot.total_energy_j;
+  tot.see_worst_bit_per_hz_per_j = tot.secrecy_worst_bit_per_hz / tot.total_energy_j;
+  return ev;
+}
+
+}  // namespace uavsec

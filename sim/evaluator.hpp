@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// The secrecy-energy evaluator: validates a plan, then scores every slot by
+/// the paper's bound and by the true worst case over the eve disk, and sums
+/// energy and secrecy into the secrecy energy efficiency (paper eq. 13).
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "models/energy.hpp"
+#include "models/plan.hpp"
+#include "models/scenario.hpp"
+#include "sim/slot_scorer.hpp"
+#include "sim/worst_case.hpp"
+
+namespace uavsec {
+
+/// Everything reported for slot n = 1..N (conventions: slot n uses q[n],
+/// phi[n], w[n]; its speed is |q[n] - q[n-1]| / dt).
+struct SlotMetrics {
+  int n{0};
+  double t_s{0.0};
+  double speed_mps{0.0};
+  double propulsion_power_w{0.0};
+  double propulsion_energy_j{0.0};
+  double rate_user_bps_per_hz{0.0};
+  double rate_eve_bound_bps_per_hz{0.0};
+  double rate_eve_worst_bps_per_hz{0.0};
+  Eigen::Vector2d worst_eve_position_m{Eigen::Vector2d::Zero()};  ///< (x, y); z = 0
+  double secrecy_rate_bound_bps_per_hz{0.0};
+  double secrecy_rate_worst_bps_per_hz{0.0};
+  MaRotationStep rotation;  ///< dphi, t_MA, P_MA, E_MA
+  double transmit_energy_j{0.0};
+  int worst_case_evaluations{0};
+  int jamming_zeros{0};
+};
+
+struct EvaluationTotals {
+  double propulsion_energy_j{0.0};
+  double ma_energy_j{0.0};
+  double transmit_energy_j{0.0};
+  double total_energy_j{0.0};
+  double secrecy_bound_bit_per_hz{0.0};  ///< sum_n r_sec[n] dt, bound
+  double secrecy_worst_bit_per_hz{0.0};  ///< sum_n r_sec[n] dt, worst case
+  double see_bound_bit_per_hz_per_j{0.0};
+  double see_worst_bit_per_hz_per_j{0.0};
+  /// max_n (r_e,worst[n] - r_e,bound[n]); positive means the bound is not an
+  /// upper bound of the true eve rate in that slot.
+  double max_worst_minus_bound_bps_per_hz{0.0};
+  int max_worst_minus_bound_slot{0};
+};
+
+struct Evaluation {
+  bool valid{false};
+  std::vector<PlanViolation> violations;  ///< non-empty iff !valid
+  std::vector<SlotMetrics> slots;         ///< slots 1..N; empty when invalid
+  EvaluationTotals totals;
+};
+
+struct EvaluatorOptions {
+  bool worst_case{true};  ///< false: skip the disk search (worst = NaN)
+  WorstCaseOptions worst_case_options;
+  PlanTolerances tolerances;
+  void Validate() const { worst_case_options.Validate(); }
+};
+
+/// Thread safety: Evaluate() is const and may run concurrently on different
+/// plans; it builds its own search workspace.
+class Evaluator {
+ public:
+  explicit Evaluator(const Scenario& scenario, EvaluatorOptions options = {});
+
+  const SlotScorer& scorer() const { return scorer_; }
+  const EvaluatorOptions& options() const { return options_; }
+
+  /// Validates `plan` first; an invalid plan gets its violations and no score.
+  Evaluation Evaluate(const Plan& plan) const;
+
+ private:
+  SlotScorer scorer_;
+  EvaluatorOptions options_;
+};
+
+}  // namespace uavsec

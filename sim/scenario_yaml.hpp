@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// Scenario YAML (schema: docs/scenario.md). Loading is strict: unknown keys
+/// (with the closest valid name suggested), missing required keys, wrong
+/// types, duplicate keys, non-finite numbers and every rule of
+/// Scenario::Check() are errors that name the file, line and column.
+
+#include <functional>
+#include <string>
+#include <variant>
+
+#include "models/scenario.hpp"
+
+namespace uavsec {
+
+/// Loads and validates a scenario file. @throws InputError listing every
+/// problem found, one "file:line:col: error: ..." line each.
+Scenario LoadScenarioFile(const std::string& path);
+
+/// Same, from text; `source` names it in messages.
+Scenario LoadScenarioYaml(const std::string& text, const std::string& source);
+
+/// The scenario as YAML in the schema's layout, every key present and every
+/// number written to round-trip exactly (LoadScenarioYaml inverts it).
+std::string ScenarioToYaml(const Scenario& scenario);
+
+/// A scenario value as the schema types it.
+using ScenarioValue = std::variant<double, int, std::string, Eigen::Vector3d>;
+
+/// Calls `visit(section, key, value)` for every schema key in schema order;
+/// `section` is "" for top-level keys. Writers (YAML, JSON) share it so that
+/// they cannot drift from the loader.
+void ForEachScenarioKey(const Scenario& scenario,
+                        const std::function<void(const char* section, const char* key, const ScenarioValue& value)>& visit);
+
+/// Name shown for the built-in scenario in messages and outputs.
+inline constexpr const char* kBuiltInScenarioName = "<built-in paper scenario>";
+
+}  // namespace uavsec

@@ -1,0 +1,90 @@
+#include "sim/slot_scorer.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "models/channel.hpp"
+#include "models/rates.hpp"
+#include "models/rotation.hpp"
+
+namespace uavsec {
+
+SlotScorer::SlotScorer(const Scenario& scenario)
+    : scenario_((scenario.Validate(), scenario)),
+      ma_(scenario.jammer.nx, scenario.jammer.ny),
+      bs_(scenario.base_station.num_antennas, 1),
+      beta0_(scenario.beta0()),
+      noise_user_w_(scenario.noise_user_w()),
+      noise_eve_w_(scenario.noise_eve_w()) {
+  const Eigen::Vector3d u = (scenario.user.position_m - scenario.base_station.position_m).normalized();
+  w_B_ = MrtBeam(bs_.Response(u.x(), u.y()));
+}
+
+SlotState SlotScorer::PrepareSlot(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad,
+                                  const Eigen::VectorXcd& w_J) const {
+  if (w_J.size() != ma_.size()) {
+    throw std::invalid_argument("SlotScorer::PrepareSlot: beam has " + std::to_string(w_J.size()) +
+                                " entries, the array has " + std::to_string(ma_.size()));
+  }
+  const Eigen::Matrix3d R_WA = ArrayOrientation(phi_rad);
+  SlotState s;
+  s.q_J_m = q_J_m;
+  // Only u_x and u_y enter the response, so only the first two rows of
+  // R_WA^T (the panel's X' and Y' axes in world coordinates) are kept.
+  s.x_axis_W = R_WA.col(0);
+  s.y_axis_W = R_WA.col(1);
+  s.w_J = w_J;
+  s.beam_norm_sq = w_J.squaredNorm();
+  return s;
+}
+
+EveLink SlotScorer::Link(const SlotState& slot, const Eigen::Vector3d& p_WR, double d_bs_m, double d_jammer_m,
+                         double alpha_bs, double alpha_jammer, double noise_w) const {
+  const Eigen::Vector3d from_bs = p_WR - scenario_.base_station.position_m;
+  const Eigen::Vector3d from_uav = p_WR - slot.q_J_m;
+  const double bs_dir = from_bs.x() / from_bs.norm();  // ULA along world x: only u_x matters
+  const double inv_uav = 1.0 / from_uav.norm();
+  const std::complex<double> bs_af = bs_.Gain(bs_dir, 0.0, w_B_.data());
+  EveLink link;
+  link.jammer_array_gain =
+      ma_.Gain(slot.x_axis_W.dot(from_uav) * inv_uav, slot.y_axis_W.dot(from_uav) * inv_uav, slot.w_J.data());
+  const double bs_gain = PathGain(beta0_, d_bs_m, alpha_bs) * std::norm(bs_af);
+  const double jam_gain = PathGain(beta0_, d_jammer_m, alpha_jammer) * std::norm(link.jammer_array_gain);
+  link.sinr = Sinr(scenario_.base_station.power_w, bs_gain, scenario_.jammer.power_w, jam_gain, noise_w);
+  return link;
+}
+
+double SlotScorer::UserRate_bps_per_hz(const SlotState& slot) const {
+  const Eigen::Vector3d& q_u = scenario_.user.position_m;
+  const double d_bs = (q_u - scenario_.base_station.position_m).norm();
+  const double d_uav = (q_u - slot.q_J_m).norm();
+  const PathLossParams& a = scenario_.path_loss;
+  return Rate_bps_per_hz(Link(slot, q_u, d_bs, d_uav, a.bs_user, a.jammer_user, noise_user_w_).sinr);
+}
+
+double SlotScorer::EveRateBound_bps_per_hz(const SlotState& slot) const {
+  const Eigen::Vector3d& q_e = scenario_.eve.nominal_position_m;
+  const double eps = scenario_.eve.radius_m;
+  const double rho_bs = (q_e - scenario_.base_station.position_m).head<2>().norm();
+  const double rho_uav = (q_e - slot.q_J_m).head<2>().norm();
+  // The bound's d_Je uses the scenario's H_J, not the plan's z (conventions).
+  const double d_bs = BoundBsEveDistance_m(scenario_.bs_height_m(), rho_bs, eps);
+  const double d_uav = BoundJammerEveDistance_m(scenario_.mission.altitude_m, rho_uav, eps);
+  const PathLossParams& a = scenario_.path_loss;
+  return Rate_bps_per_hz(Link(slot, q_e, d_bs, d_uav, a.bs_eve, a.jammer_eve, noise_eve_w_).sinr);
+}
+
+EveLink SlotScorer::EveAt(const SlotState& slot, double x_m, double y_m) const {
+  const Eigen::Vector3d q_e(x_m, y_m, 0.0);
+  const double d_bs = (q_e - scenario_.base_station.position_m).norm();
+  const double d_uav = (q_e - slot.q_J_m).norm();
+  const PathLossParams& a = scenario_.path_loss;
+  return Link(slot, q_e, d_bs, d_uav, a.bs_eve, a.jammer_eve, noise_eve_w_);
+}
+
+double SlotScorer::EveRate_bps_per_hz(const SlotState& slot, double x_m, double y_m) const {
+  return Rate_bps_per_hz(EveSinr(slot, x_m, y_m));
+}
+
+}  // namespace uavsec

@@ -1,0 +1,78 @@
+#pragma once
+/// @file
+/// Scores one slot: user rate, the eve rate at any ground point (the cheap
+/// entry point Monte Carlo calls millions of times), and the paper's bound.
+/// What does not depend on the eve (UAV position, panel axes, beam, the BS's
+/// MRT beam) is prepared once per slot in a SlotState.
+
+#include <complex>
+
+#include <Eigen/Core>
+
+#include "models/array_response.hpp"
+#include "models/scenario.hpp"
+
+namespace uavsec {
+
+/// Eve-independent state of one slot. Cheap to copy apart from the beam.
+struct SlotState {
+  Eigen::Vector3d q_J_m{Eigen::Vector3d::Zero()};  ///< UAV (jammer) position, world
+  Eigen::Vector3d x_axis_W{Eigen::Vector3d::UnitX()};  ///< panel X' in world (row 0 of R_WA^T)
+  Eigen::Vector3d y_axis_W{Eigen::Vector3d::UnitY()};  ///< panel Y' in world (row 1 of R_WA^T)
+  Eigen::VectorXcd w_J;                             ///< jamming beam
+  double beam_norm_sq{0.0};                         ///< |w_J|^2
+};
+
+/// Per-slot link budget at one eve position (bits/s/Hz and linear gains).
+struct EveLink {
+  double sinr{0.0};
+  std::complex<double> jammer_array_gain;  ///< g_Je^H w_J (no path gain)
+};
+
+/// Immutable after construction; every method is const, allocates nothing
+/// (except PrepareSlot, which copies the beam) and is safe to call from many
+/// threads at once.
+class SlotScorer {
+ public:
+  /// @throws std::invalid_argument if `scenario` is invalid.
+  explicit SlotScorer(const Scenario& scenario);
+
+  const Scenario& scenario() const { return scenario_; }
+  const UniformPlanarArray& ma_array() const { return ma_; }
+  const UniformPlanarArray& bs_array() const { return bs_; }
+  /// The BS's MRT beam toward the user; the same in every slot (fixed BS and user).
+  const Eigen::VectorXcd& bs_beam() const { return w_B_; }
+
+  /// @param w_J beam of nx * ny entries (checked).
+  SlotState PrepareSlot(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad,
+                        const Eigen::VectorXcd& w_J) const;
+
+  /// r_u = log2(1 + gamma_u) (position known exactly).
+  double UserRate_bps_per_hz(const SlotState& slot) const;
+
+  /// The paper's tractable eve-rate bound (eq. 8 with array terms): distances
+  /// replaced by the disk's worst case, array responses toward qe~.
+  double EveRateBound_bps_per_hz(const SlotState& slot) const;
+
+  /// gamma_e for an eve at ground point (x, y, 0), true distances and array
+  /// responses. The hot path of the worst-case search and Monte Carlo.
+  EveLink EveAt(const SlotState& slot, double x_m, double y_m) const;
+  double EveSinr(const SlotState& slot, double x_m, double y_m) const { return EveAt(slot, x_m, y_m).sinr; }
+  double EveRate_bps_per_hz(const SlotState& slot, double x_m, double y_m) const;
+
+ private:
+  /// gamma at receiver p_WR, with the two path distances given explicitly (the
+  /// bound substitutes its own) and array responses toward p_WR.
+  EveLink Link(const SlotState& slot, const Eigen::Vector3d& p_WR, double d_bs_m, double d_jammer_m,
+               double alpha_bs, double alpha_jammer, double noise_w) const;
+
+  Scenario scenario_;
+  UniformPlanarArray ma_;
+  UniformPlanarArray bs_;
+  Eigen::VectorXcd w_B_;
+  double beta0_;
+  double noise_user_w_;
+  double noise_eve_w_;
+};
+
+}  // namespace uavsec

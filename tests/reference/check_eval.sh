@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# Cross-check the C++ evaluator against the independent Python reference.
+#
+#   tests/reference/check_eval.sh UAVSEC_BIN SCENARIO_YAML WORKDIR
+#
+# For a few plans (straight + zero beam, curved + random beam seeds 1 and 2,
+# a 2x2-array variant of the scenario, curved + eve-oriented angles with a
+# strong jamming beam) it writes a valid plan with the reference, runs
+#   $UAVSEC_BIN eval SCENARIO plan.csv --json actual.json
+# evaluates the same plan with the reference and compares the two JSON files
+# (tolerances: tests/reference/README.md). Exit status 0 only if every case
+# matches. UAVSEC_BIN=none runs the reference parts alone (compares the
+# reference with itself), to time them or to check the script.
+set -u -o pipefail
+
+if [ $# -ne 3 ]; then
+  echo "usage: $0 UAVSEC_BIN SCENARIO_YAML WORKDIR" >&2
+  exit 2
+fi
+BIN=$1
+SCN=$2
+WD=$3
+HERE=$(cd "$(dirname "$0")" && pwd)
+PY=/usr/bin/python3
+REF="$HERE/reference_eval.py"
+mkdir -p "$WD"
+
+if [ "$BIN" != none ] && [ ! -x "$BIN" ]; then
+  echo "check_eval: $BIN is not an executable (use 'none' for reference only)" >&2
+  exit 2
+fi
+
+# 2x2-array variant: edit nx/ny in the jammer block, keep every other line.
+$PY - "$SCN" "$WD/scenario_2x2.yaml" <<'EOF' || exit 2
+import re, sys
+text = open(sys.argv[1]).read()
+out, n = re.subn(r"(?m)^(\s+nx:\s*)\d+", r"\g<1>2", text)
+out, m = re.subn(r"(?m)^(\s+ny:\s*)\d+", r"\g<1>2", out)
+if n != 1 or m != 1:
+    sys.exit("check_eval: could not find exactly one nx and one ny in %s" % sys.argv[1])
+open(sys.argv[2], "w").write(out)
+EOF
+
+# name scenario seed path beam angles
+CASES="
+straight_zero   $SCN                    0 straight zero   random
+curved_random1  $SCN                    1 curved   random random
+curved_random2  $SCN                    2 curved   random random
+array2x2_rand3  $WD/scenario_2x2.yaml   3 curved   random random
+curved_eve4     $SCN                    4 curved   eve    eve
+"
+
+fail=0
+t_ref=0
+t_bin=0
+now() { date +%s.%N; }
+while read -r name scn seed path beam angles; do
+  [ -z "$name" ] && continue
+  d="$WD/$name"
+  mkdir -p "$d"
+  t0=$(now)
+  if ! $PY "$REF" make-plan --scenario "$scn" --seed "$seed" --path "$path" --beam "$beam" \
+        --angles "$angles" --out "$d/plan.csv"; then
+    echo "[$name] FAIL: make-plan"; fail=1; continue
+  fi
+  if ! $PY "$REF" evaluate --scenario "$scn" --plan "$d/plan.csv" --out "$d/expected.json" \
+        2> "$d/reference.log"; then
+    echo "[$name] FAIL: reference evaluate (see $d/reference.log)"; fail=1; continue
+  fi
+  t1=$(now)
+  t_ref=$(echo "$t_ref + $t1 - $t0" | bc)
+  if [ "$BIN" = none ]; then
+    cp "$d/expected.json" "$d/actual.json"
+  else
+    if ! "$BIN" eval "$scn" "$d/plan.csv" --json "$d/actual.json" > "$d/uavsec.log" 2>&1; then
+      echo "[$name] FAIL: $BIN eval exited non-zero (see $d/uavsec.log)"; fail=1; continue
+    fi
+  fi
+  t2=$(now)
+  t_bin=$(echo "$t_bin + $t2 - $t1" | bc)
+  if $PY "$REF" compare --expected "$d/expected.json" --actual "$d/actual.json" > "$d/compare.txt"; then
+    echo "[$name] OK   $(tail -n 1 "$d/compare.txt")"
+  else
+    echo "[$name] FAIL (details in $d/compare.txt)"
+    head -n 20 "$d/compare.txt"
+    tail -n 1 "$d/compare.txt"
+    fail=1
+  fi
+done <<< "$CASES"
+
+printf 'check_eval: reference %.1f s, uavsec %.1f s: %s\n' "$t_ref" "$t_bin" \
+  "$([ $fail -eq 0 ] && echo PASS || echo FAIL)"
+exit $fail

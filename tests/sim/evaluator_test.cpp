@@ -1,0 +1,74 @@
+#include "sim/evaluator.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "planners/direct_path.hpp"
+
+namespace uavsec {
+namespace {
+
+TEST(EvaluatorTest, DirectPlanTotalsByHand) {
+  const Scenario s = PaperScenario();
+  const Evaluator evaluator(s);
+  const Evaluation ev = evaluator.Evaluate(DirectPathPlan(s));
+  ASSERT_TRUE(ev.valid);
+  ASSERT_EQ(ev.slots.size(), 40u);
+  // 10 m/s for 40 one-second slots: E_prop = 40 * P(10) = 40 * 195.78809162 J.
+  EXPECT_NEAR(ev.totals.propulsion_energy_j, 40 * 195.78809162354878, 1e-9);
+  EXPECT_EQ(ev.totals.ma_energy_j, 0.0);
+  EXPECT_EQ(ev.totals.transmit_energy_j, 0.0);
+  // No jamming: the bound's eve rate is the same in every slot, and so is the
+  // user rate; SEE = sum (r_u - r_e) dt / E.
+  const double r_e = ev.slots[0].rate_eve_bound_bps_per_hz;
+  for (const SlotMetrics& m : ev.slots) {
+    EXPECT_DOUBLE_EQ(m.rate_eve_bound_bps_per_hz, r_e);
+    EXPECT_DOUBLE_EQ(m.speed_mps, 10.0);
+    EXPECT_GE(m.rate_eve_worst_bps_per_hz, m.rate_eve_bound_bps_per_hz - 1e-12);
+  }
+  const double r_u = ev.slots[0].rate_user_bps_per_hz;
+  EXPECT_NEAR(ev.totals.secrecy_bound_bit_per_hz, 40 * std::max(0.0, r_u - r_e), 1e-9);
+  EXPECT_NEAR(ev.totals.see_bound_bit_per_hz_per_j, ev.totals.secrecy_bound_bit_per_hz / ev.totals.total_energy_j,
+              1e-15);
+}
+
+TEST(EvaluatorTest, InvalidPlanIsReportedNotScored) {
+  const Scenario s = PaperScenario();
+  Plan p = DirectPathPlan(s);
+  p.rows[3].q_m.y() = 30;
+  const Evaluation ev = Evaluator(s).Evaluate(p);
+  EXPECT_FALSE(ev.valid);
+  EXPECT_TRUE(ev.slots.empty());
+  EXPECT_EQ(ev.violations.size(), 2u);  // slots 3 and 4 exceed V_max dt
+}
+
+TEST(EvaluatorTest, BoundOnlyModeLeavesTheWorstCaseUndefined) {
+  const Scenario s = PaperScenario();
+  EvaluatorOptions o;
+  o.worst_case = false;
+  const Evaluation ev = Evaluator(s, o).Evaluate(DirectPathPlan(s));
+  EXPECT_TRUE(std::isnan(ev.slots[0].rate_eve_worst_bps_per_hz));
+  EXPECT_TRUE(std::isnan(ev.totals.see_worst_bit_per_hz_per_j));
+  EXPECT_FALSE(std::isnan(ev.totals.see_bound_bit_per_hz_per_j));
+}
+
+TEST(EvaluatorTest, RotationAndJammingEnergiesAddUp) {
+  const Scenario s = PaperScenario();
+  Plan p = DirectPathPlan(s);
+  for (int n = 1; n <= 40; ++n) {
+    p.rows[n].phi_rad.x() = n % 2 ? 0.5 : 0.0;  // 0.5 rad every slot
+    p.rows[n].w.setZero();
+    p.rows[n].w[0] = 0.5;  // |w|^2 = 0.25 -> 2.5 J per slot
+  }
+  const Evaluation ev = Evaluator(s).Evaluate(p);
+  ASSERT_TRUE(ev.valid);
+  EXPECT_NEAR(ev.totals.transmit_energy_j, 40 * 2.5, 1e-12);
+  // Each slot: t = 0.5 / pi, P = 2 + 0.05 * 0.5.
+  EXPECT_NEAR(ev.totals.ma_energy_j, 40 * 2.025 * 0.5 / std::numbers::pi, 1e-12);
+  EXPECT_NEAR(ev.totals.total_energy_j,
+              ev.totals.propulsion_energy_j + ev.totals.ma_energy_j + ev.totals.transmit_energy_j, 1e-9);
+}
+
+}  // namespace
+}  // namespace uavsec

@@ -1,0 +1,83 @@
+#include "sim/slot_scorer.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "models/channel.hpp"
+#include "models/rotation.hpp"
+
+namespace uavsec {
+namespace {
+
+Eigen::VectorXcd RandomBeam(int k, unsigned seed, double norm = 1.0) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  Eigen::VectorXcd w(k);
+  for (auto& x : w) x = {g(rng), g(rng)};
+  return w * (norm / w.norm());
+}
+
+TEST(SlotScorerTest, MrtGainAtTheUserIsNbTimesPathGain) {
+  const Scenario s = PaperScenario();
+  const SlotScorer scorer(s);
+  const Eigen::Vector3d d = s.user.position_m - s.base_station.position_m;
+  const Eigen::Vector3d u = d.normalized();
+  // |h_Bu^H w_B|^2 = beta_Bu |g^H w_B|^2 = N_B beta_Bu.
+  EXPECT_NEAR(std::norm(scorer.bs_array().Gain(u.x(), u.y(), scorer.bs_beam().data())), 4.0, 1e-12);
+  // Without jamming: r_u = log2(1 + P_B N_B beta0 d^-3.5 / sigma^2), d = |(100, 150, -12.5)| = 180.710 m.
+  const SlotState slot = scorer.PrepareSlot({0, 0, 50}, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(16));
+  const double dist = std::sqrt(100.0 * 100 + 150.0 * 150 + 12.5 * 12.5);
+  const double snr = 100.0 * 4 * 7.259481705540117e-07 * std::pow(dist, -3.5) / 3.9810717055349695e-15;
+  EXPECT_NEAR(scorer.UserRate_bps_per_hz(slot), std::log2(1 + snr), 1e-12);
+}
+
+TEST(SlotScorerTest, JammedUserRateMatchesExplicitChannelVectors) {
+  // Second, independent computation: channel vectors h = sqrt(beta) g built
+  // with Response() and the rotation of paper eqs. 1-4.
+  const Scenario s = PaperScenario();
+  const SlotScorer scorer(s);
+  const Eigen::Vector3d q_J(20, 40, 50), phi(0.4, 0, -0.7);
+  const Eigen::VectorXcd w = RandomBeam(16, 1, 0.8);
+  const SlotState slot = scorer.PrepareSlot(q_J, phi, w);
+  const Eigen::Vector3d u = DirectionInArray(ArrayOrientation(phi), q_J, s.user.position_m);
+  const double beta_ju = PathGain(s.beta0(), (s.user.position_m - q_J).norm(), 2.8);
+  const Eigen::VectorXcd h_ju = std::sqrt(beta_ju) * scorer.ma_array().Response(u.x(), u.y());
+  const double beta_bu = PathGain(s.beta0(), (s.user.position_m - s.base_station.position_m).norm(), 3.5);
+  const double gamma = 100.0 * 4 * beta_bu / (10.0 * std::norm(h_ju.dot(w)) + s.noise_user_w());
+  EXPECT_NEAR(scorer.UserRate_bps_per_hz(slot), std::log2(1 + gamma), 1e-12 * std::log2(1 + gamma));
+}
+
+TEST(SlotScorerTest, BoundByHandWithoutJamming) {
+  const Scenario s = PaperScenario();
+  const SlotScorer scorer(s);
+  const SlotState slot = scorer.PrepareSlot({0, 0, 50}, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(16));
+  // rho_Be = |(150, 100)| = 180.278 m; dBe~ = sqrt(12.5^2 + (180.278 - 50)^2).
+  const double d_be = std::hypot(12.5, std::hypot(150.0, 100.0) - 50.0);
+  const Eigen::Vector3d u = (s.eve.nominal_position_m - s.base_station.position_m).normalized();
+  const double array = std::norm(scorer.bs_array().Gain(u.x(), 0, scorer.bs_beam().data()));
+  const double snr = 100.0 * s.beta0() * std::pow(d_be, -3.5) * array / s.noise_eve_w();
+  EXPECT_NEAR(scorer.EveRateBound_bps_per_hz(slot), std::log2(1 + snr), 1e-12);
+  EXPECT_GT(array, 0.0);
+  EXPECT_LT(array, 4.0);  // the eve is off the MRT beam
+}
+
+TEST(SlotScorerTest, BoundEqualsPointRateWhenTheDiskIsAPoint) {
+  Scenario s = PaperScenario();
+  s.eve.radius_m = 0.0;
+  const SlotScorer scorer(s);
+  for (unsigned seed = 0; seed < 5; ++seed) {
+    const SlotState slot = scorer.PrepareSlot({10.0 * seed, 5, 50}, {0.2, 0, 0.1 * seed}, RandomBeam(16, seed));
+    EXPECT_NEAR(scorer.EveRateBound_bps_per_hz(slot), scorer.EveRate_bps_per_hz(slot, 150, 100), 1e-12);
+  }
+}
+
+TEST(SlotScorerTest, BeamOfWrongSizeIsRejected) {
+  const SlotScorer scorer(PaperScenario());
+  EXPECT_THROW(scorer.PrepareSlot({0, 0, 50}, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(4)),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace uavsec

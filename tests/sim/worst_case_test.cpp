@@ -1,0 +1,154 @@
+#include "sim/worst_case.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "models/rotation.hpp"
+
+namespace uavsec {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Eigen::VectorXcd RandomBeam(int k, std::mt19937& rng) {
+  std::normal_distribution<double> g;
+  Eigen::VectorXcd w(k);
+  for (auto& x : w) x = {g(rng), g(rng)};
+  return w / w.norm();
+}
+
+// Largest rate over a square grid of step h clipped to the disk, plus (if
+// `with_circle`) the boundary circle at the same spacing.
+double BruteForce(const SlotScorer& scorer, const SlotState& slot, double h, bool with_circle = true) {
+  const Scenario& s = scorer.scenario();
+  const double cx = s.eve.nominal_position_m.x(), cy = s.eve.nominal_position_m.y(), r = s.eve.radius_m;
+  double best = 0.0;
+  for (double dx = -r; dx <= r; dx += h) {
+    for (double dy = -r; dy <= r; dy += h) {
+      if (dx * dx + dy * dy <= r * r) best = std::max(best, scorer.EveRate_bps_per_hz(slot, cx + dx, cy + dy));
+    }
+  }
+  const int m = with_circle ? static_cast<int>(2 * kPi * r / h) : 0;
+  for (int k = 0; k < m; ++k) {
+    best = std::max(best, scorer.EveRate_bps_per_hz(slot, cx + r * std::cos(2 * kPi * k / m),
+                                                     cy + r * std::sin(2 * kPi * k / m)));
+  }
+  return best;
+}
+
+TEST(WorstCaseTest, PointDiskIsThePointRate) {
+  Scenario s = PaperScenario();
+  s.eve.radius_m = 0.0;
+  const SlotScorer scorer(s);
+  std::mt19937 rng(1);
+  const SlotState slot = scorer.PrepareSlot({50, 20, 50}, {0.3, 0, 0.2}, RandomBeam(16, rng));
+  WorstCaseSearch search(scorer);
+  const WorstCaseResult r = search.Find(slot);
+  EXPECT_DOUBLE_EQ(r.rate_bps_per_hz, scorer.EveRate_bps_per_hz(slot, 150, 100));
+}
+
+TEST(WorstCaseTest, NeverBelowTheRateAtAnySampledPointOfTheDisk) {
+  // Property: the worst case is a maximum over Theta, so no sample may beat it.
+  const Scenario s = PaperScenario();
+  const SlotScorer scorer(s);
+  WorstCaseSearch search(scorer);
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Eigen::Vector2d c = s.eve.nominal_position_m.head<2>();
+  for (int trial = 0; trial < 12; ++trial) {
+    const Eigen::Vector3d q_J(-100 + 400 * unit(rng), -50 + 200 * unit(rng), 50);
+    const Eigen::Vector3d phi(kPi * (unit(rng) - 0.5), 0, kPi * (unit(rng) - 0.5));
+    const Eigen::VectorXcd w = trial % 4 == 0 ? Eigen::VectorXcd::Zero(16) : RandomBeam(16, rng);
+    const SlotState slot = scorer.PrepareSlot(q_J, phi, w);
+    const WorstCaseResult worst = search.Find(slot);
+    EXPECT_LE((worst.position_m - c).norm(), s.eve.radius_m + 1e-9);
+    EXPECT_NEAR(worst.rate_bps_per_hz, scorer.EveRate_bps_per_hz(slot, worst.position_m.x(), worst.position_m.y()),
+                1e-12);
+    double sampled_max = 0.0;
+    for (int k = 0; k < 4000; ++k) {
+      // Uniform in the disk (sqrt radius), and every tenth sample on the boundary.
+      const double r = k % 10 == 0 ? s.eve.radius_m : s.eve.radius_m * std::sqrt(unit(rng));
+      const double a = 2 * kPi * unit(rng);
+      sampled_max = std::max(sampled_max, scorer.EveRate_bps_per_hz(slot, c.x() + r * std::cos(a), c.y() + r * std::sin(a)));
+    }
+    EXPECT_GE(worst.rate_bps_per_hz, sampled_max - 1e-12) << "trial " << trial;
+  }
+}
+
+TEST(WorstCaseTest, FindsAPlantedJammingNullThatAGridMisses) {
+  // The eve rate never exceeds log2(1 + S(q) / sigma^2), the rate without
+  // jamming; call its maximiser over the disk q*. A beam orthogonal to the
+  // array response toward q* cancels the jamming there exactly, so the worst
+  // case must be that unjammed maximum, reached at a needle-thin peak at q*.
+  Scenario s = PaperScenario();
+  s.jammer.power_w = 1000.0;  // jamming ~65 dB above noise away from nulls
+  const SlotScorer scorer(s);
+  WorstCaseSearch search(scorer);
+  const Eigen::Vector3d q_J(150, 100, 50), phi(0.2, 0, -0.3);
+  const WorstCaseResult unjammed =
+      search.Find(scorer.PrepareSlot(q_J, phi, Eigen::VectorXcd::Zero(16)));
+  const Eigen::Vector3d q_star(unjammed.position_m.x(), unjammed.position_m.y(), 0);
+  const Eigen::Vector3d u = ArrayOrientation(phi).transpose() * (q_star - q_J).normalized();
+  const Eigen::VectorXcd g = scorer.ma_array().Response(u.x(), u.y());
+  std::mt19937 rng(5);
+  Eigen::VectorXcd w = RandomBeam(16, rng);
+  w -= g * (g.dot(w) / g.squaredNorm());  // remove the component along g
+  w /= w.norm();
+  const SlotState slot = scorer.PrepareSlot(q_J, phi, w);
+  ASSERT_LT(std::abs(scorer.ma_array().Gain(u.x(), u.y(), w.data())), 1e-12);
+  const WorstCaseResult worst = search.Find(slot);
+  EXPECT_NEAR(worst.rate_bps_per_hz, unjammed.rate_bps_per_hz, 1e-6);
+  EXPECT_LE(worst.rate_bps_per_hz, unjammed.rate_bps_per_hz + 1e-9);
+  EXPECT_GE(worst.jamming_zeros, 1);
+  EXPECT_LT((worst.position_m - q_star.head<2>()).norm(), 0.01);
+  // A 0.5 m grid does not see the needle (1 cm away the rate is already 0.1
+  // bit lower, 10 cm away 3 bits): this is what the zero search is for.
+  EXPECT_LT(BruteForce(scorer, slot, 0.5, /*with_circle=*/false), unjammed.rate_bps_per_hz - 1.0);
+}
+
+TEST(WorstCaseTest, MatchesADenseGridWithoutJamming) {
+  // With w = 0 the rate is smooth; a 0.1 m grid is within 1e-4 of the maximum.
+  const Scenario s = PaperScenario();
+  const SlotScorer scorer(s);
+  WorstCaseSearch search(scorer);
+  for (const Eigen::Vector3d& q_J : {Eigen::Vector3d(-100, 0, 50), Eigen::Vector3d(150, 100, 50)}) {
+    const SlotState slot = scorer.PrepareSlot(q_J, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(16));
+    const double worst = search.Find(slot).rate_bps_per_hz;
+    const double brute = BruteForce(scorer, slot, 0.1);
+    EXPECT_GE(worst, brute - 1e-12);
+    EXPECT_LT(worst - brute, 1e-4);
+  }
+}
+
+TEST(WorstCaseTest, MatchesAVeryDenseGridOnASmallDiskWithJamming) {
+  Scenario s = PaperScenario();
+  s.eve.radius_m = 4.0;
+  const SlotScorer scorer(s);
+  WorstCaseSearch search(scorer);
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 3; ++trial) {
+    const SlotState slot = scorer.PrepareSlot({100.0 + 20 * trial, 50, 50}, {0.6, 0, 0.4 - 0.3 * trial},
+                                              RandomBeam(16, rng));
+    const WorstCaseResult worst = search.Find(slot);
+    const double brute = BruteForce(scorer, slot, 0.01);
+    EXPECT_GE(worst.rate_bps_per_hz, brute - 1e-12);
+    // Without a null in this small disk the maximum is smooth and the grid is close.
+    if (worst.jamming_zeros == 0) {
+      EXPECT_LT(worst.rate_bps_per_hz - brute, 1e-4);
+    }
+  }
+}
+
+TEST(WorstCaseTest, OptionsDefaultsValidate) {
+  EXPECT_NO_THROW(WorstCaseOptions{}.Validate());
+  WorstCaseOptions o;
+  o.tolerance_m = 0;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace uavsec

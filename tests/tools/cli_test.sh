@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# Command-line behaviour of `uavsec`: exit codes, messages, outputs.
+# Usage: cli_test.sh UAVSEC_BIN SOURCE_DIR CASE
+set -uo pipefail
+UAVSEC=$1
+SRC=$2
+CASE=$3
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+cd "$WORK"
+
+fail() { echo "FAIL [$CASE]: $*"; exit 1; }
+# run EXPECTED_CODE cmd...: runs, captures stdout/stderr, checks the exit code.
+run() {
+  local want=$1; shift
+  "$@" >out.txt 2>err.txt
+  local got=$?
+  [ "$got" = "$want" ] || { cat out.txt err.txt; fail "'$*' exited $got, expected $want"; }
+}
+has() { grep -qF -- "$2" "$1" || { cat "$1"; fail "$1 lacks: $2"; }; }
+
+case "$CASE" in
+  help)
+    run 0 "$UAVSEC" --help; has out.txt "Examples:"; has out.txt "eval"
+    for sub in eval "plan direct" "scenario show" "scenario check"; do
+      run 0 "$UAVSEC" $sub --help; has out.txt "Example"
+    done
+    run 0 "$UAVSEC" --version; has out.txt "uavsec 0."
+    ;;
+  direct_then_eval)
+    run 0 "$UAVSEC" plan direct --out plan.csv
+    [ "$(wc -l <plan.csv)" = 42 ] || fail "plan.csv should have a header and 41 rows"
+    run 0 "$UAVSEC" eval plan.csv --json eval.json
+    has out.txt "SEE"; has out.txt "propulsion 7831.524 J"
+    has eval.json '"valid": true'
+    # The same numbers with the committed paper file as with the built-in one.
+    run 0 "$UAVSEC" eval "$SRC/scenarios/paper.yaml" plan.csv --json eval_file.json
+    diff <(grep -v scenario_source eval.json) <(grep -v scenario_source eval_file.json) >/dev/null ||
+      fail "built-in and file scenario differ"
+    ;;
+  bad_flags)
+    run 2 "$UAVSEC" eval --bogus plan.csv; has err.txt "bogus"
+    run 2 "$UAVSEC" frobnicate
+    run 2 "$UAVSEC"
+    run 2 "$UAVSEC" plan direct
+    run 2 "$UAVSEC" eval a.yaml b.csv c.csv
+    ;;
+  bad_scenario)
+    sed 's/  frequency_hz:/  frequncy_hz:/' "$SRC/scenarios/paper.yaml" >bad.yaml
+    run 2 "$UAVSEC" scenario check bad.yaml
+    has err.txt "bad.yaml:9:3: error: unknown key 'radio.frequncy_hz'; did you mean 'radio.frequency_hz'?"
+    "$UAVSEC" plan direct --out plan.csv >/dev/null || fail "plan direct"
+    echo keep >eval.json
+    run 2 "$UAVSEC" eval bad.yaml plan.csv --json eval.json
+    [ "$(cat eval.json)" = keep ] || fail "a failed run touched the existing output"
+    run 2 "$UAVSEC" scenario check missing.yaml; has err.txt "missing.yaml: cannot open scenario file"
+    sed 's/max_speed_mps: 15.0/max_speed_mps: 5.0/' "$SRC/scenarios/paper.yaml" >slow.yaml
+    run 2 "$UAVSEC" plan direct slow.yaml --out p2.csv; has err.txt "impossible mission"
+    [ ! -e p2.csv ] || fail "plan written for an impossible mission"
+    ;;
+  bad_plan)
+    "$UAVSEC" plan direct --out plan.csv >/dev/null || fail "plan direct"
+    sed '5s/^3,3,-70,/3,3,abc,/' plan.csv >nonnum.csv
+    echo keep >eval.json
+    run 2 "$UAVSEC" eval nonnum.csv --json eval.json
+    has err.txt "nonnum.csv:5: row 3, column 'x': 'abc' is not a number"
+    [ "$(cat eval.json)" = keep ] || fail "a failed run touched the existing output"
+    head -n 30 plan.csv >short.csv
+    run 2 "$UAVSEC" eval short.csv; has err.txt "29 data rows, the scenario needs N + 1 = 41"
+    cut -d, -f1-39 plan.csv >narrow.csv
+    run 2 "$UAVSEC" eval narrow.csv; has err.txt "missing column 'w15_im'"
+    run 2 "$UAVSEC" eval nothere.csv; has err.txt "nothere.csv: cannot open plan file"
+    ;;
+  invalid_plan)
+    "$UAVSEC" plan direct --out plan.csv >/dev/null || fail "plan direct"
+    # Row 3 jumps 30 m sideways: slots 3 and 4 exceed V_max dt = 15 m.
+    awk -F, 'BEGIN{OFS=","} NR==5{$4=30} {print}' plan.csv >fast.csv
+    run 3 "$UAVSEC" eval fast.csv --json fast.json
+    has err.txt "not a valid plan"; has err.txt "row 3: speed:"; has err.txt "row 4: speed:"
+    has fast.json '"valid": false'
+    ;;
+  scenario_show)
+    run 0 "$UAVSEC" scenario show; cp out.txt resolved.yaml
+    run 0 "$UAVSEC" scenario check resolved.yaml; has out.txt "ok (scenario 'paper')"
+    run 0 "$UAVSEC" scenario show resolved.yaml
+    cmp out.txt resolved.yaml || fail "show is not a fixed point"
+    ;;
+  *) fail "unknown case" ;;
+esac
+echo "PASS [$CASE]"

@@ -1,0 +1,42 @@
+#include "tools/report_table.hpp"
+
+#include <cstdio>
+#include <string>
+
+namespace uavsec {
+namespace {
+
+std::string Line(const char* fmt, auto... args) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+}  // namespace
+
+void PrintEvaluationTable(std::ostream& os, const Evaluation& ev, const Scenario& s) {
+  os << "scenario '" << s.name << "': " << s.mission.num_slots << " slots of " << s.dt_s() << " s, "
+     << s.jammer.nx << "x" << s.jammer.ny << " MA array, eve disk radius " << s.eve.radius_m << " m\n\n";
+  os << "   n    t_s  v_m/s  P_uav_W   r_u   r_e,bnd  r_e,worst  worst eve (x, y) m    r_sec,bnd  r_sec,wst  E_MA_J  "
+        "E_com_J\n";
+  for (const SlotMetrics& m : ev.slots) {
+    os << Line("%4d %6.2f %6.2f %8.2f %7.4f %8.4f %9.4f  (%8.2f, %8.2f)  %9.4f %10.4f %7.4f %8.3f\n", m.n, m.t_s,
+               m.speed_mps, m.propulsion_power_w, m.rate_user_bps_per_hz, m.rate_eve_bound_bps_per_hz,
+               m.rate_eve_worst_bps_per_hz, m.worst_eve_position_m.x(), m.worst_eve_position_m.y(),
+               m.secrecy_rate_bound_bps_per_hz, m.secrecy_rate_worst_bps_per_hz, m.rotation.energy_j,
+               m.transmit_energy_j);
+  }
+  const EvaluationTotals& t = ev.totals;
+  os << "\nenergy      propulsion " << Line("%.3f", t.propulsion_energy_j) << " J, MA rotation "
+     << Line("%.4f", t.ma_energy_j) << " J, transmit " << Line("%.3f", t.transmit_energy_j) << " J, total "
+     << Line("%.3f", t.total_energy_j) << " J\n";
+  os << "secrecy     bound " << Line("%.6f", t.secrecy_bound_bit_per_hz) << " bit/Hz, worst case "
+     << Line("%.6f", t.secrecy_worst_bit_per_hz) << " bit/Hz\n";
+  os << "SEE         bound " << Line("%.6e", t.see_bound_bit_per_hz_per_j) << " bit/Hz/J, worst case "
+     << Line("%.6e", t.see_worst_bit_per_hz_per_j) << " bit/Hz/J\n";
+  os << "worst - bound  max over slots of r_e,worst - r_e,bound = "
+     << Line("%.6f", t.max_worst_minus_bound_bps_per_hz) << " bit/s/Hz (slot " << t.max_worst_minus_bound_slot
+     << ")" << (t.max_worst_minus_bound_bps_per_hz > 0 ? ": the bound is NOT an upper bound there" : "") << "\n";
+}
+
+}  // namespace uavsec

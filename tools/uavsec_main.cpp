@@ -1,0 +1,147 @@
+// The uavsec command line. Exit status: 0 success, 1 internal or solver
+// error, 2 bad input (scenario, plan file, flags), 3 the plan violates
+// constraints (reported, never scored).
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "models/scenario.hpp"
+#include "planners/direct_path.hpp"
+#include "sim/evaluator.hpp"
+#include "sim/input_error.hpp"
+#include "sim/plan_csv.hpp"
+#include "sim/report_json.hpp"
+#include "sim/scenario_yaml.hpp"
+#include "tools/report_table.hpp"
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitInvalidPlan = 3;
+
+struct LoadedScenario {
+  uavsec::Scenario scenario;
+  std::string source;
+};
+
+LoadedScenario LoadScenarioOrBuiltIn(const std::string& path) {
+  if (path.empty()) return {uavsec::PaperScenario(), uavsec::kBuiltInScenarioName};
+  return {uavsec::LoadScenarioFile(path), path};
+}
+
+int RunEval(const std::vector<std::string>& files, const std::string& json_path, bool bound_only) {
+  const std::string scenario_path = files.size() == 2 ? files[0] : "";
+  const std::string plan_path = files.back();
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(scenario_path);
+  const uavsec::Scenario& s = loaded.scenario;
+  const uavsec::Plan plan = uavsec::ReadPlanCsv(plan_path, s.num_ma_elements(), s.mission.num_slots);
+  uavsec::EvaluatorOptions options;
+  options.worst_case = !bound_only;
+  const uavsec::Evaluator evaluator(s, options);
+  const uavsec::Evaluation ev = evaluator.Evaluate(plan);
+  if (!json_path.empty()) uavsec::WriteEvaluationJson(json_path, ev, s, loaded.source, plan_path);
+  if (!ev.valid) {
+    std::cerr << "uavsec eval: " << plan_path << " is not a valid plan for " << loaded.source << " ("
+              << ev.violations.size() << " violated constraint" << (ev.violations.size() == 1 ? "" : "s")
+              << "); it is not scored:\n"
+              << uavsec::FormatViolations(ev.violations);
+    return kExitInvalidPlan;
+  }
+  uavsec::PrintEvaluationTable(std::cout, ev, s);
+  if (!json_path.empty()) std::cout << "\nwrote " << json_path << "\n";
+  return 0;
+}
+
+int RunPlanDirect(const std::string& scenario_path, const std::string& out_path) {
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(scenario_path);
+  uavsec::WritePlanCsv(out_path, uavsec::DirectPathPlan(loaded.scenario));
+  std::cout << "wrote " << out_path << " (direct path, " << loaded.scenario.mission.num_slots << " slots, "
+            << loaded.source << ")\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"uavsec: secure UAV communications with a movable-antenna friendly jammer.\n"
+               "Scenario files are YAML (docs/scenario.md); with no SCENARIO the built-in paper scenario\n"
+               "(scenarios/paper.yaml, the paper's Table I) is used.",
+               "uavsec"};
+  app.set_version_flag("--version", std::string("uavsec ") + UAVSEC_VERSION);
+  app.require_subcommand(1);
+  app.footer(
+      "Examples:\n"
+      "  uavsec plan direct --out direct.csv        # straight-line plan on the paper scenario\n"
+      "  uavsec eval direct.csv                     # score it: secrecy, energy, SEE\n"
+      "  uavsec eval scenarios/paper.yaml my.csv --json my.json\n"
+      "  uavsec scenario check my_scenario.yaml\n"
+      "Exit status: 0 ok, 1 internal error, 2 bad input, 3 plan violates constraints.\n");
+
+  std::vector<std::string> eval_files;
+  std::string json_path;
+  bool bound_only = false;
+  CLI::App* eval = app.add_subcommand("eval", "Validate a plan file and report secrecy, energy and SEE per slot");
+  eval->add_option("files", eval_files, "[SCENARIO.yaml] PLAN.csv")->required()->expected(1, 2);
+  eval->add_option("--json", json_path, "Also write everything as JSON to FILE (atomically)")->option_text("FILE");
+  eval->add_flag("--bound-only", bound_only, "Skip the worst-case search over the eve disk (bound only)");
+  eval->footer(
+      "Examples:\n"
+      "  uavsec eval plan.csv                         # built-in paper scenario\n"
+      "  uavsec eval scenarios/paper.yaml plan.csv --json report.json\n"
+      "Plan CSV: header n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,... rows n = 0..N (docs/outputs.md).\n");
+
+  CLI::App* plan = app.add_subcommand("plan", "Write a plan file from a built-in planner");
+  plan->require_subcommand(1);
+  std::string plan_scenario, plan_out;
+  CLI::App* direct = plan->add_subcommand("direct", "Straight line q_I -> q_F at constant speed, angles fixed, no jamming");
+  direct->add_option("scenario", plan_scenario, "SCENARIO.yaml (default: built-in paper scenario)");
+  direct->add_option("--out", plan_out, "Plan CSV to write")->required()->option_text("FILE");
+  direct->footer("Example:\n  uavsec plan direct --out direct.csv && uavsec eval direct.csv\n");
+
+  CLI::App* scen = app.add_subcommand("scenario", "Check or print a scenario");
+  scen->require_subcommand(1);
+  std::string show_path, check_path;
+  CLI::App* show = scen->add_subcommand("show", "Print the scenario as resolved (every key, defaults filled in)");
+  show->add_option("scenario", show_path, "SCENARIO.yaml (default: built-in paper scenario)");
+  show->footer("Example:\n  uavsec scenario show > my.yaml    # a complete file to edit\n");
+  CLI::App* check = scen->add_subcommand("check", "Validate a scenario file; exit 2 with every problem listed");
+  check->add_option("scenario", check_path, "SCENARIO.yaml")->required();
+  check->footer("Example:\n  uavsec scenario check scenarios/paper.yaml\n");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+
+  try {
+    if (*eval) return RunEval(eval_files, json_path, bound_only);
+    if (*direct) return RunPlanDirect(plan_scenario, plan_out);
+    if (*show) {
+      std::cout << uavsec::ScenarioToYaml(LoadScenarioOrBuiltIn(show_path).scenario);
+      return 0;
+    }
+    if (*check) {
+      const uavsec::Scenario s = uavsec::LoadScenarioFile(check_path);
+      std::cout << check_path << ": ok (scenario '" << s.name << "')\n";
+      return 0;
+    }
+  } catch (const uavsec::InputError& e) {
+    std::cerr << "uavsec: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "uavsec: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 1;
+}
