@@ -1,2 +1,95 @@
+// Timings of the evaluator (docs/performance.md). Never run by the tests.
+//   ./build/bench/uavsec_bench --benchmark_min_time=1
+#include <random>
+
 #include <benchmark/benchmark.h>
-int main(int argc, char** argv) { benchmark::Initialize(&argc, argv); benchmark::RunSpecifiedBenchmarks(); }
+
+#include "models/rotation.hpp"
+#include "planners/direct_path.hpp"
+#include "sim/evaluator.hpp"
+
+namespace uavsec {
+namespace {
+
+Scenario BenchScenario(int num_slots, int side) {
+  Scenario s = PaperScenario();
+  s.mission.num_slots = num_slots;  // T stays 40 s
+  s.jammer.nx = s.jammer.ny = side;
+  return s;
+}
+
+// The direct path with the panel aimed at the nominal eve (within the rate
+// limit) and a random unit jamming beam in every slot: the worst case then
+// has to search for jamming nulls, the expensive part.
+Plan JammingPlan(const Scenario& s, unsigned seed) {
+  Plan p = DirectPathPlan(s);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  const double max_step = s.ma_rotation.omega_x_rad_per_s * s.dt_s();
+  for (int n = 1; n <= s.mission.num_slots; ++n) {
+    const Eigen::Vector3d aim = BoresightAngles((s.eve.nominal_position_m - p.rows[n].q_m).normalized());
+    const Eigen::Vector3d step = (aim - p.rows[n - 1].phi_rad).cwiseMax(-max_step).cwiseMin(max_step);
+    p.rows[n].phi_rad = p.rows[n - 1].phi_rad + step;
+    for (auto& w : p.rows[n].w) w = {g(rng), g(rng)};
+    p.rows[n].w.normalize();
+  }
+  return p;
+}
+
+void BM_EvaluateWorstCase(benchmark::State& state) {
+  const Scenario s = BenchScenario(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const Plan plan = JammingPlan(s, 1);
+  const Evaluator evaluator(s);
+  long evaluations = 0;
+  for (auto _ : state) {
+    const Evaluation ev = evaluator.Evaluate(plan);
+    benchmark::DoNotOptimize(ev.totals.see_worst_bit_per_hz_per_j);
+    evaluations = 0;
+    for (const SlotMetrics& m : ev.slots) evaluations += m.worst_case_evaluations;
+  }
+  state.counters["eve_evals_per_slot"] = static_cast<double>(evaluations) / s.mission.num_slots;
+  state.counters["slots"] = s.mission.num_slots;
+  state.counters["elements"] = s.num_ma_elements();
+}
+// The acceptance figure: 40 slots, 4 x 4 array.
+BENCHMARK(BM_EvaluateWorstCase)->Args({40, 4})->Unit(benchmark::kMillisecond);
+// Growth with the number of slots (4 x 4) and with the array size (40 slots).
+BENCHMARK(BM_EvaluateWorstCase)->Args({10, 4})->Args({20, 4})->Args({80, 4})->Args({160, 4})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EvaluateWorstCase)->Args({40, 2})->Args({40, 8})->Unit(benchmark::kMillisecond);
+
+void BM_EvaluateWorstCaseNoJamming(benchmark::State& state) {
+  const Scenario s = PaperScenario();
+  const Plan plan = DirectPathPlan(s);
+  const Evaluator evaluator(s);
+  for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate(plan).totals.see_worst_bit_per_hz_per_j);
+}
+BENCHMARK(BM_EvaluateWorstCaseNoJamming)->Unit(benchmark::kMillisecond);
+
+void BM_EvaluateBoundOnly(benchmark::State& state) {
+  const Scenario s = PaperScenario();
+  const Plan plan = JammingPlan(s, 1);
+  EvaluatorOptions o;
+  o.worst_case = false;
+  const Evaluator evaluator(s, o);
+  for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate(plan).totals.see_bound_bit_per_hz_per_j);
+}
+BENCHMARK(BM_EvaluateBoundOnly)->Unit(benchmark::kMicrosecond);
+
+// The Monte Carlo hot path: one eve position on one prepared slot.
+void BM_EveRateOnePoint(benchmark::State& state) {
+  const Scenario s = BenchScenario(40, static_cast<int>(state.range(0)));
+  const Plan plan = JammingPlan(s, 2);
+  const SlotScorer scorer(s);
+  const SlotState slot = scorer.PrepareSlot(plan.rows[20].q_m, plan.rows[20].phi_rad, plan.rows[20].w);
+  double x = 150.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(scorer.EveSinr(slot, x, 100.0));
+    x = x > 190.0 ? 110.0 : x + 0.37;
+  }
+}
+BENCHMARK(BM_EveRateOnePoint)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kNanosecond);
+
+}  // namespace
+}  // namespace uavsec
+
+BENCHMARK_MAIN();

@@ -75,12 +75,31 @@ double SlotScorer::EveRateBound_bps_per_hz(const SlotState& slot) const {
   return Rate_bps_per_hz(Link(slot, q_e, d_bs, d_uav, a.bs_eve, a.jammer_eve, noise_eve_w_).sinr);
 }
 
+double SlotScorer::EveSignal_w(double x_m, double y_m) const {
+  const Eigen::Vector3d& q_B = scenario_.base_station.position_m;
+  const double dx = x_m - q_B.x(), dy = y_m - q_B.y(), dz = -q_B.z();
+  const double d2 = dx * dx + dy * dy + dz * dz;
+  const std::complex<double> af = bs_.Gain(dx / std::sqrt(d2), 0.0, w_B_.data());
+  // beta0 d^-alpha as (d^2)^(-alpha/2): one pow, no extra sqrt.
+  return scenario_.base_station.power_w * beta0_ * std::pow(d2, -0.5 * scenario_.path_loss.bs_eve) * std::norm(af);
+}
+
+Jamming SlotScorer::JammingAt(const SlotState& slot, double x_m, double y_m) const {
+  const double dx = x_m - slot.q_J_m.x(), dy = y_m - slot.q_J_m.y(), dz = -slot.q_J_m.z();
+  const double d2 = dx * dx + dy * dy + dz * dz;
+  const double inv = 1.0 / std::sqrt(d2);
+  const double u_x = (slot.x_axis_W.x() * dx + slot.x_axis_W.y() * dy + slot.x_axis_W.z() * dz) * inv;
+  const double u_y = (slot.y_axis_W.x() * dx + slot.y_axis_W.y() * dy + slot.y_axis_W.z() * dz) * inv;
+  Jamming j;
+  j.array_gain = ma_.Gain(u_x, u_y, slot.w_J.data());
+  j.power_w = scenario_.jammer.power_w * beta0_ * std::pow(d2, -0.5 * scenario_.path_loss.jammer_eve) *
+              std::norm(j.array_gain);
+  return j;
+}
+
 EveLink SlotScorer::EveAt(const SlotState& slot, double x_m, double y_m) const {
-  const Eigen::Vector3d q_e(x_m, y_m, 0.0);
-  const double d_bs = (q_e - scenario_.base_station.position_m).norm();
-  const double d_uav = (q_e - slot.q_J_m).norm();
-  const PathLossParams& a = scenario_.path_loss;
-  return Link(slot, q_e, d_bs, d_uav, a.bs_eve, a.jammer_eve, noise_eve_w_);
+  const Jamming j = JammingAt(slot, x_m, y_m);
+  return {EveSinrFrom(EveSignal_w(x_m, y_m), j.power_w), j.array_gain};
 }
 
 double SlotScorer::EveRate_bps_per_hz(const SlotState& slot, double x_m, double y_m) const {

@@ -23,10 +23,16 @@ struct SlotState {
   double beam_norm_sq{0.0};                         ///< |w_J|^2
 };
 
-/// Per-slot link budget at one eve position (bits/s/Hz and linear gains).
+/// Per-slot link budget at one eve position.
 struct EveLink {
   double sinr{0.0};
   std::complex<double> jammer_array_gain;  ///< g_Je^H w_J (no path gain)
+};
+
+/// The jamming an eve at one ground point receives in one slot.
+struct Jamming {
+  double power_w{0.0};                     ///< P_J beta_Je |g_Je^H w_J|^2
+  std::complex<double> array_gain;         ///< g_Je^H w_J (no path gain)
 };
 
 /// Immutable after construction; every method is const, allocates nothing
@@ -57,6 +63,14 @@ class SlotScorer {
   /// gamma_e for an eve at ground point (x, y, 0), true distances and array
   /// responses. The hot path of the worst-case search and Monte Carlo.
   EveLink EveAt(const SlotState& slot, double x_m, double y_m) const;
+  /// The BS signal an eve at (x, y, 0) receives, P_B beta_Be |g_Be^H w_B|^2
+  /// [W]. The same in every slot, so searches may cache it.
+  double EveSignal_w(double x_m, double y_m) const;
+  /// The jamming at (x, y, 0) in `slot`.
+  Jamming JammingAt(const SlotState& slot, double x_m, double y_m) const;
+  /// gamma_e from its two parts: signal / (jamming + sigma_e^2).
+  double EveSinrFrom(double signal_w, double jamming_w) const { return signal_w / (jamming_w + noise_eve_w_); }
+  double noise_eve_w() const { return noise_eve_w_; }
   double EveSinr(const SlotState& slot, double x_m, double y_m) const { return EveAt(slot, x_m, y_m).sinr; }
   double EveRate_bps_per_hz(const SlotState& slot, double x_m, double y_m) const;
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -23,7 +24,9 @@ void WorstCaseOptions::Validate() const {
   c.Positive("phase_step_rad", phase_step_rad);
   c.AtLeast("min_points_per_radius", min_points_per_radius, 1);
   c.AtLeast("max_points_per_radius", max_points_per_radius, min_points_per_radius);
-  c.AtLeast("refine_count", refine_count, 1);
+  c.AtLeast("max_refinements", max_refinements, 1);
+  c.Finite("signal_margin", signal_margin) &&
+      c.Require(signal_margin >= 1.0, "signal_margin", FieldChecker::Format(signal_margin), "must be >= 1");
   c.Positive("tolerance_m", tolerance_m);
   ThrowIfIssues("WorstCaseOptions", issues);
 }
@@ -32,7 +35,49 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
     : scorer_(scorer),
       options_((options.Validate(), options)),
       center_(scorer.scenario().eve.nominal_position_m.head<2>()),
-      radius_m_(scorer.scenario().eve.radius_m) {}
+      radius_m_(scorer.scenario().eve.radius_m) {
+  if (radius_m_ == 0.0) return;
+  const Scenario& s = scorer.scenario();
+  // Grid step from the fastest phase variation of either array: an element
+  // (a, b) changes phase by pi (a du_x + b du_y) and |du| <= |dq| / distance.
+  // The UAV is never closer to the ground than H_J (plans keep z = H_J), and
+  // the BS never closer to the disk than d_min below; both hold in every slot,
+  // so one grid serves the whole mission and S can be cached on it.
+  const double d_uav = s.mission.altitude_m;
+  const Eigen::Vector3d& q_B = s.base_station.position_m;
+  const double d_bs = std::hypot(q_B.z(), std::max((center_ - q_B.head<2>()).norm() - radius_m_, 0.0));
+  const int span_uav = (s.jammer.nx - 1) + (s.jammer.ny - 1);
+  const int span_bs = s.base_station.num_antennas - 1;
+  double step = radius_m_ / options_.min_points_per_radius;
+  if (span_uav > 0) step = std::min(step, options_.phase_step_rad * d_uav / (kPi * span_uav));
+  if (span_bs > 0) step = std::min(step, options_.phase_step_rad * d_bs / (kPi * span_bs));
+  step_m_ = std::max(step, radius_m_ / options_.max_points_per_radius);
+
+  // The square grid covers the disk plus a ring of cells, so zeros just
+  // outside (which push the maximum onto the boundary) are seen too.
+  half_ = static_cast<int>(std::ceil(radius_m_ / step_m_)) + 1;
+  side_ = 2 * half_ + 1;
+  inside_.assign(side_ * side_, 0);
+  grid_signal_w_.assign(side_ * side_, 0.0);
+  const double keep_r = radius_m_ + 1.5 * step_m_;
+  for (int idx = 0; idx < side_ * side_; ++idx) {
+    const Point p = GridPoint(idx);
+    const double r = std::hypot(p.x - center_.x(), p.y - center_.y());
+    if (r > keep_r) continue;
+    inside_[idx] = r <= radius_m_ ? 1 : 2;
+    grid_signal_w_[idx] = scorer.EveSignal_w(p.x, p.y);
+  }
+  const int circle_n = std::max(16, static_cast<int>(std::ceil(2.0 * kPi * radius_m_ / step_m_)));
+  for (int k = 0; k < circle_n; ++k) {
+    const double a = 2.0 * kPi * k / circle_n;
+    circle_.push_back({center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)});
+    circle_signal_w_.push_back(scorer.EveSignal_w(circle_.back().x, circle_.back().y));
+  }
+}
+
+WorstCaseSearch::Point WorstCaseSearch::GridPoint(int idx) const {
+  return {center_.x() + (idx / side_ - half_) * step_m_, center_.y() + (idx % side_ - half_) * step_m_};
+}
 
 WorstCaseSearch::Point WorstCaseSearch::ProjectToDisk(Point p) const {
   const double dx = p.x - center_.x(), dy = p.y - center_.y();
@@ -41,59 +86,135 @@ WorstCaseSearch::Point WorstCaseSearch::ProjectToDisk(Point p) const {
   return {center_.x() + dx * radius_m_ / r, center_.y() + dy * radius_m_ / r};
 }
 
-void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, WorstCaseResult& best) {
-  // Projected compass search over 8 directions. Robust on the boundary,
-  // where the maximum often lies, and needs no derivatives.
-  static constexpr double kDirs[8][2] = {{1, 0},  {-1, 0}, {0, 1},  {0, -1},
-                                         {0.70710678118654752, 0.70710678118654752},
-                                         {-0.70710678118654752, 0.70710678118654752},
-                                         {0.70710678118654752, -0.70710678118654752},
-                                         {-0.70710678118654752, -0.70710678118654752}};
-  Point p = ProjectToDisk(start);
-  double value = scorer_.EveSinr(slot, p.x, p.y);
-  ++best.evaluations;
-  while (step_m >= options_.tolerance_m) {
-    Point best_p = p;
-    double best_v = value;
-    for (const auto& d : kDirs) {
-      const Point q = ProjectToDisk({p.x + step_m * d[0], p.y + step_m * d[1]});
-      const double v = scorer_.EveSinr(slot, q.x, q.y);
-      ++best.evaluations;
-      if (v > best_v) {
-        best_v = v;
-        best_p = q;
-      }
-    }
-    if (best_v > value) {
-      p = best_p;
-      value = best_v;
-    } else {
-      step_m *= 0.5;
-    }
-  }
-  if (value > best.sinr) {
-    best.sinr = value;
+void WorstCaseSearch::Consider(Point p, double sinr, WorstCaseResult& best) const {
+  if (sinr > best.sinr) {
+    best.sinr = sinr;
     best.position_m = {p.x, p.y};
   }
 }
 
-bool WorstCaseSearch::NewtonZero(const SlotState& slot, Point start, double limit_m, Point& zero) {
+double WorstCaseSearch::Sinr(const SlotState& slot, Point p, WorstCaseResult& best) const {
+  ++best.evaluations;
+  return scorer_.EveSinrFrom(scorer_.EveSignal_w(p.x, p.y), scorer_.JammingAt(slot, p.x, p.y).power_w);
+}
+
+void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, WorstCaseResult& best) const {
+  // Interior: a trust-region Newton ascent on log(gamma) with central
+  // finite-difference derivatives; it follows the elongated ridges near
+  // jamming minima that a compass search crawls along. Once a step would
+  // leave the disk the maximum is on the boundary, where a 1-D search in the
+  // angle takes over (and hands back to the interior if stepping inward
+  // gains). Without derivatives of the model this needs nothing but gamma.
+  auto log_sinr = [&](Point q) { return std::log(Sinr(slot, q, best) + 1e-300); };
+  Point p = ProjectToDisk(start);
+  double value = log_sinr(p);
+  double trust = step_m;
+  const double tol = options_.tolerance_m;
+  for (int phase = 0; phase < 4; ++phase) {
+    bool hit_boundary = false;
+    for (int it = 0; it < 100 && trust >= tol; ++it) {
+      // Difference step well below the trust radius: at a needle peak the
+      // curvature changes on the scale of the peak itself.
+      const double h = std::max(0.1 * tol, 1e-3 * trust);
+      const double fxp = log_sinr({p.x + h, p.y}), fxm = log_sinr({p.x - h, p.y});
+      const double fyp = log_sinr({p.x, p.y + h}), fym = log_sinr({p.x, p.y - h});
+      const double fpp = log_sinr({p.x + h, p.y + h}), fmm = log_sinr({p.x - h, p.y - h});
+      const double gx = (fxp - fxm) / (2 * h), gy = (fyp - fym) / (2 * h);
+      const double hxx = (fxp - 2 * value + fxm) / (h * h), hyy = (fyp - 2 * value + fym) / (h * h);
+      const double hxy = (fpp + fmm - fxp - fxm - fyp - fym + 2 * value) / (2 * h * h);
+      const double det = hxx * hyy - hxy * hxy;
+      double sx, sy;
+      if (hxx < 0 && det > 0) {  // concave model: Newton step
+        sx = -(hyy * gx - hxy * gy) / det;
+        sy = -(-hxy * gx + hxx * gy) / det;
+      } else {  // otherwise climb the gradient to the trust radius
+        const double g = std::hypot(gx, gy);
+        if (!(g > 0)) break;
+        sx = gx / g * trust;
+        sy = gy / g * trust;
+      }
+      const double len = std::hypot(sx, sy);
+      if (!(len > 0) || !std::isfinite(len)) break;
+      if (len > trust) {
+        sx *= trust / len;
+        sy *= trust / len;
+      }
+      const Point raw{p.x + sx, p.y + sy};
+      const Point q = ProjectToDisk(raw);
+      const double v = log_sinr(q);
+      if (v > value) {
+        const bool outside = q.x != raw.x || q.y != raw.y;
+        p = q;
+        value = v;
+        if (outside) {
+          hit_boundary = true;
+          break;
+        }
+        if (std::min(len, trust) < tol) break;
+        trust = std::max(trust, 2 * std::min(len, trust));
+      } else {
+        trust = 0.25 * std::min(len, trust);
+      }
+    }
+    if (!hit_boundary) break;
+    // Along the boundary circle, in angle: a 1-D compass search.
+    double angle = std::atan2(p.y - center_.y(), p.x - center_.x());
+    const double max_dangle = step_m / radius_m_;
+    double dangle = std::max(trust, tol) / radius_m_;
+    while (dangle * radius_m_ >= tol) {
+      double best_a = angle, best_v = value;
+      for (double a : {angle + dangle, angle - dangle}) {
+        const double v = log_sinr({center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)});
+        if (v > best_v) {
+          best_v = v;
+          best_a = a;
+        }
+      }
+      if (best_v > value) {
+        angle = best_a;
+        value = best_v;
+        dangle = std::min(2.0 * dangle, max_dangle);
+      } else {
+        dangle *= 0.5;
+      }
+    }
+    p = {center_.x() + radius_m_ * std::cos(angle), center_.y() + radius_m_ * std::sin(angle)};
+    // A boundary maximum is one only if stepping inward does not help.
+    const double inward = std::max(10 * tol, 1e-3 * step_m);
+    const Point in{p.x + (center_.x() - p.x) * inward / radius_m_, p.y + (center_.y() - p.y) * inward / radius_m_};
+    const double v_in = log_sinr(in);
+    if (!(v_in > value)) break;
+    p = in;
+    value = v_in;
+    trust = inward;
+  }
+  Consider(p, std::exp(value) - 1e-300, best);
+}
+
+bool WorstCaseSearch::NewtonZero(const SlotState& slot, Point start, double limit_m, Point& zero,
+                                 WorstCaseResult& best) const {
   // Solve g_Je(x, y)^H w_J = 0 (two real equations, two unknowns) by Newton
   // with a forward-difference Jacobian; the gain is smooth on the grid scale.
   Point p = start;
-  const double h = std::max(1e-7, 1e-6 * limit_m);
-  for (int it = 0; it < 30; ++it) {
-    const std::complex<double> f = scorer_.EveAt(slot, p.x, p.y).jammer_array_gain;
-    const std::complex<double> fx = (scorer_.EveAt(slot, p.x + h, p.y).jammer_array_gain - f) / h;
-    const std::complex<double> fy = (scorer_.EveAt(slot, p.x, p.y + h).jammer_array_gain - f) / h;
+  const double h = 1e-6 * step_m_;
+  double last_abs = std::numeric_limits<double>::infinity();
+  // From a seed within a cell Newton converges in a handful of steps; no
+  // progress means no zero nearby (a deep minimum), so give up early.
+  for (int it = 0; it < 12; ++it) {
+    best.evaluations += 3;
+    const std::complex<double> f = scorer_.JammingAt(slot, p.x, p.y).array_gain;
+    if (std::abs(f) >= last_abs) return false;
+    last_abs = std::abs(f);
+    const std::complex<double> fx = (scorer_.JammingAt(slot, p.x + h, p.y).array_gain - f) / h;
+    const std::complex<double> fy = (scorer_.JammingAt(slot, p.x, p.y + h).array_gain - f) / h;
     const double det = fx.real() * fy.imag() - fy.real() * fx.imag();
     if (!(std::abs(det) > 0.0)) return false;
-    // [fx fy] [dx dy]^T = -f in real 2x2 form.
+    // [fx fy] [dx dy]^T = -f in real 2x2 form (Cramer's rule).
     const double dx = (-f.real() * fy.imag() + fy.real() * f.imag()) / det;
     const double dy = (-fx.real() * f.imag() + fx.imag() * f.real()) / det;
     p = {p.x + dx, p.y + dy};
     if (std::hypot(p.x - start.x, p.y - start.y) > limit_m) return false;
-    if (std::hypot(dx, dy) < 1e-10) {
+    if (std::hypot(dx, dy) < 1e-10 * step_m_) {
       zero = p;
       return true;
     }
@@ -103,145 +224,124 @@ bool WorstCaseSearch::NewtonZero(const SlotState& slot, Point start, double limi
 
 WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   WorstCaseResult best;
-  const Scenario& s = scorer_.scenario();
   if (radius_m_ == 0.0) {
-    best.sinr = scorer_.EveSinr(slot, center_.x(), center_.y());
+    best.sinr = Sinr(slot, {center_.x(), center_.y()}, best);
     best.rate_bps_per_hz = Rate_bps_per_hz(best.sinr);
     best.position_m = center_;
-    best.evaluations = 1;
     return best;
   }
-
-  // Grid step from the fastest phase variation of either array over the disk:
-  // an element at array distance D (in half wavelengths) changes phase by
-  // pi D |du| and |du| <= |dq| / distance.
-  const double rho_uav = (center_ - slot.q_J_m.head<2>()).norm();
-  const double d_uav = std::hypot(slot.q_J_m.z(), std::max(rho_uav - radius_m_, 0.0));
-  const Eigen::Vector3d& q_B = s.base_station.position_m;
-  const double d_bs = std::hypot(q_B.z(), std::max((center_ - q_B.head<2>()).norm() - radius_m_, 0.0));
-  const int span_uav = (s.jammer.nx - 1) + (s.jammer.ny - 1);
-  const int span_bs = s.base_station.num_antennas - 1;
-  double step = radius_m_ / options_.min_points_per_radius;
-  if (span_uav > 0) step = std::min(step, options_.phase_step_rad * d_uav / (kPi * span_uav));
-  if (span_bs > 0) step = std::min(step, options_.phase_step_rad * d_bs / (kPi * span_bs));
-  step = std::max(step, radius_m_ / options_.max_points_per_radius);
-
-  // Square grid covering the disk plus one ring of cells, so that zeros just
-  // outside (which push the maximum onto the boundary) are seen too.
-  const int m = static_cast<int>(std::ceil(radius_m_ / step)) + 1;
-  const int side = 2 * m + 1;
-  sinr_.assign(side * side, 0.0);
-  gain_.assign(side * side, {0.0, 0.0});
-  inside_.assign(side * side, 0);
-  const double keep_r2 = (radius_m_ + 1.5 * step) * (radius_m_ + 1.5 * step);
-  for (int i = 0; i < side; ++i) {
-    for (int j = 0; j < side; ++j) {
-      const double dx = (i - m) * step, dy = (j - m) * step;
-      const double r2 = dx * dx + dy * dy;
-      if (r2 > keep_r2) continue;
-      const EveLink link = scorer_.EveAt(slot, center_.x() + dx, center_.y() + dy);
-      ++best.evaluations;
-      const int idx = i * side + j;
-      gain_[idx] = link.jammer_array_gain;
-      sinr_[idx] = link.sinr;
-      inside_[idx] = r2 <= radius_m_ * radius_m_ ? 1 : 2;  // 2: evaluated, outside the disk
-    }
+  const int cells = side_ * side_;
+  sinr_.assign(cells, 0.0);
+  gain_.assign(cells, {0.0, 0.0});
+  for (int idx = 0; idx < cells; ++idx) {
+    if (!inside_[idx]) continue;
+    const Point p = GridPoint(idx);
+    const Jamming j = scorer_.JammingAt(slot, p.x, p.y);
+    ++best.evaluations;
+    gain_[idx] = j.array_gain;
+    sinr_[idx] = scorer_.EveSinrFrom(grid_signal_w_[idx], j.power_w);
+    if (inside_[idx] == 1) Consider(p, sinr_[idx], best);
+  }
+  const int circle_n = static_cast<int>(circle_.size());
+  circle_sinr_.resize(circle_n);
+  for (int k = 0; k < circle_n; ++k) {
+    ++best.evaluations;
+    circle_sinr_[k] = scorer_.EveSinrFrom(circle_signal_w_[k], scorer_.JammingAt(slot, circle_[k].x, circle_[k].y).power_w);
+    Consider(circle_[k], circle_sinr_[k], best);
   }
 
-  // Grid-local maxima inside the disk, best first.
-  order_.clear();
-  for (int i = 1; i + 1 < side; ++i) {
-    for (int j = 1; j + 1 < side; ++j) {
-      const int idx = i * side + j;
-      if (inside_[idx] != 1) continue;
-      bool is_max = true;
-      for (int di = -1; di <= 1 && is_max; ++di) {
+  candidates_.clear();
+  zeros_.clear();
+  bool best_is_zero = false;
+  // Zeros of the jamming gain: needle peaks of the eve rate.
+  const bool jamming = slot.beam_norm_sq > 0.0 && scorer_.scenario().jammer.power_w > 0.0;
+  for (int i = 0; jamming && i + 1 < side_; ++i) {
+    for (int j = 0; j + 1 < side_; ++j) {
+      const int c00 = i * side_ + j, c10 = c00 + side_, c11 = c10 + 1, c01 = c00 + 1;
+      if (!inside_[c00] || !inside_[c10] || !inside_[c11] || !inside_[c01]) continue;
+      const double winding = PhaseStep(gain_[c00], gain_[c10]) + PhaseStep(gain_[c10], gain_[c11]) +
+                             PhaseStep(gain_[c11], gain_[c01]) + PhaseStep(gain_[c01], gain_[c00]);
+      // A grid-local minimum of |gain| also seeds Newton: two close zeros of
+      // opposite orientation cancel the winding, and a deep minimum without
+      // a zero is a narrow peak too.
+      bool local_min = i > 0 && j > 0;
+      const double a0 = std::norm(gain_[c00]);
+      for (int di = -1; di <= 1 && local_min; ++di) {
         for (int dj = -1; dj <= 1; ++dj) {
-          const int nb = idx + di * side + dj;
-          if (nb != idx && inside_[nb] == 1 && sinr_[nb] > sinr_[idx]) {
-            is_max = false;
+          const int nb = c00 + di * side_ + dj;
+          if (nb != c00 && inside_[nb] && std::norm(gain_[nb]) < a0) {
+            local_min = false;
             break;
           }
         }
       }
-      if (is_max) order_.push_back(idx);
-    }
-  }
-  std::sort(order_.begin(), order_.end(), [this](int a, int b) { return sinr_[a] > sinr_[b]; });
-  const int grid_count = std::min<int>(options_.refine_count, static_cast<int>(order_.size()));
-  for (int c = 0; c < grid_count; ++c) {
-    const int idx = order_[c];
-    Refine(slot, {center_.x() + (idx / side - m) * step, center_.y() + (idx % side - m) * step}, 0.5 * step,
-           best);
-  }
-
-  // The boundary circle at the grid's resolution; its local maxima are
-  // refined too (a maximum on the boundary need not be near a grid point).
-  const int circle_n = std::max(16, static_cast<int>(std::ceil(2.0 * kPi * radius_m_ / step)));
-  std::vector<std::pair<double, double>>& circle = circle_;
-  circle.resize(circle_n);
-  for (int k = 0; k < circle_n; ++k) {
-    const double a = 2.0 * kPi * k / circle_n;
-    circle[k] = {a, scorer_.EveSinr(slot, center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a))};
-    ++best.evaluations;
-  }
-  order_.clear();
-  for (int k = 0; k < circle_n; ++k) {
-    const double v = circle[k].second;
-    if (v >= circle[(k + circle_n - 1) % circle_n].second && v >= circle[(k + 1) % circle_n].second) order_.push_back(k);
-  }
-  std::sort(order_.begin(), order_.end(), [&circle](int a, int b) { return circle[a].second > circle[b].second; });
-  const int circle_count = std::min<int>(options_.refine_count, static_cast<int>(order_.size()));
-  for (int c = 0; c < circle_count; ++c) {
-    const double a = circle[order_[c]].first;
-    Refine(slot, {center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)},
-           0.5 * step, best);
-  }
-
-  // Zeros of the jamming gain: needle peaks of the eve rate.
-  zeros_.clear();
-  if (slot.beam_norm_sq > 0.0 && s.jammer.power_w > 0.0) {
-    for (int i = 0; i + 1 < side; ++i) {
-      for (int j = 0; j + 1 < side; ++j) {
-        const int c00 = i * side + j, c10 = c00 + side, c11 = c10 + 1, c01 = c00 + 1;
-        if (!inside_[c00] || !inside_[c10] || !inside_[c11] || !inside_[c01]) continue;
-        const double winding = PhaseStep(gain_[c00], gain_[c10]) + PhaseStep(gain_[c10], gain_[c11]) +
-                               PhaseStep(gain_[c11], gain_[c01]) + PhaseStep(gain_[c01], gain_[c00]);
-        // A grid-local minimum of |gain| at the cell's first corner also
-        // seeds Newton: two close zeros of opposite sign cancel the winding.
-        bool local_min = false;
-        if (std::abs(winding) < kPi && i > 0 && j > 0) {
-          local_min = true;
-          const double a0 = std::norm(gain_[c00]);
-          for (int di = -1; di <= 1 && local_min; ++di) {
-            for (int dj = -1; dj <= 1; ++dj) {
-              const int nb = c00 + di * side + dj;
-              if (nb != c00 && inside_[nb] && std::norm(gain_[nb]) < a0) {
-                local_min = false;
-                break;
-              }
-            }
-          }
-        }
-        if (std::abs(winding) < kPi && !local_min) continue;
-        const Point seed = local_min ? Point{center_.x() + (i - m) * step, center_.y() + (j - m) * step}
-                                     : Point{center_.x() + (i - m + 0.5) * step, center_.y() + (j - m + 0.5) * step};
-        Point zero{};
-        if (!NewtonZero(slot, seed, 2.0 * step, zero)) continue;
-        const double r = std::hypot(zero.x - center_.x(), zero.y - center_.y());
-        if (r > radius_m_ + 2.0 * step) continue;
-        const bool seen = std::any_of(zeros_.begin(), zeros_.end(), [&zero](const Point& z) {
-          return std::hypot(z.x - zero.x, z.y - zero.y) < 1e-6;
-        });
-        if (seen) continue;
-        zeros_.push_back(zero);
-        // The peak is millimetres across, so start small; a zero outside the
-        // disk starts from its projection, at most its distance away.
-        Refine(slot, zero, std::min(0.5 * step, std::max(1e-3, r - radius_m_)), best);
+      const bool wound = std::abs(winding) > kPi;
+      if (!wound && !local_min) continue;
+      const Point corner = GridPoint(c00);
+      const Point seed = wound ? Point{corner.x + 0.5 * step_m_, corner.y + 0.5 * step_m_} : corner;
+      Point zero{};
+      if (!NewtonZero(slot, seed, 2.0 * step_m_, zero, best)) {
+        if (local_min && inside_[c00] == 1) candidates_.push_back({corner, sinr_[c00], grid_signal_w_[c00]});
+        continue;
+      }
+      const double r = std::hypot(zero.x - center_.x(), zero.y - center_.y());
+      if (r > radius_m_ + 2.0 * step_m_) continue;
+      const bool seen = std::any_of(zeros_.begin(), zeros_.end(), [&zero, this](const Point& z) {
+        return std::hypot(z.x - zero.x, z.y - zero.y) < 1e-6 * step_m_;
+      });
+      if (seen) continue;
+      zeros_.push_back(zero);
+      // Inside the disk the zero is (to ~1e-9 relative) the peak itself;
+      // outside, the peak on the circle is refined below from its projection.
+      const Point at = ProjectToDisk(zero);
+      const double v = Sinr(slot, at, best);
+      if (r <= radius_m_) {
+        best_is_zero = best_is_zero || v > best.sinr;
+        Consider(at, v, best);
+      } else {
+        candidates_.push_back({at, v, scorer_.EveSignal_w(at.x, at.y)});
       }
     }
   }
   best.jamming_zeros = static_cast<int>(zeros_.size());
+  if (best_is_zero) {
+    // Polish the peak at the best zero: it is millimetres across.
+    Refine(slot, {best.position_m.x(), best.position_m.y()}, std::min(1e-4, 0.5 * step_m_), best);
+  }
+
+  // Grid- and circle-local maxima.
+  for (int idx = 0; idx < cells; ++idx) {
+    if (inside_[idx] != 1) continue;
+    const int i = idx / side_, j = idx % side_;
+    if (i == 0 || j == 0 || i + 1 == side_ || j + 1 == side_) continue;
+    bool is_max = true;
+    for (int di = -1; di <= 1 && is_max; ++di) {
+      for (int dj = -1; dj <= 1; ++dj) {
+        const int nb = idx + di * side_ + dj;
+        if (nb != idx && inside_[nb] == 1 && sinr_[nb] > sinr_[idx]) {
+          is_max = false;
+          break;
+        }
+      }
+    }
+    if (is_max) candidates_.push_back({GridPoint(idx), sinr_[idx], grid_signal_w_[idx]});
+  }
+  for (int k = 0; k < circle_n; ++k) {
+    const double v = circle_sinr_[k];
+    if (v >= circle_sinr_[(k + circle_n - 1) % circle_n] && v >= circle_sinr_[(k + 1) % circle_n]) {
+      candidates_.push_back({circle_[k], v, circle_signal_w_[k]});
+    }
+  }
+  std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) { return a.sinr > b.sinr; });
+  // No point near a candidate can beat S kappa / sigma^2 (no jamming at all),
+  // so candidates whose bound is below the best found need no refinement.
+  int refinements = 0;
+  for (const Candidate& c : candidates_) {
+    if (refinements == options_.max_refinements) break;
+    if (scorer_.EveSinrFrom(c.signal_w * options_.signal_margin, 0.0) <= best.sinr) continue;
+    Refine(slot, c.p, 0.5 * step_m_, best);
+    ++refinements;
+  }
   best.rate_bps_per_hz = Rate_bps_per_hz(best.sinr);
   return best;
 }

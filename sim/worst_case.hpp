@@ -4,18 +4,26 @@
 /// Theta = {(x, y, 0) : |(x, y) - qe~| <= eps} of log2(1 + gamma_e), with true
 /// distances and array responses (paper eq. 7's max, not the bound of eq. 8).
 ///
-/// gamma_e is smooth except near exact zeros of the jamming array gain
-/// g_Je^H w_J, where jamming vanishes and the rate has a needle-like peak
-/// only centimetres wide. A plain grid misses those, so the search
-///   1. samples a square grid whose step keeps the array phase change between
-///      neighbours below `phase_step_rad`, and the boundary circle;
-///   2. finds every zero of the jamming gain near the disk: grid cells whose
-///      corner values of g_Je^H w_J wind around the origin, plus grid-local
-///      minima of |g_Je^H w_J|, each polished by Newton's method;
-///   3. refines the best grid maxima, circle maxima and zeros by a projected
-///      compass search down to `tolerance_m`.
+/// gamma_e = S(q) / (J(q) + sigma^2): the BS signal S is smooth and the same
+/// in every slot; the jamming J has isolated exact zeros (g_Je^H w_J = 0 is
+/// two real equations in two unknowns) where the rate has a needle-like peak
+/// only millimetres to centimetres wide. A plain grid misses those, so:
+///   1. a square grid, fixed for the scenario, whose step keeps the phase
+///      change across either array below `phase_step_rad` between
+///      neighbours; S is cached on it and on the boundary circle;
+///   2. every zero of the jamming gain near the disk is found: grid cells
+///      whose corner values of g_Je^H w_J wind around the origin, and
+///      grid-local minima of |g_Je^H w_J|, each polished by Newton's method;
+///      at a zero the rate is the unjammed log2(1 + S / sigma^2);
+///   3. grid-local maxima, circle-local maxima and minima of |g_Je^H w_J|
+///      without a zero are refined, best first, by a trust-region Newton
+///      ascent on log(gamma) with finite-difference derivatives, which hands
+///      over to a 1-D search along the circle when the maximum is on the
+///      boundary; any candidate whose unjammed bound S * kappa / sigma^2
+///      (kappa = `signal_margin`) cannot beat the best found is skipped.
 /// See docs/model.md, "Worst case over the eve disk".
 
+#include <complex>
 #include <vector>
 
 #include <Eigen/Core>
@@ -28,8 +36,9 @@ struct WorstCaseOptions {
   double phase_step_rad{1.0};     ///< max array phase change between grid neighbours
   int min_points_per_radius{8};   ///< grid step <= eps / this
   int max_points_per_radius{400}; ///< grid step >= eps / this (bounds the cost)
-  int refine_count{4};            ///< grid and circle maxima refined (each)
-  double tolerance_m{1e-7};       ///< compass search stops below this step
+  int max_refinements{24};        ///< cap on local refinements per slot (cost guard)
+  double signal_margin{2.0};      ///< kappa: S varies less than this factor near a candidate
+  double tolerance_m{1e-6};       ///< local refinement stops below this step
 
   /// @throws std::invalid_argument naming the field.
   void Validate() const;
@@ -39,37 +48,55 @@ struct WorstCaseResult {
   double sinr{0.0};
   double rate_bps_per_hz{0.0};
   Eigen::Vector2d position_m{Eigen::Vector2d::Zero()};  ///< where the worst eve stands (z = 0)
-  int evaluations{0};        ///< gamma_e evaluations spent
+  int evaluations{0};        ///< jamming evaluations spent
   int jamming_zeros{0};      ///< zeros of g_Je^H w_J found in or next to the disk
 };
 
 /// Reusable search. Holds a workspace, so one instance per thread; the
-/// SlotScorer it refers to must outlive it.
+/// SlotScorer it refers to must outlive it. Find() allocates nothing after
+/// the first call.
 class WorstCaseSearch {
  public:
   WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions options = {});
 
   WorstCaseResult Find(const SlotState& slot);
 
+  double grid_step_m() const { return step_m_; }
+
  private:
   struct Point {
     double x, y;
   };
-  void Refine(const SlotState& slot, Point start, double step_m, WorstCaseResult& best);
-  bool NewtonZero(const SlotState& slot, Point start, double limit_m, Point& zero);
+  struct Candidate {
+    Point p;
+    double sinr;
+    double signal_w;
+  };
+  double Sinr(const SlotState& slot, Point p, WorstCaseResult& best) const;
+  void Consider(Point p, double sinr, WorstCaseResult& best) const;
+  void Refine(const SlotState& slot, Point start, double step_m, WorstCaseResult& best) const;
+  bool NewtonZero(const SlotState& slot, Point start, double limit_m, Point& zero, WorstCaseResult& best) const;
   Point ProjectToDisk(Point p) const;
+  Point GridPoint(int idx) const;
 
   const SlotScorer& scorer_;
   WorstCaseOptions options_;
   Eigen::Vector2d center_;
   double radius_m_;
+  double step_m_{0.0};
+  int half_{0};   // grid indices run over [-half_, half_]^2
+  int side_{0};   // 2 * half_ + 1
+  // Fixed per scenario: 0 not evaluated, 1 inside the disk, 2 the outer ring.
+  std::vector<char> inside_;
+  std::vector<double> grid_signal_w_;
+  std::vector<Point> circle_;
+  std::vector<double> circle_signal_w_;
   // Workspace reused across slots.
   std::vector<double> sinr_;
   std::vector<std::complex<double>> gain_;
-  std::vector<char> inside_;
-  std::vector<int> order_;
-  std::vector<std::pair<double, double>> circle_;
-  std::vector<Point> zeros_;  // (angle, sinr) on the boundary
+  std::vector<double> circle_sinr_;
+  std::vector<Candidate> candidates_;
+  std::vector<Point> zeros_;
 };
 
 }  // namespace uavsec

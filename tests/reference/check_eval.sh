@@ -63,21 +63,31 @@ while read -r name scn seed path beam angles; do
         --angles "$angles" --out "$d/plan.csv"; then
     echo "[$name] FAIL: make-plan"; fail=1; continue
   fi
-  if ! $PY "$REF" evaluate --scenario "$scn" --plan "$d/plan.csv" --out "$d/expected.json" \
-        2> "$d/reference.log"; then
-    echo "[$name] FAIL: reference evaluate (see $d/reference.log)"; fail=1; continue
-  fi
+  # the reference and the C++ tool run side by side (2 cores)
+  ( s0=$(now)
+    $PY "$REF" evaluate --scenario "$scn" --plan "$d/plan.csv" --out "$d/expected.json" \
+        2> "$d/reference.log"
+    rc=$?
+    echo "$(echo "$(now) - $s0" | bc)" > "$d/reference.seconds"
+    exit $rc ) &
+  ref_pid=$!
   t1=$(now)
-  t_ref=$(echo "$t_ref + $t1 - $t0" | bc)
-  if [ "$BIN" = none ]; then
-    cp "$d/expected.json" "$d/actual.json"
-  else
+  bin_ok=1
+  if [ "$BIN" != none ]; then
     if ! "$BIN" eval "$scn" "$d/plan.csv" --json "$d/actual.json" > "$d/uavsec.log" 2>&1; then
-      echo "[$name] FAIL: $BIN eval exited non-zero (see $d/uavsec.log)"; fail=1; continue
+      bin_ok=0
     fi
   fi
   t2=$(now)
   t_bin=$(echo "$t_bin + $t2 - $t1" | bc)
+  if ! wait "$ref_pid"; then
+    echo "[$name] FAIL: reference evaluate (see $d/reference.log)"; fail=1; continue
+  fi
+  t_ref=$(echo "$t_ref + $(cat "$d/reference.seconds") + $t1 - $t0" | bc)
+  [ "$BIN" = none ] && cp "$d/expected.json" "$d/actual.json"
+  if [ $bin_ok -eq 0 ]; then
+    echo "[$name] FAIL: $BIN eval exited non-zero (see $d/uavsec.log)"; fail=1; continue
+  fi
   if $PY "$REF" compare --expected "$d/expected.json" --actual "$d/actual.json" > "$d/compare.txt"; then
     echo "[$name] OK   $(tail -n 1 "$d/compare.txt")"
   else
@@ -88,6 +98,6 @@ while read -r name scn seed path beam angles; do
   fi
 done <<< "$CASES"
 
-printf 'check_eval: reference %.1f s, uavsec %.1f s: %s\n' "$t_ref" "$t_bin" \
+printf 'check_eval: reference %.1f s, uavsec %.1f s (run side by side): %s\n' "$t_ref" "$t_bin" \
   "$([ $fail -eq 0 ] && echo PASS || echo FAIL)"
 exit $fail

@@ -224,11 +224,19 @@ class EveField:
                 out[:, i] = out[:, i - 1] * z
         return out
 
+    CHUNK = 8192  # points per vectorised block (larger blocks fall out of cache)
+
     def parts(self, xy, grad=False):
         """F, |a|, |b| (and the operator norm of grad a if grad) at points xy (M,2).
 
         a = g_Je^H w (jammer array factor), b = g_Be^H w_B (BS array factor).
         """
+        if len(xy) > self.CHUNK:
+            outs = [self._parts(xy[i:i + self.CHUNK], grad) for i in range(0, len(xy), self.CHUNK)]
+            return tuple(np.concatenate([o[j] for o in outs]) for j in range(len(outs[0])))
+        return self._parts(xy, grad)
+
+    def _parts(self, xy, grad):
         sc = self.sc
         x = xy[:, 0]
         y = xy[:, 1]
@@ -342,10 +350,11 @@ def zoom_polish(field, seeds, h0, c0, eps, hmin=1e-9, m=2, shrink=0.4, maxit=400
     """Parallel compass/zoom search from many seeds, points projected on the disk.
 
     Each seed evaluates a (2m+1)^2 grid of half-width h around its point and
-    moves to the best; h is kept while the best lies on the grid's edge (the
-    seed is travelling) and shrunk otherwise.
+    moves to the best; h doubles (up to hmax) while the best lies on the
+    grid's edge (the seed is travelling) and shrinks otherwise.
     """
     off, edge = _offsets(m)
+    hmax = eps / 8.0
     c = project_disk(np.array(seeds, dtype=float).reshape(-1, 2), c0, eps)
     f = field.F(c)
     h = np.broadcast_to(np.asarray(h0, dtype=float), (len(c),)).copy()
@@ -365,6 +374,8 @@ def zoom_polish(field, seeds, h0, c0, eps, hmin=1e-9, m=2, shrink=0.4, maxit=400
         f[ib] = fb[better]
         travelling = better & edge[j]
         h[idx[~travelling]] *= shrink
+        it_ = idx[travelling]
+        h[it_] = np.minimum(2.0 * h[it_], np.maximum(hmax, h[it_]))
         active[idx] = h[idx] > hmin
     return c, f, h
 
@@ -380,6 +391,71 @@ def _fd_grad_hess(field, p, eta):
     hyy = (v[3] - 2 * f0 + v[4]) / (e * e)
     hxy = (v[5] - v[6] - v[7] + v[8]) / (4 * e * e)
     return f0, g, np.array([[hxx, hxy], [hxy, hyy]])
+
+
+_STENCIL = np.array([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1], [1, 1], [1, -1], [-1, 1], [-1, -1]], float)
+_TRIALS = 2.0 ** np.arange(2, -15, -1)
+
+
+def newton_many(field, P, c0, eps, eta0=1e-4, maxit=80):
+    """Vectorised damped Newton ascent from many points at once.
+
+    Finite-difference gradient and Hessian (9-point stencil of step eta, eta
+    adapted to the local length scale sqrt(|F| / |F''|)); trial steps t*d for
+    t = 4, 2, 1, ..., 2^-14 along the Newton direction (when the Hessian is
+    negative definite) and along the gradient, projected on the disk; the
+    best trial is taken if it raises F. Affine invariance lets it run along
+    narrow curved ridges where a compass search zig-zags.
+    """
+    p = np.array(P, dtype=float).reshape(-1, 2)
+    nP = len(p)
+    f = field.F(p)
+    eta = np.full(nP, float(eta0))
+    active = np.ones(nP, bool)
+    nt = len(_TRIALS)
+    for _ in range(maxit):
+        idx = np.nonzero(active)[0]
+        if not len(idx):
+            break
+        e = eta[idx]
+        st = p[idx, None, :] + e[:, None, None] * _STENCIL[None, :, :]
+        v = field.F(st.reshape(-1, 2)).reshape(len(idx), 9)
+        f0 = v[:, 0]
+        gx = (v[:, 1] - v[:, 2]) / (2 * e)
+        gy = (v[:, 3] - v[:, 4]) / (2 * e)
+        hxx = (v[:, 1] - 2 * f0 + v[:, 2]) / (e * e)
+        hyy = (v[:, 3] - 2 * f0 + v[:, 4]) / (e * e)
+        hxy = (v[:, 5] - v[:, 6] - v[:, 7] + v[:, 8]) / (4 * e * e)
+        det = hxx * hyy - hxy * hxy
+        negdef = (hxx < 0) & (det > 0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            nx_ = -(hyy * gx - hxy * gy) / det
+            ny_ = -(-hxy * gx + hxx * gy) / det
+        nd = np.stack([np.where(negdef, nx_, 0.0), np.where(negdef, ny_, 0.0)], axis=1)
+        gn = np.hypot(gx, gy)
+        glen = np.where(negdef, np.hypot(nd[:, 0], nd[:, 1]), 10 * e)
+        glen = np.maximum(glen, 10 * e)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            gd = np.stack([gx, gy], axis=1) * np.where(gn > 0, glen / gn, 0.0)[:, None]
+        dirs = np.concatenate([nd[:, None, :] * _TRIALS[None, :, None],
+                               gd[:, None, :] * _TRIALS[None, :, None]], axis=1)
+        tp = project_disk((p[idx, None, :] + dirs).reshape(-1, 2), c0, eps).reshape(len(idx), 2 * nt, 2)
+        tv = field.F(tp.reshape(-1, 2)).reshape(len(idx), 2 * nt)
+        j = np.argmax(tv, axis=1)
+        fb = tv[np.arange(len(idx)), j]
+        better = fb > f[idx]
+        ib = idx[better]
+        moved = np.hypot(*(tp[better, j[better], :] - p[ib]).T) if len(ib) else np.zeros(0)
+        p[ib] = tp[better, j[better], :]
+        f[ib] = fb[better]
+        # next stencil size from the local length scale
+        lam = 0.5 * (np.abs(hxx + hyy) + np.sqrt((hxx - hyy) ** 2 + 4 * hxy * hxy))
+        scale = np.sqrt(np.maximum(np.abs(f0), 1e-6) / np.maximum(lam, 1e-12))
+        eta[idx] = np.clip(1e-3 * scale, 1e-7, 1e-1)
+        done = ~better
+        done[better] = moved < 1e-12
+        active[idx[done]] = False
+    return p, f
 
 
 def newton_polish(field, p, c0, eps, maxit=60):
@@ -489,7 +565,7 @@ def worst_case(field, n0=128, kappa=4.0, tol=1e-9, n_circle=4096, s_min=None,
     seed_h = [np.full(int(cmax.sum()), 2 * math.pi * eps / n_circle)]
 
     # --- level-0 grid ---------------------------------------------------------
-    s = eps / n0  # half side of a level-0 cell; n0 cells per radius
+    s0 = s = eps / n0  # half side of a level-0 cell; n0 cells per radius
     g = -eps + (np.arange(2 * n0) + 0.5) * (2 * s)
     X, Y = np.meshgrid(g, g, indexing="ij")
     rr = np.hypot(X, Y)
@@ -506,8 +582,15 @@ def worst_case(field, n0=128, kappa=4.0, tol=1e-9, n_circle=4096, s_min=None,
     Fg = np.full(X.shape, -np.inf)
     Fg[inter] = np.where(inside, F, -np.inf)
     lm = _grid_local_maxima(Fg)
-    seeds.append(np.stack([X[lm], Y[lm]], axis=1) + c0)
-    seed_h.append(np.full(int(lm.sum()), 2 * s))
+    # potential of a grid maximum: the largest bound over its 3x3 neighbourhood
+    ub0, _ = field.upper_bound(pc, r, aabs, babs, gn)
+    UBg = np.full(X.shape, -np.inf)
+    UBg[inter] = ub0
+    P = np.pad(UBg, 1, constant_values=-np.inf)
+    UB3 = np.max(np.stack([P[1 + i:P.shape[0] - 1 + i, 1 + j:P.shape[1] - 1 + j]
+                           for i in (-1, 0, 1) for j in (-1, 0, 1)]), axis=0)
+    grid_seeds = np.stack([X[lm], Y[lm]], axis=1) + c0
+    grid_pot = UB3[lm]
     stats["grid_points"] = int(inside.sum())
     stats["grid_maxima"] = int(lm.sum())
 
@@ -567,22 +650,40 @@ def worst_case(field, n0=128, kappa=4.0, tol=1e-9, n_circle=4096, s_min=None,
         stats["leaf_seeds"] = 0
     seeds.append(best_p[None, :])
     seed_h.append(np.array([2 * s_min]))
+
+    # --- polishing -------------------------------------------------------------
+    # stage 0: polish the incumbent and the best grid maximum, then drop grid
+    # maxima whose 3x3-neighbourhood bound cannot beat the raised incumbent
+    hmin1 = min(1e-4, s_min / 20.0)
+    first = [best_p[None, :]]
+    if len(grid_seeds):
+        first.append(grid_seeds[[int(np.argmax(Fg[lm]))]])
+    Pq, Fq, _ = zoom_polish(field, np.vstack(first), 2 * s0, c0, eps, hmin=hmin1, m=1, shrink=0.5)
+    k = int(np.argmax(Fq))
+    if Fq[k] > best_f:
+        best_f, best_p = float(Fq[k]), Pq[k].copy()
+    keep_g = grid_pot > best_f + tol
+    seeds.append(grid_seeds[keep_g])
+    seed_h.append(np.full(int(keep_g.sum()), 2 * s0))
+    seeds.append(Pq)
+    seed_h.append(np.full(len(Pq), 4 * hmin1))
     S0 = np.vstack(seeds)
     H0 = np.concatenate(seed_h)
     stats["seeds"] = int(len(S0))
-
-    # --- polishing: all seeds coarse, the best distinct few to the end ---------
-    P, Fv, _ = zoom_polish(field, S0, H0, c0, eps, hmin=min(1e-6, s_min * 1e-2))
+    # stage 1: every seed, a short 3x3 compass search, then vectorised Newton
+    P, Fv, Hs = zoom_polish(field, S0, H0, c0, eps, hmin=hmin1, m=1, shrink=0.5, maxit=40)
+    P, Fv = newton_many(field, P, c0, eps, eta0=1e-5)
+    # stage 2: distinct candidates within 0.01 bit of the best, to the end
     idx = np.argsort(-Fv)
     picked = []
     for i in idx:
-        if Fv[i] < Fv[idx[0]] - 1.0 or len(picked) >= 8:
+        if Fv[i] < Fv[idx[0]] - 1e-2 or len(picked) >= 20:
             break
-        if all(np.linalg.norm(P[i] - P[k]) > 1e-4 for k in picked):
+        if all(np.linalg.norm(P[i] - P[k]) > 1e-3 for k in picked):
             picked.append(i)
-    stats["distinct_maxima_within_1bit"] = len(picked)
+    stats["stage2_candidates"] = len(picked)
     if len(picked):
-        P2, F2, _ = zoom_polish(field, P[picked], 1e-5, c0, eps, hmin=1e-11, m=3)
+        P2, F2, _ = zoom_polish(field, P[picked], 4 * hmin1, c0, eps, hmin=1e-11, m=3)
     else:
         P2, F2 = P[:0], Fv[:0]
     for p, f in zip(P2, F2):
@@ -1002,14 +1103,21 @@ def compare(expected, actual, scenario_path=None, plan_path=None):
         if at is None:
             mism.append(("totals", "-", "present", "missing", ""))
         else:
-            T = sum(1 for _ in expected["slots"])  # number of slots ...
-            T = T * (expected["slots"][0]["t_s"] if T else 0.0)  # ... times dt = flight time
+            # worst-case totals: 1e-4 bit/s/Hz per slot, times dt, over the slots where
+            # either side has a positive worst-case secrecy rate ([.]^+ is 1-Lipschitz)
+            dt = expected["slots"][0]["t_s"] if expected["slots"] else 0.0
+            npos = 0
+            for n in es:
+                av = as_.get(n, {}).get("secrecy_rate_worst_bps_per_hz", 0.0)
+                av = av if isinstance(av, (int, float)) else 0.0
+                if es[n]["secrecy_rate_worst_bps_per_hz"] > 0 or av > 0:
+                    npos += 1
+            T = npos * dt
             for k in TOT_REL_KEYS:
                 if k not in at:
                     mism.append((k, "totals", et[k], None, "missing"))
                     continue
                 chk(k, "totals", et[k], at[k], max(REL_TOL * abs(et[k]), ABS_FLOOR), "rel")
-            # worst-case totals: 1e-4 bit/s/Hz per slot, summed over dt -> 1e-4 * T
             tol_sec = WORST_TOL * T + REL_TOL * abs(et["secrecy_worst_bit_per_hz"])
             tol_see = WORST_TOL * T / et["total_energy_j"] + REL_TOL * abs(et["see_worst_bit_per_hz_per_j"])
             for k, tl in (("secrecy_worst_bit_per_hz", tol_sec), ("see_worst_bit_per_hz_per_j", tol_see),
@@ -1019,7 +1127,47 @@ def compare(expected, actual, scenario_path=None, plan_path=None):
                     mism.append((k, "totals", et[k], None, "missing"))
                     continue
                 chk(k, "totals", et[k], at[k], tl, "worst")
+    if have_slots and at is not None:
+        mism += consistency(actual)
     return mism, worst
+
+
+def consistency(doc):
+    """Internal consistency of one evaluator's JSON (totals vs slots)."""
+    out = []
+
+    def close(key, slot, a, b, scale=0.0):
+        try:
+            if abs(a - b) > max(REL_TOL * max(abs(a), abs(b), scale), ABS_FLOOR):
+                out.append(("consistency:" + key, slot, b, a, "|diff| = %.3g" % abs(a - b)))
+        except TypeError:
+            out.append(("consistency:" + key, slot, b, a, "non-numeric"))
+
+    sl = doc["slots"]
+    tt = doc["totals"]
+    if not sl:
+        return out
+    try:
+        dt = sl[0]["t_s"] / sl[0]["n"]
+        for x in sl:
+            for kind in ("worst", "bound"):
+                ru, re_ = x["rate_user_bps_per_hz"], x["rate_eve_%s_bps_per_hz" % kind]
+                close("secrecy_rate_%s = max(0, r_u - r_e_%s)" % (kind, kind), x["n"],
+                      x["secrecy_rate_%s_bps_per_hz" % kind], max(0.0, ru - re_), max(abs(ru), abs(re_)))
+        for k in ("propulsion_energy_j", "ma_energy_j", "transmit_energy_j"):
+            close("totals." + k + " = sum of slots", "totals", tt[k], sum(x[k] for x in sl))
+        E = tt["propulsion_energy_j"] + tt["ma_energy_j"] + tt["transmit_energy_j"]
+        close("total_energy_j = sum of parts", "totals", tt["total_energy_j"], E)
+        for kind in ("bound", "worst"):
+            sec = sum(x["secrecy_rate_%s_bps_per_hz" % kind] for x in sl) * dt
+            close("secrecy_%s = sum r_sec dt" % kind, "totals", tt["secrecy_%s_bit_per_hz" % kind], sec)
+            close("see_%s = secrecy / energy" % kind, "totals", tt["see_%s_bit_per_hz_per_j" % kind],
+                  tt["secrecy_%s_bit_per_hz" % kind] / tt["total_energy_j"])
+        close("max_worst_minus_bound = max over slots", "totals", tt["max_worst_minus_bound_bps_per_hz"],
+              max(x["rate_eve_worst_bps_per_hz"] - x["rate_eve_bound_bps_per_hz"] for x in sl))
+    except (KeyError, TypeError, ZeroDivisionError) as exc:
+        out.append(("consistency", "-", None, None, "cannot check: %r" % exc))
+    return out
 
 
 # ---------------------------------------------------------------------------
@@ -1248,14 +1396,31 @@ def stress_cases(sc, seed=0):
     return cases
 
 
+def random_cases(sc, count, seed=0):
+    """Random slots: UAV anywhere within 150 m of the eve, random angles in
+    the box, complex Gaussian beam of random norm in [0, 1] (a third at 1)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for i in range(count):
+        qJ = np.array([sc.qe[0] + rng.uniform(-150, 150), sc.qe[1] + rng.uniform(-150, 150), sc.HJ])
+        phi = np.array([rng.uniform(-HALF_PI, HALF_PI), 0.0, rng.uniform(-HALF_PI, HALF_PI)])
+        w = rng.standard_normal(sc.K) + 1j * rng.standard_normal(sc.K)
+        w *= (1.0 if i % 3 == 0 else rng.uniform(0, 1)) / np.linalg.norm(w)
+        out.append(("random %d" % i, qJ, phi, w, []))
+    return out
+
+
 def cmd_stress(args):
     sc = load_scenario(args.scenario)
     worst_dev = 0.0
-    for name, qJ, phi, w, zs in stress_cases(sc, args.seed):
+    cases = random_cases(sc, args.random, args.seed) if args.random else stress_cases(sc, args.seed)
+    t_search = 0.0
+    for name, qJ, phi, w, zs in cases:
         f = EveField(sc, qJ, phi, w)
         t0 = time.time()
         wr = worst_case(f)
         t1 = time.time()
+        t_search += t1 - t0
         bf = EveField(sc, qJ, phi, w)
         raw, rpos, ref, fpos = brute_force(bf, args.h, hints=zs)
         t2 = time.time()
@@ -1267,7 +1432,8 @@ def cmd_stress(args):
               % (name, wr.value, wr.pos[0], wr.pos[1], math.hypot(wr.pos[0] - sc.qe[0], wr.pos[1] - sc.qe[1]),
                  t1 - t0, raw, ref, ref - wr.value, t2 - t1, ["%.1e" % x for x in res_planted]))
         sys.stdout.flush()
-    print("stress: largest amount by which the brute force beat the search: %.3e" % worst_dev)
+    print("stress: %d cases, search %.2f s in all; largest amount by which the brute force beat "
+          "the search: %.3e" % (len(cases), t_search, worst_dev))
     return 0 if worst_dev <= 1e-6 else 1
 
 
@@ -1360,6 +1526,7 @@ def main(argv=None):
     p.add_argument("--scenario", required=True)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--h", type=float, default=0.02, help="grid spacing, m")
+    p.add_argument("--random", type=int, default=0, help="run this many random slots instead")
     p.set_defaults(func=cmd_stress)
     p = sub.add_parser("selftest", help="internal consistency checks")
     p.add_argument("--scenario", required=True)
