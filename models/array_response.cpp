@@ -6,6 +6,17 @@
 #include <string>
 
 namespace uavsec {
+namespace {
+
+// exp(j angle) with one sincos call: std::polar calls cos and sin
+// separately, which is a third of the cost of Gain() on the hot path.
+std::complex<double> UnitPhasor(double angle) {
+  double s, c;
+  ::sincos(angle, &s, &c);
+  return {c, s};
+}
+
+}  // namespace
 
 UniformPlanarArray::UniformPlanarArray(int nx, int ny) : nx_(nx), ny_(ny) {
   if (nx < 1 || ny < 1) {
@@ -32,20 +43,30 @@ Eigen::VectorXcd UniformPlanarArray::Response(double u_x, double u_y) const {
 std::complex<double> UniformPlanarArray::Gain(double u_x, double u_y,
                                               const std::complex<double>* w) const {
   // conj(g_k) = conj(e_x)^a conj(e_y)^b; powers by recurrence instead of one
-  // exp per element (nx + ny complex products instead of nx * ny exps).
-  const std::complex<double> step_x = std::polar(1.0, -std::numbers::pi * u_x);
-  const std::complex<double> step_y = std::polar(1.0, -std::numbers::pi * u_y);
-  std::complex<double> sum{0.0, 0.0};
-  std::complex<double> phase_x{1.0, 0.0};
+  // exp per element (2 sincos instead of nx * ny). Complex products are
+  // written out in reals: std::complex's operator* carries the C99 inf/nan
+  // recovery path, which made it half of this function's cost.
+  const std::complex<double> ex = UnitPhasor(-std::numbers::pi * u_x);
+  const std::complex<double> ey = UnitPhasor(-std::numbers::pi * u_y);
+  const double exr = ex.real(), exi = ex.imag(), eyr = ey.real(), eyi = ey.imag();
+  double sum_r = 0.0, sum_i = 0.0;
+  double px_r = 1.0, px_i = 0.0;  // conj(e_x)^a
   for (int a = 0; a < nx_; ++a) {
     const std::complex<double>* row = w + a * ny_;
     // Horner in conj(e_y): sum_b row[b] conj(e_y)^b.
-    std::complex<double> row_sum = row[ny_ - 1];
-    for (int b = ny_ - 2; b >= 0; --b) row_sum = row_sum * step_y + row[b];
-    sum += phase_x * row_sum;
-    phase_x *= step_x;
+    double rr = row[ny_ - 1].real(), ri = row[ny_ - 1].imag();
+    for (int b = ny_ - 2; b >= 0; --b) {
+      const double tr = rr * eyr - ri * eyi + row[b].real();
+      ri = rr * eyi + ri * eyr + row[b].imag();
+      rr = tr;
+    }
+    sum_r += px_r * rr - px_i * ri;
+    sum_i += px_r * ri + px_i * rr;
+    const double nr = px_r * exr - px_i * exi;
+    px_i = px_r * exi + px_i * exr;
+    px_r = nr;
   }
-  return sum;
+  return {sum_r, sum_i};
 }
 
 Eigen::VectorXcd MrtBeam(const Eigen::VectorXcd& g) {

@@ -43,28 +43,22 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
   // The UAV is never closer to the ground than H_J (plans keep z = H_J), and
   // the BS never closer to the disk than d_min below; both hold in every slot,
   // so one grid serves the whole mission and S can be cached on it.
-  const double d_uav = s.mission.altitude_m;
-  const Eigen::Vector3d& q_B = s.base_station.position_m;
-  const double d_bs = std::hypot(q_B.z(), std::max((center_ - q_B.head<2>()).norm() - radius_m_, 0.0));
-  const int span_uav = (s.jammer.nx - 1) + (s.jammer.ny - 1);
-  const int span_bs = s.base_station.num_antennas - 1;
-  double step = radius_m_ / options_.min_points_per_radius;
-  if (span_uav > 0) step = std::min(step, options_.phase_step_rad * d_uav / (kPi * span_uav));
-  if (span_bs > 0) step = std::min(step, options_.phase_step_rad * d_bs / (kPi * span_bs));
-  step_m_ = std::max(step, radius_m_ / options_.max_points_per_radius);
+  step_m_ = std::max(GridStep(s.mission.altitude_m), radius_m_ / options_.max_points_per_radius);
 
   // The square grid covers the disk plus a ring of cells, so zeros just
-  // outside (which push the maximum onto the boundary) are seen too.
-  half_ = static_cast<int>(std::ceil(radius_m_ / step_m_)) + 1;
+  // outside (which push the maximum onto the boundary) are seen too. A slot
+  // whose UAV is farther from the disk uses every k-th point (k <= 4), so
+  // the ring is wide enough for the coarsest stride.
+  half_ = static_cast<int>(std::ceil(radius_m_ / step_m_)) + 2 * kMaxStride;
   side_ = 2 * half_ + 1;
-  inside_.assign(side_ * side_, 0);
+  distance_m_.assign(side_ * side_, std::numeric_limits<double>::infinity());
   grid_signal_w_.assign(side_ * side_, 0.0);
-  const double keep_r = radius_m_ + 1.5 * step_m_;
+  const double keep_r = radius_m_ + 1.5 * kMaxStride * step_m_;
   for (int idx = 0; idx < side_ * side_; ++idx) {
     const Point p = GridPoint(idx);
     const double r = std::hypot(p.x - center_.x(), p.y - center_.y());
     if (r > keep_r) continue;
-    inside_[idx] = r <= radius_m_ ? 1 : 2;
+    distance_m_[idx] = r;
     grid_signal_w_[idx] = scorer.EveSignal_w(p.x, p.y);
   }
   const int circle_n = std::max(16, static_cast<int>(std::ceil(2.0 * kPi * radius_m_ / step_m_)));
@@ -73,6 +67,18 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
     circle_.push_back({center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)});
     circle_signal_w_.push_back(scorer.EveSignal_w(circle_.back().x, circle_.back().y));
   }
+}
+
+double WorstCaseSearch::GridStep(double uav_distance_m) const {
+  const Scenario& s = scorer_.scenario();
+  const Eigen::Vector3d& q_B = s.base_station.position_m;
+  const double d_bs = std::hypot(q_B.z(), std::max((center_ - q_B.head<2>()).norm() - radius_m_, 0.0));
+  const int span_uav = (s.jammer.nx - 1) + (s.jammer.ny - 1);
+  const int span_bs = s.base_station.num_antennas - 1;
+  double step = radius_m_ / options_.min_points_per_radius;
+  if (span_uav > 0) step = std::min(step, options_.phase_step_rad * uav_distance_m / (kPi * span_uav));
+  if (span_bs > 0) step = std::min(step, options_.phase_step_rad * d_bs / (kPi * span_bs));
+  return step;
 }
 
 WorstCaseSearch::Point WorstCaseSearch::GridPoint(int idx) const {
@@ -124,9 +130,11 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
       const double hxy = (fpp + fmm - fxp - fxm - fyp - fym + 2 * value) / (2 * h * h);
       const double det = hxx * hyy - hxy * hxy;
       double sx, sy;
+      bool newton = false;
       if (hxx < 0 && det > 0) {  // concave model: Newton step
         sx = -(hyy * gx - hxy * gy) / det;
         sy = -(-hxy * gx + hxx * gy) / det;
+        newton = true;
       } else {  // otherwise climb the gradient to the trust radius
         const double g = std::hypot(gx, gy);
         if (!(g > 0)) break;
@@ -150,34 +158,42 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
           hit_boundary = true;
           break;
         }
-        if (std::min(len, trust) < tol) break;
+        // Converged: the step is tiny, or a full Newton step was predicted
+        // to gain < 1e-10 in log(gamma) (< 2e-10 bit/s/Hz) and did.
+        if (std::min(len, trust) < tol || (newton && len <= trust && 0.5 * (gx * sx + gy * sy) < 1e-10)) break;
         trust = std::max(trust, 2 * std::min(len, trust));
       } else {
         trust = 0.25 * std::min(len, trust);
       }
     }
     if (!hit_boundary) break;
-    // Along the boundary circle, in angle: a 1-D compass search.
-    double angle = std::atan2(p.y - center_.y(), p.x - center_.x());
-    const double max_dangle = step_m / radius_m_;
-    double dangle = std::max(trust, tol) / radius_m_;
-    while (dangle * radius_m_ >= tol) {
-      double best_a = angle, best_v = value;
-      for (double a : {angle + dangle, angle - dangle}) {
-        const double v = log_sinr({center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)});
-        if (v > best_v) {
-          best_v = v;
-          best_a = a;
-        }
-      }
-      if (best_v > value) {
-        angle = best_a;
-        value = best_v;
-        dangle = std::min(2.0 * dangle, max_dangle);
+    // Along the boundary circle, in arc length t = eps * angle: the same
+    // trust-region Newton in one dimension.
+    auto on_circle = [&](double t) {
+      const double a = t / radius_m_;
+      return log_sinr({center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)});
+    };
+    double arc = radius_m_ * std::atan2(p.y - center_.y(), p.x - center_.x());
+    double arc_trust = std::max(trust, 10 * tol);
+    for (int it = 0; it < 100 && arc_trust >= tol; ++it) {
+      const double h = std::max(0.1 * tol, 1e-3 * arc_trust);
+      const double fp = on_circle(arc + h), fm = on_circle(arc - h);
+      const double g = (fp - fm) / (2 * h), curv = (fp - 2 * value + fm) / (h * h);
+      const bool newton = curv < 0;
+      double step = newton ? -g / curv : (g > 0 ? arc_trust : -arc_trust);
+      if (!std::isfinite(step) || step == 0) break;
+      step = std::clamp(step, -arc_trust, arc_trust);
+      const double v = on_circle(arc + step);
+      if (v > value) {
+        arc += step;
+        value = v;
+        if (std::abs(step) < tol || (newton && 0.5 * g * step < 1e-10)) break;
+        arc_trust = std::max(arc_trust, 2 * std::abs(step));
       } else {
-        dangle *= 0.5;
+        arc_trust = 0.25 * std::abs(step);
       }
     }
+    const double angle = arc / radius_m_;
     p = {center_.x() + radius_m_ * std::cos(angle), center_.y() + radius_m_ * std::sin(angle)};
     // A boundary maximum is one only if stepping inward does not help.
     const double inward = std::max(10 * tol, 1e-3 * step_m);
@@ -230,46 +246,61 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
     best.position_m = center_;
     return best;
   }
+  // This slot's stride on the cached grid: as coarse as the UAV's actual
+  // distance to the disk allows (the phase rule of the grid step).
+  const double rho_uav = (center_ - slot.q_J_m.head<2>()).norm();
+  const double d_uav = std::hypot(slot.q_J_m.z(), std::max(rho_uav - radius_m_, 0.0));
+  const int k = std::clamp(static_cast<int>(GridStep(d_uav) / step_m_), 1, kMaxStride);
+  const double h = k * step_m_;
+  const double ring_r = radius_m_ + 1.5 * h;
   const int cells = side_ * side_;
+  const int first = half_ % k;  // lattice indices are first, first + k, ...
+  state_.assign(cells, 0);
   sinr_.assign(cells, 0.0);
   gain_.assign(cells, {0.0, 0.0});
-  for (int idx = 0; idx < cells; ++idx) {
-    if (!inside_[idx]) continue;
-    const Point p = GridPoint(idx);
-    const Jamming j = scorer_.JammingAt(slot, p.x, p.y);
-    ++best.evaluations;
-    gain_[idx] = j.array_gain;
-    sinr_[idx] = scorer_.EveSinrFrom(grid_signal_w_[idx], j.power_w);
-    if (inside_[idx] == 1) Consider(p, sinr_[idx], best);
+  for (int i = first; i < side_; i += k) {
+    for (int j = first; j < side_; j += k) {
+      const int idx = i * side_ + j;
+      if (distance_m_[idx] > ring_r) continue;
+      state_[idx] = distance_m_[idx] <= radius_m_ ? 1 : 2;  // 1 in the disk, 2 the ring
+      const Point p = GridPoint(idx);
+      const Jamming jam = scorer_.JammingAt(slot, p.x, p.y);
+      ++best.evaluations;
+      gain_[idx] = jam.array_gain;
+      sinr_[idx] = scorer_.EveSinrFrom(grid_signal_w_[idx], jam.power_w);
+      if (state_[idx] == 1) Consider(p, sinr_[idx], best);
+    }
   }
   const int circle_n = static_cast<int>(circle_.size());
   circle_sinr_.resize(circle_n);
-  for (int k = 0; k < circle_n; ++k) {
+  for (int c = 0; c < circle_n; ++c) {
     ++best.evaluations;
-    circle_sinr_[k] = scorer_.EveSinrFrom(circle_signal_w_[k], scorer_.JammingAt(slot, circle_[k].x, circle_[k].y).power_w);
-    Consider(circle_[k], circle_sinr_[k], best);
+    circle_sinr_[c] = scorer_.EveSinrFrom(circle_signal_w_[c], scorer_.JammingAt(slot, circle_[c].x, circle_[c].y).power_w);
+    Consider(circle_[c], circle_sinr_[c], best);
   }
+  // Is every lattice neighbour of idx (in the 3x3 block) active?
+  const int di = k * side_, dj = k;
 
   candidates_.clear();
   zeros_.clear();
   bool best_is_zero = false;
   // Zeros of the jamming gain: needle peaks of the eve rate.
   const bool jamming = slot.beam_norm_sq > 0.0 && scorer_.scenario().jammer.power_w > 0.0;
-  for (int i = 0; jamming && i + 1 < side_; ++i) {
-    for (int j = 0; j + 1 < side_; ++j) {
-      const int c00 = i * side_ + j, c10 = c00 + side_, c11 = c10 + 1, c01 = c00 + 1;
-      if (!inside_[c00] || !inside_[c10] || !inside_[c11] || !inside_[c01]) continue;
+  for (int i = first; jamming && i + k < side_; i += k) {
+    for (int j = first; j + k < side_; j += k) {
+      const int c00 = i * side_ + j, c10 = c00 + di, c11 = c10 + dj, c01 = c00 + dj;
+      if (!state_[c00] || !state_[c10] || !state_[c11] || !state_[c01]) continue;
       const double winding = PhaseStep(gain_[c00], gain_[c10]) + PhaseStep(gain_[c10], gain_[c11]) +
                              PhaseStep(gain_[c11], gain_[c01]) + PhaseStep(gain_[c01], gain_[c00]);
-      // A grid-local minimum of |gain| also seeds Newton: two close zeros of
-      // opposite orientation cancel the winding, and a deep minimum without
-      // a zero is a narrow peak too.
-      bool local_min = i > 0 && j > 0;
+      // A lattice-local minimum of |gain| also seeds Newton: two close zeros
+      // of opposite orientation cancel the winding, and a deep minimum
+      // without a zero is a narrow peak too.
+      bool local_min = i >= k && j >= k;
       const double a0 = std::norm(gain_[c00]);
-      for (int di = -1; di <= 1 && local_min; ++di) {
-        for (int dj = -1; dj <= 1; ++dj) {
-          const int nb = c00 + di * side_ + dj;
-          if (nb != c00 && inside_[nb] && std::norm(gain_[nb]) < a0) {
+      for (int si = -1; si <= 1 && local_min; ++si) {
+        for (int sj = -1; sj <= 1; ++sj) {
+          const int nb = c00 + si * di + sj * dj;
+          if (nb != c00 && state_[nb] && std::norm(gain_[nb]) < a0) {
             local_min = false;
             break;
           }
@@ -278,14 +309,14 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
       const bool wound = std::abs(winding) > kPi;
       if (!wound && !local_min) continue;
       const Point corner = GridPoint(c00);
-      const Point seed = wound ? Point{corner.x + 0.5 * step_m_, corner.y + 0.5 * step_m_} : corner;
+      const Point seed = wound ? Point{corner.x + 0.5 * h, corner.y + 0.5 * h} : corner;
       Point zero{};
-      if (!NewtonZero(slot, seed, 2.0 * step_m_, zero, best)) {
-        if (local_min && inside_[c00] == 1) candidates_.push_back({corner, sinr_[c00], grid_signal_w_[c00]});
+      if (!NewtonZero(slot, seed, 2.0 * h, zero, best)) {
+        if (local_min && state_[c00] == 1) candidates_.push_back({corner, sinr_[c00], grid_signal_w_[c00]});
         continue;
       }
       const double r = std::hypot(zero.x - center_.x(), zero.y - center_.y());
-      if (r > radius_m_ + 2.0 * step_m_) continue;
+      if (r > radius_m_ + 2.0 * h) continue;
       const bool seen = std::any_of(zeros_.begin(), zeros_.end(), [&zero, this](const Point& z) {
         return std::hypot(z.x - zero.x, z.y - zero.y) < 1e-6 * step_m_;
       });
@@ -296,7 +327,7 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
       const Point at = ProjectToDisk(zero);
       const double v = Sinr(slot, at, best);
       if (r <= radius_m_) {
-        best_is_zero = best_is_zero || v > best.sinr;
+        if (v > best.sinr) best_is_zero = true;
         Consider(at, v, best);
       } else {
         candidates_.push_back({at, v, scorer_.EveSignal_w(at.x, at.y)});
@@ -309,27 +340,28 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
     Refine(slot, {best.position_m.x(), best.position_m.y()}, std::min(1e-4, 0.5 * step_m_), best);
   }
 
-  // Grid- and circle-local maxima.
-  for (int idx = 0; idx < cells; ++idx) {
-    if (inside_[idx] != 1) continue;
-    const int i = idx / side_, j = idx % side_;
-    if (i == 0 || j == 0 || i + 1 == side_ || j + 1 == side_) continue;
-    bool is_max = true;
-    for (int di = -1; di <= 1 && is_max; ++di) {
-      for (int dj = -1; dj <= 1; ++dj) {
-        const int nb = idx + di * side_ + dj;
-        if (nb != idx && inside_[nb] == 1 && sinr_[nb] > sinr_[idx]) {
-          is_max = false;
-          break;
+  // Lattice- and circle-local maxima.
+  for (int i = first + k; i + k < side_; i += k) {
+    for (int j = first + k; j + k < side_; j += k) {
+      const int idx = i * side_ + j;
+      if (state_[idx] != 1) continue;
+      bool is_max = true;
+      for (int si = -1; si <= 1 && is_max; ++si) {
+        for (int sj = -1; sj <= 1; ++sj) {
+          const int nb = idx + si * di + sj * dj;
+          if (nb != idx && state_[nb] == 1 && sinr_[nb] > sinr_[idx]) {
+            is_max = false;
+            break;
+          }
         }
       }
+      if (is_max) candidates_.push_back({GridPoint(idx), sinr_[idx], grid_signal_w_[idx]});
     }
-    if (is_max) candidates_.push_back({GridPoint(idx), sinr_[idx], grid_signal_w_[idx]});
   }
-  for (int k = 0; k < circle_n; ++k) {
-    const double v = circle_sinr_[k];
-    if (v >= circle_sinr_[(k + circle_n - 1) % circle_n] && v >= circle_sinr_[(k + 1) % circle_n]) {
-      candidates_.push_back({circle_[k], v, circle_signal_w_[k]});
+  for (int c = 0; c < circle_n; ++c) {
+    const double v = circle_sinr_[c];
+    if (v >= circle_sinr_[(c + circle_n - 1) % circle_n] && v >= circle_sinr_[(c + 1) % circle_n]) {
+      candidates_.push_back({circle_[c], v, circle_signal_w_[c]});
     }
   }
   std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) { return a.sinr > b.sinr; });
@@ -339,7 +371,7 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   for (const Candidate& c : candidates_) {
     if (refinements == options_.max_refinements) break;
     if (scorer_.EveSinrFrom(c.signal_w * options_.signal_margin, 0.0) <= best.sinr) continue;
-    Refine(slot, c.p, 0.5 * step_m_, best);
+    Refine(slot, c.p, 0.5 * h, best);
     ++refinements;
   }
   best.rate_bps_per_hz = Rate_bps_per_hz(best.sinr);

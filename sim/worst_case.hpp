@@ -61,7 +61,10 @@ class WorstCaseSearch {
 
   WorstCaseResult Find(const SlotState& slot);
 
+  /// The finest grid step; a slot uses a multiple of it (at most kMaxStride).
   double grid_step_m() const { return step_m_; }
+
+  static constexpr int kMaxStride = 4;
 
  private:
   struct Point {
@@ -78,6 +81,8 @@ class WorstCaseSearch {
   bool NewtonZero(const SlotState& slot, Point start, double limit_m, Point& zero, WorstCaseResult& best) const;
   Point ProjectToDisk(Point p) const;
   Point GridPoint(int idx) const;
+  /// Grid step the phase rule allows with the UAV `uav_distance_m` from the disk.
+  double GridStep(double uav_distance_m) const;
 
   const SlotScorer& scorer_;
   WorstCaseOptions options_;
@@ -86,12 +91,14 @@ class WorstCaseSearch {
   double step_m_{0.0};
   int half_{0};   // grid indices run over [-half_, half_]^2
   int side_{0};   // 2 * half_ + 1
-  // Fixed per scenario: 0 not evaluated, 1 inside the disk, 2 the outer ring.
-  std::vector<char> inside_;
+  // Fixed per scenario: distance of each grid point from the disk centre
+  // (infinity: never used) and the BS signal there.
+  std::vector<double> distance_m_;
   std::vector<double> grid_signal_w_;
   std::vector<Point> circle_;
   std::vector<double> circle_signal_w_;
-  // Workspace reused across slots.
+  // Workspace reused across slots; state_: 0 unused, 1 in the disk, 2 ring.
+  std::vector<char> state_;
   std::vector<double> sinr_;
   std::vector<std::complex<double>> gain_;
   std::vector<double> circle_sinr_;

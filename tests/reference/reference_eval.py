@@ -644,6 +644,7 @@ def worst_case(field, n0=128, kappa=4.0, tol=1e-9, n_circle=4096, s_min=None,
         Lr = np.concatenate(leaf_r)
         o = np.argsort(-Lf)[:max_leaf_seeds]
         stats["leaf_seeds"] = int(len(Lp))
+        stats["leaf_seeds_dropped"] = int(max(0, len(Lp) - max_leaf_seeds))
         seeds.append(Lp[o])
         seed_h.append(2 * Lr[o])
     else:
@@ -671,7 +672,7 @@ def worst_case(field, n0=128, kappa=4.0, tol=1e-9, n_circle=4096, s_min=None,
     H0 = np.concatenate(seed_h)
     stats["seeds"] = int(len(S0))
     # stage 1: every seed, a short 3x3 compass search, then vectorised Newton
-    P, Fv, Hs = zoom_polish(field, S0, H0, c0, eps, hmin=hmin1, m=1, shrink=0.5, maxit=40)
+    P, Fv, _ = zoom_polish(field, S0, H0, c0, eps, hmin=hmin1, m=1, shrink=0.5, maxit=40)
     P, Fv = newton_many(field, P, c0, eps, eta0=1e-5)
     # stage 2: distinct candidates within 0.01 bit of the best, to the end
     idx = np.argsort(-Fv)
@@ -927,9 +928,6 @@ def make_plan(sc, seed, beam="zero", path="straight", angles="random"):
     rng = np.random.default_rng(seed)
     N, dt = sc.N, sc.dt
     s = np.arange(N + 1) / N
-    qI = sc.qI.copy()
-    qF = sc.qF.copy()
-    qI[2] = qF[2] = sc.HJ if abs(qI[2] - sc.HJ) < 1e-6 else qI[2]
     base = sc.qI[None, :] + s[:, None] * (sc.qF - sc.qI)[None, :]
     base[:, 2] = sc.HJ
     lim = 0.95 * sc.Vmax * dt
