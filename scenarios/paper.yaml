@@ -6,7 +6,7 @@
 name: paper
 
 radio:
-  frequency_hz: 28.0e9          # f
+  frequency_hz: 28.0e+9         # f (the exponent sign keeps YAML 1.1 readers, e.g. PyYAML, from reading a string)
   noise_user_dbm: -114.0        # sigma_u^2
   noise_eve_dbm: -114.0         # sigma_e^2
 

@@ -9,7 +9,7 @@
 namespace uavsec {
 
 Evaluator::Evaluator(const Scenario& scenario, EvaluatorOptions options)
-    : scorer_(scenario), options_((options.Validate(), options)) {}
+    : scorer_(scenario), options_((options.Validate(), options)), search_(scorer_, options_.worst_case_options) {}
 
 Evaluation Evaluator::Evaluate(const Plan& plan) const {
   const Scenario& s = scorer_.scenario();
@@ -20,7 +20,7 @@ Evaluation Evaluator::Evaluate(const Plan& plan) const {
 
   const double dt = s.dt_s();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  WorstCaseSearch search(scorer_, options_.worst_case_options);
+  WorstCaseSearch search = search_;
   EvaluationTotals& tot = ev.totals;
   tot.max_worst_minus_bound_bps_per_hz = -std::numeric_limits<double>::infinity();
   ev.slots.reserve(plan.num_slots());
@@ -29,7 +29,7 @@ Evaluation Evaluator::Evaluate(const Plan& plan) const {
     const PlanRow& prev = plan.rows[n - 1];
     SlotMetrics m;
     m.n = n;
-    m.t_s = row.t_s;
+    m.t_s = n * dt;  // nominal; the plan's t is validated to within 1e-6 s of it
     m.speed_mps = (row.q_m - prev.q_m).norm() / dt;
     m.propulsion_power_w = PropulsionPower_w(s.propulsion, m.speed_mps);
     m.propulsion_energy_j = m.propulsion_power_w * dt;

@@ -66,10 +66,12 @@ struct EvaluatorOptions {
 };
 
 /// Thread safety: Evaluate() is const and may run concurrently on different
-/// plans; it builds its own search workspace.
+/// plans; each call copies the search prototype for its own workspace.
 class Evaluator {
  public:
   explicit Evaluator(const Scenario& scenario, EvaluatorOptions options = {});
+  Evaluator(const Evaluator&) = delete;  // search_ refers to scorer_
+  Evaluator& operator=(const Evaluator&) = delete;
 
   const SlotScorer& scorer() const { return scorer_; }
   const EvaluatorOptions& options() const { return options_; }
@@ -80,6 +82,7 @@ class Evaluator {
  private:
   SlotScorer scorer_;
   EvaluatorOptions options_;
+  WorstCaseSearch search_;  // prototype; Evaluate() works on a copy
 };
 
 }  // namespace uavsec

@@ -51,22 +51,26 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
   // the ring is wide enough for the coarsest stride.
   half_ = static_cast<int>(std::ceil(radius_m_ / step_m_)) + 2 * kMaxStride;
   side_ = 2 * half_ + 1;
-  distance_m_.assign(side_ * side_, std::numeric_limits<double>::infinity());
-  grid_signal_w_.assign(side_ * side_, 0.0);
+  auto cache = std::make_shared<Cache>();
+  cache->distance_m.assign(side_ * side_, std::numeric_limits<double>::infinity());
+  cache->grid_signal_w.assign(side_ * side_, 0.0);
   const double keep_r = radius_m_ + 1.5 * kMaxStride * step_m_;
   for (int idx = 0; idx < side_ * side_; ++idx) {
     const Point p = GridPoint(idx);
     const double r = std::hypot(p.x - center_.x(), p.y - center_.y());
     if (r > keep_r) continue;
-    distance_m_[idx] = r;
-    grid_signal_w_[idx] = scorer.EveSignal_w(p.x, p.y);
+    cache->distance_m[idx] = r;
+    cache->grid_signal_w[idx] = scorer.EveSignal_w(p.x, p.y);
   }
-  const int circle_n = std::max(16, static_cast<int>(std::ceil(2.0 * kPi * radius_m_ / step_m_)));
+  // The circle at the grid's spacing, its count a multiple of 12 so that
+  // every stride 1..4 picks evenly spaced points from it.
+  const int circle_n = 12 * std::max(2, static_cast<int>(std::ceil(2.0 * kPi * radius_m_ / step_m_ / 12.0)));
   for (int k = 0; k < circle_n; ++k) {
     const double a = 2.0 * kPi * k / circle_n;
-    circle_.push_back({center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)});
-    circle_signal_w_.push_back(scorer.EveSignal_w(circle_.back().x, circle_.back().y));
+    cache->circle.push_back({center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)});
+    cache->circle_signal_w.push_back(scorer.EveSignal_w(cache->circle.back().x, cache->circle.back().y));
   }
+  cache_ = std::move(cache);
 }
 
 double WorstCaseSearch::GridStep(double uav_distance_m) const {
@@ -253,6 +257,10 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   const int k = std::clamp(static_cast<int>(GridStep(d_uav) / step_m_), 1, kMaxStride);
   const double h = k * step_m_;
   const double ring_r = radius_m_ + 1.5 * h;
+  const std::vector<double>& distance_m = cache_->distance_m;
+  const std::vector<double>& grid_signal_w = cache_->grid_signal_w;
+  const std::vector<Point>& circle = cache_->circle;
+  const std::vector<double>& circle_signal_w = cache_->circle_signal_w;
   const int cells = side_ * side_;
   const int first = half_ % k;  // lattice indices are first, first + k, ...
   state_.assign(cells, 0);
@@ -261,22 +269,22 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   for (int i = first; i < side_; i += k) {
     for (int j = first; j < side_; j += k) {
       const int idx = i * side_ + j;
-      if (distance_m_[idx] > ring_r) continue;
-      state_[idx] = distance_m_[idx] <= radius_m_ ? 1 : 2;  // 1 in the disk, 2 the ring
+      if (distance_m[idx] > ring_r) continue;
+      state_[idx] = distance_m[idx] <= radius_m_ ? 1 : 2;  // 1 in the disk, 2 the ring
       const Point p = GridPoint(idx);
       const Jamming jam = scorer_.JammingAt(slot, p.x, p.y);
       ++best.evaluations;
       gain_[idx] = jam.array_gain;
-      sinr_[idx] = scorer_.EveSinrFrom(grid_signal_w_[idx], jam.power_w);
+      sinr_[idx] = scorer_.EveSinrFrom(grid_signal_w[idx], jam.power_w);
       if (state_[idx] == 1) Consider(p, sinr_[idx], best);
     }
   }
-  const int circle_n = static_cast<int>(circle_.size());
+  const int circle_n = static_cast<int>(circle.size());
   circle_sinr_.resize(circle_n);
-  for (int c = 0; c < circle_n; ++c) {
+  for (int c = 0; c < circle_n; c += k) {
     ++best.evaluations;
-    circle_sinr_[c] = scorer_.EveSinrFrom(circle_signal_w_[c], scorer_.JammingAt(slot, circle_[c].x, circle_[c].y).power_w);
-    Consider(circle_[c], circle_sinr_[c], best);
+    circle_sinr_[c] = scorer_.EveSinrFrom(circle_signal_w[c], scorer_.JammingAt(slot, circle[c].x, circle[c].y).power_w);
+    Consider(circle[c], circle_sinr_[c], best);
   }
   // Is every lattice neighbour of idx (in the 3x3 block) active?
   const int di = k * side_, dj = k;
@@ -312,7 +320,7 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
       const Point seed = wound ? Point{corner.x + 0.5 * h, corner.y + 0.5 * h} : corner;
       Point zero{};
       if (!NewtonZero(slot, seed, 2.0 * h, zero, best)) {
-        if (local_min && state_[c00] == 1) candidates_.push_back({corner, sinr_[c00], grid_signal_w_[c00]});
+        if (local_min && state_[c00] == 1) candidates_.push_back({corner, sinr_[c00], grid_signal_w[c00]});
         continue;
       }
       const double r = std::hypot(zero.x - center_.x(), zero.y - center_.y());
@@ -355,13 +363,13 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
           }
         }
       }
-      if (is_max) candidates_.push_back({GridPoint(idx), sinr_[idx], grid_signal_w_[idx]});
+      if (is_max) candidates_.push_back({GridPoint(idx), sinr_[idx], grid_signal_w[idx]});
     }
   }
-  for (int c = 0; c < circle_n; ++c) {
+  for (int c = 0; c < circle_n; c += k) {
     const double v = circle_sinr_[c];
-    if (v >= circle_sinr_[(c + circle_n - 1) % circle_n] && v >= circle_sinr_[(c + 1) % circle_n]) {
-      candidates_.push_back({circle_[c], v, circle_signal_w_[c]});
+    if (v >= circle_sinr_[(c + circle_n - k) % circle_n] && v >= circle_sinr_[(c + k) % circle_n]) {
+      candidates_.push_back({circle[c], v, circle_signal_w[c]});
     }
   }
   std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) { return a.sinr > b.sinr; });

@@ -24,6 +24,7 @@
 /// See docs/model.md, "Worst case over the eve disk".
 
 #include <complex>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -52,9 +53,11 @@ struct WorstCaseResult {
   int jamming_zeros{0};      ///< zeros of g_Je^H w_J found in or next to the disk
 };
 
-/// Reusable search. Holds a workspace, so one instance per thread; the
-/// SlotScorer it refers to must outlive it. Find() allocates nothing after
-/// the first call.
+/// Reusable search. Holds a workspace, so one instance per thread: copy a
+/// prototype per thread, which shares the scenario-wide grid cache (built
+/// once by the constructor, about 0.3 ms for the paper scenario) and gets
+/// its own workspace. The SlotScorer it refers to must outlive it. Find()
+/// allocates nothing after its first call.
 class WorstCaseSearch {
  public:
   WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions options = {});
@@ -64,7 +67,7 @@ class WorstCaseSearch {
   /// The finest grid step; a slot uses a multiple of it (at most kMaxStride).
   double grid_step_m() const { return step_m_; }
 
-  static constexpr int kMaxStride = 4;
+  static constexpr int kMaxStride = 4;  // must divide 12 (the circle count)
 
  private:
   struct Point {
@@ -91,12 +94,16 @@ class WorstCaseSearch {
   double step_m_{0.0};
   int half_{0};   // grid indices run over [-half_, half_]^2
   int side_{0};   // 2 * half_ + 1
-  // Fixed per scenario: distance of each grid point from the disk centre
-  // (infinity: never used) and the BS signal there.
-  std::vector<double> distance_m_;
-  std::vector<double> grid_signal_w_;
-  std::vector<Point> circle_;
-  std::vector<double> circle_signal_w_;
+  // Fixed per scenario and shared by copies: distance of each grid point
+  // from the disk centre (infinity: never used), the BS signal there, and
+  // the boundary circle with its BS signal.
+  struct Cache {
+    std::vector<double> distance_m;
+    std::vector<double> grid_signal_w;
+    std::vector<Point> circle;
+    std::vector<double> circle_signal_w;
+  };
+  std::shared_ptr<const Cache> cache_;
   // Workspace reused across slots; state_: 0 unused, 1 in the disk, 2 ring.
   std::vector<char> state_;
   std::vector<double> sinr_;

@@ -23,3 +23,11 @@ target_compile_definitions(uavsec_tests PRIVATE UAVSEC_SOURCE_DIR="${PROJECT_SOU
 gtest_discover_tests(uavsec_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(tools)
+
+# Cross-check against the independent Python implementation of the
+# conventions (tests/reference/README.md): rates and energies to 1e-9
+# relative, worst case to 1e-4 bit/s/Hz.
+add_test(NAME reference.eval_matches_independent_implementation
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/check_eval.sh $<TARGET_FILE:uavsec>
+                 ${PROJECT_SOURCE_DIR}/scenarios/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/reference_work)
+set_tests_properties(reference.eval_matches_independent_implementation PROPERTIES TIMEOUT 600)

@@ -54,6 +54,8 @@ fail=0
 t_ref=0
 t_bin=0
 now() { date +%s.%N; }
+# Seconds arithmetic without bc (not on a minimal Debian): add "a - b + c".
+calc() { awk "BEGIN { printf \"%.3f\", $* }"; }
 while read -r name scn seed path beam angles; do
   [ -z "$name" ] && continue
   d="$WD/$name"
@@ -68,7 +70,7 @@ while read -r name scn seed path beam angles; do
     $PY "$REF" evaluate --scenario "$scn" --plan "$d/plan.csv" --out "$d/expected.json" \
         2> "$d/reference.log"
     rc=$?
-    echo "$(echo "$(now) - $s0" | bc)" > "$d/reference.seconds"
+    calc "$(now) - $s0" > "$d/reference.seconds"
     exit $rc ) &
   ref_pid=$!
   t1=$(now)
@@ -79,11 +81,11 @@ while read -r name scn seed path beam angles; do
     fi
   fi
   t2=$(now)
-  t_bin=$(echo "$t_bin + $t2 - $t1" | bc)
+  t_bin=$(calc "$t_bin + $t2 - $t1")
   if ! wait "$ref_pid"; then
     echo "[$name] FAIL: reference evaluate (see $d/reference.log)"; fail=1; continue
   fi
-  t_ref=$(echo "$t_ref + $(cat "$d/reference.seconds") + $t1 - $t0" | bc)
+  t_ref=$(calc "$t_ref + $(cat "$d/reference.seconds") + $t1 - $t0")
   [ "$BIN" = none ] && cp "$d/expected.json" "$d/actual.json"
   if [ $bin_ok -eq 0 ]; then
     echo "[$name] FAIL: $BIN eval exited non-zero (see $d/uavsec.log)"; fail=1; continue
