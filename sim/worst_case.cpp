@@ -13,8 +13,23 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// Phase of b relative to a, in (-pi, pi].
-double PhaseStep(std::complex<double> a, std::complex<double> b) { return std::arg(b * std::conj(a)); }
+// Quadrant 0..3 of z (counter-clockwise from the positive real axis).
+int Quadrant(std::complex<double> z) {
+  if (z.real() > 0) return z.imag() >= 0 ? 0 : 3;
+  if (z.real() < 0) return z.imag() > 0 ? 1 : 2;
+  return z.imag() > 0 ? 1 : 3;
+}
+
+// Quarter turns from a to b (-2..2): the quadrant method of the winding
+// number, no atan2. Opposite quadrants are resolved by the cross product.
+int QuarterTurns(std::complex<double> a, int qa, std::complex<double> b, int qb) {
+  switch ((qb - qa + 4) % 4) {
+    case 1: return 1;
+    case 3: return -1;
+    case 2: return a.real() * b.imag() - a.imag() * b.real() > 0 ? 2 : -2;
+    default: return 0;
+  }
+}
 
 }  // namespace
 
@@ -266,6 +281,8 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   state_.assign(cells, 0);
   sinr_.assign(cells, 0.0);
   gain_.assign(cells, {0.0, 0.0});
+  quadrant_.assign(cells, 0);
+  gain_sq_.assign(cells, 0.0);
   for (int i = first; i < side_; i += k) {
     for (int j = first; j < side_; j += k) {
       const int idx = i * side_ + j;
@@ -275,6 +292,8 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
       const Jamming jam = scorer_.JammingAt(slot, p.x, p.y);
       ++best.evaluations;
       gain_[idx] = jam.array_gain;
+      quadrant_[idx] = static_cast<char>(Quadrant(jam.array_gain));
+      gain_sq_[idx] = std::norm(jam.array_gain);
       sinr_[idx] = scorer_.EveSinrFrom(grid_signal_w[idx], jam.power_w);
       if (state_[idx] == 1) Consider(p, sinr_[idx], best);
     }
@@ -298,23 +317,25 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
     for (int j = first; j + k < side_; j += k) {
       const int c00 = i * side_ + j, c10 = c00 + di, c11 = c10 + dj, c01 = c00 + dj;
       if (!state_[c00] || !state_[c10] || !state_[c11] || !state_[c01]) continue;
-      const double winding = PhaseStep(gain_[c00], gain_[c10]) + PhaseStep(gain_[c10], gain_[c11]) +
-                             PhaseStep(gain_[c11], gain_[c01]) + PhaseStep(gain_[c01], gain_[c00]);
+      const int quarter_turns = QuarterTurns(gain_[c00], quadrant_[c00], gain_[c10], quadrant_[c10]) +
+                                QuarterTurns(gain_[c10], quadrant_[c10], gain_[c11], quadrant_[c11]) +
+                                QuarterTurns(gain_[c11], quadrant_[c11], gain_[c01], quadrant_[c01]) +
+                                QuarterTurns(gain_[c01], quadrant_[c01], gain_[c00], quadrant_[c00]);
       // A lattice-local minimum of |gain| also seeds Newton: two close zeros
       // of opposite orientation cancel the winding, and a deep minimum
       // without a zero is a narrow peak too.
       bool local_min = i >= k && j >= k;
-      const double a0 = std::norm(gain_[c00]);
+      const double a0 = gain_sq_[c00];
       for (int si = -1; si <= 1 && local_min; ++si) {
         for (int sj = -1; sj <= 1; ++sj) {
           const int nb = c00 + si * di + sj * dj;
-          if (nb != c00 && state_[nb] && std::norm(gain_[nb]) < a0) {
+          if (nb != c00 && state_[nb] && gain_sq_[nb] < a0) {
             local_min = false;
             break;
           }
         }
       }
-      const bool wound = std::abs(winding) > kPi;
+      const bool wound = quarter_turns != 0;  // a multiple of 4: the cell holds a zero
       if (!wound && !local_min) continue;
       const Point corner = GridPoint(c00);
       const Point seed = wound ? Point{corner.x + 0.5 * h, corner.y + 0.5 * h} : corner;

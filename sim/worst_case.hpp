@@ -108,6 +108,8 @@ class WorstCaseSearch {
   std::vector<char> state_;
   std::vector<double> sinr_;
   std::vector<std::complex<double>> gain_;
+  std::vector<char> quadrant_;    // quadrant of gain_, for the winding number
+  std::vector<double> gain_sq_;   // |gain_|^2
   std::vector<double> circle_sinr_;
   std::vector<Candidate> candidates_;
   std::vector<Point> zeros_;
