@@ -110,6 +110,35 @@ TEST(WorstCaseTest, FindsAPlantedJammingNullThatAGridMisses) {
   EXPECT_LT(BruteForce(scorer, slot, 0.5, /*with_circle=*/false), unjammed.rate_bps_per_hz - 1.0);
 }
 
+TEST(WorstCaseTest, FindsBothZerosOfAClosePair) {
+  // Two nulls planted 0.4 m apart (well inside one 2.65 m grid cell, where
+  // their windings can cancel): the beam is orthogonal to the responses
+  // toward both, so both are exact zeros and the rate at each is unjammed.
+  Scenario s = PaperScenario();
+  s.jammer.power_w = 1000.0;
+  const SlotScorer scorer(s);
+  const Eigen::Vector3d q_J(150, 100, 50), phi(0.2, 0, -0.3);
+  const Eigen::Matrix3d R = ArrayOrientation(phi);
+  Eigen::MatrixXcd G(16, 2);
+  const Eigen::Vector3d q1(138.20, 91.70, 0), q2(138.60, 91.70, 0);
+  for (int c = 0; c < 2; ++c) {
+    const Eigen::Vector3d u = R.transpose() * ((c ? q2 : q1) - q_J).normalized();
+    G.col(c) = scorer.ma_array().Response(u.x(), u.y());
+  }
+  std::mt19937 rng(9);
+  Eigen::VectorXcd w = RandomBeam(16, rng);
+  // Project out span(G): w <- (I - G (G^H G)^-1 G^H) w.
+  w -= G * (G.adjoint() * G).ldlt().solve(G.adjoint() * w);
+  w /= w.norm();
+  const SlotState slot = scorer.PrepareSlot(q_J, phi, w);
+  const double r1 = scorer.EveRate_bps_per_hz(slot, q1.x(), q1.y());
+  const double r2 = scorer.EveRate_bps_per_hz(slot, q2.x(), q2.y());
+  WorstCaseSearch search(scorer);
+  const WorstCaseResult worst = search.Find(slot);
+  EXPECT_GE(worst.jamming_zeros, 2);
+  EXPECT_GE(worst.rate_bps_per_hz, std::max(r1, r2) - 1e-9);
+}
+
 TEST(WorstCaseTest, MatchesADenseGridWithoutJamming) {
   // With w = 0 the rate is smooth; a 0.1 m grid is within 1e-4 of the maximum.
   const Scenario s = PaperScenario();
