@@ -26,6 +26,11 @@ find_package(CLI11 REQUIRED)
 add_library(uavsec_warnings INTERFACE)
 target_compile_options(uavsec_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        $<$<BOOL:${UAVSEC_WARNINGS_AS_ERRORS}>:-Werror>)
+# GCC 12 at -O3 reports -Wrestrict inside libstdc++ for plain `"x" + std::string`
+# (GCC bug 105651, fixed in 13); it is a false positive, not our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(uavsec_warnings INTERFACE -Wno-restrict)
+endif()
 
 add_library(uavsec_core
   models/array_response.cpp

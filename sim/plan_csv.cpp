@@ -42,11 +42,8 @@ void AppendNumber(std::string& out, double v) {
 std::vector<std::string> PlanCsvColumns(int num_elements) {
   std::vector<std::string> cols = {"n", "t", "x", "y", "z", "phi_x", "phi_y", "phi_z"};
   for (int k = 0; k < num_elements; ++k) {
-    // Appending (not "w" + to_string(k) + ...) avoids a GCC 12 -Wrestrict false positive.
-    std::string base = "w";
-    base += std::to_string(k);
-    cols.push_back(base + "_re");
-    cols.push_back(base + "_im");
+    cols.push_back("w" + std::to_string(k) + "_re");
+    cols.push_back("w" + std::to_string(k) + "_im");
   }
   return cols;
 }
