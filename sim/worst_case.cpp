@@ -58,32 +58,27 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
   // The UAV is never closer to the ground than H_J (plans keep z = H_J), and
   // the BS never closer to the disk than d_min below; both hold in every slot,
   // so one grid serves the whole mission and S can be cached on it.
+  // The cache holds the grid at half that step, so that a slot whose UAV is
+  // farther away can use any stride of 2..8 cells (1, 1.5, ..., 4 steps).
   step_m_ = std::max(GridStep(s.mission.altitude_m), radius_m_ / options_.max_points_per_radius);
+  cell_m_ = step_m_ / kCellsPerStep;
 
   // The square grid covers the disk plus a ring of cells, so zeros just
-  // outside (which push the maximum onto the boundary) are seen too. A slot
-  // whose UAV is farther from the disk uses every k-th point (k <= 4), so
-  // the ring is wide enough for the coarsest stride.
-  half_ = static_cast<int>(std::ceil(radius_m_ / step_m_)) + 2 * kMaxStride;
+  // outside (which push the maximum onto the boundary) are seen too; the
+  // ring is wide enough for the coarsest stride.
+  constexpr int kMaxStrideCells = kCellsPerStep * kMaxStride;
+  half_ = static_cast<int>(std::ceil(radius_m_ / cell_m_)) + 2 * kMaxStrideCells;
   side_ = 2 * half_ + 1;
   auto cache = std::make_shared<Cache>();
   cache->distance_m.assign(side_ * side_, std::numeric_limits<double>::infinity());
   cache->grid_signal_w.assign(side_ * side_, 0.0);
-  const double keep_r = radius_m_ + 1.5 * kMaxStride * step_m_;
+  const double keep_r = radius_m_ + 1.5 * kMaxStrideCells * cell_m_;
   for (int idx = 0; idx < side_ * side_; ++idx) {
     const Point p = GridPoint(idx);
     const double r = std::hypot(p.x - center_.x(), p.y - center_.y());
     if (r > keep_r) continue;
     cache->distance_m[idx] = r;
     cache->grid_signal_w[idx] = scorer.EveSignal_w(p.x, p.y);
-  }
-  // The circle at the grid's spacing, its count a multiple of 12 so that
-  // every stride 1..4 picks evenly spaced points from it.
-  const int circle_n = 12 * std::max(2, static_cast<int>(std::ceil(2.0 * kPi * radius_m_ / step_m_ / 12.0)));
-  for (int k = 0; k < circle_n; ++k) {
-    const double a = 2.0 * kPi * k / circle_n;
-    cache->circle.push_back({center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)});
-    cache->circle_signal_w.push_back(scorer.EveSignal_w(cache->circle.back().x, cache->circle.back().y));
   }
   cache_ = std::move(cache);
 }
@@ -101,7 +96,7 @@ double WorstCaseSearch::GridStep(double uav_distance_m) const {
 }
 
 WorstCaseSearch::Point WorstCaseSearch::GridPoint(int idx) const {
-  return {center_.x() + (idx / side_ - half_) * step_m_, center_.y() + (idx % side_ - half_) * step_m_};
+  return {center_.x() + (idx / side_ - half_) * cell_m_, center_.y() + (idx % side_ - half_) * cell_m_};
 }
 
 WorstCaseSearch::Point WorstCaseSearch::ProjectToDisk(Point p) const {
@@ -269,24 +264,27 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   // distance to the disk allows (the phase rule of the grid step).
   const double rho_uav = (center_ - slot.q_J_m.head<2>()).norm();
   const double d_uav = std::hypot(slot.q_J_m.z(), std::max(rho_uav - radius_m_, 0.0));
-  const int k = std::clamp(static_cast<int>(GridStep(d_uav) / step_m_), 1, kMaxStride);
-  const double h = k * step_m_;
+  const int k = std::clamp(static_cast<int>(GridStep(d_uav) / cell_m_), kCellsPerStep, kCellsPerStep * kMaxStride);
+  const double h = k * cell_m_;
   const double ring_r = radius_m_ + 1.5 * h;
   const std::vector<double>& distance_m = cache_->distance_m;
   const std::vector<double>& grid_signal_w = cache_->grid_signal_w;
-  const std::vector<Point>& circle = cache_->circle;
-  const std::vector<double>& circle_signal_w = cache_->circle_signal_w;
   const int cells = side_ * side_;
   const int first = half_ % k;  // lattice indices are first, first + k, ...
-  state_.assign(cells, 0);
-  sinr_.assign(cells, 0.0);
-  gain_.assign(cells, {0.0, 0.0});
-  quadrant_.assign(cells, 0);
-  gain_sq_.assign(cells, 0.0);
+  // Every lattice entry is written below, and only lattice entries are read,
+  // so the workspace needs no clearing between slots.
+  state_.resize(cells);
+  sinr_.resize(cells);
+  gain_.resize(cells);
+  quadrant_.resize(cells);
+  gain_sq_.resize(cells);
   for (int i = first; i < side_; i += k) {
     for (int j = first; j < side_; j += k) {
       const int idx = i * side_ + j;
-      if (distance_m[idx] > ring_r) continue;
+      if (distance_m[idx] > ring_r) {
+        state_[idx] = 0;
+        continue;
+      }
       state_[idx] = distance_m[idx] <= radius_m_ ? 1 : 2;  // 1 in the disk, 2 the ring
       const Point p = GridPoint(idx);
       const Jamming jam = scorer_.JammingAt(slot, p.x, p.y);
@@ -298,14 +296,19 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
       if (state_[idx] == 1) Consider(p, sinr_[idx], best);
     }
   }
-  const int circle_n = static_cast<int>(circle.size());
+  // The boundary circle at the same spacing.
+  const int circle_n = std::max(16, static_cast<int>(std::ceil(2.0 * kPi * radius_m_ / h)));
+  circle_.resize(circle_n);
   circle_sinr_.resize(circle_n);
-  for (int c = 0; c < circle_n; c += k) {
+  circle_signal_w_.resize(circle_n);
+  for (int c = 0; c < circle_n; ++c) {
+    const double a = 2.0 * kPi * c / circle_n;
+    circle_[c] = {center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)};
+    circle_signal_w_[c] = scorer_.EveSignal_w(circle_[c].x, circle_[c].y);
     ++best.evaluations;
-    circle_sinr_[c] = scorer_.EveSinrFrom(circle_signal_w[c], scorer_.JammingAt(slot, circle[c].x, circle[c].y).power_w);
-    Consider(circle[c], circle_sinr_[c], best);
+    circle_sinr_[c] = scorer_.EveSinrFrom(circle_signal_w_[c], scorer_.JammingAt(slot, circle_[c].x, circle_[c].y).power_w);
+    Consider(circle_[c], circle_sinr_[c], best);
   }
-  // Is every lattice neighbour of idx (in the 3x3 block) active?
   const int di = k * side_, dj = k;
 
   candidates_.clear();
@@ -387,10 +390,10 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
       if (is_max) candidates_.push_back({GridPoint(idx), sinr_[idx], grid_signal_w[idx]});
     }
   }
-  for (int c = 0; c < circle_n; c += k) {
+  for (int c = 0; c < circle_n; ++c) {
     const double v = circle_sinr_[c];
-    if (v >= circle_sinr_[(c + circle_n - k) % circle_n] && v >= circle_sinr_[(c + k) % circle_n]) {
-      candidates_.push_back({circle[c], v, circle_signal_w[c]});
+    if (v >= circle_sinr_[(c + circle_n - 1) % circle_n] && v >= circle_sinr_[(c + 1) % circle_n]) {
+      candidates_.push_back({circle_[c], v, circle_signal_w_[c]});
     }
   }
   std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) { return a.sinr > b.sinr; });

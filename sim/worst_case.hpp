@@ -64,10 +64,12 @@ class WorstCaseSearch {
 
   WorstCaseResult Find(const SlotState& slot);
 
-  /// The finest grid step; a slot uses a multiple of it (at most kMaxStride).
+  /// The finest grid step (UAV at H_J over the disk); a slot uses 1 to
+  /// kMaxStride times it, in half steps.
   double grid_step_m() const { return step_m_; }
 
-  static constexpr int kMaxStride = 4;  // must divide 12 (the circle count)
+  static constexpr int kMaxStride = 4;
+  static constexpr int kCellsPerStep = 2;  // the cache's resolution: half steps
 
  private:
   struct Point {
@@ -91,17 +93,15 @@ class WorstCaseSearch {
   WorstCaseOptions options_;
   Eigen::Vector2d center_;
   double radius_m_;
-  double step_m_{0.0};
+  double step_m_{0.0};   // finest grid step
+  double cell_m_{0.0};   // cache resolution, step_m_ / kCellsPerStep
   int half_{0};   // grid indices run over [-half_, half_]^2
   int side_{0};   // 2 * half_ + 1
   // Fixed per scenario and shared by copies: distance of each grid point
-  // from the disk centre (infinity: never used), the BS signal there, and
-  // the boundary circle with its BS signal.
+  // from the disk centre (infinity: never used) and the BS signal there.
   struct Cache {
     std::vector<double> distance_m;
     std::vector<double> grid_signal_w;
-    std::vector<Point> circle;
-    std::vector<double> circle_signal_w;
   };
   std::shared_ptr<const Cache> cache_;
   // Workspace reused across slots; state_: 0 unused, 1 in the disk, 2 ring.
@@ -110,7 +110,9 @@ class WorstCaseSearch {
   std::vector<std::complex<double>> gain_;
   std::vector<char> quadrant_;    // quadrant of gain_, for the winding number
   std::vector<double> gain_sq_;   // |gain_|^2
+  std::vector<Point> circle_;
   std::vector<double> circle_sinr_;
+  std::vector<double> circle_signal_w_;
   std::vector<Candidate> candidates_;
   std::vector<Point> zeros_;
 };
