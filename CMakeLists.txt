@@ -56,6 +56,9 @@ target_include_directories(uavsec_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/uavsec>)
 target_compile_definitions(uavsec_core PUBLIC UAVSEC_VERSION="${PROJECT_VERSION}")
+# Nothing reads errno after a math call; without it sqrt inlines and the
+# worst-case search's hot path avoids a libm call per evaluation.
+target_compile_options(uavsec_core PRIVATE -fno-math-errno)
 target_link_libraries(uavsec_core
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json $<BUILD_INTERFACE:uavsec_warnings>)
