@@ -11,14 +11,17 @@ add_executable(uavsec_tests
   models/rates_test.cpp
   models/rotation_test.cpp
   models/scenario_test.cpp
+  models/validation_test.cpp
   planners/direct_path_test.cpp
+  sim/atomic_file_test.cpp
   sim/evaluator_test.cpp
   sim/plan_csv_test.cpp
+  sim/report_json_test.cpp
   sim/scenario_yaml_test.cpp
   sim/slot_scorer_test.cpp
   sim/worst_case_test.cpp
 )
-target_link_libraries(uavsec_tests PRIVATE uavsec::core GTest::gtest_main uavsec_warnings)
+target_link_libraries(uavsec_tests PRIVATE uavsec::core GTest::gtest_main nlohmann_json::nlohmann_json uavsec_warnings)
 target_compile_definitions(uavsec_tests PRIVATE UAVSEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(uavsec_tests DISCOVERY_TIMEOUT 60)
 
