@@ -21,6 +21,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode nvecserial)
 
 # Warnings for every project target, not for the dependencies' headers.
 add_library(uavsec_warnings INTERFACE)
@@ -40,11 +41,13 @@ add_library(uavsec_core
   models/propulsion.cpp
   models/rates.cpp
   models/rotation.cpp
+  models/rotor_dynamics.cpp
   models/scenario.cpp
   models/validation.cpp
   planners/direct_path.cpp
   sim/atomic_file.cpp
   sim/evaluator.cpp
+  sim/ode_integrator.cpp
   sim/plan_csv.cpp
   sim/report_json.cpp
   sim/scenario_yaml.cpp
@@ -61,7 +64,8 @@ target_compile_definitions(uavsec_core PUBLIC UAVSEC_VERSION="${PROJECT_VERSION}
 target_compile_options(uavsec_core PRIVATE -fno-math-errno)
 target_link_libraries(uavsec_core
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json $<BUILD_INTERFACE:uavsec_warnings>)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json SUNDIALS::arkode SUNDIALS::nvecserial
+          $<BUILD_INTERFACE:uavsec_warnings>)
 
 add_executable(uavsec tools/uavsec_main.cpp tools/report_table.cpp)
 target_link_libraries(uavsec PRIVATE uavsec::core CLI11::CLI11 nlohmann_json::nlohmann_json uavsec_warnings)

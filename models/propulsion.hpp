@@ -33,4 +33,12 @@ struct PropulsionParams {
 /// cancellation-free form so it stays accurate at high speed.
 double PropulsionPower_w(const PropulsionParams& params, double speed_mps);
 
+/// The same model with the thrust actually needed (Zeng, Xu and Zhang,
+/// IEEE TWC 2019, the rotary-wing power with thrust-to-weight ratio kappa):
+/// P = P0 (1 + 3 v^2 / U_tip^2)
+///   + P1 kappa (sqrt(kappa^2 + v^4 / (4 v0^4)) - v^2 / (2 v0^2))^(1/2)
+///   + 0.5 r_drag rho S A v^3          [W], kappa > 0.
+/// kappa = 1 (steady level flight) is paper eq. 9: PropulsionPower_w.
+double PropulsionPowerWithThrust_w(const PropulsionParams& params, double speed_mps, double kappa);
+
 }  // namespace uavsec

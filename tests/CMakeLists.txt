@@ -10,11 +10,13 @@ add_executable(uavsec_tests
   models/propulsion_test.cpp
   models/rates_test.cpp
   models/rotation_test.cpp
+  models/rotor_dynamics_test.cpp
   models/scenario_test.cpp
   models/validation_test.cpp
   planners/direct_path_test.cpp
   sim/atomic_file_test.cpp
   sim/evaluator_test.cpp
+  sim/ode_integrator_test.cpp
   sim/plan_csv_test.cpp
   sim/report_json_test.cpp
   sim/scenario_yaml_test.cpp
