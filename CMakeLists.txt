@@ -45,7 +45,11 @@ add_library(uavsec_core
   models/scenario.cpp
   models/validation.cpp
   planners/direct_path.cpp
+  planners/direct_planner.cpp
+  planners/planner.cpp
+  planners/registry.cpp
   sim/atomic_file.cpp
+  sim/engine.cpp
   sim/evaluator.cpp
   sim/ode_integrator.cpp
   sim/plan_csv.cpp

@@ -32,68 +32,71 @@ std::vector<PlanViolation> FindPlanViolations(const Scenario& s, const Plan& pla
   }
   if (!out.empty()) return out;
 
+  for (int n = 0; n <= n_slots; ++n) {
+    AppendRowViolations(s, n == 0 ? nullptr : &plan.rows[n - 1], plan.rows[n], n, tol, out);
+  }
+  return out;
+}
+
+void AppendRowViolations(const Scenario& s, const PlanRow* prev, const PlanRow& r, int n, const PlanTolerances& tol,
+                         std::vector<PlanViolation>& out) {
+  const int n_slots = s.mission.num_slots;
   const double dt = s.dt_s();
   const double step_limit = s.mission.max_speed_mps * dt;
   const double half_pi = std::numbers::pi / 2.0;
   const double rate_x = s.ma_rotation.omega_x_rad_per_s * dt;
   const double rate_z = s.ma_rotation.omega_z_rad_per_s * dt;
-  for (int n = 0; n <= n_slots; ++n) {
-    const PlanRow& r = plan.rows[n];
-    if (!std::isfinite(r.t_s) || !r.q_m.allFinite() || !r.phi_rad.allFinite() ||
-        !(n == 0 || r.w.allFinite())) {
-      out.push_back({"finite", n, "every value must be a finite number"});
-      continue;
-    }
-    if (std::abs(r.t_s - n * dt) > tol.time_s) {
-      out.push_back({"time", n, "t = " + Num(r.t_s) + " s, expected n dt = " + Num(n * dt) + " s"});
-    }
-    if (std::abs(r.q_m.z() - s.mission.altitude_m) > tol.position_m) {
-      out.push_back({"altitude", n, "z = " + Num(r.q_m.z()) + " m, expected H_J = " + Num(s.mission.altitude_m) + " m"});
-    }
-    if (std::abs(r.phi_rad.x()) > half_pi + tol.angle_box_rad) {
-      out.push_back({"angle_range", n, "phi_x = " + Num(r.phi_rad.x()) + " rad outside [-pi/2, pi/2]"});
-    }
-    if (std::abs(r.phi_rad.z()) > half_pi + tol.angle_box_rad) {
-      out.push_back({"angle_range", n, "phi_z = " + Num(r.phi_rad.z()) + " rad outside [-pi/2, pi/2]"});
-    }
-    if (std::abs(r.phi_rad.y()) > tol.angle_box_rad) {
-      out.push_back({"phi_y", n, "phi_y = " + Num(r.phi_rad.y()) + " rad, must be 0 (rotation about X' and Z' only)"});
-    }
-    if (n == 0) {
-      if ((r.q_m - s.mission.start_m).norm() > tol.position_m) {
-        out.push_back({"endpoint", 0, "q[0] = " + Vec(r.q_m) + " m, expected q_I = " + Vec(s.mission.start_m) + " m"});
-      }
-      if (std::abs(r.phi_rad.x() - s.initial_angles_rad.x()) > tol.angle_box_rad ||
-          std::abs(r.phi_rad.z() - s.initial_angles_rad.z()) > tol.angle_box_rad) {
-        out.push_back({"initial_angles", 0,
-                       "phi[0] = " + Vec(r.phi_rad) + " rad, expected the scenario's initial orientation " +
-                           Vec(s.initial_angles_rad)});
-      }
-      continue;
-    }
-    const PlanRow& prev = plan.rows[n - 1];
-    const double step = (r.q_m - prev.q_m).norm();
-    if (step > step_limit + tol.position_m) {
-      out.push_back({"speed", n, "|q[" + std::to_string(n) + "] - q[" + std::to_string(n - 1) + "]| = " + Num(step) +
-                                     " m > V_max dt = " + Num(step_limit) + " m"});
-    }
-    const double dx = std::abs(r.phi_rad.x() - prev.phi_rad.x());
-    const double dz = std::abs(r.phi_rad.z() - prev.phi_rad.z());
-    if (dx > rate_x + tol.angle_step_rad) {
-      out.push_back({"angle_rate", n, "|dphi_x| = " + Num(dx) + " rad > omega_x dt = " + Num(rate_x) + " rad"});
-    }
-    if (dz > rate_z + tol.angle_step_rad) {
-      out.push_back({"angle_rate", n, "|dphi_z| = " + Num(dz) + " rad > omega_z dt = " + Num(rate_z) + " rad"});
-    }
-    const double norm = r.w.norm();
-    if (norm > 1.0 + tol.beam_norm) {
-      out.push_back({"beam_norm", n, "|w| = " + Num(norm) + " > 1"});
-    }
-    if (n == n_slots && (r.q_m - s.mission.end_m).norm() > tol.position_m) {
-      out.push_back({"endpoint", n, "q[N] = " + Vec(r.q_m) + " m, expected q_F = " + Vec(s.mission.end_m) + " m"});
-    }
+  if (!std::isfinite(r.t_s) || !r.q_m.allFinite() || !r.phi_rad.allFinite() || !(n == 0 || r.w.allFinite())) {
+    out.push_back({"finite", n, "every value must be a finite number"});
+    return;
   }
-  return out;
+  if (std::abs(r.t_s - n * dt) > tol.time_s) {
+    out.push_back({"time", n, "t = " + Num(r.t_s) + " s, expected n dt = " + Num(n * dt) + " s"});
+  }
+  if (std::abs(r.q_m.z() - s.mission.altitude_m) > tol.position_m) {
+    out.push_back({"altitude", n, "z = " + Num(r.q_m.z()) + " m, expected H_J = " + Num(s.mission.altitude_m) + " m"});
+  }
+  if (std::abs(r.phi_rad.x()) > half_pi + tol.angle_box_rad) {
+    out.push_back({"angle_range", n, "phi_x = " + Num(r.phi_rad.x()) + " rad outside [-pi/2, pi/2]"});
+  }
+  if (std::abs(r.phi_rad.z()) > half_pi + tol.angle_box_rad) {
+    out.push_back({"angle_range", n, "phi_z = " + Num(r.phi_rad.z()) + " rad outside [-pi/2, pi/2]"});
+  }
+  if (std::abs(r.phi_rad.y()) > tol.angle_box_rad) {
+    out.push_back({"phi_y", n, "phi_y = " + Num(r.phi_rad.y()) + " rad, must be 0 (rotation about X' and Z' only)"});
+  }
+  if (prev == nullptr) {
+    if ((r.q_m - s.mission.start_m).norm() > tol.position_m) {
+      out.push_back({"endpoint", 0, "q[0] = " + Vec(r.q_m) + " m, expected q_I = " + Vec(s.mission.start_m) + " m"});
+    }
+    if (std::abs(r.phi_rad.x() - s.initial_angles_rad.x()) > tol.angle_box_rad ||
+        std::abs(r.phi_rad.z() - s.initial_angles_rad.z()) > tol.angle_box_rad) {
+      out.push_back({"initial_angles", 0,
+                     "phi[0] = " + Vec(r.phi_rad) + " rad, expected the scenario's initial orientation " +
+                         Vec(s.initial_angles_rad)});
+    }
+    return;
+  }
+  const double step = (r.q_m - prev->q_m).norm();
+  if (step > step_limit + tol.position_m) {
+    out.push_back({"speed", n, "|q[" + std::to_string(n) + "] - q[" + std::to_string(n - 1) + "]| = " + Num(step) +
+                                   " m > V_max dt = " + Num(step_limit) + " m"});
+  }
+  const double dx = std::abs(r.phi_rad.x() - prev->phi_rad.x());
+  const double dz = std::abs(r.phi_rad.z() - prev->phi_rad.z());
+  if (dx > rate_x + tol.angle_step_rad) {
+    out.push_back({"angle_rate", n, "|dphi_x| = " + Num(dx) + " rad > omega_x dt = " + Num(rate_x) + " rad"});
+  }
+  if (dz > rate_z + tol.angle_step_rad) {
+    out.push_back({"angle_rate", n, "|dphi_z| = " + Num(dz) + " rad > omega_z dt = " + Num(rate_z) + " rad"});
+  }
+  const double norm = r.w.norm();
+  if (norm > 1.0 + tol.beam_norm) {
+    out.push_back({"beam_norm", n, "|w| = " + Num(norm) + " > 1"});
+  }
+  if (n == n_slots && (r.q_m - s.mission.end_m).norm() > tol.position_m) {
+    out.push_back({"endpoint", n, "q[N] = " + Vec(r.q_m) + " m, expected q_F = " + Vec(s.mission.end_m) + " m"});
+  }
 }
 
 std::string FormatViolations(const std::vector<PlanViolation>& violations) {

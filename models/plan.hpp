@@ -49,6 +49,12 @@ struct PlanViolation {
 std::vector<PlanViolation> FindPlanViolations(const Scenario& scenario, const Plan& plan,
                                               const PlanTolerances& tol = {});
 
+/// The violations of row n alone given the row before it (nullptr for row
+/// 0), appended to `out`: what FindPlanViolations checks per row, for
+/// callers that build a plan slot by slot (the engine).
+void AppendRowViolations(const Scenario& scenario, const PlanRow* previous, const PlanRow& row, int n,
+                         const PlanTolerances& tol, std::vector<PlanViolation>& out);
+
 /// "row 3: speed: |q[3] - q[2]| = 15.2 m > V_max dt = 15 m" lines.
 std::string FormatViolations(const std::vector<PlanViolation>& violations);
 

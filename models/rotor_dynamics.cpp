@@ -1,5 +1,6 @@
 #include "models/rotor_dynamics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -28,11 +29,16 @@ Eigen::Vector3d TrackingAcceleration(const RotorDynamicsParams& params, double m
   Eigen::Vector3d a = params.position_gain_per_s2 * (p_ref - p_m) + params.velocity_gain_per_s * (ref.velocity_mps - v_mps);
   const double norm = a.norm();
   if (norm > params.max_accel_mps2) a *= params.max_accel_mps2 / norm;
+  // Speed limit: the part of a that would speed the UAV up fades out
+  // linearly between 0.95 V_max and V_max (gone at V_max: it may still turn
+  // or brake). A hard switch would chatter at V_max and leave the integrator
+  // a discontinuous right-hand side; the ramp keeps it Lipschitz.
   const double speed = v_mps.norm();
-  if (speed >= max_speed_mps && speed > 0.0) {
+  const double ramp_start = 0.95 * max_speed_mps;
+  if (speed > ramp_start && speed > 0.0) {
     const Eigen::Vector3d along = v_mps / speed;
     const double push = a.dot(along);
-    if (push > 0.0) a -= push * along;  // may still turn or brake, not speed up
+    if (push > 0.0) a -= std::min(1.0, (speed - ramp_start) / (max_speed_mps - ramp_start)) * push * along;
   }
   return a;
 }

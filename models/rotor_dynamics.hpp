@@ -39,8 +39,8 @@ struct SegmentReference {
 };
 
 /// The controller's acceleration: a = k_p (p_ref - p) + k_d (v_ref - v),
-/// clipped to |a| <= a_max; when |v| >= V_max the component of a along v is
-/// removed if it would speed the UAV up, so the speed limit holds.
+/// clipped to |a| <= a_max; above 0.95 V_max the component of a that would
+/// speed the UAV up is faded out, fully at V_max, so |v| never exceeds V_max.
 Eigen::Vector3d TrackingAcceleration(const RotorDynamicsParams& params, double max_speed_mps,
                                      const SegmentReference& ref, double t_s, const Eigen::Vector3d& p_m,
                                      const Eigen::Vector3d& v_mps);

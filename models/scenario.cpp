@@ -114,6 +114,7 @@ std::vector<FieldIssue> Scenario::Check() const {
                 "phi_y = " + FieldChecker::Format(initial_angles_rad.y()),
                 "phi_y must be 0 (the panel turns about X' and Z' only)");
   }
+  dynamics.Check(root.Nested("dynamics"));
   return issues;
 }
 

@@ -12,6 +12,7 @@
 
 #include "models/energy.hpp"
 #include "models/propulsion.hpp"
+#include "models/rotor_dynamics.hpp"
 #include "models/validation.hpp"
 
 namespace uavsec {
@@ -77,6 +78,7 @@ struct Scenario {
   PropulsionParams propulsion;
   MaRotationParams ma_rotation;
   Eigen::Vector3d initial_angles_rad{0.0, 0.0, 0.0};  ///< phi[0]; YAML ma_rotation.initial_angles_rad
+  RotorDynamicsParams dynamics;  ///< the engine's flight model (YAML `dynamics:`, optional)
 
   /// Every broken rule, keyed by YAML path (e.g. "eve.radius_m").
   std::vector<FieldIssue> Check() const;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "models/propulsion.hpp"
 #include "models/rates.hpp"
@@ -12,11 +13,27 @@ Evaluator::Evaluator(const Scenario& scenario, EvaluatorOptions options)
     : scorer_(scenario), options_((options.Validate(), options)), search_(scorer_, options_.worst_case_options) {}
 
 Evaluation Evaluator::Evaluate(const Plan& plan) const {
-  const Scenario& s = scorer_.scenario();
   Evaluation ev;
-  ev.violations = FindPlanViolations(s, plan, options_.tolerances);
+  ev.violations = FindPlanViolations(scorer_.scenario(), plan, options_.tolerances);
   ev.valid = ev.violations.empty();
   if (!ev.valid) return ev;
+  Score(plan, nullptr, ev);
+  return ev;
+}
+
+Evaluation Evaluator::EvaluateFlown(const Plan& flown, const std::vector<double>& propulsion_energy_j) const {
+  const Scenario& s = scorer_.scenario();
+  if (flown.num_slots() != s.mission.num_slots || static_cast<int>(propulsion_energy_j.size()) != s.mission.num_slots) {
+    throw std::invalid_argument("Evaluator::EvaluateFlown: need N + 1 states and N slot energies");
+  }
+  Evaluation ev;
+  ev.valid = true;
+  Score(flown, &propulsion_energy_j, ev);
+  return ev;
+}
+
+void Evaluator::Score(const Plan& plan, const std::vector<double>* propulsion_energy_j, Evaluation& ev) const {
+  const Scenario& s = scorer_.scenario();
 
   const double dt = s.dt_s();
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -31,8 +48,14 @@ Evaluation Evaluator::Evaluate(const Plan& plan) const {
     m.n = n;
     m.t_s = n * dt;  // nominal; the plan's t is validated to within 1e-6 s of it
     m.speed_mps = (row.q_m - prev.q_m).norm() / dt;
-    m.propulsion_power_w = PropulsionPower_w(s.propulsion, m.speed_mps);
-    m.propulsion_energy_j = m.propulsion_power_w * dt;
+    if (propulsion_energy_j) {
+      // Flown: the energy integrated along the real trajectory, its mean power.
+      m.propulsion_energy_j = (*propulsion_energy_j)[n - 1];
+      m.propulsion_power_w = m.propulsion_energy_j / dt;
+    } else {
+      m.propulsion_power_w = PropulsionPower_w(s.propulsion, m.speed_mps);
+      m.propulsion_energy_j = m.propulsion_power_w * dt;
+    }
     m.rotation = RotateArray(s.ma_rotation, prev.phi_rad, row.phi_rad);
 
     const SlotState slot = scorer_.PrepareSlot(row.q_m, row.phi_rad, row.w);
@@ -68,7 +91,6 @@ Evaluation Evaluator::Evaluate(const Plan& plan) const {
   tot.total_energy_j = tot.propulsion_energy_j + tot.ma_energy_j + tot.transmit_energy_j;
   tot.see_bound_bit_per_hz_per_j = tot.secrecy_bound_bit_per_hz / tot.total_energy_j;
   tot.see_worst_bit_per_hz_per_j = tot.secrecy_worst_bit_per_hz / tot.total_energy_j;
-  return ev;
 }
 
 }  // namespace uavsec

@@ -79,7 +79,15 @@ class Evaluator {
   /// Validates `plan` first; an invalid plan gets its violations and no score.
   Evaluation Evaluate(const Plan& plan) const;
 
+  /// Scores the states a UAV actually reached (the engine's flown path),
+  /// with the propulsion energy of each slot integrated along it instead of
+  /// the slot model. No plan rules are checked: a flown path may miss q_F by
+  /// its tracking error. @throws std::invalid_argument on a shape mismatch.
+  Evaluation EvaluateFlown(const Plan& flown, const std::vector<double>& propulsion_energy_j) const;
+
  private:
+  void Score(const Plan& plan, const std::vector<double>* propulsion_energy_j, Evaluation& ev) const;
+
   SlotScorer scorer_;
   EvaluatorOptions options_;
   WorstCaseSearch search_;  // prototype; Evaluate() works on a copy

@@ -103,6 +103,16 @@ const std::vector<Section>& Schema() {
         {"omega_x_rad_per_s", Kind::kNumber, false, Field(&Scenario::ma_rotation, &MaRotationParams::omega_x_rad_per_s)},
         {"omega_z_rad_per_s", Kind::kNumber, false, Field(&Scenario::ma_rotation, &MaRotationParams::omega_z_rad_per_s)},
         {"initial_angles_rad", Kind::kVector3, false, Field(&Scenario::initial_angles_rad)}}},
+      {"dynamics",
+       {{"mass_kg", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::mass_kg)},
+        {"max_accel_mps2", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::max_accel_mps2)},
+        {"position_gain_per_s2", Kind::kNumber, false,
+         Field(&Scenario::dynamics, &RotorDynamicsParams::position_gain_per_s2)},
+        {"velocity_gain_per_s", Kind::kNumber, false,
+         Field(&Scenario::dynamics, &RotorDynamicsParams::velocity_gain_per_s)},
+        {"gravity_mps2", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::gravity_mps2)},
+        {"rtol", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::rtol)},
+        {"atol", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::atol)}}},
   };
   return schema;
 }
@@ -114,6 +124,7 @@ Scenario OptionalDefaults() {
   s.ma_rotation.omega_x_rad_per_s = std::numbers::pi;
   s.ma_rotation.omega_z_rad_per_s = std::numbers::pi;
   s.initial_angles_rad.setZero();
+  s.dynamics = RotorDynamicsParams{};
   return s;
 }
 
@@ -148,7 +159,10 @@ class Loader {
       }
       const YAML::Node node = static_cast<const YAML::Node&>(root)[sec.name];
       if (!node) {
-        Error(root.Mark(), "missing section '" + std::string(sec.name) + "'");
+        // A section whose keys are all optional may be left out whole.
+        const bool all_optional =
+            std::none_of(sec.keys.begin(), sec.keys.end(), [](const Key& k) { return k.required; });
+        if (!all_optional) Error(root.Mark(), "missing section '" + std::string(sec.name) + "'");
         continue;
       }
       if (!node.IsMap()) {

@@ -15,6 +15,7 @@ add_executable(uavsec_tests
   models/validation_test.cpp
   planners/direct_path_test.cpp
   sim/atomic_file_test.cpp
+  sim/engine_test.cpp
   sim/evaluator_test.cpp
   sim/ode_integrator_test.cpp
   sim/plan_csv_test.cpp

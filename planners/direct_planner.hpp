@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// `direct`: the straight line q_I -> q_F at constant speed (DirectPathPlan),
+/// angles held at the initial orientation, and a beam that is either zero
+/// (option beam=zero, the default) or, with beam=eve, the MRT beam toward
+/// the nominal eve at full power (|w| = 1). Offline: the whole mission is
+/// planned in Start. The baseline every other planner must beat.
+
+#include <memory>
+
+#include "models/plan.hpp"
+#include "planners/planner.hpp"
+
+namespace uavsec {
+
+struct DirectPlannerOptions {
+  enum class Beam { kZero, kEve };
+  Beam beam{Beam::kZero};
+
+  /// @throws std::invalid_argument on an unknown key or value.
+  static DirectPlannerOptions FromOptions(const PlannerOptions& options);
+};
+
+class DirectPlanner final : public Planner {
+ public:
+  explicit DirectPlanner(DirectPlannerOptions options = {}) : Planner("direct"), options_(options) {}
+
+  static std::unique_ptr<Planner> Make(const PlannerOptions& options);
+
+ private:
+  void DoStart(const Scenario& scenario) override;
+  SlotCommand DoCommand(const Observation& observation) override;
+
+  DirectPlannerOptions options_;
+  Plan plan_;
+};
+
+/// The MRT jamming beam toward the nominal eve seen from q_J with the panel
+/// at phi: w = g(u) / |g(u)|, u the eve direction in the array frame.
+Eigen::VectorXcd EveMrtBeam(const Scenario& scenario, const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad);
+
+}  // namespace uavsec

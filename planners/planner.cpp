@@ -1,0 +1,49 @@
+#include "planners/planner.hpp"
+
+#include <string>
+
+namespace uavsec {
+namespace {
+
+class Timer {
+ public:
+  explicit Timer(double& total_s) : total_s_(total_s), start_(std::chrono::steady_clock::now()) {}
+  ~Timer() { total_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+ private:
+  double& total_s_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+void Planner::Start(const Scenario& scenario) {
+  Timer timer(planning_time_s_);
+  num_elements_ = scenario.num_ma_elements();
+  try {
+    DoStart(scenario);
+  } catch (const std::exception& e) {
+    throw PlannerError("planner '" + name_ + "' failed to start: " + e.what());
+  }
+}
+
+SlotCommand Planner::Command(const Observation& observation) {
+  Timer timer(planning_time_s_);
+  const std::string where = "planner '" + name_ + "', slot " + std::to_string(observation.slot);
+  SlotCommand cmd;
+  try {
+    cmd = DoCommand(observation);
+  } catch (const std::exception& e) {
+    throw PlannerError(where + ": " + e.what());
+  }
+  if (cmd.w.size() != num_elements_) {
+    throw PlannerError(where + ": beam has " + std::to_string(cmd.w.size()) + " entries, the array has " +
+                       std::to_string(num_elements_));
+  }
+  if (!cmd.q_m.allFinite() || !cmd.phi_rad.allFinite() || !cmd.w.allFinite()) {
+    throw PlannerError(where + ": command has a NaN or infinite value");
+  }
+  return cmd;
+}
+
+}  // namespace uavsec

@@ -1,0 +1,78 @@
+#pragma once
+/// @file
+/// The planner interface (OMPL's base::Planner / ns-3's Do* pattern). The
+/// engine calls Start() once and then Command() once per slot; an offline
+/// planner plans the whole mission in DoStart and replays it, an online one
+/// reacts to each Observation. The engine never knows a planner by name.
+
+#include <chrono>
+#include <map>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "models/scenario.hpp"
+
+namespace uavsec {
+
+/// What the planner sees at the start of slot n (n = 1..N): the state the
+/// UAV actually reached at the end of slot n - 1.
+struct Observation {
+  int slot{1};
+  double t_s{0.0};
+  Eigen::Vector3d q_m{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d v_mps{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d phi_rad{Eigen::Vector3d::Zero()};
+};
+
+/// What the planner commands for slot n: the position to reach at its end,
+/// the panel angles and the jamming beam (the plan-file row n).
+struct SlotCommand {
+  Eigen::Vector3d q_m{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d phi_rad{Eigen::Vector3d::Zero()};
+  Eigen::VectorXcd w;
+};
+
+/// Planner options as given on the command line (`--option key=value`);
+/// each planner parses its own and rejects keys it does not know.
+using PlannerOptions = std::map<std::string, std::string>;
+
+/// Error of a planner: names the planner and, from Command(), the slot.
+class PlannerError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  const std::string& name() const { return name_; }
+
+  /// Prepares for a mission. Wraps any exception of DoStart in a
+  /// PlannerError naming the planner; times the call.
+  void Start(const Scenario& scenario);
+
+  /// The command for observation.slot. Wraps exceptions as Start does and
+  /// adds the slot; rejects a beam of the wrong size or non-finite values.
+  /// Feasibility against the scenario is the engine's check.
+  SlotCommand Command(const Observation& observation);
+
+  /// Wall time spent in Start and Command so far.
+  double planning_time_s() const { return planning_time_s_; }
+
+ protected:
+  explicit Planner(std::string name) : name_(std::move(name)) {}
+
+ private:
+  virtual void DoStart(const Scenario& scenario) = 0;
+  virtual SlotCommand DoCommand(const Observation& observation) = 0;
+
+  std::string name_;
+  int num_elements_{0};
+  double planning_time_s_{0.0};
+};
+
+}  // namespace uavsec

@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// The simulation engine: for each slot n = 1..N it asks the planner for a
+/// command, checks it against the plan rules, flies it through the rotor
+/// dynamics (SUNDIALS-integrated, propulsion energy as an integrated state),
+/// turns the gimbal no faster than omega_x, omega_z, and records the state
+/// reached. The evaluator then scores both the commanded plan (the paper's
+/// slot model) and the flown path (integrated energy, real positions).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "models/plan.hpp"
+#include "models/scenario.hpp"
+#include "planners/planner.hpp"
+#include "sim/evaluator.hpp"
+
+namespace uavsec {
+
+struct EngineOptions {
+  /// true: the UAV enters the mission at its first slot's commanded
+  /// velocity (no start-up transient, as the slot model assumes); false:
+  /// it starts from hover.
+  bool start_at_first_slot_velocity{true};
+  int deviation_samples_per_slot{4};  ///< where the path deviation is measured
+  EvaluatorOptions evaluator;
+  void Validate() const;
+};
+
+/// One flown slot.
+struct FlownSlot {
+  double propulsion_energy_j{0.0};  ///< integrated over the slot
+  double max_deviation_m{0.0};      ///< max |p(t) - p_ref(t)| at the sample times
+  double end_speed_mps{0.0};
+};
+
+struct RunResult {
+  bool ok{false};
+  std::string error;      ///< why the run stopped, naming planner and slot
+  int failed_slot{0};     ///< 0 if ok
+  int completed_slots{0};
+  Plan commanded;         ///< rows 0..completed_slots
+  Plan flown;             ///< states reached, same rows
+  std::vector<FlownSlot> slots;
+  Evaluation planned;     ///< commanded plan, slot model (only if ok)
+  Evaluation flown_eval;  ///< flown path, integrated energy (only if ok)
+  double max_deviation_m{0.0};
+  double wall_time_s{0.0};
+  double planning_time_s{0.0};
+  long integrator_steps{0};
+  long integrator_rhs_evals{0};
+};
+
+class Engine {
+ public:
+  /// @throws std::invalid_argument if the scenario or options are invalid.
+  Engine(const Scenario& scenario, EngineOptions options = {});
+
+  /// Called after each slot with (n, N).
+  using Progress = std::function<void(int slot, int num_slots)>;
+
+  /// Flies one mission. A planner that throws, returns NaN or commands an
+  /// infeasible row stops the run: the result says which and where, and
+  /// keeps everything up to the last completed slot.
+  RunResult Run(Planner& planner, const Progress& progress = {}) const;
+
+  const Scenario& scenario() const { return scenario_; }
+
+ private:
+  Scenario scenario_;
+  EngineOptions options_;
+  Evaluator evaluator_;
+};
+
+}  // namespace uavsec

@@ -1,0 +1,152 @@
+#include "sim/engine.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "planners/direct_path.hpp"
+#include "planners/direct_planner.hpp"
+
+namespace uavsec {
+namespace {
+
+// Replays a given plan; optionally misbehaves at one slot.
+class ReplayPlanner final : public Planner {
+ public:
+  enum class Fault { kNone, kThrow, kNan, kTooFast };
+  explicit ReplayPlanner(Plan plan, Fault fault = Fault::kNone, int at = 0)
+      : Planner("replay"), plan_(std::move(plan)), fault_(fault), at_(at) {}
+  std::vector<Observation> seen;
+
+ private:
+  void DoStart(const Scenario&) override {}
+  SlotCommand DoCommand(const Observation& obs) override {
+    seen.push_back(obs);
+    SlotCommand c{plan_.rows[obs.slot].q_m, plan_.rows[obs.slot].phi_rad, plan_.rows[obs.slot].w};
+    if (obs.slot == at_) {
+      if (fault_ == Fault::kThrow) throw std::runtime_error("boom");
+      if (fault_ == Fault::kNan) c.q_m.x() = std::numeric_limits<double>::quiet_NaN();
+      if (fault_ == Fault::kTooFast) c.q_m.y() += 40.0;
+    }
+    return c;
+  }
+  Plan plan_;
+  Fault fault_;
+  int at_;
+};
+
+// A sharp turn: (-100, 0) -> (100, 120) in 20 s, then -> (300, 0) in 20 s.
+Plan TurnPlan(const Scenario& s) {
+  Plan p = DirectPathPlan(s);
+  const Eigen::Vector3d corner(100, 120, 50);
+  for (int n = 0; n <= 40; ++n) {
+    const double f = n <= 20 ? n / 20.0 : (n - 20) / 20.0;
+    p.rows[n].q_m = n <= 20 ? (1 - f) * s.mission.start_m + f * corner : (1 - f) * corner + f * s.mission.end_m;
+  }
+  return p;
+}
+
+TEST(EngineTest, ConstantVelocityFlightCostsExactlyTheSlotModel) {
+  const Scenario s = PaperScenario();
+  EngineOptions o;
+  o.evaluator.worst_case = false;
+  const Engine engine(s, o);
+  DirectPlanner planner;
+  const RunResult r = engine.Run(planner);
+  ASSERT_TRUE(r.ok) << r.error;
+  // Straight line at one speed, entered at that speed: no acceleration, so
+  // kappa = 1 and the integrated power is P(10 m/s) all along.
+  const double planned = r.planned.totals.propulsion_energy_j;
+  EXPECT_NEAR(planned, 40 * 195.78809162354878, 1e-9);
+  EXPECT_NEAR(r.flown_eval.totals.propulsion_energy_j / planned, 1.0, 1e-6);
+  EXPECT_LT(r.max_deviation_m, 1e-6);
+  EXPECT_NEAR((r.flown.rows[40].q_m - s.mission.end_m).norm(), 0.0, 1e-6);
+}
+
+TEST(EngineTest, StartingFromHoverCostsMoreThanTheSlotModel) {
+  const Scenario s = PaperScenario();
+  EngineOptions o;
+  o.evaluator.worst_case = false;
+  o.start_at_first_slot_velocity = false;
+  DirectPlanner planner;
+  const RunResult r = Engine(s, o).Run(planner);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_GT(r.max_deviation_m, 0.1);  // it lags the reference while speeding up
+  EXPECT_GT(r.slots[0].propulsion_energy_j, r.planned.slots[0].propulsion_energy_j);
+}
+
+TEST(EngineTest, SharpTurnCostsMoreFlownEnergyThanPlanned) {
+  const Scenario s = PaperScenario();
+  EngineOptions o;
+  o.evaluator.worst_case = false;
+  ReplayPlanner planner(TurnPlan(s));
+  const RunResult r = Engine(s, o).Run(planner);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.planned.valid);
+  // Slots away from the corner cost what the model says; around it the
+  // UAV brakes and accelerates with more thrust than its weight.
+  EXPECT_GT(r.flown_eval.totals.propulsion_energy_j, r.planned.totals.propulsion_energy_j + 1.0);
+  EXPECT_NEAR(r.slots[10].propulsion_energy_j, r.planned.slots[10].propulsion_energy_j,
+              1e-6 * r.planned.slots[10].propulsion_energy_j);
+  EXPECT_GT(r.max_deviation_m, 0.5);
+}
+
+TEST(EngineTest, SmallerAccelerationLimitMeansLargerDeviation) {
+  Scenario s = PaperScenario();
+  EngineOptions o;
+  o.evaluator.worst_case = false;
+  double last_deviation = -1.0, last_extra = std::numeric_limits<double>::infinity();
+  for (double a_max : {20.0, 5.0, 1.0}) {
+    s.dynamics.max_accel_mps2 = a_max;
+    ReplayPlanner planner(TurnPlan(s));
+    const RunResult r = Engine(s, o).Run(planner);
+    ASSERT_TRUE(r.ok) << r.error;
+    const double extra = r.flown_eval.totals.propulsion_energy_j - r.planned.totals.propulsion_energy_j;
+    // A weaker UAV cannot follow the corner: it strays further, but it also
+    // turns with less thrust, so the extra energy of the turn shrinks.
+    EXPECT_GT(r.max_deviation_m, last_deviation) << "a_max " << a_max;
+    EXPECT_LT(extra, last_extra) << "a_max " << a_max;
+    last_deviation = r.max_deviation_m;
+    last_extra = extra;
+  }
+}
+
+TEST(EngineTest, OnlinePlannerSeesTheStateReached) {
+  const Scenario s = PaperScenario();
+  EngineOptions o;
+  o.evaluator.worst_case = false;
+  ReplayPlanner planner(TurnPlan(s));
+  const RunResult r = Engine(s, o).Run(planner);
+  ASSERT_EQ(planner.seen.size(), 40u);
+  for (int n = 1; n <= 40; ++n) {
+    EXPECT_EQ(planner.seen[n - 1].slot, n);
+    EXPECT_EQ(planner.seen[n - 1].q_m, r.flown.rows[n - 1].q_m);
+  }
+}
+
+TEST(EngineTest, PlannerFaultsNameThePlannerAndSlotAndKeepEarlierSlots) {
+  const Scenario s = PaperScenario();
+  EngineOptions o;
+  o.evaluator.worst_case = false;
+  const Engine engine(s, o);
+  struct Case {
+    ReplayPlanner::Fault fault;
+    const char* expected;
+  };
+  for (const Case& c : {Case{ReplayPlanner::Fault::kThrow, "planner 'replay', slot 7: boom"},
+                        Case{ReplayPlanner::Fault::kNan, "planner 'replay', slot 7: command has a NaN"},
+                        Case{ReplayPlanner::Fault::kTooFast, "planner 'replay', slot 7: infeasible command: row 7: speed"}}) {
+    ReplayPlanner planner(DirectPathPlan(s), c.fault, 7);
+    const RunResult r = engine.Run(planner);
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(r.failed_slot, 7);
+    EXPECT_EQ(r.completed_slots, 6);
+    EXPECT_EQ(r.flown.rows.size(), 7u);  // rows 0..6 kept
+    EXPECT_EQ(r.error.rfind(c.expected, 0), 0u) << r.error;
+  }
+}
+
+}  // namespace
+}  // namespace uavsec
