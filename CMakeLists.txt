@@ -53,12 +53,16 @@ add_library(uavsec_core
   sim/evaluator.cpp
   sim/ode_integrator.cpp
   sim/plan_csv.cpp
+  sim/plugin_loader.cpp
   sim/report_json.cpp
+  sim/run_output.cpp
   sim/scenario_yaml.cpp
   sim/slot_scorer.cpp
   sim/worst_case.cpp
 )
 add_library(uavsec::core ALIAS uavsec_core)
+# Planner plugins (shared libraries) may link the core library.
+set_target_properties(uavsec_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(uavsec_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/uavsec>)
@@ -68,7 +72,7 @@ target_compile_definitions(uavsec_core PUBLIC UAVSEC_VERSION="${PROJECT_VERSION}
 target_compile_options(uavsec_core PRIVATE -fno-math-errno)
 target_link_libraries(uavsec_core
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json SUNDIALS::arkode SUNDIALS::nvecserial
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json SUNDIALS::arkode SUNDIALS::nvecserial ${CMAKE_DL_LIBS}
           $<BUILD_INTERFACE:uavsec_warnings>)
 
 add_executable(uavsec tools/uavsec_main.cpp tools/report_table.cpp)

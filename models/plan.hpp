@@ -34,6 +34,10 @@ struct PlanTolerances {
   double angle_box_rad{1e-12};
   double angle_step_rad{1e-9};
   double beam_norm{1e-9};
+
+  /// @throws std::invalid_argument unless every tolerance is finite and >= 0
+  /// (a NaN tolerance would make every plan valid).
+  void Validate() const;
 };
 
 /// One broken constraint of one row.

@@ -61,7 +61,9 @@ struct MissionParams {
 };
 
 /// Limits that keep a scenario within what the code is built for.
-inline constexpr int kMaxArraySide = 256;
+/// Array sides above 32 make the worst-case grid (finer with the array's
+/// span) and each evaluation (nx ny terms) too costly to be useful.
+inline constexpr int kMaxArraySide = 32;
 inline constexpr int kMaxSlots = 1000000;
 
 /// A complete scenario. Defaults are the paper's Table I (conventions file),

@@ -22,6 +22,8 @@ void Planner::Start(const Scenario& scenario) {
   num_elements_ = scenario.num_ma_elements();
   try {
     DoStart(scenario);
+  } catch (const PlannerError&) {
+    throw;  // already names the planner (a forwarding planner)
   } catch (const std::exception& e) {
     throw PlannerError("planner '" + name_ + "' failed to start: " + e.what());
   }
@@ -33,6 +35,8 @@ SlotCommand Planner::Command(const Observation& observation) {
   SlotCommand cmd;
   try {
     cmd = DoCommand(observation);
+  } catch (const PlannerError&) {
+    throw;
   } catch (const std::exception& e) {
     throw PlannerError(where + ": " + e.what());
   }

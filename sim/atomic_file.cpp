@@ -8,16 +8,20 @@
 
 #include <unistd.h>
 
+#include "sim/input_error.hpp"
+
 namespace uavsec {
 namespace {
 
+// An output path that cannot be written is bad input (exit status 2).
 [[noreturn]] void Fail(const std::string& what, const std::string& path, int err) {
-  throw std::runtime_error("cannot write '" + path + "': " + what + ": " + std::strerror(err));
+  throw InputError("cannot write '" + path + "': " + what + ": " + std::strerror(err));
 }
 
 }  // namespace
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {
+  if (path.empty()) throw InputError("cannot write '': empty output path");
   // Same directory as the target, so rename() stays on one file system.
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");

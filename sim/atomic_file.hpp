@@ -9,7 +9,8 @@ namespace uavsec {
 /// Writes `content` to a temporary file next to `path`, flushes it, then
 /// renames it over `path`, so a reader (or an interrupted run) never sees a
 /// half-written file and an existing file is kept if anything fails.
-/// @throws std::runtime_error naming the path and the system error.
+/// @throws InputError (a std::runtime_error) naming the path and the
+/// system error.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
 }  // namespace uavsec

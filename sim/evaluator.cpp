@@ -10,7 +10,9 @@
 namespace uavsec {
 
 Evaluator::Evaluator(const Scenario& scenario, EvaluatorOptions options)
-    : scorer_(scenario), options_((options.Validate(), options)), search_(scorer_, options_.worst_case_options) {}
+    : scorer_(scenario), options_((options.Validate(), options)) {
+  if (options_.worst_case) search_.emplace(scorer_, options_.worst_case_options);
+}
 
 Evaluation Evaluator::Evaluate(const Plan& plan) const {
   Evaluation ev;
@@ -37,7 +39,7 @@ void Evaluator::Score(const Plan& plan, const std::vector<double>* propulsion_en
 
   const double dt = s.dt_s();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  WorstCaseSearch search = search_;
+  std::optional<WorstCaseSearch> search = search_;
   EvaluationTotals& tot = ev.totals;
   tot.max_worst_minus_bound_bps_per_hz = -std::numeric_limits<double>::infinity();
   ev.slots.reserve(plan.num_slots());
@@ -64,7 +66,7 @@ void Evaluator::Score(const Plan& plan, const std::vector<double>* propulsion_en
     m.rate_eve_bound_bps_per_hz = scorer_.EveRateBound_bps_per_hz(slot);
     m.secrecy_rate_bound_bps_per_hz = SecrecyRate_bps_per_hz(m.rate_user_bps_per_hz, m.rate_eve_bound_bps_per_hz);
     if (options_.worst_case) {
-      const WorstCaseResult worst = search.Find(slot);
+      const WorstCaseResult worst = search->Find(slot);
       m.rate_eve_worst_bps_per_hz = worst.rate_bps_per_hz;
       m.worst_eve_position_m = worst.position_m;
       m.worst_case_evaluations = worst.evaluations;

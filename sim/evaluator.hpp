@@ -4,6 +4,7 @@
 /// the paper's bound and by the true worst case over the eve disk, and sums
 /// energy and secrecy into the secrecy energy efficiency (paper eq. 13).
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -62,7 +63,10 @@ struct EvaluatorOptions {
   bool worst_case{true};  ///< false: skip the disk search (worst = NaN)
   WorstCaseOptions worst_case_options;
   PlanTolerances tolerances;
-  void Validate() const { worst_case_options.Validate(); }
+  void Validate() const {
+    worst_case_options.Validate();
+    tolerances.Validate();
+  }
 };
 
 /// Thread safety: Evaluate() is const and may run concurrently on different
@@ -90,7 +94,7 @@ class Evaluator {
 
   SlotScorer scorer_;
   EvaluatorOptions options_;
-  WorstCaseSearch search_;  // prototype; Evaluate() works on a copy
+  std::optional<WorstCaseSearch> search_;  // prototype (if worst_case); Evaluate() works on a copy
 };
 
 }  // namespace uavsec

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -63,6 +64,7 @@ Plan ParsePlanCsv(std::istream& in, const std::string& source, int num_elements,
   };
 
   if (!next_line()) throw InputError(source + ": the plan file is empty (expected a header line)");
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
   const std::vector<std::string> header = SplitCells(line);
   // Column position of each canonical column, found by name.
   std::map<std::string, int> position;
@@ -108,7 +110,8 @@ Plan ParsePlanCsv(std::istream& in, const std::string& source, int num_elements,
       errno = 0;
       const double v = std::strtod(begin, &end);
       const std::string where = "row " + std::to_string(row) + ", column '" + expected[e] + "'";
-      if (cell.empty() || end != begin + cell.size()) {
+      // strtod also reads hex ("0x1p3"); a plan file holds decimal numbers.
+      if (cell.empty() || end != begin + cell.size() || cell.find_first_of("xX") != std::string::npos) {
         throw error(line_no, where + ": '" + cell + "' is not a number");
       }
       if (!std::isfinite(v)) {  // nan, inf, or overflow to inf
@@ -136,6 +139,7 @@ Plan ParsePlanCsv(std::istream& in, const std::string& source, int num_elements,
 }
 
 Plan ReadPlanCsv(const std::string& path, int num_elements, int num_slots) {
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": is a directory, not a plan file");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open plan file: " + std::strerror(errno));
   return ParsePlanCsv(in, path, num_elements, num_slots);

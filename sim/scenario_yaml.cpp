@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -231,15 +232,28 @@ class Loader {
     }
   }
 
+  // A quoted or !!str-tagged scalar is a string even if it reads as a number.
+  static bool PlainOrNumericTag(const YAML::Node& node) {
+    const std::string& tag = node.Tag();
+    return tag == "?" || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
+  }
+
   bool Number(const YAML::Node& node, const std::string& path, double& out) {
     if (!node.IsScalar()) {
       Error(node.Mark(), "'" + path + "' must be a number");
       return false;
     }
+    if (!PlainOrNumericTag(node)) {
+      Error(node.Mark(), "'" + path + "' must be a number, found the string \"" + node.Scalar() + "\"");
+      return false;
+    }
     try {
       out = node.as<double>();
     } catch (const YAML::Exception&) {
-      Error(node.Mark(), "'" + path + "' must be a number, found '" + node.Scalar() + "'");
+      const bool overflow = node.Scalar().find_first_of("eE") != std::string::npos &&
+                            node.Scalar().find_first_not_of("+-.0123456789eE") == std::string::npos;
+      Error(node.Mark(), "'" + path + "' must be a number, found '" + node.Scalar() + "'" +
+                             (overflow ? " (out of the range of a double)" : ""));
       return false;
     }
     if (!std::isfinite(out)) {
@@ -266,14 +280,16 @@ class Loader {
           break;
         }
         case Kind::kInteger: {
-          if (!node.IsScalar()) {
+          if (!node.IsScalar() || !PlainOrNumericTag(node)) {
             Error(node.Mark(), "'" + path + "' must be an integer");
             break;
           }
           try {
             *static_cast<int*>(target) = node.as<int>();
           } catch (const YAML::Exception&) {
-            Error(node.Mark(), "'" + path + "' must be an integer, found '" + node.Scalar() + "'");
+            const bool digits = node.Scalar().find_first_not_of("+-0123456789") == std::string::npos;
+            Error(node.Mark(), "'" + path + "' must be an integer, found '" + node.Scalar() + "'" +
+                                   (digits ? " (out of the range of an integer)" : ""));
           }
           break;
         }
@@ -311,10 +327,14 @@ class Loader {
 Scenario LoadScenarioYaml(const std::string& text, const std::string& source) { return Loader(source).Load(text); }
 
 Scenario LoadScenarioFile(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": is a directory, not a scenario file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open scenario file: " + std::strerror(errno));
   std::ostringstream text;
   text << in.rdbuf();
+  if (text.str().find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw InputError(path + ": the scenario file is empty (start from `uavsec scenario show`)");
+  }
   return LoadScenarioYaml(text.str(), path);
 }
 

@@ -60,7 +60,17 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
   // so one grid serves the whole mission and S can be cached on it.
   // The cache holds the grid at half that step, so that a slot whose UAV is
   // farther away can use any stride of 2..8 cells (1, 1.5, ..., 4 steps).
-  step_m_ = std::max(GridStep(s.mission.altitude_m), radius_m_ / options_.max_points_per_radius);
+  step_m_ = GridStep(s.mission.altitude_m);
+  // Never coarsen the grid below the phase rule to save time: a coarser grid
+  // silently misses peaks. Refuse instead, so the caller can fall back to
+  // the bound alone (uavsec eval --bound-only).
+  if (radius_m_ / step_m_ > options_.max_points_per_radius) {
+    throw std::invalid_argument(
+        "worst case over the eve disk: eve.radius_m = " + FieldChecker::Format(radius_m_) + " m needs a grid step of " +
+        FieldChecker::Format(step_m_) + " m, i.e. " + std::to_string(static_cast<long>(radius_m_ / step_m_)) +
+        " points per radius, more than WorstCaseOptions::max_points_per_radius = " +
+        std::to_string(options_.max_points_per_radius) + " (use the bound only: uavsec eval --bound-only)");
+  }
   cell_m_ = step_m_ / kCellsPerStep;
 
   // The square grid covers the disk plus a ring of cells, so zeros just

@@ -36,7 +36,7 @@ namespace uavsec {
 struct WorstCaseOptions {
   double phase_step_rad{1.0};     ///< max array phase change between grid neighbours
   int min_points_per_radius{8};   ///< grid step <= eps / this
-  int max_points_per_radius{400}; ///< grid step >= eps / this (bounds the cost)
+  int max_points_per_radius{400}; ///< larger grids are refused (std::invalid_argument), never coarsened
   int max_refinements{24};        ///< cap on local refinements per slot (cost guard)
   double signal_margin{2.0};      ///< kappa: S varies less than this factor near a candidate
   double tolerance_m{1e-6};       ///< local refinement stops below this step

@@ -36,7 +36,9 @@ void PrintEvaluationTable(std::ostream& os, const Evaluation& ev, const Scenario
      << Line("%.6e", t.see_worst_bit_per_hz_per_j) << " bit/Hz/J\n";
   os << "worst - bound  max over slots of r_e,worst - r_e,bound = "
      << Line("%.6f", t.max_worst_minus_bound_bps_per_hz) << " bit/s/Hz (slot " << t.max_worst_minus_bound_slot
-     << ")" << (t.max_worst_minus_bound_bps_per_hz > 0 ? ": the bound is NOT an upper bound there" : "") << "\n";
+     << ")"
+     // Above rounding only: the bound and the worst case agree to ~1e-15 at the nominal point.
+     << (t.max_worst_minus_bound_bps_per_hz > 1e-9 ? ": the bound is NOT an upper bound there" : "") << "\n";
 }
 
 }  // namespace uavsec

@@ -2,6 +2,7 @@
 // error, 2 bad input (scenario, plan file, flags), 3 the plan violates
 // constraints (reported, never scored).
 
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -27,6 +28,16 @@ struct LoadedScenario {
   std::string source;
 };
 
+// An output that is also an input would destroy the input: refuse.
+void RequireDistinct(const std::string& output, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  for (const std::string& in : inputs) {
+    if (!in.empty() && std::filesystem::equivalent(output, in, ec)) {
+      throw uavsec::InputError("output '" + output + "' is the input file '" + in + "'; choose another name");
+    }
+  }
+}
+
 LoadedScenario LoadScenarioOrBuiltIn(const std::string& path) {
   if (path.empty()) return {uavsec::PaperScenario(), uavsec::kBuiltInScenarioName};
   return {uavsec::LoadScenarioFile(path), path};
@@ -35,6 +46,7 @@ LoadedScenario LoadScenarioOrBuiltIn(const std::string& path) {
 int RunEval(const std::vector<std::string>& files, const std::string& json_path, bool bound_only) {
   const std::string scenario_path = files.size() == 2 ? files[0] : "";
   const std::string plan_path = files.back();
+  if (!json_path.empty()) RequireDistinct(json_path, {scenario_path, plan_path});
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(scenario_path);
   const uavsec::Scenario& s = loaded.scenario;
   const uavsec::Plan plan = uavsec::ReadPlanCsv(plan_path, s.num_ma_elements(), s.mission.num_slots);
@@ -56,6 +68,7 @@ int RunEval(const std::vector<std::string>& files, const std::string& json_path,
 }
 
 int RunPlanDirect(const std::string& scenario_path, const std::string& out_path) {
+  RequireDistinct(out_path, {scenario_path});
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(scenario_path);
   uavsec::WritePlanCsv(out_path, uavsec::DirectPathPlan(loaded.scenario));
   std::cout << "wrote " << out_path << " (direct path, " << loaded.scenario.mission.num_slots << " slots, "
@@ -85,7 +98,10 @@ int main(int argc, char** argv) {
   bool bound_only = false;
   CLI::App* eval = app.add_subcommand("eval", "Validate a plan file and report secrecy, energy and SEE per slot");
   eval->add_option("files", eval_files, "[SCENARIO.yaml] PLAN.csv")->required()->expected(1, 2);
-  eval->add_option("--json", json_path, "Also write everything as JSON to FILE (atomically)")->option_text("FILE");
+  eval->add_option("--json", json_path, "Also write everything as JSON to FILE (atomically)")
+      ->option_text("FILE")
+      ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("empty path") : std::string(); },
+                             "FILE"));
   eval->add_flag("--bound-only", bound_only, "Skip the worst-case search over the eve disk (bound only)");
   eval->footer(
       "Examples:\n"
@@ -98,7 +114,11 @@ int main(int argc, char** argv) {
   std::string plan_scenario, plan_out;
   CLI::App* direct = plan->add_subcommand("direct", "Straight line q_I -> q_F at constant speed, angles fixed, no jamming");
   direct->add_option("scenario", plan_scenario, "SCENARIO.yaml (default: built-in paper scenario)");
-  direct->add_option("--out", plan_out, "Plan CSV to write")->required()->option_text("FILE");
+  direct->add_option("--out", plan_out, "Plan CSV to write")
+      ->required()
+      ->option_text("FILE")
+      ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("empty path") : std::string(); },
+                             "FILE"));
   direct->footer("Example:\n  uavsec plan direct --out direct.csv && uavsec eval direct.csv\n");
 
   CLI::App* scen = app.add_subcommand("scenario", "Check or print a scenario");
@@ -138,6 +158,11 @@ int main(int argc, char** argv) {
     }
   } catch (const uavsec::InputError& e) {
     std::cerr << "uavsec: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    // A configuration the code cannot serve (an eve disk too large for the
+    // worst-case grid, say): the message says what and what to do.
+    std::cerr << "uavsec: error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "uavsec: error: " << e.what() << "\n";

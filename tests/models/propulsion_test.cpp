@@ -14,8 +14,8 @@ TEST(PropulsionTest, HoverPowerIsP0PlusP1) {
 
 TEST(PropulsionTest, TenMetresPerSecondByHand) {
   // blade    125.4 (1 + 3 * 100 / 8100)                      = 130.04444
-  // induced  x = 100 / (2 * 2.5669^2) = 7.58853;
-  //          200 sqrt(sqrt(1 + x^2) - x) = 200 * 0.256140      =  51.22800
+  // induced  x = 100 / (2 * 2.5669^2) = 7.58843;
+  //          200 sqrt(sqrt(1 + x^2) - x) = 200 * 0.256137      =  51.22740
   // parasite 0.5 * 0.6 * 1.225 * 0.05 * 0.79 * 1000           =  14.51625
   EXPECT_NEAR(PropulsionPower_w(PropulsionParams{}, 10.0), 195.78809162354878, 1e-9);
 }

@@ -41,12 +41,25 @@ if n != 1 or m != 1:
 open(sys.argv[2], "w").write(out)
 EOF
 
+# Non-square 3x5 panel with other exponents and eve noise: guards the element
+# index order k = a * ny + b and the per-link wiring of the exponents.
+$PY - "$SCN" "$WD/scenario_3x5.yaml" <<'EOF' || exit 2
+import re, sys
+text = open(sys.argv[1]).read()
+for key, value in [("nx", "3"), ("ny", "5"), ("bs_eve", "3.2"), ("jammer_eve", "2.5"), ("noise_eve_dbm", "-110.0")]:
+    text, n = re.subn(r"(?m)^(\s+%s:\s*)[-0-9.e+]+" % key, r"\g<1>" + value, text)
+    if n != 1:
+        sys.exit("check_eval: could not find exactly one %s in %s" % (key, sys.argv[1]))
+open(sys.argv[2], "w").write(text)
+EOF
+
 # name scenario seed path beam angles
 CASES="
 straight_zero   $SCN                    0 straight zero   random
 curved_random1  $SCN                    1 curved   random random
 curved_random2  $SCN                    2 curved   random random
 array2x2_rand3  $WD/scenario_2x2.yaml   3 curved   random random
+array3x5_rand5  $WD/scenario_3x5.yaml   5 curved   random random
 curved_eve4     $SCN                    4 curved   eve    eve
 "
 

@@ -25,10 +25,18 @@ TEST(EvaluatorTest, DirectPlanTotalsByHand) {
   for (const SlotMetrics& m : ev.slots) {
     EXPECT_DOUBLE_EQ(m.rate_eve_bound_bps_per_hz, r_e);
     EXPECT_DOUBLE_EQ(m.speed_mps, 10.0);
-    EXPECT_GE(m.rate_eve_worst_bps_per_hz, m.rate_eve_bound_bps_per_hz - 1e-12);
+    // The nominal point is in the disk: the worst case is at least its rate.
+    EXPECT_GE(m.rate_eve_worst_bps_per_hz,
+              evaluator.scorer().EveRate_bps_per_hz(
+                  evaluator.scorer().PrepareSlot(DirectPathPlan(s).rows[m.n].q_m, Eigen::Vector3d::Zero(),
+                                                 Eigen::VectorXcd::Zero(16)),
+                  150, 100) - 1e-12);
   }
-  const double r_u = ev.slots[0].rate_user_bps_per_hz;
-  EXPECT_NEAR(ev.totals.secrecy_bound_bit_per_hz, 40 * std::max(0.0, r_u - r_e), 1e-9);
+  // Without jamming the nominal eve (180.3 m from the BS) hears the BS better
+  // than the user (180.7 m) by the bound: no secrecy at all (docs/results.md).
+  EXPECT_GT(r_e, ev.slots[0].rate_user_bps_per_hz);
+  EXPECT_EQ(ev.totals.secrecy_bound_bit_per_hz, 0.0);
+  EXPECT_EQ(ev.totals.see_bound_bit_per_hz_per_j, 0.0);
   EXPECT_NEAR(ev.totals.see_bound_bit_per_hz_per_j, ev.totals.secrecy_bound_bit_per_hz / ev.totals.total_energy_j,
               1e-15);
 }

@@ -79,6 +79,29 @@ case "$CASE" in
     has err.txt "not a valid plan"; has err.txt "row 3: speed:"; has err.txt "row 4: speed:"
     has fast.json '"valid": false'
     ;;
+  odd_inputs)
+    "$UAVSEC" plan direct --out plan.csv >/dev/null || fail "plan direct"
+    sed 's/radius_m: 50.0/radius_m: "50"/' "$SRC/scenarios/paper.yaml" >quoted.yaml
+    run 2 "$UAVSEC" scenario check quoted.yaml; has err.txt "'eve.radius_m' must be a number, found the string \"50\""
+    sed 's/nx: 4 /nx: 99999999999 /' "$SRC/scenarios/paper.yaml" >bigint.yaml
+    run 2 "$UAVSEC" scenario check bigint.yaml; has err.txt "out of the range of an integer"
+    : >empty.yaml
+    run 2 "$UAVSEC" scenario check empty.yaml; has err.txt "the scenario file is empty"
+    mkdir adir
+    run 2 "$UAVSEC" eval adir; has err.txt "adir: is a directory, not a plan file"
+    printf '\xEF\xBB\xBF' | cat - plan.csv >bom.csv
+    run 0 "$UAVSEC" eval bom.csv --bound-only
+    sed '3s/^1,1,/0x1,1,/' plan.csv >hex.csv
+    run 2 "$UAVSEC" eval hex.csv; has err.txt "row 1, column 'n': '0x1' is not a number"
+    cp plan.csv keep.csv
+    run 2 "$UAVSEC" eval keep.csv --json keep.csv; has err.txt "is the input file"
+    cmp keep.csv plan.csv || fail "the input was overwritten"
+    run 2 "$UAVSEC" eval plan.csv --json /nonexistent/dir/x.json; has err.txt "cannot write '/nonexistent/dir/x.json'"
+    run 2 "$UAVSEC" eval plan.csv --json ""
+    sed 's/radius_m: 50.0/radius_m: 5000.0/' "$SRC/scenarios/paper.yaml" >wide.yaml
+    run 2 "$UAVSEC" eval wide.yaml plan.csv; has err.txt "use the bound only: uavsec eval --bound-only"
+    run 0 "$UAVSEC" eval wide.yaml plan.csv --bound-only
+    ;;
   scenario_show)
     run 0 "$UAVSEC" scenario show; cp out.txt resolved.yaml
     run 0 "$UAVSEC" scenario check resolved.yaml; has out.txt "ok (scenario 'paper')"

@@ -1,0 +1,99 @@
+#include "sim/run_output.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/atomic_file.hpp"
+#include "sim/plan_csv.hpp"
+#include "sim/report_json.hpp"
+
+namespace uavsec {
+namespace {
+
+void Cell(std::string& out, double v) {
+  out += ',';
+  if (std::isnan(v)) return;  // empty cell: not computed
+  char buf[32];
+  out.append(buf, std::snprintf(buf, sizeof buf, "%.17g", v));
+}
+
+std::string SlotsCsv(const RunResult& r, double dt) {
+  std::string out =
+      "n,t_s,speed_planned_mps,speed_flown_mps,propulsion_energy_planned_j,propulsion_energy_flown_j,"
+      "max_deviation_m,rate_user_bps_per_hz,rate_user_flown_bps_per_hz,rate_eve_bound_bps_per_hz,"
+      "rate_eve_bound_flown_bps_per_hz,rate_eve_worst_bps_per_hz,rate_eve_worst_flown_bps_per_hz,"
+      "secrecy_rate_bound_bps_per_hz,secrecy_rate_worst_bps_per_hz,ma_energy_j,transmit_energy_j\n";
+  const double nan = std::nan("");
+  for (int n = 1; n <= r.completed_slots; ++n) {
+    const FlownSlot& f = r.slots[n - 1];
+    const bool scored = r.ok;
+    const SlotMetrics* p = scored ? &r.planned.slots[n - 1] : nullptr;
+    const SlotMetrics* q = scored ? &r.flown_eval.slots[n - 1] : nullptr;
+    out += std::to_string(n);
+    Cell(out, n * dt);
+    Cell(out, (r.commanded.rows[n].q_m - r.commanded.rows[n - 1].q_m).norm() / dt);
+    Cell(out, (r.flown.rows[n].q_m - r.flown.rows[n - 1].q_m).norm() / dt);
+    Cell(out, p ? p->propulsion_energy_j : nan);
+    Cell(out, f.propulsion_energy_j);
+    Cell(out, f.max_deviation_m);
+    for (auto field : {&SlotMetrics::rate_user_bps_per_hz, &SlotMetrics::rate_eve_bound_bps_per_hz,
+                       &SlotMetrics::rate_eve_worst_bps_per_hz}) {
+      Cell(out, p ? p->*field : nan);
+      Cell(out, q ? q->*field : nan);
+    }
+    Cell(out, p ? p->secrecy_rate_bound_bps_per_hz : nan);
+    Cell(out, p ? p->secrecy_rate_worst_bps_per_hz : nan);
+    Cell(out, p ? p->rotation.energy_j : nan);
+    Cell(out, p ? p->transmit_energy_j : nan);
+    out += '\n';
+  }
+  return out;
+}
+
+nlohmann::json Totals(const Evaluation& ev) { return EvaluationToJson(ev)["totals"]; }
+
+}  // namespace
+
+void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario& scenario,
+                     const RunDescription& d) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create output folder '" + dir + "': " + ec.message());
+  const std::filesystem::path base(dir);
+  WriteFileAtomically((base / "plan.csv").string(), FormatPlanCsv(r.commanded));
+  WriteFileAtomically((base / "flown.csv").string(), FormatPlanCsv(r.flown));
+  WriteFileAtomically((base / "slots.csv").string(), SlotsCsv(r, scenario.dt_s()));
+
+  nlohmann::json j;
+  j["uavsec_version"] = UAVSEC_VERSION;
+  j["status"] = r.ok ? "ok" : "failed";
+  if (!r.ok) {
+    j["error"] = r.error;
+    j["failed_slot"] = r.failed_slot;
+  }
+  j["completed_slots"] = r.completed_slots;
+  j["planner"] = {{"name", d.planner_name}, {"options", d.planner_options}, {"plugin", d.plugin_path}};
+  j["engine"] = {{"start_at_first_slot_velocity", d.engine.start_at_first_slot_velocity},
+                 {"deviation_samples_per_slot", d.engine.deviation_samples_per_slot},
+                 {"worst_case", d.engine.evaluator.worst_case}};
+  j["scenario_source"] = d.scenario_source;
+  j["scenario"] = ScenarioToJson(scenario);
+  j["wall_time_s"] = r.wall_time_s;
+  j["planning_time_s"] = r.planning_time_s;
+  j["integrator"] = {{"method", "ARKODE ERKStep (SUNDIALS 6.4)"},
+                     {"steps", r.integrator_steps},
+                     {"rhs_evals", r.integrator_rhs_evals}};
+  j["max_deviation_m"] = r.max_deviation_m;
+  if (r.ok) {
+    j["planned"] = Totals(r.planned);
+    j["flown"] = Totals(r.flown_eval);
+    j["flown"]["end_error_m"] = (r.flown.rows.back().q_m - scenario.mission.end_m).norm();
+  }
+  WriteFileAtomically((base / "summary.json").string(), j.dump(2) + "\n");
+}
+
+}  // namespace uavsec
