@@ -14,6 +14,7 @@ add_executable(uavsec_tests
   models/scenario_test.cpp
   models/validation_test.cpp
   planners/direct_path_test.cpp
+  planners/registry_test.cpp
   sim/atomic_file_test.cpp
   sim/engine_test.cpp
   sim/evaluator_test.cpp
@@ -27,6 +28,12 @@ add_executable(uavsec_tests
 target_link_libraries(uavsec_tests PRIVATE uavsec::core GTest::gtest_main nlohmann_json::nlohmann_json uavsec_warnings)
 target_compile_definitions(uavsec_tests PRIVATE UAVSEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(uavsec_tests DISCOVERY_TIMEOUT 60)
+
+# The example planner plugin of docs/planners.md, and a library that is not
+# a plugin, for the CLI's --plugin tests.
+add_library(uavsec_example_plugin MODULE planners/example_plugin.cpp)
+target_link_libraries(uavsec_example_plugin PRIVATE uavsec::core uavsec_warnings)
+add_library(uavsec_not_a_plugin MODULE planners/not_a_plugin.cpp)
 
 add_subdirectory(tools)
 

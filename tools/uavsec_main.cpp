@@ -2,6 +2,9 @@
 // error, 2 bad input (scenario, plan file, flags), 3 the plan violates
 // constraints (reported, never scored).
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -11,6 +14,10 @@
 
 #include "models/scenario.hpp"
 #include "planners/direct_path.hpp"
+#include "planners/registry.hpp"
+#include "sim/engine.hpp"
+#include "sim/plugin_loader.hpp"
+#include "sim/run_output.hpp"
 #include "sim/evaluator.hpp"
 #include "sim/input_error.hpp"
 #include "sim/plan_csv.hpp"
@@ -76,6 +83,87 @@ int RunPlanDirect(const std::string& scenario_path, const std::string& out_path)
   return 0;
 }
 
+struct RunArgs {
+  std::string scenario_path;
+  std::string planner;
+  std::vector<std::string> options;
+  std::string plugin;
+  std::string out_dir;
+  bool quiet = false;
+  bool list = false;
+  bool from_hover = false;
+  bool bound_only = false;
+};
+
+uavsec::PlannerOptions ParseOptions(const std::vector<std::string>& items) {
+  uavsec::PlannerOptions out;
+  for (const std::string& item : items) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw uavsec::InputError("--option '" + item + "': expected KEY=VALUE");
+    }
+    out[item.substr(0, eq)] = item.substr(eq + 1);
+  }
+  return out;
+}
+
+int ListPlanners(const std::string& plugin) {
+  std::cout << "built-in planners:\n";
+  for (const uavsec::PlannerEntry& e : uavsec::BuiltInPlanners()) {
+    std::printf("  %-16s %s\n", std::string(e.name).c_str(), std::string(e.description).c_str());
+  }
+  if (!plugin.empty()) {
+    const uavsec::PluginInfo info = uavsec::InspectPlugin(plugin);
+    std::cout << "from " << plugin << ":\n";
+    std::printf("  %-16s %s\n", info.name.c_str(), info.description.c_str());
+  }
+  return 0;
+}
+
+int RunMission(const RunArgs& a) {
+  if (a.list) return ListPlanners(a.plugin);
+  if (a.planner.empty()) throw uavsec::InputError("run: --planner NAME is required (see uavsec run --list)");
+  if (a.out_dir.empty()) throw uavsec::InputError("run: --out DIR is required");
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
+  const uavsec::PlannerOptions options = ParseOptions(a.options);
+  std::unique_ptr<uavsec::Planner> planner;
+  try {
+    planner = a.plugin.empty() ? uavsec::MakeBuiltInPlanner(a.planner, options)
+                               : uavsec::LoadPluginPlanner(a.plugin, a.planner, options);
+  } catch (const std::invalid_argument& e) {
+    throw uavsec::InputError(e.what());
+  }
+  uavsec::EngineOptions engine_options;
+  engine_options.start_at_first_slot_velocity = !a.from_hover;
+  engine_options.evaluator.worst_case = !a.bound_only;
+  const uavsec::Engine engine(loaded.scenario, engine_options);
+  const bool show_progress = !a.quiet && ::isatty(STDERR_FILENO);
+  const uavsec::RunResult result = engine.Run(*planner, [&](int n, int total) {
+    if (show_progress) std::fprintf(stderr, "\r%s: slot %d/%d", a.planner.c_str(), n, total);
+  });
+  if (show_progress) std::fprintf(stderr, "\n");
+  uavsec::RunDescription d{loaded.source, a.planner, options, a.plugin, engine_options};
+  uavsec::WriteRunOutputs(a.out_dir, result, loaded.scenario, d);
+  if (!result.ok) {
+    std::cerr << "uavsec run: " << result.error << "\n"
+              << "uavsec run: kept the " << result.completed_slots << " completed slots in " << a.out_dir << "/\n";
+    return 1;
+  }
+  if (!a.quiet) {
+    const auto& p = result.planned.totals;
+    const auto& f = result.flown_eval.totals;
+    std::printf("planner %s on %s: wrote %s/{plan,flown,slots}.csv and summary.json\n", a.planner.c_str(),
+                loaded.source.c_str(), a.out_dir.c_str());
+    std::printf("              planned (slot model)   flown (integrated)\n");
+    std::printf("energy J      %18.3f   %18.3f\n", p.total_energy_j, f.total_energy_j);
+    std::printf("SEE bound     %18.6e   %18.6e   bit/Hz/J\n", p.see_bound_bit_per_hz_per_j, f.see_bound_bit_per_hz_per_j);
+    std::printf("SEE worst     %18.6e   %18.6e   bit/Hz/J\n", p.see_worst_bit_per_hz_per_j, f.see_worst_bit_per_hz_per_j);
+    std::printf("max deviation of the flown path: %.4f m; wall time %.3f s\n", result.max_deviation_m,
+                result.wall_time_s);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -90,6 +178,7 @@ int main(int argc, char** argv) {
       "  uavsec plan direct --out direct.csv        # straight-line plan on the paper scenario\n"
       "  uavsec eval direct.csv                     # score it: secrecy, energy, SEE\n"
       "  uavsec eval scenarios/paper.yaml my.csv --json my.json\n"
+      "  uavsec run --planner direct --out runs/direct   # fly it through the dynamics\n"
       "  uavsec scenario check my_scenario.yaml\n"
       "Exit status: 0 ok, 1 internal error, 2 bad input, 3 plan violates constraints.\n");
 
@@ -121,6 +210,29 @@ int main(int argc, char** argv) {
                              "FILE"));
   direct->footer("Example:\n  uavsec plan direct --out direct.csv && uavsec eval direct.csv\n");
 
+  RunArgs run_args;
+  CLI::App* run = app.add_subcommand("run", "Fly a planner's mission through the rotor dynamics and score it");
+  run->add_option("scenario", run_args.scenario_path, "SCENARIO.yaml (default: built-in paper scenario)");
+  run->add_option("--planner", run_args.planner, "Planner name (see --list)")->option_text("NAME");
+  run->add_option("--option", run_args.options, "Planner option, repeatable (direct: beam=zero|eve)")
+      ->option_text("KEY=VALUE");
+  run->add_option("--plugin", run_args.plugin, "Load a planner from this shared library (docs/planners.md)")
+      ->option_text("LIB.so");
+  run->add_option("--out", run_args.out_dir, "Output folder: plan.csv, flown.csv, slots.csv, summary.json")
+      ->option_text("DIR");
+  run->add_flag("--list", run_args.list, "List the planners (built-in, and the plugin's with --plugin)");
+  run->add_flag("--quiet", run_args.quiet, "No progress line and no summary on the terminal");
+  run->add_flag("--from-hover", run_args.from_hover,
+                "Start from hover instead of at the first slot's commanded velocity");
+  run->add_flag("--bound-only", run_args.bound_only, "Skip the worst-case search over the eve disk");
+  run->footer(
+      "Examples:\n"
+      "  uavsec run --planner direct --out runs/direct\n"
+      "  uavsec run scenarios/paper.yaml --planner direct --option beam=eve --out runs/direct_eve\n"
+      "  uavsec run --plugin ./libmine.so --planner mine --out runs/mine\n"
+      "  uavsec run --list\n"
+      "Exit status: 0 ok, 1 the planner or the integrator failed (completed slots kept), 2 bad input.\n");
+
   CLI::App* scen = app.add_subcommand("scenario", "Check or print a scenario");
   scen->require_subcommand(1);
   std::string show_path, check_path;
@@ -147,6 +259,7 @@ int main(int argc, char** argv) {
   try {
     if (*eval) return RunEval(eval_files, json_path, bound_only);
     if (*direct) return RunPlanDirect(plan_scenario, plan_out);
+    if (*run) return RunMission(run_args);
     if (*show) {
       std::cout << uavsec::ScenarioToYaml(LoadScenarioOrBuiltIn(show_path).scenario);
       return 0;

@@ -1,5 +1,7 @@
 # Command-line tests: each case of cli_test.sh is one CTest test.
-foreach(case help direct_then_eval bad_flags bad_scenario bad_plan invalid_plan odd_inputs scenario_show)
+foreach(case help direct_then_eval bad_flags bad_scenario bad_plan invalid_plan odd_inputs scenario_show run plugin)
   add_test(NAME cli.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
 endforeach()
+set_tests_properties(cli.plugin PROPERTIES ENVIRONMENT
+  "UAVSEC_EXAMPLE_PLUGIN=$<TARGET_FILE:uavsec_example_plugin>;UAVSEC_NOT_A_PLUGIN=$<TARGET_FILE:uavsec_not_a_plugin>")

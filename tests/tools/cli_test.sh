@@ -102,6 +102,42 @@ case "$CASE" in
     run 2 "$UAVSEC" eval wide.yaml plan.csv; has err.txt "use the bound only: uavsec eval --bound-only"
     run 0 "$UAVSEC" eval wide.yaml plan.csv --bound-only
     ;;
+  run)
+    run 0 "$UAVSEC" run --planner direct --option beam=eve --out out --quiet
+    for f in plan.csv flown.csv slots.csv summary.json; do [ -s "out/$f" ] || fail "run did not write $f"; done
+    has out/summary.json '"status": "ok"'
+    [ "$(wc -l <out/slots.csv)" = 41 ] || fail "slots.csv should have a header and 40 rows"
+    # eval on the run's plan.csv gives the planned figures of summary.json.
+    run 0 "$UAVSEC" eval out/plan.csv --json eval.json
+    /usr/bin/python3 - out/summary.json eval.json <<'PY' || fail "eval of plan.csv differs from summary.json"
+import json, sys
+s = json.load(open(sys.argv[1]))["planned"]
+e = json.load(open(sys.argv[2]))["totals"]
+for k, v in e.items():
+    assert abs(s[k] - v) <= 1e-12 * max(1.0, abs(v)), (k, s[k], v)
+PY
+    run 2 "$UAVSEC" run --planner direct --option beam=sideways --out out2; has err.txt "planner 'direct': option beam=sideways"
+    run 2 "$UAVSEC" run --planner nope --out out2; has err.txt "unknown planner 'nope'; built-in planners: direct"
+    run 2 "$UAVSEC" run --planner direct; has err.txt "--out DIR is required"
+    run 0 "$UAVSEC" run --list; has out.txt "direct"
+    ;;
+  plugin)
+    run 0 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --out out --quiet
+    has out/summary.json '"status": "ok"'
+    has out/summary.json '"name": "example"'
+    run 0 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --list; has out.txt "example"
+    # A planner that throws: named with its slot, earlier slots kept, exit 1.
+    run 1 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --option fail_at=5 --out bad --quiet
+    has err.txt "planner 'example', slot 5: example failure"
+    has bad/summary.json '"status": "failed"'
+    [ "$(wc -l <bad/plan.csv)" = 6 ] || fail "plan.csv should keep rows 0..4"
+    run 2 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner other --out x; has err.txt "provides planner 'example', not 'other'"
+    run 2 "$UAVSEC" run --plugin "$UAVSEC_NOT_A_PLUGIN" --planner example --out x
+    has err.txt "is not a uavsec planner plugin: it does not export uavsec_plugin_v1"
+    echo "not a library" >fake.so
+    run 2 "$UAVSEC" run --plugin ./fake.so --planner example --out x; has err.txt "cannot load plugin './fake.so'"
+    run 2 "$UAVSEC" run --plugin ./missing.so --planner example --out x; has err.txt "cannot load plugin './missing.so'"
+    ;;
   scenario_show)
     run 0 "$UAVSEC" scenario show; cp out.txt resolved.yaml
     run 0 "$UAVSEC" scenario check resolved.yaml; has out.txt "ok (scenario 'paper')"
