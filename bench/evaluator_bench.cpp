@@ -92,4 +92,4 @@ BENCHMARK(BM_EveRateOnePoint)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kNanoseco
 }  // namespace
 }  // namespace uavsec
 
-BENCHMARK_MAIN();
+BENCHMARK_MAIN();  // one main for every benchmark file of uavsec_bench
