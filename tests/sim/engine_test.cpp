@@ -48,6 +48,15 @@ Plan TurnPlan(const Scenario& s) {
   return p;
 }
 
+// Flies `planner` on `s` with the worst case off (these tests are about the
+// dynamics and energy, not the eve search).
+RunResult Fly(const Scenario& s, Planner& planner, bool from_hover = false) {
+  EngineOptions o;
+  o.evaluator.worst_case = false;
+  o.start_at_first_slot_velocity = !from_hover;
+  return Engine(s, o).Run(planner);
+}
+
 TEST(EngineTest, ConstantVelocityFlightCostsExactlyTheSlotModel) {
   const Scenario s = PaperScenario();
   EngineOptions o;
@@ -67,11 +76,8 @@ TEST(EngineTest, ConstantVelocityFlightCostsExactlyTheSlotModel) {
 
 TEST(EngineTest, StartingFromHoverCostsMoreThanTheSlotModel) {
   const Scenario s = PaperScenario();
-  EngineOptions o;
-  o.evaluator.worst_case = false;
-  o.start_at_first_slot_velocity = false;
   DirectPlanner planner;
-  const RunResult r = Engine(s, o).Run(planner);
+  const RunResult r = Fly(s, planner, /*from_hover=*/true);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_GT(r.max_deviation_m, 0.1);  // it lags the reference while speeding up
   EXPECT_GT(r.slots[0].propulsion_energy_j, r.planned.slots[0].propulsion_energy_j);
@@ -79,10 +85,8 @@ TEST(EngineTest, StartingFromHoverCostsMoreThanTheSlotModel) {
 
 TEST(EngineTest, SharpTurnCostsMoreFlownEnergyThanPlanned) {
   const Scenario s = PaperScenario();
-  EngineOptions o;
-  o.evaluator.worst_case = false;
   ReplayPlanner planner(TurnPlan(s));
-  const RunResult r = Engine(s, o).Run(planner);
+  const RunResult r = Fly(s, planner);
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_TRUE(r.planned.valid);
   // Slots away from the corner cost what the model says; around it the
@@ -95,13 +99,11 @@ TEST(EngineTest, SharpTurnCostsMoreFlownEnergyThanPlanned) {
 
 TEST(EngineTest, SmallerAccelerationLimitMeansLargerDeviation) {
   Scenario s = PaperScenario();
-  EngineOptions o;
-  o.evaluator.worst_case = false;
   double last_deviation = -1.0, last_extra = std::numeric_limits<double>::infinity();
   for (double a_max : {20.0, 5.0, 1.0}) {
     s.dynamics.max_accel_mps2 = a_max;
     ReplayPlanner planner(TurnPlan(s));
-    const RunResult r = Engine(s, o).Run(planner);
+    const RunResult r = Fly(s, planner);
     ASSERT_TRUE(r.ok) << r.error;
     const double extra = r.flown_eval.totals.propulsion_energy_j - r.planned.totals.propulsion_energy_j;
     // A weaker UAV cannot follow the corner: it strays further, but it also
@@ -115,10 +117,8 @@ TEST(EngineTest, SmallerAccelerationLimitMeansLargerDeviation) {
 
 TEST(EngineTest, OnlinePlannerSeesTheStateReached) {
   const Scenario s = PaperScenario();
-  EngineOptions o;
-  o.evaluator.worst_case = false;
   ReplayPlanner planner(TurnPlan(s));
-  const RunResult r = Engine(s, o).Run(planner);
+  const RunResult r = Fly(s, planner);
   ASSERT_EQ(planner.seen.size(), 40u);
   for (int n = 1; n <= 40; ++n) {
     EXPECT_EQ(planner.seen[n - 1].slot, n);
