@@ -104,6 +104,9 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
         y = ode.AdvanceTo(k == options_.deviation_samples_per_slot ? n * dt : t);
         const Eigen::Vector3d p_ref = ref.from_m + (t - t0) * ref.velocity_mps;
         flown.max_deviation_m = std::max(flown.max_deviation_m, (y.head<3>() - p_ref).norm());
+        const Eigen::Vector3d a =
+            TrackingAcceleration(dyn, s.mission.max_speed_mps, ref, t, y.head<3>(), y.segment<3>(3));
+        flown.max_thrust_to_weight = std::max(flown.max_thrust_to_weight, ThrustToWeight(dyn, a));
       }
     } catch (const std::exception& e) {
       fail(n, std::string("integrator failed in slot ") + std::to_string(n) + ": " + e.what());
@@ -124,6 +127,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
     result.flown.rows.push_back(reached);
     result.slots.push_back(flown);
     result.max_deviation_m = std::max(result.max_deviation_m, flown.max_deviation_m);
+    result.max_thrust_n = std::max(result.max_thrust_n, flown.max_thrust_to_weight * dyn.mass_kg * dyn.gravity_mps2);
     result.completed_slots = n;
     if (progress) progress(n, n_slots);
   }

@@ -33,6 +33,7 @@ struct FlownSlot {
   double propulsion_energy_j{0.0};  ///< integrated over the slot
   double max_deviation_m{0.0};      ///< max |p(t) - p_ref(t)| at the sample times
   double end_speed_mps{0.0};
+  double max_thrust_to_weight{0.0}; ///< max kappa at the sample times
 };
 
 struct RunResult {
@@ -46,6 +47,7 @@ struct RunResult {
   Evaluation planned;     ///< commanded plan, slot model (only if ok)
   Evaluation flown_eval;  ///< flown path, integrated energy (only if ok)
   double max_deviation_m{0.0};
+  double max_thrust_n{0.0};  ///< max kappa m g over the mission (mass_kg gives it newtons)
   double wall_time_s{0.0};
   double planning_time_s{0.0};
   long integrator_steps{0};

@@ -88,6 +88,7 @@ void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario&
                      {"steps", r.integrator_steps},
                      {"rhs_evals", r.integrator_rhs_evals}};
   j["max_deviation_m"] = r.max_deviation_m;
+  j["max_thrust_n"] = r.max_thrust_n;
   if (r.ok) {
     j["planned"] = Totals(r.planned);
     j["flown"] = Totals(r.flown_eval);

@@ -71,6 +71,8 @@ TEST(EngineTest, ConstantVelocityFlightCostsExactlyTheSlotModel) {
   EXPECT_NEAR(planned, 40 * 195.78809162354878, 1e-9);
   EXPECT_NEAR(r.flown_eval.totals.propulsion_energy_j / planned, 1.0, 1e-6);
   EXPECT_LT(r.max_deviation_m, 1e-6);
+  // Level flight at constant speed: the thrust is the weight, m g.
+  EXPECT_NEAR(r.max_thrust_n, 2.0 * 9.80665, 1e-6);
   EXPECT_NEAR((r.flown.rows[40].q_m - s.mission.end_m).norm(), 0.0, 1e-6);
 }
 
