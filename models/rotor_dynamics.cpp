@@ -11,8 +11,10 @@ void RotorDynamicsParams::Check(const FieldChecker& c) const {
   c.Positive("max_accel_mps2", max_accel_mps2);
   c.NonNegative("position_gain_per_s2", position_gain_per_s2);
   c.Positive("velocity_gain_per_s", velocity_gain_per_s);
-  c.Positive("gravity_mps2", gravity_mps2);
-  c.Positive("rtol", rtol);
+  c.InRange("gravity_mps2", gravity_mps2, 0.1, 100.0);
+  // Looser than 1e-2 the integrated energy means little; the solver also
+  // gets no useful error control.
+  c.Positive("rtol", rtol) && c.Require(rtol <= 1e-2, "rtol", FieldChecker::Format(rtol), "must be <= 0.01");
   c.Positive("atol", atol);
 }
 

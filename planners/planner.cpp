@@ -26,6 +26,8 @@ void Planner::Start(const Scenario& scenario) {
     throw;  // already names the planner (a forwarding planner)
   } catch (const std::exception& e) {
     throw PlannerError("planner '" + name_ + "' failed to start: " + e.what());
+  } catch (...) {  // a plugin may throw anything
+    throw PlannerError("planner '" + name_ + "' failed to start: unknown exception");
   }
 }
 
@@ -39,6 +41,8 @@ SlotCommand Planner::Command(const Observation& observation) {
     throw;
   } catch (const std::exception& e) {
     throw PlannerError(where + ": " + e.what());
+  } catch (...) {
+    throw PlannerError(where + ": unknown exception");
   }
   if (cmd.w.size() != num_elements_) {
     throw PlannerError(where + ": beam has " + std::to_string(cmd.w.size()) + " entries, the array has " +

@@ -39,10 +39,12 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
   result.commanded.rows.push_back(start);
   result.flown.rows.push_back(start);
 
-  // State y = (p_W [m], v_W [m/s], E [J]); the energy is integrated, not
-  // summed afterwards, so it sees every acceleration inside a slot.
+  // State y = (p_W [m], v_W [m/s], E [J], E_level [J]); the energy is
+  // integrated, not summed afterwards, so it sees every acceleration inside
+  // a slot; E_level is the same flight at kappa = 1, to split off the
+  // thrust's share.
   SegmentReference ref;
-  OdeIntegrator ode(7, [&](double t, const double* y, double* dy) {
+  OdeIntegrator ode(8, [&](double t, const double* y, double* dy) {
     const Eigen::Map<const Eigen::Vector3d> p(y), v(y + 3);
     const Eigen::Vector3d a = TrackingAcceleration(dyn, s.mission.max_speed_mps, ref, t, p, v);
     for (int i = 0; i < 3; ++i) {
@@ -50,6 +52,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
       dy[3 + i] = a[i];
     }
     dy[6] = PropulsionPowerWithThrust_w(s.propulsion, v.norm(), ThrustToWeight(dyn, a));
+    dy[7] = PropulsionPower_w(s.propulsion, v.norm());  // the same flight at kappa = 1
   }, dyn.rtol, dyn.atol);
 
   auto fail = [&](int slot, const std::string& why) {
@@ -63,7 +66,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
   } catch (const std::exception& e) {
     fail(0, e.what());
   }
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(7);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(8);
   y.head<3>() = s.mission.start_m;
   Eigen::Vector3d phi = s.initial_angles_rad;
   bool ode_started = false;
@@ -85,8 +88,9 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
     std::vector<PlanViolation> violations;
     AppendRowViolations(s, &result.commanded.rows.back(), row, n, options_.evaluator.tolerances, violations);
     if (!violations.empty()) {
-      fail(n, "planner '" + planner.name() + "', slot " + std::to_string(n) +
-                  ": infeasible command: " + FormatViolations(violations));
+      std::string detail = FormatViolations(violations);
+      if (!detail.empty() && detail.back() == '\n') detail.pop_back();
+      fail(n, "planner '" + planner.name() + "', slot " + std::to_string(n) + ": infeasible command: " + detail);
       break;
     }
     const PlanRow& prev_cmd = result.commanded.rows.back();
@@ -97,7 +101,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
     ode.Reset(t0, y);
     ode_started = true;
     FlownSlot flown;
-    const double e0 = y[6];
+    const double e0 = y[6], e0_level = y[7];
     try {
       for (int k = 1; k <= options_.deviation_samples_per_slot; ++k) {
         const double t = t0 + dt * k / options_.deviation_samples_per_slot;
@@ -113,6 +117,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
       break;
     }
     flown.propulsion_energy_j = y[6] - e0;
+    flown.propulsion_energy_level_j = y[7] - e0_level;
     flown.end_speed_mps = y.segment<3>(3).norm();
     // The gimbal turns at most omega dt per slot; a feasible command never
     // asks for more, so the panel reaches it (clamped all the same).
@@ -131,6 +136,8 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
     result.completed_slots = n;
     if (progress) progress(n, n_slots);
   }
+  result.reached_end = result.completed_slots == n_slots &&
+                       (result.flown.rows.back().q_m - s.mission.end_m).norm() <= kEndToleranceM;
   if (result.error.empty()) {
     result.ok = true;
     result.planned = evaluator_.Evaluate(result.commanded);

@@ -18,6 +18,10 @@
 
 namespace uavsec {
 
+/// A flown path that ends farther than this from q_F is flagged
+/// (RunResult::reached_end = false): the dynamics could not follow.
+inline constexpr double kEndToleranceM = 1.0;
+
 struct EngineOptions {
   /// true: the UAV enters the mission at its first slot's commanded
   /// velocity (no start-up transient, as the slot model assumes); false:
@@ -34,6 +38,9 @@ struct FlownSlot {
   double max_deviation_m{0.0};      ///< max |p(t) - p_ref(t)| at the sample times
   double end_speed_mps{0.0};
   double max_thrust_to_weight{0.0}; ///< max kappa at the sample times
+  /// The same flight at kappa = 1 (eq. 9 along the flown speeds): the
+  /// difference to propulsion_energy_j is what the extra thrust cost.
+  double propulsion_energy_level_j{0.0};
 };
 
 struct RunResult {
@@ -48,6 +55,7 @@ struct RunResult {
   Evaluation flown_eval;  ///< flown path, integrated energy (only if ok)
   double max_deviation_m{0.0};
   double max_thrust_n{0.0};  ///< max kappa m g over the mission (mass_kg gives it newtons)
+  bool reached_end{false};   ///< flown end within kEndToleranceM of q_F
   double wall_time_s{0.0};
   double planning_time_s{0.0};
   long integrator_steps{0};

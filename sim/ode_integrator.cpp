@@ -66,7 +66,9 @@ OdeIntegrator::OdeIntegrator(int size, Rhs rhs, double rtol, double atol) : impl
   impl_->mem = CheckPtr(ERKStepCreate(&Impl::Callback, 0.0, impl_->y, impl_->ctx), "ERKStepCreate");
   Check(ERKStepSetUserData(impl_->mem, impl_.get()), "ERKStepSetUserData");
   Check(ERKStepSStolerances(impl_->mem, rtol, atol), "ERKStepSStolerances");
-  Check(ERKStepSetMaxNumSteps(impl_->mem, 100000), "ERKStepSetMaxNumSteps");
+  // Per AdvanceTo call. A slot of a well-posed mission takes tens of steps;
+  // this bounds a stiff one (huge controller gains) to seconds, not minutes.
+  Check(ERKStepSetMaxNumSteps(impl_->mem, 20000), "ERKStepSetMaxNumSteps");
 }
 
 OdeIntegrator::~OdeIntegrator() = default;

@@ -2,6 +2,8 @@
 
 #include <dlfcn.h>
 
+#include <stdexcept>
+
 #include "planners/plugin_api.hpp"
 #include "sim/input_error.hpp"
 
@@ -76,8 +78,12 @@ std::unique_ptr<Planner> LoadPluginPlanner(const std::string& path, const std::s
   Planner* inner = nullptr;
   try {
     inner = lib->entry->create(&options);
+  } catch (const std::invalid_argument& e) {  // a bad --option: bad input, exit 2
+    throw InputError("planner '" + name + "' (plugin '" + path + "'): " + e.what());
   } catch (const std::exception& e) {
     throw PlannerError("planner '" + name + "' (plugin '" + path + "'): " + e.what());
+  } catch (...) {
+    throw PlannerError("planner '" + name + "' (plugin '" + path + "'): create() threw an unknown exception");
   }
   if (!inner) throw PlannerError("planner '" + name + "' (plugin '" + path + "'): create() returned null");
   return std::make_unique<PluginPlanner>(std::move(lib), inner);

@@ -93,6 +93,10 @@ void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario&
     j["planned"] = Totals(r.planned);
     j["flown"] = Totals(r.flown_eval);
     j["flown"]["end_error_m"] = (r.flown.rows.back().q_m - scenario.mission.end_m).norm();
+    j["flown"]["reached_end"] = r.reached_end;
+    double level = 0.0;
+    for (const FlownSlot& f : r.slots) level += f.propulsion_energy_level_j;
+    j["flown"]["propulsion_energy_level_j"] = level;
   }
   WriteFileAtomically((base / "summary.json").string(), j.dump(2) + "\n");
 }

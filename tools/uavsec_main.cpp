@@ -15,6 +15,7 @@
 #include "models/scenario.hpp"
 #include "planners/direct_path.hpp"
 #include "planners/registry.hpp"
+#include "sim/atomic_file.hpp"
 #include "sim/engine.hpp"
 #include "sim/plugin_loader.hpp"
 #include "sim/run_output.hpp"
@@ -102,7 +103,9 @@ uavsec::PlannerOptions ParseOptions(const std::vector<std::string>& items) {
     if (eq == std::string::npos || eq == 0) {
       throw uavsec::InputError("--option '" + item + "': expected KEY=VALUE");
     }
-    out[item.substr(0, eq)] = item.substr(eq + 1);
+    if (!out.emplace(item.substr(0, eq), item.substr(eq + 1)).second) {
+      throw uavsec::InputError("--option '" + item.substr(0, eq) + "' given twice");
+    }
   }
   return out;
 }
@@ -126,6 +129,15 @@ int RunMission(const RunArgs& a) {
   if (a.out_dir.empty()) throw uavsec::InputError("run: --out DIR is required");
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
   const uavsec::PlannerOptions options = ParseOptions(a.options);
+  // Make sure the outputs can be written before flying the mission.
+  std::error_code ec;
+  std::filesystem::create_directories(a.out_dir, ec);
+  if (ec || !std::filesystem::is_directory(a.out_dir)) {
+    throw uavsec::InputError("run: cannot use '" + a.out_dir + "' as the output folder" +
+                             (ec ? ": " + ec.message() : ": it is not a folder"));
+  }
+  uavsec::WriteFileAtomically((std::filesystem::path(a.out_dir) / ".uavsec_write_test").string(), "");
+  std::filesystem::remove(std::filesystem::path(a.out_dir) / ".uavsec_write_test", ec);
   std::unique_ptr<uavsec::Planner> planner;
   try {
     planner = a.plugin.empty() ? uavsec::MakeBuiltInPlanner(a.planner, options)
@@ -158,8 +170,14 @@ int RunMission(const RunArgs& a) {
     std::printf("energy J      %18.3f   %18.3f\n", p.total_energy_j, f.total_energy_j);
     std::printf("SEE bound     %18.6e   %18.6e   bit/Hz/J\n", p.see_bound_bit_per_hz_per_j, f.see_bound_bit_per_hz_per_j);
     std::printf("SEE worst     %18.6e   %18.6e   bit/Hz/J\n", p.see_worst_bit_per_hz_per_j, f.see_worst_bit_per_hz_per_j);
-    std::printf("max deviation of the flown path: %.4f m; wall time %.3f s\n", result.max_deviation_m,
-                result.wall_time_s);
+    const double end_error = (result.flown.rows.back().q_m - loaded.scenario.mission.end_m).norm();
+    std::printf("max deviation of the flown path: %.4f m; end error %.4f m; wall time %.3f s\n",
+                result.max_deviation_m, end_error, result.wall_time_s);
+  }
+  if (!result.reached_end) {
+    std::fprintf(stderr, "uavsec run: warning: the flown path ends %.3f m from q_F (more than %.3g m): the dynamics "
+                 "could not follow the commands; the flown figures cover a shorter mission\n",
+                 (result.flown.rows.back().q_m - loaded.scenario.mission.end_m).norm(), uavsec::kEndToleranceM);
   }
   return 0;
 }
@@ -279,6 +297,9 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "uavsec: error: " << e.what() << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << "uavsec: error: unknown exception\n";
     return 1;
   }
   return 1;

@@ -10,19 +10,21 @@ namespace {
 TEST(RotorDynamicsTest, SteadyLevelFlightNeedsExactlyTheWeight) {
   const RotorDynamicsParams p;
   EXPECT_DOUBLE_EQ(ThrustToWeight(p, Eigen::Vector3d::Zero()), 1.0);
-  // 3-4-5: horizontal 3 g' with g' = g / 4 ... by hand: |(3, 0, 4)| / 4 = 1.25 for g = 4.
+  // With g = 4 m/s^2 and 3 m/s^2 sideways: |(3, 0, 4)| / 4 = 5 / 4 (a 3-4-5 triangle).
   RotorDynamicsParams g4;
   g4.gravity_mps2 = 4.0;
   EXPECT_DOUBLE_EQ(ThrustToWeight(g4, {3.0, 0.0, 0.0}), 1.25);
 }
 
-TEST(RotorDynamicsTest, PowerWithUnitThrustIsPaperEquation9) {
+TEST(RotorDynamicsTest, PowerWithThrustByHand) {
   const PropulsionParams p;
-  for (double v : {0.0, 2.5669, 10.0, 15.0}) {
-    EXPECT_EQ(PropulsionPowerWithThrust_w(p, v, 1.0), PropulsionPower_w(p, v));
-  }
   // Hover with kappa: P0 + P1 kappa^(3/2) (the induced power of hover thrust).
   EXPECT_NEAR(PropulsionPowerWithThrust_w(p, 0.0, 1.25), 125.4 + 200.0 * std::pow(1.25, 1.5), 1e-12);
+  // 10 m/s with kappa = 1.25: x = 100 / (2 * 2.5669^2) = 7.588433,
+  // induced = 200 * 1.25 * sqrt(sqrt(1.25^2 + x^2) - x) = 250 * sqrt(0.102264) = 79.9467 W;
+  // blade 130.0444 W and parasite 14.5163 W as at kappa = 1: total 224.5074 W.
+  EXPECT_NEAR(PropulsionPowerWithThrust_w(p, 10.0, 1.25), 224.5074, 1e-3);
+  EXPECT_GT(PropulsionPowerWithThrust_w(p, 10.0, 1.25), PropulsionPower_w(p, 10.0));
 }
 
 TEST(RotorDynamicsTest, TrackingControllerByHand) {

@@ -66,7 +66,8 @@ TEST(EngineTest, ConstantVelocityFlightCostsExactlyTheSlotModel) {
   const RunResult r = engine.Run(planner);
   ASSERT_TRUE(r.ok) << r.error;
   // Straight line at one speed, entered at that speed: no acceleration, so
-  // kappa = 1 and the integrated power is P(10 m/s) all along.
+  // kappa = 1 and the integrated power is P(10 m/s) = 195.788 W all along
+  // (derived by hand in tests/models/propulsion_test.cpp).
   const double planned = r.planned.totals.propulsion_energy_j;
   EXPECT_NEAR(planned, 40 * 195.78809162354878, 1e-9);
   EXPECT_NEAR(r.flown_eval.totals.propulsion_energy_j / planned, 1.0, 1e-6);
@@ -99,21 +100,56 @@ TEST(EngineTest, SharpTurnCostsMoreFlownEnergyThanPlanned) {
   EXPECT_GT(r.max_deviation_m, 0.5);
 }
 
-TEST(EngineTest, SmallerAccelerationLimitMeansLargerDeviation) {
+TEST(EngineTest, SmallerAccelerationLimitMeansLargerDeviationAndLessThrustEnergy) {
+  // A weaker UAV cannot follow the corner: it strays further from the
+  // commanded path, and it turns with less thrust, so the part of the
+  // energy that the extra thrust costs (flown minus the same flight at
+  // kappa = 1) shrinks. The total extra energy is not monotone (catch-up
+  // speed costs too), so it is not asserted. Every a_max here still reaches
+  // q_F, so all four fly the same mission.
   Scenario s = PaperScenario();
-  double last_deviation = -1.0, last_extra = std::numeric_limits<double>::infinity();
-  for (double a_max : {20.0, 5.0, 1.0}) {
+  double last_deviation = -1.0, last_thrust_share = std::numeric_limits<double>::infinity();
+  for (double a_max : {50.0, 20.0, 5.0, 2.0}) {
     s.dynamics.max_accel_mps2 = a_max;
     ReplayPlanner planner(TurnPlan(s));
     const RunResult r = Fly(s, planner);
     ASSERT_TRUE(r.ok) << r.error;
-    const double extra = r.flown_eval.totals.propulsion_energy_j - r.planned.totals.propulsion_energy_j;
-    // A weaker UAV cannot follow the corner: it strays further, but it also
-    // turns with less thrust, so the extra energy of the turn shrinks.
+    EXPECT_TRUE(r.reached_end);
+    EXPECT_LT((r.flown.rows.back().q_m - s.mission.end_m).norm(), 0.1) << "a_max " << a_max;
+    double thrust_share = 0.0;
+    for (const FlownSlot& f : r.slots) thrust_share += f.propulsion_energy_j - f.propulsion_energy_level_j;
+    EXPECT_GT(thrust_share, 0.0);
     EXPECT_GT(r.max_deviation_m, last_deviation) << "a_max " << a_max;
-    EXPECT_LT(extra, last_extra) << "a_max " << a_max;
+    EXPECT_LT(thrust_share, last_thrust_share) << "a_max " << a_max;
     last_deviation = r.max_deviation_m;
-    last_extra = extra;
+    last_thrust_share = thrust_share;
+  }
+}
+
+TEST(EngineTest, AUavThatCannotFollowIsFlagged) {
+  Scenario s = PaperScenario();
+  s.dynamics.max_accel_mps2 = 0.5;
+  ReplayPlanner planner(TurnPlan(s));
+  const RunResult r = Fly(s, planner);
+  ASSERT_TRUE(r.ok);
+  EXPECT_FALSE(r.reached_end);
+}
+
+TEST(EngineTest, ClosedFormVelocityResponseFromHover) {
+  // k_p = 0 and an acceleration limit never reached: v' = k_d (v_ref - v)
+  // from v(0) = 0, so v(t) = v_ref (1 - exp(-k_d t)) along x.
+  Scenario s = PaperScenario();
+  s.dynamics.position_gain_per_s2 = 0.0;
+  s.dynamics.velocity_gain_per_s = 0.5;
+  s.dynamics.max_accel_mps2 = 100.0;
+  DirectPlanner planner;
+  const RunResult r = Fly(s, planner, /*from_hover=*/true);
+  ASSERT_TRUE(r.ok) << r.error;
+  for (int n : {1, 2, 5, 10}) {
+    const double t = n * 1.0;
+    // x(t) = x0 + v_ref (t - (1 - exp(-k t)) / k), v_ref = 10 m/s, k = 0.5 /s.
+    EXPECT_NEAR(r.flown.rows[n].q_m.x(), -100.0 + 10.0 * (t - (1 - std::exp(-0.5 * t)) / 0.5), 1e-6) << n;
+    EXPECT_NEAR(r.slots[n - 1].end_speed_mps, 10.0 * (1 - std::exp(-0.5 * t)), 1e-6) << n;
   }
 }
 

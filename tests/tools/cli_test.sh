@@ -119,6 +119,9 @@ PY
     run 2 "$UAVSEC" run --planner direct --option beam=sideways --out out2; has err.txt "planner 'direct': option beam=sideways"
     run 2 "$UAVSEC" run --planner nope --out out2; has err.txt "unknown planner 'nope'; built-in planners: direct"
     run 2 "$UAVSEC" run --planner direct; has err.txt "--out DIR is required"
+    touch afile
+    run 2 "$UAVSEC" run --planner direct --out afile; has err.txt "cannot use 'afile' as the output folder"
+    run 2 "$UAVSEC" run --planner direct --option beam=eve --option beam=zero --out out3; has err.txt "given twice"
     run 0 "$UAVSEC" run --list; has out.txt "direct"
     ;;
   plugin)
@@ -132,6 +135,8 @@ PY
     has bad/summary.json '"status": "failed"'
     [ "$(wc -l <bad/plan.csv)" = 6 ] || fail "plan.csv should keep rows 0..4"
     run 2 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner other --out x; has err.txt "provides planner 'example', not 'other'"
+    run 2 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --option bogus=1 --out x
+    has err.txt "unknown option 'bogus' (valid: beam_norm, fail_at)"
     run 2 "$UAVSEC" run --plugin "$UAVSEC_NOT_A_PLUGIN" --planner example --out x
     has err.txt "is not a uavsec planner plugin: it does not export uavsec_plugin_v1"
     echo "not a library" >fake.so
