@@ -1,7 +1,7 @@
 // Accuracy study of the worst-case disk search (docs/model.md): the default
 // search against the same search made exhaustive (finer grid, tighter
 // tolerance, no pruning, no refinement cap) on random slots. Not a test: it
-// takes about a minute.
+// takes about ten seconds for 300 slots per case.
 //   ./build/bench/uavsec_worst_case_accuracy [slots per case] [phase_step_rad]
 #include <cstdio>
 #include <cstdlib>
