@@ -13,11 +13,7 @@ void MaRotationParams::Check(const FieldChecker& c) const {
   c.Positive("omega_z_rad_per_s", omega_z_rad_per_s);
 }
 
-void MaRotationParams::Validate() const {
-  std::vector<FieldIssue> issues;
-  Check(FieldChecker(&issues, ""));
-  ThrowIfIssues("MaRotationParams", issues);
-}
+void MaRotationParams::Validate() const { ValidateByCheck("MaRotationParams", *this); }
 
 MaRotationStep RotateArray(const MaRotationParams& p, const Eigen::Vector3d& phi_prev_rad,
                            const Eigen::Vector3d& phi_rad) {

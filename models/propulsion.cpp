@@ -15,11 +15,7 @@ void PropulsionParams::Check(const FieldChecker& c) const {
   c.NonNegative("rotor_disc_area_m2", rotor_disc_area_m2);
 }
 
-void PropulsionParams::Validate() const {
-  std::vector<FieldIssue> issues;
-  Check(FieldChecker(&issues, ""));
-  ThrowIfIssues("PropulsionParams", issues);
-}
+void PropulsionParams::Validate() const { ValidateByCheck("PropulsionParams", *this); }
 
 double PropulsionPower_w(const PropulsionParams& p, double speed_mps) {
   return PropulsionPowerWithThrust_w(p, speed_mps, 1.0);

@@ -18,11 +18,7 @@ void RotorDynamicsParams::Check(const FieldChecker& c) const {
   c.Positive("atol", atol);
 }
 
-void RotorDynamicsParams::Validate() const {
-  std::vector<FieldIssue> issues;
-  Check(FieldChecker(&issues, ""));
-  ThrowIfIssues("RotorDynamicsParams", issues);
-}
+void RotorDynamicsParams::Validate() const { ValidateByCheck("RotorDynamicsParams", *this); }
 
 Eigen::Vector3d TrackingAcceleration(const RotorDynamicsParams& params, double max_speed_mps,
                                      const SegmentReference& ref, double t_s, const Eigen::Vector3d& p_m,

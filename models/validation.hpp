@@ -46,4 +46,13 @@ class FieldChecker {
 /// Does nothing when `issues` is empty.
 void ThrowIfIssues(std::string_view what, const std::vector<FieldIssue>& issues);
 
+/// Validate() of an options struct with a `Check(const FieldChecker&)`:
+/// runs its rules and throws (ThrowIfIssues) under the name `what`.
+template <typename Options>
+void ValidateByCheck(std::string_view what, const Options& options) {
+  std::vector<FieldIssue> issues;
+  options.Check(FieldChecker(&issues, ""));
+  ThrowIfIssues(what, issues);
+}
+
 }  // namespace uavsec
