@@ -43,6 +43,7 @@ add_library(uavsec_core
   models/rotation.cpp
   models/rotor_dynamics.cpp
   models/scenario.cpp
+  models/slot_scorer.cpp
   models/validation.cpp
   planners/direct_path.cpp
   planners/direct_planner.cpp
@@ -57,7 +58,6 @@ add_library(uavsec_core
   sim/report_json.cpp
   sim/run_output.cpp
   sim/scenario_yaml.cpp
-  sim/slot_scorer.cpp
   sim/worst_case.cpp
 )
 add_library(uavsec::core ALIAS uavsec_core)

@@ -12,7 +12,7 @@
 #include "models/energy.hpp"
 #include "models/plan.hpp"
 #include "models/scenario.hpp"
-#include "sim/slot_scorer.hpp"
+#include "models/slot_scorer.hpp"
 #include "sim/worst_case.hpp"
 
 namespace uavsec {

@@ -29,7 +29,7 @@
 
 #include <Eigen/Core>
 
-#include "sim/slot_scorer.hpp"
+#include "models/slot_scorer.hpp"
 
 namespace uavsec {
 

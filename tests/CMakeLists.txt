@@ -12,6 +12,7 @@ add_executable(uavsec_tests
   models/rotation_test.cpp
   models/rotor_dynamics_test.cpp
   models/scenario_test.cpp
+  models/slot_scorer_test.cpp
   models/validation_test.cpp
   planners/direct_path_test.cpp
   planners/registry_test.cpp
@@ -22,7 +23,6 @@ add_executable(uavsec_tests
   sim/plan_csv_test.cpp
   sim/report_json_test.cpp
   sim/scenario_yaml_test.cpp
-  sim/slot_scorer_test.cpp
   sim/worst_case_test.cpp
 )
 target_link_libraries(uavsec_tests PRIVATE uavsec::core GTest::gtest_main nlohmann_json::nlohmann_json uavsec_warnings)

@@ -1,4 +1,4 @@
-#include "sim/slot_scorer.hpp"
+#include "models/slot_scorer.hpp"
 
 #include <cmath>
 #include <random>
