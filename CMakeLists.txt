@@ -43,6 +43,7 @@ add_library(uavsec_core
   models/rotation.cpp
   models/rotor_dynamics.cpp
   models/scenario.cpp
+  models/see_bound.cpp
   models/slot_scorer.cpp
   models/validation.cpp
   planners/direct_path.cpp

@@ -4,8 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "models/propulsion.hpp"
 #include "models/rates.hpp"
+#include "models/see_bound.hpp"
 
 namespace uavsec {
 
@@ -50,23 +50,23 @@ void Evaluator::Score(const Plan& plan, const std::vector<double>* propulsion_en
     m.n = n;
     m.t_s = n * dt;  // nominal; the plan's t is validated to within 1e-6 s of it
     m.speed_mps = (row.q_m - prev.q_m).norm() / dt;
+    // The bound's terms come from the planners' objective function, so the
+    // two can never disagree.
+    const SlotBoundTerms bound = ScoreSlotByBound(scorer_, prev, row);
     if (propulsion_energy_j) {
       // Flown: the energy integrated along the real trajectory, its mean power.
       m.propulsion_energy_j = (*propulsion_energy_j)[n - 1];
-      m.propulsion_power_w = m.propulsion_energy_j / dt;
     } else {
-      m.propulsion_power_w = PropulsionPower_w(s.propulsion, m.speed_mps);
-      m.propulsion_energy_j = m.propulsion_power_w * dt;
+      m.propulsion_energy_j = bound.propulsion_energy_j;
     }
+    m.propulsion_power_w = m.propulsion_energy_j / dt;
     m.rotation = RotateArray(s.ma_rotation, prev.phi_rad, row.phi_rad);
-
-    const SlotState slot = scorer_.PrepareSlot(row.q_m, row.phi_rad, row.w);
-    m.transmit_energy_j = TransmitEnergy_j(s.jammer.power_w, slot.beam_norm_sq, dt);
-    m.rate_user_bps_per_hz = scorer_.UserRate_bps_per_hz(slot);
-    m.rate_eve_bound_bps_per_hz = scorer_.EveRateBound_bps_per_hz(slot);
-    m.secrecy_rate_bound_bps_per_hz = SecrecyRate_bps_per_hz(m.rate_user_bps_per_hz, m.rate_eve_bound_bps_per_hz);
+    m.transmit_energy_j = bound.transmit_energy_j;
+    m.rate_user_bps_per_hz = bound.rate_user_bps_per_hz;
+    m.rate_eve_bound_bps_per_hz = bound.rate_eve_bound_bps_per_hz;
+    m.secrecy_rate_bound_bps_per_hz = bound.secrecy_rate_bps_per_hz;
     if (options_.worst_case) {
-      const WorstCaseResult worst = search->Find(slot);
+      const WorstCaseResult worst = search->Find(scorer_.PrepareSlot(row.q_m, row.phi_rad, row.w));
       m.rate_eve_worst_bps_per_hz = worst.rate_bps_per_hz;
       m.worst_eve_position_m = worst.position_m;
       m.worst_case_evaluations = worst.evaluations;
