@@ -75,6 +75,36 @@ double SlotScorer::EveRateBound_bps_per_hz(const SlotState& slot) const {
   return Rate_bps_per_hz(Link(slot, q_e, d_bs, d_uav, a.bs_eve, a.jammer_eve, noise_eve_w_).sinr);
 }
 
+BoundLinkBudget SlotScorer::BoundBudget(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad) const {
+  const Eigen::Matrix3d R_WA = ArrayOrientation(phi_rad);
+  const Scenario& s = scenario_;
+  const PathLossParams& a = s.path_loss;
+  auto response = [&](const Eigen::Vector3d& p_WR) {
+    const Eigen::Vector3d u = (p_WR - q_J_m).normalized();
+    return ma_.Response(R_WA.col(0).dot(u), R_WA.col(1).dot(u));
+  };
+  auto bs_gain = [&](const Eigen::Vector3d& p_WR) {
+    const Eigen::Vector3d from_bs = p_WR - s.base_station.position_m;
+    return std::norm(bs_.Gain(from_bs.x() / from_bs.norm(), 0.0, w_B_.data()));
+  };
+  const Eigen::Vector3d& q_u = s.user.position_m;
+  const Eigen::Vector3d& q_e = s.eve.nominal_position_m;
+  const double eps = s.eve.radius_m;
+  BoundLinkBudget b;
+  b.g_user = response(q_u);
+  b.g_eve = response(q_e);
+  b.bs_signal_user_w = s.base_station.power_w *
+                       PathGain(beta0_, (q_u - s.base_station.position_m).norm(), a.bs_user) * bs_gain(q_u);
+  const double d_bs_e = BoundBsEveDistance_m(s.bs_height_m(), (q_e - s.base_station.position_m).head<2>().norm(), eps);
+  b.bs_signal_eve_w = s.base_station.power_w * PathGain(beta0_, d_bs_e, a.bs_eve) * bs_gain(q_e);
+  b.jam_user_w_per_gain = s.jammer.power_w * PathGain(beta0_, (q_u - q_J_m).norm(), a.jammer_user);
+  const double d_j_e = BoundJammerEveDistance_m(s.mission.altitude_m, (q_e - q_J_m).head<2>().norm(), eps);
+  b.jam_eve_w_per_gain = s.jammer.power_w * PathGain(beta0_, d_j_e, a.jammer_eve);
+  b.noise_user_w = noise_user_w_;
+  b.noise_eve_w = noise_eve_w_;
+  return b;
+}
+
 double SlotScorer::EveSignal_w(double x_m, double y_m) const {
   const Eigen::Vector3d& q_B = scenario_.base_station.position_m;
   const double dx = x_m - q_B.x(), dy = y_m - q_B.y(), dz = -q_B.z();

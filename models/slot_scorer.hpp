@@ -35,6 +35,22 @@ struct Jamming {
   std::complex<double> array_gain;         ///< g_Je^H w_J (no path gain)
 };
 
+/// The parts of the bound's two SINRs in one slot, for a planner block that
+/// varies one variable with the others fixed:
+///   gamma_u  = bs_signal_user_w / (jam_user_w_per_gain |g_user^H w|^2 + noise_user_w)
+///   gamma_e~ = bs_signal_eve_w / (jam_eve_w_per_gain |g_eve^H w|^2 + noise_eve_w)
+/// with the bound's worst-case distances in the eve terms.
+struct BoundLinkBudget {
+  Eigen::VectorXcd g_user;          ///< MA response toward the user (array frame)
+  Eigen::VectorXcd g_eve;           ///< MA response toward the nominal eve qe~
+  double bs_signal_user_w{0.0};     ///< P_B beta_Bu |g_Bu^H w_B|^2
+  double bs_signal_eve_w{0.0};      ///< P_B beta_Be(dBe~) |g_Be~^H w_B|^2
+  double jam_user_w_per_gain{0.0};  ///< P_J beta_Ju(|q_J - q_u|)
+  double jam_eve_w_per_gain{0.0};   ///< P_J beta_Je(dJe~)
+  double noise_user_w{0.0};
+  double noise_eve_w{0.0};
+};
+
 /// Immutable after construction; every method is const, allocates nothing
 /// (except PrepareSlot, which copies the beam) and is safe to call from many
 /// threads at once.
@@ -52,6 +68,10 @@ class SlotScorer {
   /// @param w_J beam of nx * ny entries (checked).
   SlotState PrepareSlot(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad,
                         const Eigen::VectorXcd& w_J) const;
+
+  /// The bound's link budget with the UAV at q_J_m and the panel at phi_rad
+  /// (no beam needed: the beam enters only through g^H w).
+  BoundLinkBudget BoundBudget(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad) const;
 
   /// r_u = log2(1 + gamma_u) (position known exactly).
   double UserRate_bps_per_hz(const SlotState& slot) const;

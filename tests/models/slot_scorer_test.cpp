@@ -73,6 +73,22 @@ TEST(SlotScorerTest, BoundEqualsPointRateWhenTheDiskIsAPoint) {
   }
 }
 
+TEST(SlotScorerTest, BoundBudgetReproducesBothRates) {
+  // The planners' closed-form pieces must give back the scorer's own rates.
+  const Scenario s = PaperScenario();
+  const SlotScorer scorer(s);
+  const Eigen::Vector3d q{40.0, 70.0, 50.0}, phi{0.4, 0.0, -0.7};
+  const Eigen::VectorXcd w = RandomBeam(16, 7, 0.8);
+  const BoundLinkBudget b = scorer.BoundBudget(q, phi);
+  const SlotState slot = scorer.PrepareSlot(q, phi, w);
+  const double g_u = std::norm(b.g_user.dot(w)), g_e = std::norm(b.g_eve.dot(w));  // dot() conjugates the left side
+  const double gamma_u = b.bs_signal_user_w / (b.jam_user_w_per_gain * g_u + b.noise_user_w);
+  const double gamma_e = b.bs_signal_eve_w / (b.jam_eve_w_per_gain * g_e + b.noise_eve_w);
+  EXPECT_NEAR(std::log2(1 + gamma_u), scorer.UserRate_bps_per_hz(slot), 1e-12);
+  EXPECT_NEAR(std::log2(1 + gamma_e), scorer.EveRateBound_bps_per_hz(slot), 1e-12);
+  EXPECT_GT(g_u, 1e-3);  // a random beam: both terms matter
+}
+
 TEST(SlotScorerTest, BeamOfWrongSizeIsRejected) {
   const SlotScorer scorer(PaperScenario());
   EXPECT_THROW(scorer.PrepareSlot({0, 0, 50}, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(4)),
