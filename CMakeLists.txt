@@ -22,6 +22,17 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode nvecserial)
+find_package(PkgConfig REQUIRED)
+# IPOPT 3.11 ships no CMake config. When MPI joins the link line it must come
+# before IPOPT: the sequential MUMPS inside IPOPT exports fake MPI symbols.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# CSDP has neither CMake config nor pkg-config; its header is only ever
+# included by planners/csdp_sdp.cpp (it declares untyped BLAS prototypes).
+find_path(CSDP_INCLUDE_DIR csdp/declarations.h REQUIRED)
+find_library(CSDP_LIBRARY sdp REQUIRED)
+# Random123 (counter-based RNG, header-only): the same draws on every
+# platform and thread count, unlike std::normal_distribution.
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
 # Warnings for every project target, not for the dependencies' headers.
 add_library(uavsec_warnings INTERFACE)
@@ -73,8 +84,10 @@ target_compile_definitions(uavsec_core PUBLIC UAVSEC_VERSION="${PROJECT_VERSION}
 target_compile_options(uavsec_core PRIVATE -fno-math-errno)
 target_link_libraries(uavsec_core
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json SUNDIALS::arkode SUNDIALS::nvecserial ${CMAKE_DL_LIBS}
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json SUNDIALS::arkode SUNDIALS::nvecserial
+          PkgConfig::IPOPT ${CSDP_LIBRARY} ${CMAKE_DL_LIBS}
           $<BUILD_INTERFACE:uavsec_warnings>)
+target_include_directories(uavsec_core SYSTEM PRIVATE ${RANDOM123_INCLUDE_DIR})
 
 add_executable(uavsec tools/uavsec_main.cpp tools/report_table.cpp)
 target_link_libraries(uavsec PRIVATE uavsec::core CLI11::CLI11 nlohmann_json::nlohmann_json uavsec_warnings)
