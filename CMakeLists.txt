@@ -57,6 +57,7 @@ add_library(uavsec_core
   models/see_bound.cpp
   models/slot_scorer.cpp
   models/validation.cpp
+  planners/angle_block.cpp
   planners/direct_path.cpp
   planners/direct_planner.cpp
   planners/planner.cpp

@@ -14,6 +14,7 @@ add_executable(uavsec_tests
   models/scenario_test.cpp
   models/slot_scorer_test.cpp
   models/validation_test.cpp
+  planners/angle_block_test.cpp
   planners/direct_path_test.cpp
   planners/registry_test.cpp
   sim/atomic_file_test.cpp
