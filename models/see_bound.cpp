@@ -1,5 +1,7 @@
 #include "models/see_bound.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -48,6 +50,34 @@ BoundScore ScorePlanByBound(const SlotScorer& scorer, const Plan& plan) {
   }
   score.Sum(s.dt_s());
   return score;
+}
+
+SeeCeiling ComputeSeeCeiling(const SlotScorer& scorer) {
+  const Scenario& s = scorer.scenario();
+  SeeCeiling c;
+  const SlotState quiet = scorer.PrepareSlot(s.mission.start_m, s.initial_angles_rad,
+                                             Eigen::VectorXcd::Zero(s.num_ma_elements()));
+  c.rate_user_max_bps_per_hz = scorer.UserRate_bps_per_hz(quiet);
+  // P_UAV is smooth with one minimum on [0, V_max] for physical parameters,
+  // but a grid first makes the search safe for any: golden section then
+  // refines the best grid cell to round-off.
+  const double v_max = s.mission.max_speed_mps;
+  auto power = [&](double v) { return PropulsionPower_w(s.propulsion, v); };
+  constexpr int kGrid = 2000;
+  int best = 0;
+  for (int i = 1; i <= kGrid; ++i) {
+    if (power(v_max * i / kGrid) < power(v_max * best / kGrid)) best = i;
+  }
+  double lo = v_max * std::max(best - 1, 0) / kGrid, hi = v_max * std::min(best + 1, kGrid) / kGrid;
+  const double r = (std::sqrt(5.0) - 1.0) / 2.0;
+  for (int it = 0; it < 200 && hi - lo > 1e-12; ++it) {
+    const double a = hi - r * (hi - lo), b = lo + r * (hi - lo);
+    if (power(a) < power(b)) hi = b; else lo = a;
+  }
+  c.min_power_speed_mps = 0.5 * (lo + hi);
+  c.min_power_w = power(c.min_power_speed_mps);
+  c.see_bit_per_hz_per_j = c.rate_user_max_bps_per_hz / c.min_power_w;
+  return c;
 }
 
 }  // namespace uavsec

@@ -47,4 +47,16 @@ SlotBoundTerms ScoreSlotByBound(const SlotScorer& scorer, const PlanRow& previou
 /// has N + 1 rows of the scenario's beam size.
 BoundScore ScorePlanByBound(const SlotScorer& scorer, const Plan& plan);
 
+/// A ceiling no valid plan can beat (issue 4's quality yardstick): every
+/// slot's secrecy rate is at most the user's rate with no jamming at all,
+/// r_u,max, and every slot costs at least min over 0 <= v <= V_max of
+/// P_UAV(v) dt, so SEE <= r_u,max / min_v P_UAV(v).
+struct SeeCeiling {
+  double see_bit_per_hz_per_j{0.0};
+  double rate_user_max_bps_per_hz{0.0};
+  double min_power_w{0.0};
+  double min_power_speed_mps{0.0};  ///< the v that attains it
+};
+SeeCeiling ComputeSeeCeiling(const SlotScorer& scorer);
+
 }  // namespace uavsec

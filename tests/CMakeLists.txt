@@ -12,6 +12,7 @@ add_executable(uavsec_tests
   models/rotation_test.cpp
   models/rotor_dynamics_test.cpp
   models/scenario_test.cpp
+  models/see_bound_test.cpp
   models/slot_scorer_test.cpp
   models/validation_test.cpp
   planners/angle_block_test.cpp

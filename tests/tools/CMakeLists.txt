@@ -5,3 +5,7 @@ foreach(case help direct_then_eval bad_flags bad_scenario bad_plan invalid_plan 
 endforeach()
 set_tests_properties(cli.plugin PROPERTIES ENVIRONMENT
   "UAVSEC_EXAMPLE_PLUGIN=$<TARGET_FILE:uavsec_example_plugin>;UAVSEC_NOT_A_PLUGIN=$<TARGET_FILE:uavsec_not_a_plugin>")
+
+# Plotting tool for `uavsec compare` output (needs /usr/bin/python3 with matplotlib).
+add_test(NAME plot_compare
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${PROJECT_SOURCE_DIR}/tools/plot_compare.py)

@@ -1,0 +1,266 @@
+#!/usr/bin/python3
+"""Plot the output folder of `uavsec compare` as the paper's three figures.
+
+Usage:
+    plot_compare.py DIR [--out OUTDIR]
+
+Reads DIR/compare.json and, for every planner listed there,
+DIR/<dir>/iterations.csv and DIR/<dir>/plan.csv.  Writes into OUTDIR
+(default DIR):
+    energy_per_iteration.png  total energy [J] vs AO iteration
+    see_per_iteration.png     SEE by the bound (solid) and worst case (dashed)
+                              vs AO iteration, with the SEE ceiling
+    trajectories.png          x-y trajectories with the nodes and eve disk
+
+Example:
+    uavsec compare --out results/cmp && tools/plot_compare.py results/cmp
+
+On a bad input (missing folder, file or column; invalid compare.json) it
+prints one line naming the file on stderr, exits with code 2 and writes
+no PNG.  The same input gives byte-identical PNGs.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless: never needs a display
+import matplotlib.pyplot as plt  # noqa: E402
+
+DPI = 150
+FIGSIZE = (6.4, 4.8)
+# No "Software" entry (it carries the matplotlib version) and no creation
+# time, so the PNG bytes depend only on the input.
+PNG_METADATA = {"Software": None}
+
+
+class InputError(Exception):
+    """A problem with the input; the message names the file (and column)."""
+
+
+def load_json(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = json.load(f)
+    except FileNotFoundError:
+        raise InputError(f"{path}: file not found") from None
+    except (OSError, ValueError) as e:
+        raise InputError(f"{path}: invalid JSON ({e})") from None
+    if not isinstance(doc, dict):
+        raise InputError(f"{path}: invalid compare.json (not an object)")
+    return doc
+
+
+def require(doc, key, path, kind=None):
+    """doc[key], or an InputError naming the file and key."""
+    if not isinstance(doc, dict) or key not in doc:
+        raise InputError(f"{path}: missing key '{key}'")
+    value = doc[key]
+    if kind is not None and not isinstance(value, kind):
+        raise InputError(f"{path}: key '{key}' has the wrong type")
+    return value
+
+
+def point(nodes, key, path):
+    """An [x, y, ...] node position as (x, y)."""
+    p = require(nodes, key, path, list)
+    try:
+        return float(p[0]), float(p[1])
+    except (IndexError, TypeError, ValueError):
+        raise InputError(f"{path}: key '{key}' is not a position") from None
+
+
+def read_columns(path, names, optional=()):
+    """The named columns of a CSV file as lists of floats.
+
+    Empty cells (e.g. no worst-case SEE) become NaN.  Optional columns that
+    are absent are returned as all-NaN.
+    """
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            rows = list(csv.reader(f))
+    except FileNotFoundError:
+        raise InputError(f"{path}: file not found") from None
+    except OSError as e:
+        raise InputError(f"{path}: cannot read ({e.strerror})") from None
+    if not rows:
+        raise InputError(f"{path}: empty file (no header)")
+    header = [h.strip() for h in rows[0]]
+    data = [r for r in rows[1:] if r]
+    if not data:
+        raise InputError(f"{path}: no data rows")
+    out = {}
+    for name in list(names) + list(optional):
+        if name not in header:
+            if name in optional:
+                out[name] = [math.nan] * len(data)
+                continue
+            raise InputError(f"{path}: missing column '{name}'")
+        i = header.index(name)
+        col = []
+        for line, r in enumerate(data, start=2):
+            cell = r[i].strip() if i < len(r) else ""
+            try:
+                col.append(float(cell) if cell else math.nan)
+            except ValueError:
+                raise InputError(f"{path}: line {line}: column '{name}' "
+                                 f"is not a number: {cell!r}") from None
+        out[name] = col
+    return out
+
+
+def load(dir_):
+    """Everything the figures need, read and checked up front."""
+    if not os.path.isdir(dir_):
+        raise InputError(f"{dir_}: no such folder")
+    cpath = os.path.join(dir_, "compare.json")
+    doc = load_json(cpath)
+    planners = require(doc, "planners", cpath, list)
+    if not planners:
+        raise InputError(f"{cpath}: 'planners' is empty")
+    nodes = require(doc, "nodes", cpath, dict)
+    try:
+        ceiling = float(require(doc, "ceiling_bit_per_hz_per_j", cpath))
+        radius = float(require(nodes, "eve_radius_m", cpath))
+    except (TypeError, ValueError):
+        raise InputError(f"{cpath}: ceiling or eve_radius_m is not a number") from None
+    info = {
+        "ceiling": ceiling,
+        "eve_radius": radius,
+        "nodes": {k: point(nodes, k, cpath) for k in
+                  ("base_station_m", "user_m", "eve_nominal_m", "start_m", "end_m")},
+        "planners": [],
+    }
+    for p in planners:
+        name = str(require(p, "name", cpath))
+        pdir = os.path.join(dir_, str(require(p, "dir", cpath)))
+        if not os.path.isdir(pdir):
+            raise InputError(f"{pdir}: planner folder not found")
+        it = read_columns(os.path.join(pdir, "iterations.csv"),
+                          ["iteration", "see_bound_bit_per_hz_per_j", "total_energy_j"],
+                          optional=["see_worst_bit_per_hz_per_j"])
+        plan = read_columns(os.path.join(pdir, "plan.csv"), ["x", "y"])
+        info["planners"].append({"name": name, "it": it, "plan": plan})
+    return info
+
+
+def new_axes():
+    fig, ax = plt.subplots(figsize=FIGSIZE)
+    ax.grid(True, alpha=0.3)
+    return fig, ax
+
+
+def colour(i):
+    return f"C{i % 10}"
+
+
+def fig_energy(info):
+    fig, ax = new_axes()
+    for i, p in enumerate(info["planners"]):
+        ax.plot(p["it"]["iteration"], p["it"]["total_energy_j"], marker="o",
+                color=colour(i), label=p["name"])
+    ax.set_xlabel("AO iteration")
+    ax.set_ylabel("total energy [J]")
+    ax.set_title("Total energy per iteration (bound's slot model)")
+    ax.xaxis.get_major_locator().set_params(integer=True)
+    ax.legend()
+    return fig
+
+
+def fig_see(info):
+    fig, ax = new_axes()
+    for i, p in enumerate(info["planners"]):
+        it = p["it"]
+        ax.plot(it["iteration"], it["see_bound_bit_per_hz_per_j"], marker="o",
+                color=colour(i), label=f"{p['name']} (bound)")
+        worst = it["see_worst_bit_per_hz_per_j"]
+        # The worst case is not always evaluated; skip it when absent.
+        if any(not math.isnan(v) for v in worst):
+            ax.plot(it["iteration"], worst, linestyle="--", marker="s",
+                    color=colour(i), label=f"{p['name']} (worst case)")
+    ax.axhline(info["ceiling"], linestyle=":", color="black",
+               label="ceiling r_u,max / min P_UAV")
+    ax.set_xlabel("AO iteration")
+    ax.set_ylabel("SEE [bit/Hz/J]")
+    ax.set_title("Secrecy energy efficiency per iteration")
+    ax.xaxis.get_major_locator().set_params(integer=True)
+    ax.legend()
+    return fig
+
+
+def fig_trajectories(info):
+    fig, ax = new_axes()
+    for i, p in enumerate(info["planners"]):
+        ax.plot(p["plan"]["x"], p["plan"]["y"], marker=".", color=colour(i),
+                label=p["name"])
+    n = info["nodes"]
+    eve = n["eve_nominal_m"]
+    ax.add_patch(plt.Circle(eve, info["eve_radius"], fill=False, linestyle="--",
+                            color="red", label="eve uncertainty disk"))
+    for key, marker, col, label in [
+            ("base_station_m", "^", "black", "base station"),
+            ("user_m", "o", "green", "user"),
+            ("eve_nominal_m", "x", "red", "eve (nominal)"),
+            ("start_m", ">", "blue", "start"),
+            ("end_m", "s", "purple", "end")]:
+        ax.plot(*n[key], marker=marker, color=col, linestyle="none",
+                markersize=9, label=label)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title("UAV trajectories")
+    ax.legend(fontsize="small", loc="best")
+    return fig
+
+
+FIGURES = [("energy_per_iteration.png", fig_energy),
+           ("see_per_iteration.png", fig_see),
+           ("trajectories.png", fig_trajectories)]
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Plot the output folder of `uavsec compare` as PNG figures\n"
+                    "(energy_per_iteration.png, see_per_iteration.png, trajectories.png).",
+        epilog="example:\n  uavsec compare --out results/cmp\n"
+               "  tools/plot_compare.py results/cmp --out figures/")
+    ap.add_argument("dir", metavar="DIR", help="output folder of `uavsec compare`")
+    ap.add_argument("--out", metavar="OUTDIR", help="where to write the PNGs (default: DIR)")
+    args = ap.parse_args(argv)
+    out = args.out or args.dir
+    prog = os.path.basename(sys.argv[0])
+
+    temps = []
+    try:
+        info = load(args.dir)
+        os.makedirs(out, exist_ok=True)
+        # Write every figure under a temporary name first and rename only
+        # once all succeeded, so a failure never leaves a partial set.
+        for name, make in FIGURES:
+            fig = make(info)
+            tmp = os.path.join(out, f".{name}.tmp")
+            temps.append((tmp, os.path.join(out, name)))
+            fig.savefig(tmp, format="png", dpi=DPI, metadata=PNG_METADATA)
+            plt.close(fig)
+        for tmp, final in temps:
+            os.replace(tmp, final)
+    except (InputError, OSError) as e:
+        msg = str(e) if isinstance(e, InputError) else f"{e.filename}: {e.strerror}"
+        print(f"{prog}: error: {msg}", file=sys.stderr)
+        return 2
+    finally:
+        # Whatever went wrong, leave no temporary PNG behind.
+        for tmp, _ in temps:
+            if os.path.exists(tmp):
+                os.remove(tmp)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
