@@ -60,8 +60,10 @@ add_library(uavsec_core
   planners/angle_block.cpp
   planners/direct_path.cpp
   planners/direct_planner.cpp
+  planners/ipopt_nlp.cpp
   planners/planner.cpp
   planners/registry.cpp
+  planners/trajectory_block.cpp
   sim/atomic_file.cpp
   sim/engine.cpp
   sim/evaluator.cpp
@@ -91,6 +93,8 @@ target_link_libraries(uavsec_core
 target_include_directories(uavsec_core SYSTEM PRIVATE ${RANDOM123_INCLUDE_DIR})
 
 add_executable(uavsec tools/uavsec_main.cpp tools/report_table.cpp)
+# compare draws its figures with the plotting tool of the source tree.
+target_compile_definitions(uavsec PRIVATE UAVSEC_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_compare.py")
 target_link_libraries(uavsec PRIVATE uavsec::core CLI11::CLI11 nlohmann_json::nlohmann_json uavsec_warnings)
 
 install(TARGETS uavsec_core EXPORT uavsecTargets ARCHIVE DESTINATION lib)

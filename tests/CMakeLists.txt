@@ -17,7 +17,9 @@ add_executable(uavsec_tests
   models/validation_test.cpp
   planners/angle_block_test.cpp
   planners/direct_path_test.cpp
+  planners/ipopt_nlp_test.cpp
   planners/registry_test.cpp
+  planners/trajectory_block_test.cpp
   sim/atomic_file_test.cpp
   sim/engine_test.cpp
   sim/evaluator_test.cpp
