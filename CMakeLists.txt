@@ -58,6 +58,8 @@ add_library(uavsec_core
   models/slot_scorer.cpp
   models/validation.cpp
   planners/angle_block.cpp
+  planners/beam_block.cpp
+  planners/csdp_sdp.cpp
   planners/direct_path.cpp
   planners/direct_planner.cpp
   planners/ipopt_nlp.cpp

@@ -12,12 +12,75 @@
 /// resulting concave problem is solved through an SDP solver (CSDP, see
 /// planners/csdp_sdp.hpp). A rank-one W gives w exactly (principal
 /// eigenvector); otherwise Gaussian randomization recovers one.
+///
+/// Slot n's problem, normalized by the noise powers (B = BoundBudget(q[n],
+/// phi[n]); snr_i = S_i / s_i, a_i = c_i / s_i in 1/(unit array gain);
+/// x_i = |g_i^H w|^2 = tr(G_i W), G_i = g_i g_i^H; t = |w|^2 = tr W):
+///
+///     r_u - r_e = f1(x_u) - f2(x_u) - f3(x_e) + f4(x_e)              [bit/s/Hz]
+///     f1 = log2(1 + snr_u + a_u x_u),  f2 = log2(1 + a_u x_u),
+///     f3 = log2(1 + snr_e + a_e x_e),  f4 = log2(1 + a_e x_e),
+///
+///     maximize  dt (f1 - f2 - f3 + f4 - mu t),  mu = lambda P_J  [bit/s/Hz per unit |w|^2]
+///     over      W >= 0 (Hermitian), tr W <= 1.
+///
+/// -f2 and -f3 are convex in W: SCA replaces them by their tangents at the
+/// current beam (global lower bounds, exact at the beam). The concave f1 and
+/// f4 are replaced inside the SDP by the minorant that follows from
+/// ln t >= 1 - 1/t with t = u / u0 (u the log's argument, u0 its value at
+/// the current beam):
+///
+///     log2 u >= log2 u0 + (1 - u0 / u) / ln 2,   equality and equal slope at u = u0,
+///
+/// which is concave in u and SDP-representable: maximize -v / ln 2 with the
+/// 2x2 LMI [[v, 1], [1, u / u0]] >= 0 (v >= u0 / u), u / u0 affine in W.
+/// The surrogate is then a concave lower bound of r_u - r_e - mu t that is
+/// tight with matching gradient at the current beam, so each SCA step is one
+/// SDP solve and never lowers the objective (minorize-maximize). u / u0 is
+/// ~1 near the current beam, which keeps the SDP well scaled although the
+/// jamming-to-noise ratios a x reach 1e5.
+///
+/// Why not tangent cuts (hypograph variables in an LP block, Kelley cutting
+/// planes, the first version of this file): exact for f1, f4 but it needed
+/// ~12 CSDP solves per SCA step and a cut pool of hundreds of constraints;
+/// on the paper scenario it took 258 s for SEE 0.04459 where this takes
+/// ~0.7 s from zero beams (1438 solves of ~0.5 ms, all rank one) and ~25 ms
+/// from converged beams, for SEE 0.0445938.
+///
+/// Span reduction (reduce_to_span): let P project onto S = span{g_u, g_e}.
+/// For any feasible W, W' = P W P is feasible and no worse: it is PSD,
+/// tr(G_i W') = g_i^H P W P g_i = g_i^H W g_i (P g_i = g_i), so x_u, x_e are
+/// unchanged, and tr W' = tr(P W) = tr W - tr((I - P) W) <= tr W (the last
+/// trace is of a PSD matrix), which with mu >= 0 does not lower the
+/// objective. So the optimum is attained with W = Q Y Q^H, Q an orthonormal
+/// basis of S (dim r <= 2), Y >= 0 r x r with tr Y <= 1, and w = Q y. The
+/// SDP then has a 2r x 2r real block instead of 2K x 2K (K = 16 elements).
+///
+/// Complex Hermitian Y enters CSDP as its real embedding
+/// [[Re Y, -Im Y], [Im Y, Re Y]] (PSD iff Y is; tr(M Y) = tr(M^ Y^) / 2 for
+/// Hermitian M). The solver's block need not have that structure exactly;
+/// it is symmetrized back (Y = (X11 + X22)/2 + i (X21 - X12)/2), which keeps
+/// every tr(M^ X) of the problem.
+///
+/// Acceptance: SCA steps are measured with the exact r_u - r_e - mu t; at the
+/// end of a slot the beam with the best true parametric objective
+/// dt (max(0, r_u - r_e) - mu t) among {SCA result, the slot's starting beam,
+/// w = 0} is kept; a tie goes to the SCA result (so progress of r_u - r_e
+/// while it is still below zero is not lost), w = 0 wins only when strictly
+/// better. So, by Dinkelbach's
+/// argument, the mission SEE by the bound never falls; OptimizeBeams checks
+/// it at the end anyway (and returns the input if rounding made it fall).
 
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "models/plan.hpp"
 #include "models/slot_scorer.hpp"
+#include "models/validation.hpp"
+#include "planners/csdp_sdp.hpp"
 
 namespace uavsec {
 
@@ -29,9 +92,13 @@ struct BeamBlockOptions {
   int randomization_draws{32};        ///< Gaussian draws when W is not rank one
   std::uint64_t seed{1};              ///< of the Gaussian draws (deterministic per slot)
   double rank_one_tolerance{1e-6};    ///< W counts as rank one when lambda_2 <= this * lambda_1
+  bool reduce_to_span{true};          ///< solve in span{g_user, g_eve} (exact, see above) or in all K dimensions
+  SdpOptions sdp{};                   ///< CSDP's tolerances
 
   /// @throws std::invalid_argument naming every bad field.
   void Validate() const;
+  /// Records every broken rule in `c`.
+  void Check(const FieldChecker& c) const;
 };
 
 struct BeamBlockReport {
@@ -41,10 +108,60 @@ struct BeamBlockReport {
   int rank_one_exact{0};      ///< slot solutions whose W was rank one
   int randomized{0};          ///< slot solutions recovered by Gaussian randomization
   int dinkelbach_iterations{0};
+  int sca_iterations{0};      ///< accepted SCA steps, all slots
+  double see_initial_bit_per_hz_per_j{0.0};  ///< input plan's SEE by the bound
+  double see_final_bit_per_hz_per_j{0.0};    ///< returned plan's SEE by the bound
+  std::vector<double> see_history;           ///< SEE after each Dinkelbach iteration (index 0: input)
+};
+
+/// Outcome of one slot's step.
+struct SlotBeamResult {
+  Eigen::VectorXcd w;        ///< the slot's beam to use (|w| <= 1)
+  double objective{0.0};     ///< dt (max(0, r_u - r_e) - mu |w|^2) at w [bit/Hz]
+  bool ok{true};             ///< false if an SDP solve failed (w is then the starting beam)
+  int csdp_code{0};          ///< the failing solve's code when !ok
+  SdpStatus sdp_status{SdpStatus::kOptimal};
+  int sdp_solves{0};
+  int sca_iterations{0};     ///< accepted SCA steps
+  int rank_one_exact{0};
+  int randomized{0};
+};
+
+/// One slot's beam problem (see the file comment). Immutable after
+/// construction apart from Improve's inputs: safe to use one object per slot
+/// from different threads.
+class SlotBeamOptimizer {
+ public:
+  /// @param slot plan row n (1..N): with options.seed the key of the draws.
+  /// @throws std::invalid_argument for invalid options, dt_s <= 0, or a
+  ///   budget with g_user, g_eve of different sizes or non-positive noise.
+  SlotBeamOptimizer(const BoundLinkBudget& budget, double dt_s, int slot, const BeamBlockOptions& options);
+
+  /// Improves `w_start` for the price mu = lambda P_J [bit/s/Hz per unit
+  /// |w|^2] (>= 0); `round` (e.g. the Dinkelbach iteration) only enters the
+  /// random draws' counter. Never returns a beam with a lower objective().
+  SlotBeamResult Improve(const Eigen::VectorXcd& w_start, double power_price, int round) const;
+
+  /// dt (max(0, r_u - r_e) - mu |w|^2) [bit/Hz], the true parametric objective.
+  double Objective(const Eigen::VectorXcd& w, double power_price) const;
+  /// dt (r_u - r_e - mu |w|^2) [bit/Hz], the smooth objective SCA ascends.
+  double SmoothObjective(const Eigen::VectorXcd& w, double power_price) const;
+  /// Dimension of the SDP's complex variable (r <= 2 with the span reduction, else K).
+  int sdp_dimension() const { return static_cast<int>(basis_.cols()); }
+
+ private:
+  BeamBlockOptions options_;
+  double dt_s_;
+  int slot_;
+  double snr_u_, snr_e_, a_u_, a_e_;  // normalized budget
+  Eigen::MatrixXcd basis_;            // K x r, orthonormal columns
+  Eigen::VectorXcd g_u_, g_e_;        // K
+  Eigen::VectorXcd h_u_, h_e_;        // r: basis^H g
 };
 
 /// Returns `plan` with new beams in rows 1..N (positions and angles are not
-/// touched). The result's SEE by the bound is never below the input's: a
+/// touched). Slots are solved one after another; the random draws depend
+/// only on (seed, slot, iteration), so the result does not depend on order. The result's SEE by the bound is never below the input's: a
 /// slot's new beam is kept only if it does not lower the objective.
 Plan OptimizeBeams(const SlotScorer& scorer, const Plan& plan, const BeamBlockOptions& options,
                    BeamBlockReport* report = nullptr);

@@ -16,6 +16,8 @@ add_executable(uavsec_tests
   models/slot_scorer_test.cpp
   models/validation_test.cpp
   planners/angle_block_test.cpp
+  planners/beam_block_test.cpp
+  planners/csdp_sdp_test.cpp
   planners/direct_path_test.cpp
   planners/ipopt_nlp_test.cpp
   planners/registry_test.cpp
