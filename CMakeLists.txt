@@ -58,7 +58,9 @@ add_library(uavsec_core
   models/slot_scorer.cpp
   models/validation.cpp
   planners/angle_block.cpp
+  planners/ao_planner.cpp
   planners/beam_block.cpp
+  planners/beam_transport.cpp
   planners/csdp_sdp.cpp
   planners/direct_path.cpp
   planners/direct_planner.cpp
@@ -67,10 +69,12 @@ add_library(uavsec_core
   planners/registry.cpp
   planners/trajectory_block.cpp
   sim/atomic_file.cpp
+  sim/compare.cpp
   sim/engine.cpp
   sim/evaluator.cpp
   sim/ode_integrator.cpp
   sim/plan_csv.cpp
+  sim/planner_factory.cpp
   sim/plugin_loader.cpp
   sim/report_json.cpp
   sim/run_output.cpp

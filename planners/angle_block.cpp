@@ -8,6 +8,7 @@
 #include "models/rotation.hpp"
 #include "models/see_bound.hpp"
 #include "models/validation.hpp"
+#include "planners/beam_transport.hpp"
 
 namespace uavsec {
 namespace {
@@ -18,7 +19,8 @@ constexpr double kHalfPi = std::numbers::pi / 2.0;
 // O(1) slots: slot n (rates, rotation n-1 -> n) and slot n+1 (rotation n -> n+1).
 class AngleObjective {
  public:
-  AngleObjective(const SlotScorer& scorer, const Plan& plan) : scorer_(scorer), plan_(plan) {
+  AngleObjective(const SlotScorer& scorer, const Plan& plan, bool transport)
+      : scorer_(scorer), plan_(plan), transport_(transport) {
     score_ = ScorePlanByBound(scorer, plan_);
     dt_ = scorer.scenario().dt_s();
   }
@@ -29,8 +31,9 @@ class AngleObjective {
 
   /// SEE with phi[n] (axis 0 = x, 2 = z) set to `value`, everything else as now.
   double SeeWith(int n, int axis, double value) {
-    const double old = plan_.rows[n].phi_rad[axis];
+    const PlanRow old_row = plan_.rows[n];
     plan_.rows[n].phi_rad[axis] = value;
+    if (transport_) plan_.rows[n].w = TransportBeam(scorer_, old_row, old_row.q_m, plan_.rows[n].phi_rad);
     double secrecy = score_.secrecy_bit_per_hz, energy = score_.total_energy_j;
     for (int m = n; m <= std::min(n + 1, plan_.num_slots()); ++m) {
       const SlotBoundTerms& before = score_.slots[m - 1];
@@ -39,13 +42,17 @@ class AngleObjective {
       secrecy += (after.secrecy_rate_bps_per_hz - before.secrecy_rate_bps_per_hz) * dt_;
       energy += after.energy_j() - before.energy_j();
     }
-    plan_.rows[n].phi_rad[axis] = old;
+    plan_.rows[n] = old_row;
     return secrecy / energy;
   }
 
-  /// Replaces every angle and rescores from scratch (no drift of the sums).
+  /// Replaces every angle (and beam, carried along) and rescores from
+  /// scratch (no drift of the sums).
   void SetAngles(const Plan& with_angles) {
-    for (int n = 1; n <= plan_.num_slots(); ++n) plan_.rows[n].phi_rad = with_angles.rows[n].phi_rad;
+    for (int n = 1; n <= plan_.num_slots(); ++n) {
+      plan_.rows[n].phi_rad = with_angles.rows[n].phi_rad;
+      plan_.rows[n].w = with_angles.rows[n].w;
+    }
     score_ = ScorePlanByBound(scorer_, plan_);
     evaluations_ += plan_.num_slots();
   }
@@ -53,6 +60,7 @@ class AngleObjective {
  private:
   const SlotScorer& scorer_;
   Plan plan_;
+  bool transport_;
   BoundScore score_;
   double dt_{1.0};
   int evaluations_{0};
@@ -160,7 +168,7 @@ Plan OptimizeAngles(const SlotScorer& scorer, const Plan& plan, const AngleBlock
   options.Validate();
   const Scenario& s = scorer.scenario();
   const int n_slots = plan.num_slots();
-  AngleObjective f(scorer, plan);
+  AngleObjective f(scorer, plan, options.transport_beams);
   AngleBlockReport r;
   r.status = "iteration cap";
   const double h = options.difference_step_rad;
@@ -206,6 +214,7 @@ Plan OptimizeAngles(const SlotScorer& scorer, const Plan& plan, const AngleBlock
         trial.rows[n].phi_rad.z() += alpha * grad[n][1];
       }
       ProjectPlanAngles(s, trial);
+      if (options.transport_beams) TransportBeams(scorer, f.plan(), trial);
       // Armijo on the projected step (eq. 22 with the projection's actual
       // move in place of alpha * grad, the standard form for projected ascent).
       double decrease = 0.0;

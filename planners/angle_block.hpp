@@ -29,6 +29,9 @@ struct AngleBlockOptions {
   int max_backtracks{20};
   double armijo_kappa{1e-4};           ///< kappa of eq. 22, in [0, 1]
   double difference_step_rad{1e-6};    ///< central-difference step of eq. 20
+  /// Score each trial with the beams carried along (planners/beam_transport.hpp)
+  /// instead of the raw vectors held fixed; the AO planners turn it on.
+  bool transport_beams{false};
 
   void Check(const FieldChecker& c) const;
   /// @throws std::invalid_argument naming every bad field.
@@ -41,8 +44,8 @@ struct AngleBlockReport {
   std::string status;  ///< "converged", "iteration cap", "no ascent step"
 };
 
-/// Returns `plan` with new angles in rows 1..N; positions and beams are not
-/// touched. The SEE by the bound never drops (Armijo accepts only ascent).
+/// Returns `plan` with new angles in rows 1..N (and, with transport_beams,
+/// the beams carried to them); positions are not touched. The SEE by the bound never drops (Armijo accepts only ascent).
 Plan OptimizeAngles(const SlotScorer& scorer, const Plan& plan, const AngleBlockOptions& options,
                     AngleBlockReport* report = nullptr);
 

@@ -23,7 +23,7 @@ struct DirectPlannerOptions {
 
 class DirectPlanner final : public Planner {
  public:
-  explicit DirectPlanner(DirectPlannerOptions options = {}) : Planner("direct"), options_(options) {}
+  explicit DirectPlanner(DirectPlannerOptions options = {}) : Planner("straight"), options_(options) {}
 
   static std::unique_ptr<Planner> Make(const PlannerOptions& options);
 

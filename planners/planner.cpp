@@ -17,6 +17,11 @@ class Timer {
 
 }  // namespace
 
+const std::vector<PlannerIteration>& Planner::iterations() const {
+  static const std::vector<PlannerIteration> kNone;
+  return kNone;
+}
+
 void Planner::Start(const Scenario& scenario) {
   Timer timer(planning_time_s_);
   num_elements_ = scenario.num_ma_elements();

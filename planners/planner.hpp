@@ -8,9 +8,11 @@
 #include <chrono>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
+#include "models/plan.hpp"
 #include "models/scenario.hpp"
 
 namespace uavsec {
@@ -43,6 +45,29 @@ class PlannerError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// One iteration of an iterative planner (iteration 0 is its initial plan):
+/// what the compare tool's per-iteration figures plot. SEE and energies are
+/// by the bound (the planners' objective); the caller may score `plan` by
+/// the worst case.
+struct PlannerIteration {
+  int iteration{0};
+  double see_bound_bit_per_hz_per_j{0.0};
+  double secrecy_bound_bit_per_hz{0.0};
+  double propulsion_energy_j{0.0};
+  double ma_energy_j{0.0};
+  double transmit_energy_j{0.0};
+  double total_energy_j{0.0};
+  double trajectory_time_s{0.0};  ///< wall time of each block in this iteration
+  double angle_time_s{0.0};
+  double beam_time_s{0.0};
+  /// Per block: "accepted", "no gain", "skipped", or "failed: <solver status>"
+  /// (a failed block keeps the last accepted iterate).
+  std::string trajectory_status;
+  std::string angle_status;
+  std::string beam_status;
+  Plan plan;  ///< the accepted iterate after this iteration
+};
+
 class Planner {
  public:
   virtual ~Planner() = default;
@@ -59,6 +84,9 @@ class Planner {
   /// adds the slot; rejects a beam of the wrong size or non-finite values.
   /// Feasibility against the scenario is the engine's check.
   SlotCommand Command(const Observation& observation);
+
+  /// The iterations of an iterative planner's last Start(); empty for others.
+  virtual const std::vector<PlannerIteration>& iterations() const;
 
   /// Wall time spent in Start and Command so far.
   double planning_time_s() const { return planning_time_s_; }

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "planners/ao_planner.hpp"
 #include "planners/direct_planner.hpp"
 
 namespace uavsec {
@@ -10,7 +11,16 @@ namespace {
 
 // One line per built-in planner, sorted by name (a test checks the order).
 constexpr PlannerEntry kPlanners[] = {
-    {"direct", "straight line q_I -> q_F at constant speed; options: beam=zero|eve", &DirectPlanner::Make},
+    {"direct", "baseline: the straight line, angles and beam optimized (AO without the trajectory block)",
+     &AoPlanner::MakeDirect},
+    {"eve-oriented", "baseline: boresight at the nominal eve in every slot; trajectory and beam optimized",
+     &AoPlanner::MakeEveOriented},
+    {"fixed-antenna", "baseline: no rotation (initial orientation); trajectory and beam optimized",
+     &AoPlanner::MakeFixedAntenna},
+    {"proposed", "the paper's alternating optimization of trajectory, angles and beam (Algorithm 1)",
+     &AoPlanner::MakeProposed},
+    {"straight", "straight line q_I -> q_F at constant speed, no optimization; options: beam=zero|eve",
+     &DirectPlanner::Make},
 };
 
 }  // namespace

@@ -84,6 +84,7 @@
 #include "models/rates.hpp"
 #include "models/see_bound.hpp"
 #include "models/validation.hpp"
+#include "planners/beam_transport.hpp"
 #include "planners/ipopt_nlp.hpp"
 
 namespace uavsec {
@@ -637,7 +638,8 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
     double gain = 0.0;
     for (int b = 0; b <= kBacktracks; ++b) {
       const double t = std::ldexp(1.0, -b);
-      const Plan trial = b == 0 ? full : Blend(current, full, t);
+      Plan trial = b == 0 ? full : Blend(current, full, t);
+      if (options.transport_beams) TransportBeams(scorer, current, trial);
       const BoundScore trial_score = ScorePlanByBound(scorer, trial);
       gain = trial_score.see_bit_per_hz_per_j - score.see_bit_per_hz_per_j;
       if (gain > 0.0) {

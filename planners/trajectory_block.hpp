@@ -67,6 +67,9 @@ struct TrajectoryBlockOptions {
   int ipopt_max_iterations{200};  ///< per solve, >= 1
   double ipopt_tolerance{1e-9};   ///< IPOPT tol, > 0
   PropulsionSurrogate propulsion{PropulsionSurrogate::kExact};
+  /// Score each trial with the beams carried along (planners/beam_transport.hpp)
+  /// instead of the raw vectors held fixed; the AO planners turn it on.
+  bool transport_beams{false};
 
   /// @throws std::invalid_argument naming every bad field.
   void Validate() const;
@@ -79,7 +82,8 @@ struct TrajectoryBlockReport {
   int sca_iterations{0};
 };
 
-/// Returns `plan` with new waypoints q[1..N-1] (q[0] = q_I, q[N] = q_F, every
+/// Returns `plan` with new waypoints q[1..N-1] (and, with transport_beams,
+/// the beams carried to them) (q[0] = q_I, q[N] = q_F, every
 /// z, the angles and the beams untouched; every step within V_max dt, or
 /// within the input's own step where that was longer by round-off). The
 /// result's SEE by the bound is never below the input's. An IPOPT failure

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "models/propulsion.hpp"
@@ -144,6 +145,15 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
     std::vector<double> energies;
     for (const FlownSlot& f : result.slots) energies.push_back(f.propulsion_energy_j);
     result.flown_eval = evaluator_.EvaluateFlown(result.flown, energies);
+  }
+  result.iterations = planner.iterations();
+  for (const PlannerIteration& it : result.iterations) {
+    // The planner's iterates are valid by construction; an invalid one is
+    // reported as NaN rather than scored.
+    const Evaluation ev = evaluator_.Evaluate(it.plan);
+    result.iteration_see_worst_bit_per_hz_per_j.push_back(
+        ev.valid && options_.evaluator.worst_case ? ev.totals.see_worst_bit_per_hz_per_j
+                                                  : std::numeric_limits<double>::quiet_NaN());
   }
   if (ode_started) {
     const OdeIntegrator::Stats st = ode.stats();

@@ -58,6 +58,11 @@ struct RunResult {
   bool reached_end{false};   ///< flown end within kEndToleranceM of q_F
   double wall_time_s{0.0};
   double planning_time_s{0.0};
+  /// An iterative planner's iterations (Planner::iterations()), each
+  /// iterate's SEE by the worst case filled in by the engine's evaluator
+  /// (NaN with the bound only); empty for other planners.
+  std::vector<PlannerIteration> iterations;
+  std::vector<double> iteration_see_worst_bit_per_hz_per_j;
   long integrator_steps{0};
   long integrator_rhs_evals{0};
 };

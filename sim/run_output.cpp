@@ -54,6 +54,30 @@ std::string SlotsCsv(const RunResult& r, double dt) {
   return out;
 }
 
+// One row per AO iteration: what the compare figures plot (docs/outputs.md).
+std::string IterationsCsv(const RunResult& r) {
+  std::string out =
+      "iteration,see_bound_bit_per_hz_per_j,see_worst_bit_per_hz_per_j,secrecy_bound_bit_per_hz,"
+      "propulsion_energy_j,ma_energy_j,transmit_energy_j,total_energy_j,trajectory_time_s,angle_time_s,"
+      "beam_time_s,trajectory_status,angle_status,beam_status\n";
+  auto text = [](const std::string& s) {
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  for (std::size_t i = 0; i < r.iterations.size(); ++i) {
+    const PlannerIteration& it = r.iterations[i];
+    out += std::to_string(it.iteration);
+    for (double v : {it.see_bound_bit_per_hz_per_j, r.iteration_see_worst_bit_per_hz_per_j[i],
+                     it.secrecy_bound_bit_per_hz, it.propulsion_energy_j, it.ma_energy_j, it.transmit_energy_j,
+                     it.total_energy_j, it.trajectory_time_s, it.angle_time_s, it.beam_time_s}) {
+      Cell(out, v);
+    }
+    out += "," + text(it.trajectory_status) + "," + text(it.angle_status) + "," + text(it.beam_status) + "\n";
+  }
+  return out;
+}
+
 nlohmann::json Totals(const Evaluation& ev) { return EvaluationToJson(ev)["totals"]; }
 
 }  // namespace
@@ -67,6 +91,7 @@ void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario&
   WriteFileAtomically((base / "plan.csv").string(), FormatPlanCsv(r.commanded));
   WriteFileAtomically((base / "flown.csv").string(), FormatPlanCsv(r.flown));
   WriteFileAtomically((base / "slots.csv").string(), SlotsCsv(r, scenario.dt_s()));
+  if (!r.iterations.empty()) WriteFileAtomically((base / "iterations.csv").string(), IterationsCsv(r));
 
   nlohmann::json j;
   j["uavsec_version"] = UAVSEC_VERSION;
@@ -88,6 +113,10 @@ void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario&
                      {"steps", r.integrator_steps},
                      {"rhs_evals", r.integrator_rhs_evals}};
   j["max_deviation_m"] = r.max_deviation_m;
+  if (!r.iterations.empty()) {
+    const PlannerIteration& last = r.iterations.back();
+    j["iterations"] = {{"count", last.iteration}, {"file", "iterations.csv"}};
+  }
   j["max_thrust_n"] = r.max_thrust_n;
   if (r.ok) {
     j["planned"] = Totals(r.planned);

@@ -16,6 +16,7 @@ add_executable(uavsec_tests
   models/slot_scorer_test.cpp
   models/validation_test.cpp
   planners/angle_block_test.cpp
+  planners/ao_planner_test.cpp
   planners/beam_block_test.cpp
   planners/csdp_sdp_test.cpp
   planners/direct_path_test.cpp
@@ -23,6 +24,7 @@ add_executable(uavsec_tests
   planners/registry_test.cpp
   planners/trajectory_block_test.cpp
   sim/atomic_file_test.cpp
+  sim/compare_test.cpp
   sim/engine_test.cpp
   sim/evaluator_test.cpp
   sim/ode_integrator_test.cpp

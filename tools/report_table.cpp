@@ -41,4 +41,34 @@ void PrintEvaluationTable(std::ostream& os, const Evaluation& ev, const Scenario
      << (t.max_worst_minus_bound_bps_per_hz > 1e-9 ? ": the bound is NOT an upper bound there" : "") << "\n";
 }
 
+void PrintComparisonTable(std::ostream& os, const Comparison& c) {
+  char line[512];
+  std::snprintf(line, sizeof line, "%-14s %11s %11s %6s %6s %8s %9s %7s %7s %9s %7s %11s %4s %7s\n", "planner",
+                "SEE bound", "SEE worst", "%ceil", "%ceilW", "secrecy", "E_prop J", "E_MA J", "E_com J", "E_total J",
+                "path m", "flown SEE", "AO", "time s");
+  os << line;
+  const double ceiling = c.ceiling.see_bit_per_hz_per_j;
+  for (const ComparedPlanner& p : c.planners) {
+    if (!p.run.ok) {
+      os << p.name << ": FAILED: " << p.run.error << "\n";
+      continue;
+    }
+    const EvaluationTotals& t = p.run.planned.totals;
+    const int iterations = p.run.iterations.empty() ? 0 : p.run.iterations.back().iteration;
+    std::snprintf(line, sizeof line,
+                  "%-14s %11.5e %11.5e %6.1f %6.1f %8.3f %9.1f %7.2f %7.1f %9.1f %7.1f %11.5e %4d %7.3f\n",
+                  p.name.c_str(), t.see_bound_bit_per_hz_per_j, t.see_worst_bit_per_hz_per_j,
+                  100.0 * t.see_bound_bit_per_hz_per_j / ceiling, 100.0 * t.see_worst_bit_per_hz_per_j / ceiling,
+                  t.secrecy_bound_bit_per_hz, t.propulsion_energy_j, t.ma_energy_j, t.transmit_energy_j,
+                  t.total_energy_j, p.path_length_m, p.run.flown_eval.totals.see_bound_bit_per_hz_per_j, iterations,
+                  p.run.planning_time_s);
+    os << line;
+  }
+  std::snprintf(line, sizeof line,
+                "ceiling r_u,max / min_v P_UAV(v) = %.4f / %.2f W = %.5e bit/Hz/J (at v = %.2f m/s); "
+                "SEE in bit/Hz/J, secrecy in bit/Hz, time = planning wall time\n",
+                c.ceiling.rate_user_max_bps_per_hz, c.ceiling.min_power_w, ceiling, c.ceiling.min_power_speed_mps);
+  os << line;
+}
+
 }  // namespace uavsec

@@ -2,9 +2,14 @@
 // error, 2 bad input (scenario, plan file, flags), 3 the plan violates
 // constraints (reported, never scored).
 
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
+#include <map>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -13,15 +18,18 @@
 #include <CLI/CLI.hpp>
 
 #include "models/scenario.hpp"
+#include "planners/ao_planner.hpp"
 #include "planners/direct_path.hpp"
 #include "planners/registry.hpp"
 #include "sim/atomic_file.hpp"
+#include "sim/compare.hpp"
 #include "sim/engine.hpp"
 #include "sim/plugin_loader.hpp"
 #include "sim/run_output.hpp"
 #include "sim/evaluator.hpp"
 #include "sim/input_error.hpp"
 #include "sim/plan_csv.hpp"
+#include "sim/planner_factory.hpp"
 #include "sim/report_json.hpp"
 #include "sim/scenario_yaml.hpp"
 #include "tools/report_table.hpp"
@@ -75,11 +83,11 @@ int RunEval(const std::vector<std::string>& files, const std::string& json_path,
   return 0;
 }
 
-int RunPlanDirect(const std::string& scenario_path, const std::string& out_path) {
+int RunPlanStraight(const std::string& scenario_path, const std::string& out_path) {
   RequireDistinct(out_path, {scenario_path});
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(scenario_path);
   uavsec::WritePlanCsv(out_path, uavsec::DirectPathPlan(loaded.scenario));
-  std::cout << "wrote " << out_path << " (direct path, " << loaded.scenario.mission.num_slots << " slots, "
+  std::cout << "wrote " << out_path << " (straight line, " << loaded.scenario.mission.num_slots << " slots, "
             << loaded.source << ")\n";
   return 0;
 }
@@ -123,6 +131,18 @@ int ListPlanners(const std::string& plugin) {
   return 0;
 }
 
+// Creates `dir` if needed and proves it writable, before hours of work go into it.
+void RequireWritableFolder(const std::string& command, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw uavsec::InputError(command + ": cannot use '" + dir + "' as the output folder" +
+                             (ec ? ": " + ec.message() : ": it is not a folder"));
+  }
+  uavsec::WriteFileAtomically((std::filesystem::path(dir) / ".uavsec_write_test").string(), "");
+  std::filesystem::remove(std::filesystem::path(dir) / ".uavsec_write_test", ec);
+}
+
 int RunMission(const RunArgs& a) {
   if (a.list) return ListPlanners(a.plugin);
   if (a.planner.empty()) throw uavsec::InputError("run: --planner NAME is required (see uavsec run --list)");
@@ -130,21 +150,8 @@ int RunMission(const RunArgs& a) {
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
   const uavsec::PlannerOptions options = ParseOptions(a.options);
   // Make sure the outputs can be written before flying the mission.
-  std::error_code ec;
-  std::filesystem::create_directories(a.out_dir, ec);
-  if (ec || !std::filesystem::is_directory(a.out_dir)) {
-    throw uavsec::InputError("run: cannot use '" + a.out_dir + "' as the output folder" +
-                             (ec ? ": " + ec.message() : ": it is not a folder"));
-  }
-  uavsec::WriteFileAtomically((std::filesystem::path(a.out_dir) / ".uavsec_write_test").string(), "");
-  std::filesystem::remove(std::filesystem::path(a.out_dir) / ".uavsec_write_test", ec);
-  std::unique_ptr<uavsec::Planner> planner;
-  try {
-    planner = a.plugin.empty() ? uavsec::MakeBuiltInPlanner(a.planner, options)
-                               : uavsec::LoadPluginPlanner(a.plugin, a.planner, options);
-  } catch (const std::invalid_argument& e) {
-    throw uavsec::InputError(e.what());
-  }
+  RequireWritableFolder("run", a.out_dir);
+  const std::unique_ptr<uavsec::Planner> planner = uavsec::MakePlanner(a.planner, options, a.plugin, loaded.scenario);
   uavsec::EngineOptions engine_options;
   engine_options.start_at_first_slot_velocity = !a.from_hover;
   engine_options.evaluator.worst_case = !a.bound_only;
@@ -182,6 +189,107 @@ int RunMission(const RunArgs& a) {
   return 0;
 }
 
+struct CompareArgs {
+  std::string scenario_path;
+  std::string out_dir{"compare"};
+  std::string planners{"proposed,eve-oriented,direct,fixed-antenna"};
+  std::vector<std::string> options;
+  std::string plugin;
+  std::uint64_t seed{1};
+  bool bound_only = false;
+  bool no_plots = false;
+  bool quiet = false;
+};
+
+// Runs tools/plot_compare.py on the folder (no shell: the folder name is
+// passed as one argument whatever it contains). Returns its exit status.
+int RunPlotTool(const std::string& dir) {
+  const std::string script = UAVSEC_PLOT_SCRIPT;
+  if (!std::filesystem::exists(script)) {
+    std::cerr << "uavsec compare: the plotting tool " << script << " is missing; rerun with --no-plots\n";
+    return 1;
+  }
+  std::string python = "/usr/bin/python3", mpl = "MPLBACKEND=Agg";
+  std::vector<char*> argv{python.data(), const_cast<char*>(script.c_str()), const_cast<char*>(dir.c_str()), nullptr};
+  std::vector<char*> envp;
+  for (char** e = environ; *e; ++e) envp.push_back(*e);
+  envp.push_back(mpl.data());
+  envp.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), envp.data()) != 0) {
+    std::cerr << "uavsec compare: cannot start " << python << " for the figures\n";
+    return 1;
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) return 1;
+  return WEXITSTATUS(status);
+}
+
+int RunCompare(const CompareArgs& a) {
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
+  std::vector<std::string> names;
+  for (std::size_t start = 0; start <= a.planners.size();) {
+    const std::size_t comma = std::min(a.planners.find(',', start), a.planners.size());
+    const std::string name = a.planners.substr(start, comma - start);
+    if (name.empty()) throw uavsec::InputError("compare: --planners '" + a.planners + "' has an empty name");
+    if (std::find(names.begin(), names.end(), name) != names.end()) {
+      throw uavsec::InputError("compare: planner '" + name + "' listed twice in --planners");
+    }
+    names.push_back(name);
+    start = comma + 1;
+  }
+  // --option PLANNER:KEY=VALUE, each for the planner it names.
+  std::map<std::string, std::vector<std::string>> per_planner;
+  for (const std::string& item : a.options) {
+    const auto colon = item.find(':');
+    if (colon == std::string::npos || colon == 0) {
+      throw uavsec::InputError("compare: --option '" + item + "': expected PLANNER:KEY=VALUE");
+    }
+    const std::string name = item.substr(0, colon);
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      throw uavsec::InputError("compare: --option '" + item + "' names planner '" + name + "', which is not compared");
+    }
+    per_planner[name].push_back(item.substr(colon + 1));
+  }
+  RequireWritableFolder("compare", a.out_dir);
+
+  std::vector<uavsec::CompareEntry> entries;
+  for (const std::string& name : names) {
+    const uavsec::PlannerOptions options = ParseOptions(per_planner[name]);
+    const bool built_in = std::any_of(uavsec::BuiltInPlanners().begin(), uavsec::BuiltInPlanners().end(),
+                                      [&](const uavsec::PlannerEntry& e) { return e.name == name; });
+    const std::string plugin = built_in ? std::string() : a.plugin;
+    std::unique_ptr<uavsec::Planner> planner = uavsec::MakePlanner(name, options, plugin, loaded.scenario);
+    if (auto* ao = dynamic_cast<uavsec::AoPlanner*>(planner.get()); ao && !options.count("seed")) ao->SetSeed(a.seed);
+    entries.push_back({std::move(planner), options, plugin});
+  }
+  uavsec::EngineOptions engine_options;
+  engine_options.evaluator.worst_case = !a.bound_only;
+  const bool show_progress = !a.quiet && ::isatty(STDERR_FILENO);
+  const uavsec::Comparison c = uavsec::RunComparison(loaded.scenario, entries, engine_options, [&](const std::string& n) {
+    if (show_progress) std::fprintf(stderr, "compare: running %s ...\n", n.c_str());
+  });
+  uavsec::WriteComparison(a.out_dir, c, loaded.scenario, loaded.source, engine_options);
+  if (!a.quiet) {
+    std::cout << "compare on " << loaded.source << " (seed " << a.seed << "):\n";
+    uavsec::PrintComparisonTable(std::cout, c);
+    std::cout << "wrote " << a.out_dir << "/compare.csv, compare.json and one folder per planner\n";
+  }
+  int status = c.all_ok() ? 0 : 1;
+  if (!c.all_ok()) std::cerr << "uavsec compare: at least one planner failed (see the table and compare.json)\n";
+  if (!a.no_plots) {
+    const int plot = RunPlotTool(a.out_dir);
+    if (plot != 0) {
+      std::cerr << "uavsec compare: the figures failed (plot_compare.py exit " << plot << "); the data files in "
+                << a.out_dir << " are complete\n";
+      status = 1;
+    } else if (!a.quiet) {
+      std::cout << "wrote " << a.out_dir << "/{energy_per_iteration,see_per_iteration,trajectories}.png\n";
+    }
+  }
+  return status;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -193,10 +301,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(
       "Examples:\n"
-      "  uavsec plan direct --out direct.csv        # straight-line plan on the paper scenario\n"
-      "  uavsec eval direct.csv                     # score it: secrecy, energy, SEE\n"
+      "  uavsec compare                             # the four planners on the paper scenario -> compare/\n"
+      "  uavsec run --planner proposed --out runs/proposed   # one planner, flown through the dynamics\n"
+      "  uavsec plan straight --out straight.csv    # straight-line plan on the paper scenario\n"
+      "  uavsec eval straight.csv                   # score a plan file: secrecy, energy, SEE\n"
       "  uavsec eval scenarios/paper.yaml my.csv --json my.json\n"
-      "  uavsec run --planner direct --out runs/direct   # fly it through the dynamics\n"
       "  uavsec scenario check my_scenario.yaml\n"
       "Exit status: 0 ok, 1 internal error, 2 bad input, 3 plan violates constraints.\n");
 
@@ -219,20 +328,21 @@ int main(int argc, char** argv) {
   CLI::App* plan = app.add_subcommand("plan", "Write a plan file from a built-in planner");
   plan->require_subcommand(1);
   std::string plan_scenario, plan_out;
-  CLI::App* direct = plan->add_subcommand("direct", "Straight line q_I -> q_F at constant speed, angles fixed, no jamming");
-  direct->add_option("scenario", plan_scenario, "SCENARIO.yaml (default: built-in paper scenario)");
-  direct->add_option("--out", plan_out, "Plan CSV to write")
+  CLI::App* straight = plan->add_subcommand("straight", "Straight line q_I -> q_F at constant speed, angles fixed, no jamming");
+  straight->add_option("scenario", plan_scenario, "SCENARIO.yaml (default: built-in paper scenario)");
+  straight->add_option("--out", plan_out, "Plan CSV to write")
       ->required()
       ->option_text("FILE")
       ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("empty path") : std::string(); },
                              "FILE"));
-  direct->footer("Example:\n  uavsec plan direct --out direct.csv && uavsec eval direct.csv\n");
+  straight->footer("Example:\n  uavsec plan straight --out straight.csv && uavsec eval straight.csv\n");
 
   RunArgs run_args;
   CLI::App* run = app.add_subcommand("run", "Fly a planner's mission through the rotor dynamics and score it");
   run->add_option("scenario", run_args.scenario_path, "SCENARIO.yaml (default: built-in paper scenario)");
   run->add_option("--planner", run_args.planner, "Planner name (see --list)")->option_text("NAME");
-  run->add_option("--option", run_args.options, "Planner option, repeatable (direct: beam=zero|eve)")
+  run->add_option("--option", run_args.options,
+                  "Planner option, repeatable (docs/planners.md; e.g. straight: beam=zero|eve, proposed: init=PLAN.csv)")
       ->option_text("KEY=VALUE");
   run->add_option("--plugin", run_args.plugin, "Load a planner from this shared library (docs/planners.md)")
       ->option_text("LIB.so");
@@ -245,11 +355,37 @@ int main(int argc, char** argv) {
   run->add_flag("--bound-only", run_args.bound_only, "Skip the worst-case search over the eve disk");
   run->footer(
       "Examples:\n"
-      "  uavsec run --planner direct --out runs/direct\n"
-      "  uavsec run scenarios/paper.yaml --planner direct --option beam=eve --out runs/direct_eve\n"
+      "  uavsec run --planner proposed --out runs/proposed\n"
+      "  uavsec run --planner proposed --option max_iterations=5 --option init=my_plan.csv --out runs/p5\n"
+      "  uavsec run scenarios/paper.yaml --planner straight --option beam=eve --out runs/straight_eve\n"
       "  uavsec run --plugin ./libmine.so --planner mine --out runs/mine\n"
       "  uavsec run --list\n"
       "Exit status: 0 ok, 1 the planner or the integrator failed (completed slots kept), 2 bad input.\n");
+
+  CompareArgs compare_args;
+  CLI::App* compare = app.add_subcommand("compare", "Run several planners head to head; table, CSV/JSON and the paper's figures");
+  compare->add_option("scenario", compare_args.scenario_path, "SCENARIO.yaml (default: built-in paper scenario)");
+  compare->add_option("--out", compare_args.out_dir, "Output folder (default: compare)")->option_text("DIR");
+  compare->add_option("--planners", compare_args.planners,
+                      "Comma-separated planners, built-in or the plugin's (default: proposed,eve-oriented,direct,fixed-antenna)")
+      ->option_text("A,B,...");
+  compare->add_option("--option", compare_args.options, "Option for one planner, repeatable")
+      ->option_text("PLANNER:KEY=VALUE");
+  compare->add_option("--plugin", compare_args.plugin, "Shared library providing a planner named in --planners")
+      ->option_text("LIB.so");
+  compare->add_option("--seed", compare_args.seed, "Seed of the beam block's Gaussian randomization (default 1)");
+  compare->add_flag("--bound-only", compare_args.bound_only, "Skip the worst-case search over the eve disk");
+  compare->add_flag("--no-plots", compare_args.no_plots, "Do not draw the PNG figures (no Python needed)");
+  compare->add_flag("--quiet", compare_args.quiet, "No table on the terminal");
+  compare->footer(
+      "Examples:\n"
+      "  uavsec compare                                  # paper scenario, four planners -> compare/\n"
+      "  uavsec compare my.yaml --out cmp --planners proposed,direct --option proposed:max_iterations=5\n"
+      "  uavsec compare --plugin ./libmine.so --planners proposed,mine --out cmp\n"
+      "  tools/plot_compare.py cmp                       # redraw the figures of an existing folder\n"
+      "Writes DIR/compare.csv, DIR/compare.json, DIR/<planner>/ (run outputs + iterations.csv) and\n"
+      "DIR/{energy_per_iteration,see_per_iteration,trajectories}.png (docs/outputs.md).\n"
+      "Exit status: 0 ok, 1 a planner or the figures failed (the rest is written), 2 bad input.\n");
 
   CLI::App* scen = app.add_subcommand("scenario", "Check or print a scenario");
   scen->require_subcommand(1);
@@ -276,7 +412,8 @@ int main(int argc, char** argv) {
 
   try {
     if (*eval) return RunEval(eval_files, json_path, bound_only);
-    if (*direct) return RunPlanDirect(plan_scenario, plan_out);
+    if (*straight) return RunPlanStraight(plan_scenario, plan_out);
+    if (*compare) return RunCompare(compare_args);
     if (*run) return RunMission(run_args);
     if (*show) {
       std::cout << uavsec::ScenarioToYaml(LoadScenarioOrBuiltIn(show_path).scenario);

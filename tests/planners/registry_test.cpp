@@ -24,18 +24,18 @@ TEST(RegistryTest, UnknownNameListsTheValidOnes) {
     MakeBuiltInPlanner("nope");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown planner 'nope'; built-in planners: direct"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("unknown planner 'nope'; built-in planners: direct, eve-oriented, fixed-antenna, proposed, straight"), std::string::npos);
   }
 }
 
 TEST(RegistryTest, BadOptionsNameThePlanner) {
   try {
-    MakeBuiltInPlanner("direct", {{"beam", "sideways"}});
+    MakeBuiltInPlanner("straight", {{"beam", "sideways"}});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "planner 'direct': option beam=sideways (valid: zero, eve)");
+    EXPECT_STREQ(e.what(), "planner 'straight': option beam=sideways (valid: zero, eve)");
   }
-  EXPECT_THROW(MakeBuiltInPlanner("direct", {{"speed", "3"}}), std::invalid_argument);
+  EXPECT_THROW(MakeBuiltInPlanner("straight", {{"speed", "3"}}), std::invalid_argument);
 }
 
 }  // namespace

@@ -22,13 +22,13 @@ has() { grep -qF -- "$2" "$1" || { cat "$1"; fail "$1 lacks: $2"; }; }
 case "$CASE" in
   help)
     run 0 "$UAVSEC" --help; has out.txt "Examples:"; has out.txt "eval"
-    for sub in eval "plan direct" "scenario show" "scenario check"; do
+    for sub in eval "plan straight" "scenario show" "scenario check"; do
       run 0 "$UAVSEC" $sub --help; has out.txt "Example"
     done
     run 0 "$UAVSEC" --version; has out.txt "uavsec 0."
     ;;
   direct_then_eval)
-    run 0 "$UAVSEC" plan direct --out plan.csv
+    run 0 "$UAVSEC" plan straight --out plan.csv
     [ "$(wc -l <plan.csv)" = 42 ] || fail "plan.csv should have a header and 41 rows"
     run 0 "$UAVSEC" eval plan.csv --json eval.json
     has out.txt "SEE"; has out.txt "propulsion 7831.524 J"
@@ -42,24 +42,24 @@ case "$CASE" in
     run 2 "$UAVSEC" eval --bogus plan.csv; has err.txt "bogus"
     run 2 "$UAVSEC" frobnicate
     run 2 "$UAVSEC"
-    run 2 "$UAVSEC" plan direct
+    run 2 "$UAVSEC" plan straight
     run 2 "$UAVSEC" eval a.yaml b.csv c.csv
     ;;
   bad_scenario)
     sed 's/  frequency_hz:/  frequncy_hz:/' "$SRC/scenarios/paper.yaml" >bad.yaml
     run 2 "$UAVSEC" scenario check bad.yaml
     has err.txt "bad.yaml:9:3: error: unknown key 'radio.frequncy_hz'; did you mean 'radio.frequency_hz'?"
-    "$UAVSEC" plan direct --out plan.csv >/dev/null || fail "plan direct"
+    "$UAVSEC" plan straight --out plan.csv >/dev/null || fail "plan straight"
     echo keep >eval.json
     run 2 "$UAVSEC" eval bad.yaml plan.csv --json eval.json
     [ "$(cat eval.json)" = keep ] || fail "a failed run touched the existing output"
     run 2 "$UAVSEC" scenario check missing.yaml; has err.txt "missing.yaml: cannot open scenario file"
     sed 's/max_speed_mps: 15.0/max_speed_mps: 5.0/' "$SRC/scenarios/paper.yaml" >slow.yaml
-    run 2 "$UAVSEC" plan direct slow.yaml --out p2.csv; has err.txt "impossible mission"
+    run 2 "$UAVSEC" plan straight slow.yaml --out p2.csv; has err.txt "impossible mission"
     [ ! -e p2.csv ] || fail "plan written for an impossible mission"
     ;;
   bad_plan)
-    "$UAVSEC" plan direct --out plan.csv >/dev/null || fail "plan direct"
+    "$UAVSEC" plan straight --out plan.csv >/dev/null || fail "plan straight"
     sed '5s/^3,3,-70,/3,3,abc,/' plan.csv >nonnum.csv
     echo keep >eval.json
     run 2 "$UAVSEC" eval nonnum.csv --json eval.json
@@ -72,7 +72,7 @@ case "$CASE" in
     run 2 "$UAVSEC" eval nothere.csv; has err.txt "nothere.csv: cannot open plan file"
     ;;
   invalid_plan)
-    "$UAVSEC" plan direct --out plan.csv >/dev/null || fail "plan direct"
+    "$UAVSEC" plan straight --out plan.csv >/dev/null || fail "plan straight"
     # Row 3 jumps 30 m sideways: slots 3 and 4 exceed V_max dt = 15 m.
     awk -F, 'BEGIN{OFS=","} NR==5{$4=30} {print}' plan.csv >fast.csv
     run 3 "$UAVSEC" eval fast.csv --json fast.json
@@ -80,7 +80,7 @@ case "$CASE" in
     has fast.json '"valid": false'
     ;;
   odd_inputs)
-    "$UAVSEC" plan direct --out plan.csv >/dev/null || fail "plan direct"
+    "$UAVSEC" plan straight --out plan.csv >/dev/null || fail "plan straight"
     sed 's/radius_m: 50.0/radius_m: "50"/' "$SRC/scenarios/paper.yaml" >quoted.yaml
     run 2 "$UAVSEC" scenario check quoted.yaml; has err.txt "'eve.radius_m' must be a number, found the string \"50\""
     sed 's/nx: 4 /nx: 99999999999 /' "$SRC/scenarios/paper.yaml" >bigint.yaml
@@ -103,7 +103,7 @@ case "$CASE" in
     run 0 "$UAVSEC" eval wide.yaml plan.csv --bound-only
     ;;
   run)
-    run 0 "$UAVSEC" run --planner direct --option beam=eve --out out --quiet
+    run 0 "$UAVSEC" run --planner straight --option beam=eve --out out --quiet
     for f in plan.csv flown.csv slots.csv summary.json; do [ -s "out/$f" ] || fail "run did not write $f"; done
     has out/summary.json '"status": "ok"'
     [ "$(wc -l <out/slots.csv)" = 41 ] || fail "slots.csv should have a header and 40 rows"
@@ -116,12 +116,12 @@ e = json.load(open(sys.argv[2]))["totals"]
 for k, v in e.items():
     assert abs(s[k] - v) <= 1e-12 * max(1.0, abs(v)), (k, s[k], v)
 PY
-    run 2 "$UAVSEC" run --planner direct --option beam=sideways --out out2; has err.txt "planner 'direct': option beam=sideways"
-    run 2 "$UAVSEC" run --planner nope --out out2; has err.txt "unknown planner 'nope'; built-in planners: direct"
-    run 2 "$UAVSEC" run --planner direct; has err.txt "--out DIR is required"
+    run 2 "$UAVSEC" run --planner straight --option beam=sideways --out out2; has err.txt "planner 'straight': option beam=sideways"
+    run 2 "$UAVSEC" run --planner nope --out out2; has err.txt "unknown planner 'nope'; built-in planners: direct, eve-oriented, fixed-antenna, proposed, straight"
+    run 2 "$UAVSEC" run --planner straight; has err.txt "--out DIR is required"
     touch afile
-    run 2 "$UAVSEC" run --planner direct --out afile; has err.txt "cannot use 'afile' as the output folder"
-    run 2 "$UAVSEC" run --planner direct --option beam=eve --option beam=zero --out out3; has err.txt "given twice"
+    run 2 "$UAVSEC" run --planner straight --out afile; has err.txt "cannot use 'afile' as the output folder"
+    run 2 "$UAVSEC" run --planner straight --option beam=eve --option beam=zero --out out3; has err.txt "given twice"
     run 0 "$UAVSEC" run --list; has out.txt "direct"
     ;;
   plugin)

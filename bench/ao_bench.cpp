@@ -1,0 +1,59 @@
+// Cost of the AO planners (docs/performance.md): the full proposed AO on
+// the paper scenario, its growth with slots and array size, and the time
+// per block. One core (the planners are single-threaded).
+#include <benchmark/benchmark.h>
+
+#include "planners/ao_planner.hpp"
+#include "planners/registry.hpp"
+
+namespace uavsec {
+namespace {
+
+// Reports the time per block summed over the AO iterations and the SEE.
+void Counters(benchmark::State& state, const AoPlanner& p) {
+  double traj = 0.0, angle = 0.0, beam = 0.0;
+  for (const PlannerIteration& it : p.iterations()) {
+    traj += it.trajectory_time_s;
+    angle += it.angle_time_s;
+    beam += it.beam_time_s;
+  }
+  state.counters["trajectory_s"] = traj;
+  state.counters["angle_s"] = angle;
+  state.counters["beam_s"] = beam;
+  state.counters["ao_iterations"] = p.iterations().back().iteration;
+  state.counters["see_bound"] = p.iterations().back().see_bound_bit_per_hz_per_j;
+}
+
+void RunAo(benchmark::State& state, const char* name, const Scenario& s) {
+  for (auto _ : state) {
+    auto planner = MakeBuiltInPlanner(name);
+    planner->Start(s);
+    Counters(state, dynamic_cast<const AoPlanner&>(*planner));
+  }
+}
+
+// The paper scenario, each of the four planners.
+void BM_PaperScenario(benchmark::State& state, const char* name) { RunAo(state, name, PaperScenario()); }
+BENCHMARK_CAPTURE(BM_PaperScenario, proposed, "proposed")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_PaperScenario, eve_oriented, "eve-oriented")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_PaperScenario, direct, "direct")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_PaperScenario, fixed_antenna, "fixed-antenna")->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Proposed AO with N slots over the same 40 s mission.
+void BM_ProposedSlots(benchmark::State& state) {
+  Scenario s = PaperScenario();
+  s.mission.num_slots = static_cast<int>(state.range(0));
+  RunAo(state, "proposed", s);
+}
+BENCHMARK(BM_ProposedSlots)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Proposed AO with an n x n array (4, 16, 64 elements).
+void BM_ProposedArray(benchmark::State& state) {
+  Scenario s = PaperScenario();
+  s.jammer.nx = s.jammer.ny = static_cast<int>(state.range(0));
+  RunAo(state, "proposed", s);
+}
+BENCHMARK(BM_ProposedArray)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+}  // namespace uavsec

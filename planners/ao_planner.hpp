@@ -1,0 +1,102 @@
+#pragma once
+/// @file
+/// The alternating-optimization planner of the paper (Algorithm 1) and the
+/// three baselines, which are the same loop with some blocks switched off:
+///
+/// | planner        | trajectory block | angles                      | beam block |
+/// |----------------|------------------|-----------------------------|------------|
+/// | `proposed`     | yes              | angle block (gradient)      | yes        |
+/// | `eve-oriented` | yes              | boresight at the nominal eve | yes       |
+/// | `direct`       | no (straight)    | angle block (gradient)      | yes        |
+/// | `fixed-antenna`| yes              | initial orientation, fixed  | yes        |
+///
+/// Each AO iteration runs trajectory -> angles -> beam; a block's result is
+/// accepted only if it raises the SEE by the bound, so the recorded SEE
+/// never decreases. The loop stops when an iteration gains less than
+/// `tolerance` times the SEE or after `max_iterations`. The trajectory and
+/// angle blocks carry the beams along (planners/beam_transport.hpp). Offline: the whole mission is
+/// planned in Start() and replayed by Command().
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "models/plan.hpp"
+#include "models/validation.hpp"
+#include "planners/angle_block.hpp"
+#include "planners/beam_block.hpp"
+#include "planners/planner.hpp"
+#include "planners/trajectory_block.hpp"
+
+namespace uavsec {
+
+struct AoPlannerOptions {
+  enum class Angles { kOptimize, kEve, kFixed };
+  Angles angles{Angles::kOptimize};
+  bool optimize_trajectory{true};
+  /// Where the angle block starts when no initial plan is given: the
+  /// scenario's initial orientation, or pointing at the nominal eve. The AO
+  /// is a local method; from nadir the angle block, which moves the panel
+  /// under a fixed beam, stays near nadir (docs/results.md).
+  enum class InitAngles { kInitial, kEve };
+  InitAngles init_angles{InitAngles::kEve};
+  int max_iterations{15};          ///< AO iterations (Algorithm 1's outer loop)
+  /// Stop when an iteration raises the SEE by less than this fraction of it
+  /// (relative, so it means the same for any scenario's scale of SEE).
+  double tolerance{1e-4};
+  TrajectoryBlockOptions trajectory{.transport_beams = true};
+  AngleBlockOptions angle{.transport_beams = true};
+  /// One Dinkelbach update of lambda per AO iteration: the AO loop itself
+  /// repeats the block, and the first update already realizes > 99% of a
+  /// block's gain (measured), at a third of the time of running it to convergence.
+  BeamBlockOptions beam{.max_dinkelbach_iterations = 1};
+
+  void Check(const FieldChecker& c) const;
+  /// @throws std::invalid_argument naming every bad field.
+  void Validate() const;
+
+  /// Applies command-line options (`--option key=value`) on top of `base`.
+  /// Keys: max_iterations, tolerance, seed, draws (Gaussian randomization),
+  /// init_angles (initial|eve),
+  /// trust_region_m, trajectory_iterations, angle_iterations,
+  /// beam_iterations (Dinkelbach). (`init=PLAN.csv` is read by the caller,
+  /// which owns file I/O, and handed over with SetInitialPlan.)
+  /// @throws std::invalid_argument on an unknown key or a bad value.
+  static AoPlannerOptions FromOptions(const PlannerOptions& options, AoPlannerOptions base);
+};
+
+class AoPlanner final : public Planner {
+ public:
+  AoPlanner(std::string name, AoPlannerOptions options);
+
+  /// Factories of the four registered planners.
+  static std::unique_ptr<Planner> MakeProposed(const PlannerOptions& options);
+  static std::unique_ptr<Planner> MakeEveOriented(const PlannerOptions& options);
+  static std::unique_ptr<Planner> MakeDirect(const PlannerOptions& options);
+  static std::unique_ptr<Planner> MakeFixedAntenna(const PlannerOptions& options);
+
+  /// Starts the AO from `plan` instead of the straight line with zero beams
+  /// (checked against the scenario in Start(); baselines then overwrite
+  /// what they do not optimize: eve-oriented its angles, fixed-antenna too).
+  void SetInitialPlan(Plan plan) { initial_plan_ = std::move(plan); }
+
+  /// The Gaussian randomization's seed (compare's --seed sets it for all).
+  void SetSeed(std::uint64_t seed) { options_.beam.seed = seed; }
+
+  const AoPlannerOptions& options() const { return options_; }
+  const std::vector<PlannerIteration>& iterations() const override { return iterations_; }
+  const Plan& plan() const { return plan_; }
+
+ private:
+  void DoStart(const Scenario& scenario) override;
+  SlotCommand DoCommand(const Observation& observation) override;
+
+  AoPlannerOptions options_;
+  std::optional<Plan> initial_plan_;
+  Plan plan_;
+  std::vector<PlannerIteration> iterations_;
+};
+
+}  // namespace uavsec

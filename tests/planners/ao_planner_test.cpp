@@ -1,0 +1,129 @@
+#include "planners/ao_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "models/rotation.hpp"
+#include "models/see_bound.hpp"
+#include "planners/direct_path.hpp"
+#include "planners/registry.hpp"
+
+namespace uavsec {
+namespace {
+
+TEST(AoPlannerTest, DefaultsValidateAndCommandLineOptionsParse) {
+  EXPECT_NO_THROW(AoPlannerOptions{}.Validate());
+  const AoPlannerOptions o = AoPlannerOptions::FromOptions(
+      {{"max_iterations", "3"}, {"seed", "42"}, {"draws", "8"}, {"trust_region_m", "5.5"}}, {});
+  EXPECT_EQ(o.max_iterations, 3);
+  EXPECT_EQ(o.beam.seed, 42u);
+  EXPECT_EQ(o.beam.randomization_draws, 8);
+  EXPECT_EQ(o.trajectory.trust_region_m, 5.5);
+  EXPECT_THROW(AoPlannerOptions::FromOptions({{"speed", "3"}}, {}), std::invalid_argument);
+  EXPECT_THROW(AoPlannerOptions::FromOptions({{"max_iterations", "3x"}}, {}), std::invalid_argument);
+  EXPECT_THROW(AoPlannerOptions::FromOptions({{"max_iterations", "-1"}}, {}), std::invalid_argument);
+  try {
+    AoPlannerOptions::FromOptions({{"tolerance", "-1"}}, {});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("tolerance = -1"), std::string::npos) << e.what();
+  }
+}
+
+// The four planners on the paper scenario, planned once for every test below.
+class PaperAo : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scenario_ = new Scenario(PaperScenario());
+    for (const char* name : {"proposed", "eve-oriented", "direct", "fixed-antenna"}) {
+      auto p = MakeBuiltInPlanner(name);
+      p->Start(*scenario_);
+      planners_.push_back(std::move(p));
+    }
+  }
+  static void TearDownTestSuite() {
+    planners_.clear();
+    delete scenario_;
+  }
+  static const AoPlanner& Get(const std::string& name) {
+    for (const auto& p : planners_) {
+      if (p->name() == name) return dynamic_cast<const AoPlanner&>(*p);
+    }
+    throw std::logic_error(name);
+  }
+  static double See(const std::string& name) {
+    return ScorePlanByBound(SlotScorer(*scenario_), Get(name).plan()).see_bit_per_hz_per_j;
+  }
+  static Scenario* scenario_;
+  static std::vector<std::unique_ptr<Planner>> planners_;
+};
+Scenario* PaperAo::scenario_ = nullptr;
+std::vector<std::unique_ptr<Planner>> PaperAo::planners_;
+
+TEST_F(PaperAo, EveryPlanIsValidAndEverySeeHistoryNeverDecreases) {
+  for (const auto& p : planners_) {
+    const AoPlanner& ao = dynamic_cast<const AoPlanner&>(*p);
+    EXPECT_TRUE(FindPlanViolations(*scenario_, ao.plan()).empty()) << p->name();
+    const auto& its = ao.iterations();
+    ASSERT_GE(its.size(), 2u) << p->name();
+    EXPECT_EQ(its.front().iteration, 0);
+    for (std::size_t k = 1; k < its.size(); ++k) {
+      EXPECT_GE(its[k].see_bound_bit_per_hz_per_j, its[k - 1].see_bound_bit_per_hz_per_j) << p->name() << " " << k;
+      EXPECT_TRUE(FindPlanViolations(*scenario_, its[k].plan).empty()) << p->name() << " iteration " << k;
+    }
+    // The record is the plan's own score.
+    EXPECT_DOUBLE_EQ(its.back().see_bound_bit_per_hz_per_j, See(p->name()));
+  }
+}
+
+TEST_F(PaperAo, ProposedIsAtLeastEveryBaselineOnItsObjective) {
+  const double proposed = See("proposed");
+  for (const char* b : {"eve-oriented", "direct", "fixed-antenna"}) EXPECT_GE(proposed, See(b)) << b;
+}
+
+TEST_F(PaperAo, ProposedBeatsTheNaiveApproachAgainstTheCeiling) {
+  // Issue 4: a general NLP over the whole plan, or slot by slot along the
+  // straight line, reaches about 92% of r_u,max / min_v P_UAV(v).
+  const double ceiling = ComputeSeeCeiling(SlotScorer(*scenario_)).see_bit_per_hz_per_j;
+  EXPECT_GT(See("proposed") / ceiling, 0.92);
+  EXPECT_LT(See("proposed"), ceiling);  // no valid plan can beat it
+}
+
+TEST_F(PaperAo, BaselinesKeepWhatTheyDoNotOptimize) {
+  const Plan straight = DirectPathPlan(*scenario_);
+  const Plan& direct = Get("direct").plan();
+  for (int n = 0; n <= direct.num_slots(); ++n) EXPECT_EQ(direct.rows[n].q_m, straight.rows[n].q_m);
+  const Plan& fixed = Get("fixed-antenna").plan();
+  for (const PlanRow& r : fixed.rows) EXPECT_EQ(r.phi_rad, scenario_->initial_angles_rad);
+  EXPECT_EQ(ScorePlanByBound(SlotScorer(*scenario_), fixed).ma_energy_j, 0.0);
+  Plan pointed = Get("eve-oriented").plan();
+  PointAtEve(*scenario_, pointed);
+  for (int n = 1; n <= pointed.num_slots(); ++n) {
+    EXPECT_EQ(pointed.rows[n].phi_rad, Get("eve-oriented").plan().rows[n].phi_rad) << n;
+  }
+}
+
+TEST_F(PaperAo, SameSeedSameBeamsAndAGivenInitialPlanIsItsStart) {
+  // Rerun `direct` (the cheapest) with the default seed: identical plan.
+  auto again = MakeBuiltInPlanner("direct");
+  again->Start(*scenario_);
+  const Plan& a = dynamic_cast<const AoPlanner&>(*again).plan();
+  const Plan& b = Get("direct").plan();
+  for (int n = 0; n <= a.num_slots(); ++n) EXPECT_EQ(a.rows[n].w, b.rows[n].w) << n;
+
+  AoPlannerOptions one;
+  one.max_iterations = 1;
+  AoPlanner from(std::string("proposed"), one);
+  from.SetInitialPlan(Get("proposed").plan());
+  from.Start(*scenario_);
+  EXPECT_DOUBLE_EQ(from.iterations().front().see_bound_bit_per_hz_per_j, See("proposed"));
+  EXPECT_GE(from.iterations().back().see_bound_bit_per_hz_per_j, See("proposed"));
+
+  Plan bad = DirectPathPlan(*scenario_);
+  bad.rows[5].q_m.x() += 100.0;  // a jump beyond V_max dt
+  AoPlanner broken(std::string("proposed"), one);
+  broken.SetInitialPlan(bad);
+  EXPECT_THROW(broken.Start(*scenario_), PlannerError);
+}
+
+}  // namespace
+}  // namespace uavsec
