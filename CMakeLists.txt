@@ -63,10 +63,10 @@ add_library(uavsec_core
   planners/beam_transport.cpp
   planners/csdp_sdp.cpp
   planners/direct_path.cpp
-  planners/direct_planner.cpp
   planners/ipopt_nlp.cpp
   planners/planner.cpp
   planners/registry.cpp
+  planners/straight_planner.cpp
   planners/trajectory_block.cpp
   sim/atomic_file.cpp
   sim/compare.cpp

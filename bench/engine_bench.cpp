@@ -2,7 +2,7 @@
 #include <benchmark/benchmark.h>
 
 #include "planners/direct_path.hpp"
-#include "planners/direct_planner.hpp"
+#include "planners/straight_planner.hpp"
 #include "sim/engine.hpp"
 
 namespace uavsec {
@@ -47,7 +47,7 @@ void BM_FlyMission(benchmark::State& state) {
   }
   state.counters["integrator_steps"] = static_cast<double>(steps);
 }
-BENCHMARK_TEMPLATE(BM_FlyMission, DirectPlanner)->Arg(40)->Arg(160)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_FlyMission, StraightPlanner)->Arg(40)->Arg(160)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_FlyMission, TurnPlanner)->Arg(40)->Arg(160)->Unit(benchmark::kMillisecond);
 
 }  // namespace

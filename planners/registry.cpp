@@ -4,7 +4,7 @@
 #include <string>
 
 #include "planners/ao_planner.hpp"
-#include "planners/direct_planner.hpp"
+#include "planners/straight_planner.hpp"
 
 namespace uavsec {
 namespace {
@@ -20,7 +20,7 @@ constexpr PlannerEntry kPlanners[] = {
     {"proposed", "the paper's alternating optimization of trajectory, angles and beam (Algorithm 1)",
      &AoPlanner::MakeProposed},
     {"straight", "straight line q_I -> q_F at constant speed, no optimization; options: beam=zero|eve",
-     &DirectPlanner::Make},
+     &StraightPlanner::Make},
 };
 
 }  // namespace

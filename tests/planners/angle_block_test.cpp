@@ -9,7 +9,7 @@
 #include "models/rotation.hpp"
 #include "models/see_bound.hpp"
 #include "planners/direct_path.hpp"
-#include "planners/direct_planner.hpp"
+#include "planners/straight_planner.hpp"
 
 namespace uavsec {
 namespace {

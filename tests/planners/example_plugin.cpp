@@ -2,7 +2,7 @@
 // jams with the MRT beam toward the nominal eve at half power. Built by the
 // tests and loaded with `uavsec run --plugin`.
 #include "planners/direct_path.hpp"
-#include "planners/direct_planner.hpp"
+#include "planners/straight_planner.hpp"
 #include "planners/plugin_api.hpp"
 
 namespace {

@@ -10,7 +10,7 @@
 #include "models/propulsion.hpp"
 #include "models/see_bound.hpp"
 #include "planners/direct_path.hpp"
-#include "planners/direct_planner.hpp"
+#include "planners/straight_planner.hpp"
 
 namespace uavsec {
 namespace {

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "planners/direct_path.hpp"
-#include "planners/direct_planner.hpp"
+#include "planners/straight_planner.hpp"
 
 namespace uavsec {
 namespace {
@@ -62,7 +62,7 @@ TEST(EngineTest, ConstantVelocityFlightCostsExactlyTheSlotModel) {
   EngineOptions o;
   o.evaluator.worst_case = false;
   const Engine engine(s, o);
-  DirectPlanner planner;
+  StraightPlanner planner;
   const RunResult r = engine.Run(planner);
   ASSERT_TRUE(r.ok) << r.error;
   // Straight line at one speed, entered at that speed: no acceleration, so
@@ -79,7 +79,7 @@ TEST(EngineTest, ConstantVelocityFlightCostsExactlyTheSlotModel) {
 
 TEST(EngineTest, StartingFromHoverCostsMoreThanTheSlotModel) {
   const Scenario s = PaperScenario();
-  DirectPlanner planner;
+  StraightPlanner planner;
   const RunResult r = Fly(s, planner, /*from_hover=*/true);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_GT(r.max_deviation_m, 0.1);  // it lags the reference while speeding up
@@ -142,7 +142,7 @@ TEST(EngineTest, ClosedFormVelocityResponseFromHover) {
   s.dynamics.position_gain_per_s2 = 0.0;
   s.dynamics.velocity_gain_per_s = 0.5;
   s.dynamics.max_accel_mps2 = 100.0;
-  DirectPlanner planner;
+  StraightPlanner planner;
   const RunResult r = Fly(s, planner, /*from_hover=*/true);
   ASSERT_TRUE(r.ok) << r.error;
   for (int n : {1, 2, 5, 10}) {

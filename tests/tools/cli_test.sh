@@ -22,12 +22,12 @@ has() { grep -qF -- "$2" "$1" || { cat "$1"; fail "$1 lacks: $2"; }; }
 case "$CASE" in
   help)
     run 0 "$UAVSEC" --help; has out.txt "Examples:"; has out.txt "eval"
-    for sub in eval "plan straight" "scenario show" "scenario check"; do
+    for sub in eval "plan straight" run compare "scenario show" "scenario check"; do
       run 0 "$UAVSEC" $sub --help; has out.txt "Example"
     done
     run 0 "$UAVSEC" --version; has out.txt "uavsec 0."
     ;;
-  direct_then_eval)
+  straight_then_eval)
     run 0 "$UAVSEC" plan straight --out plan.csv
     [ "$(wc -l <plan.csv)" = 42 ] || fail "plan.csv should have a header and 41 rows"
     run 0 "$UAVSEC" eval plan.csv --json eval.json
@@ -124,6 +124,62 @@ PY
     run 2 "$UAVSEC" run --planner straight --option beam=eve --option beam=zero --out out3; has err.txt "given twice"
     run 0 "$UAVSEC" run --list; has out.txt "direct"
     ;;
+  compare)
+    # The README's main job: no arguments but the folder (the default is ./compare).
+    run 0 "$UAVSEC" compare --out out
+    for p in proposed eve-oriented direct fixed-antenna; do
+      has out.txt "$p "
+      for f in plan.csv flown.csv slots.csv summary.json iterations.csv; do [ -s "out/$p/$f" ] || fail "no $p/$f"; done
+    done
+    has out.txt "ceiling r_u,max / min_v P_UAV(v)"
+    for f in compare.csv compare.json energy_per_iteration.png see_per_iteration.png trajectories.png; do
+      [ -s "out/$f" ] || fail "compare did not write $f"
+    done
+    [ "$(wc -l <out/compare.csv)" = 5 ] || fail "compare.csv should have a header and 4 rows"
+    # Same seed, same numbers (every column but the wall times) and the same figures.
+    run 0 "$UAVSEC" compare --out again --quiet
+    /usr/bin/python3 - out/compare.csv again/compare.csv <<'PY' || fail "a second compare gave other numbers"
+import csv, sys
+a, b = (list(csv.DictReader(open(f))) for f in sys.argv[1:])
+for ra, rb in zip(a, b):
+    for k in ra:
+        if not k.endswith("time_s"):
+            assert ra[k] == rb[k], (ra["planner"], k, ra[k], rb[k])
+PY
+    for f in energy_per_iteration.png see_per_iteration.png trajectories.png; do
+      cmp "out/$f" "again/$f" || fail "$f differs between two runs with the same seed"
+    done
+    # The proposed planner's SEE history never decreases; its SEE beats every baseline's.
+    /usr/bin/python3 - out <<'PY' || fail "AO properties"
+import csv, json, sys
+d = sys.argv[1]
+j = json.load(open(d + "/compare.json"))
+see = {p["name"]: p["see_bound_bit_per_hz_per_j"] for p in j["planners"]}
+assert all(see["proposed"] >= v for v in see.values()), see
+for name in see:
+    h = [float(r["see_bound_bit_per_hz_per_j"]) for r in csv.DictReader(open(f"{d}/{name}/iterations.csv"))]
+    assert all(b >= a for a, b in zip(h, h[1:])), (name, h)
+PY
+    ;;
+  compare_bad)
+    run 2 "$UAVSEC" compare --out o --planners proposed,nope; has err.txt "unknown planner 'nope'"
+    run 2 "$UAVSEC" compare --out o --planners direct,direct; has err.txt "planner 'direct' listed twice"
+    run 2 "$UAVSEC" compare --out o --planners direct, ; has err.txt "has an empty name"
+    run 2 "$UAVSEC" compare --out o --option max_iterations=3; has err.txt "expected PLANNER:KEY=VALUE"
+    run 2 "$UAVSEC" compare --out o --planners direct --option straight:beam=eve; has err.txt "names planner 'straight', which is not compared"
+    run 2 "$UAVSEC" compare --out o --planners direct --option direct:max_iterations=x; has err.txt "option max_iterations=x is not a number"
+    run 2 "$UAVSEC" compare --out o --planners straight --option straight:init=p.csv; has err.txt "planner 'straight' has no option 'init'"
+    run 2 "$UAVSEC" compare --out o --planners direct --option direct:init=missing.csv; has err.txt "missing.csv"
+    touch afile
+    run 2 "$UAVSEC" compare --out afile --planners direct; has err.txt "cannot use 'afile' as the output folder"
+    [ ! -e o/compare.csv ] || fail "a rejected compare wrote output"
+    # A valid initial plan is taken; --no-plots draws nothing.
+    "$UAVSEC" plan straight --out p.csv >/dev/null || fail "plan straight"
+    run 0 "$UAVSEC" compare --out ok --planners direct,straight --option direct:init=p.csv \
+        --option direct:max_iterations=1 --option straight:beam=eve --no-plots --bound-only
+    [ -s ok/compare.csv ] && [ ! -e ok/trajectories.png ] || fail "--no-plots"
+    has ok/direct/iterations.csv "iteration,see_bound"
+    ;;
   plugin)
     run 0 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --out out --quiet
     has out/summary.json '"status": "ok"'
@@ -139,6 +195,9 @@ PY
     has err.txt "unknown option 'bogus' (valid: beam_norm, fail_at)"
     run 2 "$UAVSEC" run --plugin "$UAVSEC_NOT_A_PLUGIN" --planner example --out x
     has err.txt "is not a uavsec planner plugin: it does not export uavsec_plugin_v1"
+    # compare takes the plugin's planner alongside built-in ones.
+    run 0 "$UAVSEC" compare --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planners straight,example --out cmp --no-plots --bound-only
+    has out.txt "example "; [ -s cmp/example/plan.csv ] || fail "compare with a plugin"
     echo "not a library" >fake.so
     run 2 "$UAVSEC" run --plugin ./fake.so --planner example --out x; has err.txt "cannot load plugin './fake.so'"
     run 2 "$UAVSEC" run --plugin ./missing.so --planner example --out x; has err.txt "cannot load plugin './missing.so'"

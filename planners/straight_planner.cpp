@@ -1,4 +1,4 @@
-#include "planners/direct_planner.hpp"
+#include "planners/straight_planner.hpp"
 
 #include <stdexcept>
 
@@ -9,8 +9,8 @@
 
 namespace uavsec {
 
-DirectPlannerOptions DirectPlannerOptions::FromOptions(const PlannerOptions& options) {
-  DirectPlannerOptions out;
+StraightPlannerOptions StraightPlannerOptions::FromOptions(const PlannerOptions& options) {
+  StraightPlannerOptions out;
   for (const auto& [key, value] : options) {
     if (key != "beam") throw std::invalid_argument("unknown option '" + key + "' (valid: beam=zero|eve)");
     if (value == "zero") {
@@ -24,8 +24,8 @@ DirectPlannerOptions DirectPlannerOptions::FromOptions(const PlannerOptions& opt
   return out;
 }
 
-std::unique_ptr<Planner> DirectPlanner::Make(const PlannerOptions& options) {
-  return std::make_unique<DirectPlanner>(DirectPlannerOptions::FromOptions(options));
+std::unique_ptr<Planner> StraightPlanner::Make(const PlannerOptions& options) {
+  return std::make_unique<StraightPlanner>(StraightPlannerOptions::FromOptions(options));
 }
 
 Eigen::VectorXcd EveMrtBeam(const Scenario& s, const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad) {
@@ -33,16 +33,16 @@ Eigen::VectorXcd EveMrtBeam(const Scenario& s, const Eigen::Vector3d& q_J_m, con
   return MrtBeam(UniformPlanarArray(s.jammer.nx, s.jammer.ny).Response(u.x(), u.y()));
 }
 
-void DirectPlanner::DoStart(const Scenario& scenario) {
+void StraightPlanner::DoStart(const Scenario& scenario) {
   plan_ = DirectPathPlan(scenario);
-  if (options_.beam == DirectPlannerOptions::Beam::kEve) {
+  if (options_.beam == StraightPlannerOptions::Beam::kEve) {
     for (int n = 1; n <= plan_.num_slots(); ++n) {
       plan_.rows[n].w = EveMrtBeam(scenario, plan_.rows[n].q_m, plan_.rows[n].phi_rad);
     }
   }
 }
 
-SlotCommand DirectPlanner::DoCommand(const Observation& observation) {
+SlotCommand StraightPlanner::DoCommand(const Observation& observation) {
   const PlanRow& row = plan_.rows.at(observation.slot);
   return {row.q_m, row.phi_rad, row.w};
 }

@@ -1,10 +1,11 @@
 #pragma once
 /// @file
-/// `direct`: the straight line q_I -> q_F at constant speed (DirectPathPlan),
-/// angles held at the initial orientation, and a beam that is either zero
-/// (option beam=zero, the default) or, with beam=eve, the MRT beam toward
-/// the nominal eve at full power (|w| = 1). Offline: the whole mission is
-/// planned in Start. The baseline every other planner must beat.
+/// `straight`: the straight line q_I -> q_F at constant speed
+/// (DirectPathPlan), angles held at the initial orientation, and a beam that
+/// is either zero (option beam=zero, the default) or, with beam=eve, the MRT
+/// beam toward the nominal eve at full power (|w| = 1). No optimization at
+/// all: the floor of the comparison (the `direct` baseline optimizes angles
+/// and beam on the same line, planners/ao_planner.hpp).
 
 #include <memory>
 
@@ -13,17 +14,17 @@
 
 namespace uavsec {
 
-struct DirectPlannerOptions {
+struct StraightPlannerOptions {
   enum class Beam { kZero, kEve };
   Beam beam{Beam::kZero};
 
   /// @throws std::invalid_argument on an unknown key or value.
-  static DirectPlannerOptions FromOptions(const PlannerOptions& options);
+  static StraightPlannerOptions FromOptions(const PlannerOptions& options);
 };
 
-class DirectPlanner final : public Planner {
+class StraightPlanner final : public Planner {
  public:
-  explicit DirectPlanner(DirectPlannerOptions options = {}) : Planner("straight"), options_(options) {}
+  explicit StraightPlanner(StraightPlannerOptions options = {}) : Planner("straight"), options_(options) {}
 
   static std::unique_ptr<Planner> Make(const PlannerOptions& options);
 
@@ -31,7 +32,7 @@ class DirectPlanner final : public Planner {
   void DoStart(const Scenario& scenario) override;
   SlotCommand DoCommand(const Observation& observation) override;
 
-  DirectPlannerOptions options_;
+  StraightPlannerOptions options_;
   Plan plan_;
 };
 
