@@ -84,12 +84,15 @@ AoPlannerOptions AoPlannerOptions::FromOptions(const PlannerOptions& options, Ao
       } else {
         throw std::invalid_argument("option init_angles=" + value + " (valid: initial, eve)");
       }
+    } else if (key == "beam_sca_iterations") {
+      o.beam.max_sca_iterations = ParseNumber<int>(key, value);
     } else if (key == "beam_iterations") {
       o.beam.max_dinkelbach_iterations = ParseNumber<int>(key, value);
     } else {
       throw std::invalid_argument("unknown option '" + key +
                                   "' (valid: max_iterations, tolerance, seed, draws, trust_region_m, "
-                                  "trajectory_iterations, angle_iterations, beam_iterations, init_angles, init)");
+                                  "trajectory_iterations, angle_iterations, beam_iterations, beam_sca_iterations, "
+                                  "init_angles, init)");
     }
   }
   o.Validate();

@@ -189,7 +189,9 @@ def fig_see(info):
     ax.set_ylabel("SEE [bit/Hz/J]")
     ax.set_title("Secrecy energy efficiency per iteration")
     ax.xaxis.get_major_locator().set_params(integer=True)
-    ax.legend()
+    # The curves rise from 0 at iteration 0 and the ceiling runs along the
+    # top: the lower right is the empty corner.
+    ax.legend(fontsize="small", loc="lower right")
     return fig
 
 

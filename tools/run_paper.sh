@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # The main job on the built-in paper scenario (Table I): install what is
-# missing, build, write the direct straight-line plan and evaluate it
-# (secrecy by the paper's bound and by the true worst case, energy, SEE).
-# Outputs go to build/paper/.
+# missing, build, and run `uavsec compare` with no arguments but the output
+# folder: the proposed AO planner and the three baselines head to head, the
+# table on the terminal, compare.csv/json, each planner's run outputs and
+# the paper's three figures, in build/paper/compare/ (docs/results.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 cmake --preset default >/dev/null
 cmake --build --preset default -j "$(nproc)" --target uavsec
 mkdir -p build/paper
-./build/uavsec plan direct --out build/paper/direct_plan.csv
-./build/uavsec eval build/paper/direct_plan.csv --json build/paper/direct_eval.json
+./build/uavsec compare --out build/paper/compare
