@@ -37,11 +37,11 @@ struct AoPlannerOptions {
   Angles angles{Angles::kOptimize};
   bool optimize_trajectory{true};
   /// Where the angle block starts when no initial plan is given: the
-  /// scenario's initial orientation, or pointing at the nominal eve. The AO
-  /// is a local method; from nadir the angle block, which moves the panel
-  /// under a fixed beam, stays near nadir (docs/results.md).
+  /// scenario's initial orientation (default), or pointing at the nominal
+  /// eve. On the paper scenario the two end within 0.05% of each other
+  /// (docs/results.md).
   enum class InitAngles { kInitial, kEve };
-  InitAngles init_angles{InitAngles::kEve};
+  InitAngles init_angles{InitAngles::kInitial};
   int max_iterations{15};          ///< AO iterations (Algorithm 1's outer loop)
   /// Stop when an iteration raises the SEE by less than this fraction of it
   /// (relative, so it means the same for any scenario's scale of SEE).
