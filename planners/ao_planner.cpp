@@ -27,8 +27,9 @@ T ParseNumber(const std::string& key, const std::string& value) {
   return out;
 }
 
-PlannerIteration Record(int k, const BoundScore& score, const Plan& plan) {
-  PlannerIteration it;
+// Fills iteration k's score and iterate into `it` (block times and statuses
+// are the caller's).
+void Record(int k, const BoundScore& score, const Plan& plan, PlannerIteration& it) {
   it.iteration = k;
   it.see_bound_bit_per_hz_per_j = score.see_bit_per_hz_per_j;
   it.secrecy_bound_bit_per_hz = score.secrecy_bit_per_hz;
@@ -37,7 +38,6 @@ PlannerIteration Record(int k, const BoundScore& score, const Plan& plan) {
   it.transmit_energy_j = score.transmit_energy_j;
   it.total_energy_j = score.total_energy_j;
   it.plan = plan;
-  return it;
 }
 
 }  // namespace
@@ -157,7 +157,8 @@ void AoPlanner::DoStart(const Scenario& scenario) {
   }
 
   BoundScore score = ScorePlanByBound(scorer, plan);
-  iterations_.push_back(Record(0, score, plan));
+  iterations_.emplace_back();
+  Record(0, score, plan, iterations_.back());
 
   // Accepts `candidate` if it raises the SEE (strictly: an equal SEE keeps
   // the old iterate, so a block that cannot see the objective, such as the
@@ -209,14 +210,8 @@ void AoPlanner::DoStart(const Scenario& scenario) {
     try_accept(std::move(cand), it.beam_status);
     it.beam_time_s = Seconds(t0);
 
-    PlannerIteration rec = Record(k, score, plan);
-    rec.trajectory_time_s = it.trajectory_time_s;
-    rec.angle_time_s = it.angle_time_s;
-    rec.beam_time_s = it.beam_time_s;
-    rec.trajectory_status = it.trajectory_status;
-    rec.angle_status = it.angle_status;
-    rec.beam_status = it.beam_status;
-    iterations_.push_back(std::move(rec));
+    Record(k, score, plan, it);
+    iterations_.push_back(std::move(it));
     if (score.see_bit_per_hz_per_j - see_before <= options_.tolerance * score.see_bit_per_hz_per_j) break;
   }
   plan_ = std::move(plan);
