@@ -192,9 +192,10 @@ Plan OptimizeAngles(const SlotScorer& scorer, const Plan& plan, const AngleBlock
     }
     // Trial step: Barzilai-Borwein's s.s / -s.y from the last two iterates
     // (steepest ascent alone creeps along the narrow ridges this objective
-    // has); otherwise, and capped by, a move of initial_step_rad on the
-    // steepest coordinate (the SEE's gradient is ~1e-3 per rad, so a fixed
-    // alpha would be meaningless). Armijo backtracking then decides.
+    // has), uncapped: Armijo backtracking and the projection bound what it
+    // does. Without a usable pair (the first step, or s.y >= 0) the trial
+    // moves the steepest coordinate by initial_step_rad (the SEE's gradient
+    // is ~1e-3 per rad, so a fixed alpha would be meaningless).
     const double alpha_cap = options.initial_step_rad / grad_max;
     double alpha = alpha_cap;
     if (!last_step.empty()) {

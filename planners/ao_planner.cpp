@@ -1,8 +1,12 @@
 #include "planners/ao_planner.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <functional>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "models/see_bound.hpp"
 #include "models/slot_scorer.hpp"
@@ -61,39 +65,62 @@ void AoPlannerOptions::Check(const FieldChecker& c) const {
 void AoPlannerOptions::Validate() const { ValidateByCheck("AoPlannerOptions", *this); }
 
 AoPlannerOptions AoPlannerOptions::FromOptions(const PlannerOptions& options, AoPlannerOptions o) {
+  // One row per key: the documented name (docs/planners.md) and where it goes.
+  using Setter = std::function<void(const std::string& key, const std::string& value)>;
+  auto integer = [](int& field) -> Setter {
+    return [&field](const std::string& k, const std::string& v) { field = ParseNumber<int>(k, v); };
+  };
+  auto real = [](double& field) -> Setter {
+    return [&field](const std::string& k, const std::string& v) { field = ParseNumber<double>(k, v); };
+  };
+  const std::vector<std::pair<std::string, Setter>> keys = {
+      {"max_iterations", integer(o.max_iterations)},
+      {"tolerance", real(o.tolerance)},
+      {"init_angles",
+       [&](const std::string&, const std::string& v) {
+         if (v == "initial") {
+           o.init_angles = InitAngles::kInitial;
+         } else if (v == "eve") {
+           o.init_angles = InitAngles::kEve;
+         } else {
+           throw std::invalid_argument("option init_angles=" + v + " (valid: initial, eve)");
+         }
+       }},
+      {"trajectory_iterations", integer(o.trajectory.max_sca_iterations)},
+      {"trajectory_tolerance", real(o.trajectory.tolerance)},
+      {"trust_region_m", real(o.trajectory.trust_region_m)},
+      {"ipopt_max_iterations", integer(o.trajectory.ipopt_max_iterations)},
+      {"ipopt_tolerance", real(o.trajectory.ipopt_tolerance)},
+      {"trajectory_propulsion",
+       [&](const std::string&, const std::string& v) {
+         if (v == "exact") {
+           o.trajectory.propulsion = PropulsionSurrogate::kExact;
+         } else if (v == "induced_sca") {
+           o.trajectory.propulsion = PropulsionSurrogate::kInducedSca;
+         } else {
+           throw std::invalid_argument("option trajectory_propulsion=" + v + " (valid: exact, induced_sca)");
+         }
+       }},
+      {"angle_iterations", integer(o.angle.max_iterations)},
+      {"angle_tolerance", real(o.angle.tolerance)},
+      {"beam_iterations", integer(o.beam.max_dinkelbach_iterations)},
+      {"beam_tolerance", real(o.beam.dinkelbach_tolerance)},
+      {"beam_sca_iterations", integer(o.beam.max_sca_iterations)},
+      {"beam_sca_tolerance", real(o.beam.sca_tolerance)},
+      {"rank_one_tolerance", real(o.beam.rank_one_tolerance)},
+      {"draws", integer(o.beam.randomization_draws)},
+      {"seed",
+       [&](const std::string& k, const std::string& v) { o.beam.seed = ParseNumber<std::uint64_t>(k, v); }},
+  };
   for (const auto& [key, value] : options) {
-    if (key == "max_iterations") {
-      o.max_iterations = ParseNumber<int>(key, value);
-    } else if (key == "tolerance") {
-      o.tolerance = ParseNumber<double>(key, value);
-    } else if (key == "seed") {
-      o.beam.seed = ParseNumber<std::uint64_t>(key, value);
-    } else if (key == "draws") {
-      o.beam.randomization_draws = ParseNumber<int>(key, value);
-    } else if (key == "trust_region_m") {
-      o.trajectory.trust_region_m = ParseNumber<double>(key, value);
-    } else if (key == "trajectory_iterations") {
-      o.trajectory.max_sca_iterations = ParseNumber<int>(key, value);
-    } else if (key == "angle_iterations") {
-      o.angle.max_iterations = ParseNumber<int>(key, value);
-    } else if (key == "init_angles") {
-      if (value == "initial") {
-        o.init_angles = InitAngles::kInitial;
-      } else if (value == "eve") {
-        o.init_angles = InitAngles::kEve;
-      } else {
-        throw std::invalid_argument("option init_angles=" + value + " (valid: initial, eve)");
-      }
-    } else if (key == "beam_sca_iterations") {
-      o.beam.max_sca_iterations = ParseNumber<int>(key, value);
-    } else if (key == "beam_iterations") {
-      o.beam.max_dinkelbach_iterations = ParseNumber<int>(key, value);
-    } else {
-      throw std::invalid_argument("unknown option '" + key +
-                                  "' (valid: max_iterations, tolerance, seed, draws, trust_region_m, "
-                                  "trajectory_iterations, angle_iterations, beam_iterations, beam_sca_iterations, "
-                                  "init_angles, init)");
+    const auto row = std::find_if(keys.begin(), keys.end(), [&](const auto& r) { return r.first == key; });
+    if (row == keys.end()) {
+      std::string valid;
+      for (const auto& r : keys) valid += (valid.empty() ? "" : ", ") + r.first;
+      throw std::invalid_argument("unknown option '" + key + "' (valid: " + valid +
+                                  "; and init=PLAN.csv, read by the command line)");
     }
+    row->second(key, value);
   }
   o.Validate();
   return o;
@@ -162,15 +189,28 @@ void AoPlanner::DoStart(const Scenario& scenario) {
 
   // Accepts `candidate` if it raises the SEE (strictly: an equal SEE keeps
   // the old iterate, so a block that cannot see the objective, such as the
-  // trajectory while nothing jams, does not drift).
-  auto try_accept = [&](Plan candidate, std::string& status) {
+  // trajectory while nothing jams, does not drift). `failure` is the
+  // block's solver failure, if any: its last accepted result may still count.
+  auto try_accept = [&](Plan candidate, const std::string& failure, std::string& status) {
     const BoundScore s = ScorePlanByBound(scorer, candidate);
-    if (s.see_bit_per_hz_per_j > score.see_bit_per_hz_per_j) {
+    const bool gain = s.see_bit_per_hz_per_j > score.see_bit_per_hz_per_j;
+    if (gain) {
       plan = std::move(candidate);
       score = s;
-      if (status.empty()) status = "accepted";
-    } else if (status.empty()) {
-      status = "no gain";
+    }
+    if (!failure.empty()) {
+      status = "failed: " + failure + (gain ? " (its last accepted step kept)" : "");
+    } else {
+      status = gain ? "accepted" : "no gain";
+    }
+  };
+  // A block that throws (a solver adapter's error, a violated invariant)
+  // fails like a solver: reported, and the last accepted iterate is kept.
+  auto guarded = [&](std::string& status, auto&& block) {
+    try {
+      block();
+    } catch (const std::exception& e) {
+      status = std::string("failed: ") + e.what();
     }
   };
 
@@ -180,15 +220,17 @@ void AoPlanner::DoStart(const Scenario& scenario) {
 
     auto t0 = Clock::now();
     if (options_.optimize_trajectory) {
-      TrajectoryBlockReport rep;
-      Plan cand = OptimizeTrajectory(scorer, plan, options_.trajectory, &rep);
-      if (!rep.ok) it.trajectory_status = "failed: " + rep.status;
-      // Eve pointing follows the new positions before the SEE is compared
-      // (the beams carried along when the block carries them).
-      const Plan moved = cand;
-      set_angles(cand);
-      if (options_.trajectory.transport_beams) TransportBeams(scorer, moved, cand);
-      try_accept(std::move(cand), it.trajectory_status);
+      guarded(it.trajectory_status, [&] {
+        TrajectoryBlockReport rep;
+        Plan cand = OptimizeTrajectory(scorer, plan, options_.trajectory, &rep);
+        it.trajectory_solves = rep.ipopt_solves;
+        // Eve pointing follows the new positions before the SEE is compared
+        // (the beams carried along when the block carries them).
+        const Plan moved = cand;
+        set_angles(cand);
+        if (options_.trajectory.transport_beams) TransportBeams(scorer, moved, cand);
+        try_accept(std::move(cand), rep.ok ? "" : rep.status, it.trajectory_status);
+      });
     } else {
       it.trajectory_status = "skipped";
     }
@@ -196,18 +238,26 @@ void AoPlanner::DoStart(const Scenario& scenario) {
 
     t0 = Clock::now();
     if (options_.angles == AoPlannerOptions::Angles::kOptimize) {
-      AngleBlockReport rep;
-      try_accept(OptimizeAngles(scorer, plan, options_.angle, &rep), it.angle_status);
+      guarded(it.angle_status, [&] {
+        AngleBlockReport rep;
+        Plan cand = OptimizeAngles(scorer, plan, options_.angle, &rep);
+        it.angle_steps = rep.iterations;
+        try_accept(std::move(cand), "", it.angle_status);
+      });
     } else {
       it.angle_status = "skipped";
     }
     it.angle_time_s = Seconds(t0);
 
     t0 = Clock::now();
-    BeamBlockReport rep;
-    Plan cand = OptimizeBeams(scorer, plan, options_.beam, &rep);
-    if (!rep.ok) it.beam_status = "failed: " + rep.status;
-    try_accept(std::move(cand), it.beam_status);
+    guarded(it.beam_status, [&] {
+      BeamBlockReport rep;
+      Plan cand = OptimizeBeams(scorer, plan, options_.beam, &rep);
+      it.beam_sdp_solves = rep.sdp_solves;
+      it.beam_rank_one = rep.rank_one_exact;
+      it.beam_randomized = rep.randomized;
+      try_accept(std::move(cand), rep.ok ? "" : rep.status, it.beam_status);
+    });
     it.beam_time_s = Seconds(t0);
 
     Record(k, score, plan, it);

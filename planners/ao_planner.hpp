@@ -38,7 +38,8 @@ struct AoPlannerOptions {
   bool optimize_trajectory{true};
   /// Where the angle block starts when no initial plan is given: the
   /// scenario's initial orientation (default), or pointing at the nominal
-  /// eve. On the paper scenario the two end within 0.05% of each other
+  /// eve (ignored when an initial plan is given: its angles are the start).
+  /// On the paper scenario the two end within 0.05% of each other
   /// (docs/results.md).
   enum class InitAngles { kInitial, kEve };
   InitAngles init_angles{InitAngles::kInitial};
@@ -57,12 +58,10 @@ struct AoPlannerOptions {
   /// @throws std::invalid_argument naming every bad field.
   void Validate() const;
 
-  /// Applies command-line options (`--option key=value`) on top of `base`.
-  /// Keys: max_iterations, tolerance, seed, draws (Gaussian randomization),
-  /// init_angles (initial|eve),
-  /// trust_region_m, trajectory_iterations, angle_iterations,
-  /// beam_iterations (Dinkelbach). (`init=PLAN.csv` is read by the caller,
-  /// which owns file I/O, and handed over with SetInitialPlan.)
+  /// Applies command-line options (`--option key=value`) on top of `base`;
+  /// the keys and their defaults are the table of docs/planners.md.
+  /// (`init=PLAN.csv` is read by the caller, which owns file I/O, and
+  /// handed over with SetInitialPlan.)
   /// @throws std::invalid_argument on an unknown key or a bad value.
   static AoPlannerOptions FromOptions(const PlannerOptions& options, AoPlannerOptions base);
 };

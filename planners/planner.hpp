@@ -60,8 +60,17 @@ struct PlannerIteration {
   double trajectory_time_s{0.0};  ///< wall time of each block in this iteration
   double angle_time_s{0.0};
   double beam_time_s{0.0};
-  /// Per block: "accepted", "no gain", "skipped", or "failed: <solver status>"
-  /// (a failed block keeps the last accepted iterate).
+  /// Solver work: IPOPT solves of the trajectory block, gradient steps of
+  /// the angle block, CSDP solves of the beam block and how many slot
+  /// solutions were exactly rank one or recovered by Gaussian randomization.
+  int trajectory_solves{0};
+  int angle_steps{0};
+  int beam_sdp_solves{0};
+  int beam_rank_one{0};
+  int beam_randomized{0};
+  /// Per block: "accepted", "no gain", "skipped", or "failed: <solver
+  /// status>" (the iterate before the block is kept, unless the block's
+  /// last accepted step raised the SEE: "... (its last accepted step kept)").
   std::string trajectory_status;
   std::string angle_status;
   std::string beam_status;

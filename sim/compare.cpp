@@ -99,7 +99,9 @@ void WriteComparison(const std::string& dir, const Comparison& c, const Scenario
                         {"path_length_m", p.path_length_m},
                         {"planning_time_s", p.run.planning_time_s},
                         {"wall_time_s", p.run.wall_time_s},
-                        {"ao_iterations", p.run.iterations.empty() ? 0 : p.run.iterations.back().iteration}};
+                        // null for a planner that does not iterate (an empty cell in compare.csv)
+                        {"ao_iterations", p.run.iterations.empty() ? nlohmann::json(nullptr)
+                                                                   : nlohmann::json(p.run.iterations.back().iteration)}};
     if (!p.run.ok) {
       j["error"] = p.run.error;
     } else {

@@ -16,6 +16,7 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, PlannerOptions opt
   if (auto it = options.find("init"); it != options.end()) {
     init_path = it->second;
     options.erase(it);
+    if (init_path.empty()) throw InputError("planner '" + name + "': option init= needs a plan file (init=PLAN.csv)");
   }
   std::unique_ptr<Planner> planner;
   try {

@@ -59,7 +59,8 @@ std::string IterationsCsv(const RunResult& r) {
   std::string out =
       "iteration,see_bound_bit_per_hz_per_j,see_worst_bit_per_hz_per_j,secrecy_bound_bit_per_hz,"
       "propulsion_energy_j,ma_energy_j,transmit_energy_j,total_energy_j,trajectory_time_s,angle_time_s,"
-      "beam_time_s,trajectory_status,angle_status,beam_status\n";
+      "beam_time_s,trajectory_solves,angle_steps,beam_sdp_solves,beam_rank_one,beam_randomized,"
+      "trajectory_status,angle_status,beam_status\n";
   auto text = [](const std::string& s) {
     std::string q = "\"";
     for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
@@ -72,6 +73,9 @@ std::string IterationsCsv(const RunResult& r) {
                      it.secrecy_bound_bit_per_hz, it.propulsion_energy_j, it.ma_energy_j, it.transmit_energy_j,
                      it.total_energy_j, it.trajectory_time_s, it.angle_time_s, it.beam_time_s}) {
       Cell(out, v);
+    }
+    for (int v : {it.trajectory_solves, it.angle_steps, it.beam_sdp_solves, it.beam_rank_one, it.beam_randomized}) {
+      out += "," + std::to_string(v);
     }
     out += "," + text(it.trajectory_status) + "," + text(it.angle_status) + "," + text(it.beam_status) + "\n";
   }

@@ -136,16 +136,26 @@ def load(dir_):
                   ("base_station_m", "user_m", "eve_nominal_m", "start_m", "end_m")},
         "planners": [],
     }
-    for p in planners:
+    for index, p in enumerate(planners):
         name = str(require(p, "name", cpath))
+        # A planner that failed has no complete plan to draw (compare.json
+        # and the table report it).
+        if p.get("status") == "failed":
+            continue
         pdir = os.path.join(dir_, str(require(p, "dir", cpath)))
         if not os.path.isdir(pdir):
             raise InputError(f"{pdir}: planner folder not found")
-        it = read_columns(os.path.join(pdir, "iterations.csv"),
-                          ["iteration", "see_bound_bit_per_hz_per_j", "total_energy_j"],
-                          optional=["see_worst_bit_per_hz_per_j"])
+        # Only iterative (AO) planners write iterations.csv; the others appear
+        # in the trajectory figure only.
+        ipath = os.path.join(pdir, "iterations.csv")
+        it = None
+        if os.path.exists(ipath):
+            it = read_columns(ipath, ["iteration", "see_bound_bit_per_hz_per_j", "total_energy_j"],
+                              optional=["see_worst_bit_per_hz_per_j"])
         plan = read_columns(os.path.join(pdir, "plan.csv"), ["x", "y"])
-        info["planners"].append({"name": name, "it": it, "plan": plan})
+        # The colour follows the planner's place in compare.json, so it is the
+        # same in all three figures.
+        info["planners"].append({"name": name, "it": it, "plan": plan, "colour": colour(index)})
     return info
 
 
@@ -161,9 +171,11 @@ def colour(i):
 
 def fig_energy(info):
     fig, ax = new_axes()
-    for i, p in enumerate(info["planners"]):
+    for p in info["planners"]:
+        if p["it"] is None:
+            continue
         ax.plot(p["it"]["iteration"], p["it"]["total_energy_j"], marker="o",
-                color=colour(i), label=p["name"])
+                color=p["colour"], label=p["name"])
     ax.set_xlabel("AO iteration")
     ax.set_ylabel("total energy [J]")
     ax.set_title("Total energy per iteration (bound's slot model)")
@@ -174,15 +186,17 @@ def fig_energy(info):
 
 def fig_see(info):
     fig, ax = new_axes()
-    for i, p in enumerate(info["planners"]):
+    for p in info["planners"]:
         it = p["it"]
+        if it is None:
+            continue
         ax.plot(it["iteration"], it["see_bound_bit_per_hz_per_j"], marker="o",
-                color=colour(i), label=f"{p['name']} (bound)")
+                color=p["colour"], label=f"{p['name']} (bound)")
         worst = it["see_worst_bit_per_hz_per_j"]
         # The worst case is not always evaluated; skip it when absent.
         if any(not math.isnan(v) for v in worst):
             ax.plot(it["iteration"], worst, linestyle="--", marker="s",
-                    color=colour(i), label=f"{p['name']} (worst case)")
+                    color=p["colour"], label=f"{p['name']} (worst case)")
     ax.axhline(info["ceiling"], linestyle=":", color="black",
                label="ceiling r_u,max / min P_UAV")
     ax.set_xlabel("AO iteration")
@@ -197,8 +211,8 @@ def fig_see(info):
 
 def fig_trajectories(info):
     fig, ax = new_axes()
-    for i, p in enumerate(info["planners"]):
-        ax.plot(p["plan"]["x"], p["plan"]["y"], marker=".", color=colour(i),
+    for p in info["planners"]:
+        ax.plot(p["plan"]["x"], p["plan"]["y"], marker=".", color=p["colour"],
                 label=p["name"])
     n = info["nodes"]
     eve = n["eve_nominal_m"]

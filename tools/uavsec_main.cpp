@@ -251,10 +251,12 @@ int RunCompare(const CompareArgs& a) {
     }
     per_planner[name].push_back(item.substr(colon + 1));
   }
-  RequireWritableFolder("compare", a.out_dir);
-
   std::vector<uavsec::CompareEntry> entries;
   for (const std::string& name : names) {
+    // The name becomes a folder under DIR: keep it there.
+    if (name.find('/') != std::string::npos || name.front() == '.') {
+      throw uavsec::InputError("compare: planner name '" + name + "' cannot be a folder name under --out");
+    }
     const uavsec::PlannerOptions options = ParseOptions(per_planner[name]);
     const bool built_in = std::any_of(uavsec::BuiltInPlanners().begin(), uavsec::BuiltInPlanners().end(),
                                       [&](const uavsec::PlannerEntry& e) { return e.name == name; });
@@ -263,6 +265,8 @@ int RunCompare(const CompareArgs& a) {
     if (auto* ao = dynamic_cast<uavsec::AoPlanner*>(planner.get()); ao && !options.count("seed")) ao->SetSeed(a.seed);
     entries.push_back({std::move(planner), options, plugin});
   }
+  // Only now, with every planner built and every option accepted, touch the disk.
+  RequireWritableFolder("compare", a.out_dir);
   uavsec::EngineOptions engine_options;
   engine_options.evaluator.worst_case = !a.bound_only;
   const bool show_progress = !a.quiet && ::isatty(STDERR_FILENO);

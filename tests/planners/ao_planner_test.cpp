@@ -21,11 +21,50 @@ TEST(AoPlannerTest, DefaultsValidateAndCommandLineOptionsParse) {
   EXPECT_THROW(AoPlannerOptions::FromOptions({{"speed", "3"}}, {}), std::invalid_argument);
   EXPECT_THROW(AoPlannerOptions::FromOptions({{"max_iterations", "3x"}}, {}), std::invalid_argument);
   EXPECT_THROW(AoPlannerOptions::FromOptions({{"max_iterations", "-1"}}, {}), std::invalid_argument);
+  EXPECT_EQ(AoPlannerOptions::FromOptions({{"trajectory_propulsion", "induced_sca"}}, {}).trajectory.propulsion,
+            PropulsionSurrogate::kInducedSca);
+  EXPECT_EQ(AoPlannerOptions::FromOptions({{"rank_one_tolerance", "1e-4"}}, {}).beam.rank_one_tolerance, 1e-4);
+  EXPECT_THROW(AoPlannerOptions::FromOptions({{"init_angles", "up"}}, {}), std::invalid_argument);
   try {
     AoPlannerOptions::FromOptions({{"tolerance", "-1"}}, {});
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("tolerance = -1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(AoPlannerTest, SolverFailuresAreReportedAndTheHistoryStaysMonotone) {
+  // IPOPT stopped after one iteration and CSDP after one: both blocks fail
+  // in every AO iteration; each failure is in that iteration's status, the
+  // SEE never drops and the plan stays valid.
+  Scenario s = PaperScenario();
+  s.mission.num_slots = 10;
+  AoPlannerOptions o;
+  o.max_iterations = 3;
+  o.trajectory.ipopt_max_iterations = 1;
+  AoPlanner traj_fails("proposed", o);
+  traj_fails.Start(s);
+  ASSERT_GE(traj_fails.iterations().size(), 2u);
+  for (std::size_t k = 1; k < traj_fails.iterations().size(); ++k) {
+    const PlannerIteration& it = traj_fails.iterations()[k];
+    EXPECT_EQ(it.trajectory_status.rfind("failed: Maximum_Iterations_Exceeded", 0), 0u) << it.trajectory_status;
+    EXPECT_GE(it.see_bound_bit_per_hz_per_j, traj_fails.iterations()[k - 1].see_bound_bit_per_hz_per_j);
+  }
+  EXPECT_TRUE(FindPlanViolations(s, traj_fails.plan()).empty());
+
+  AoPlannerOptions b;
+  b.max_iterations = 2;
+  b.beam.sdp.max_iterations = 1;
+  AoPlanner beam_fails("proposed", b);
+  beam_fails.Start(s);
+  const PlannerIteration& first = beam_fails.iterations().at(1);
+  EXPECT_EQ(first.beam_status.rfind("failed: ", 0), 0u) << first.beam_status;
+  EXPECT_NE(first.beam_status.find("slot"), std::string::npos) << first.beam_status;
+  EXPECT_GT(first.beam_sdp_solves, 0);
+  EXPECT_TRUE(FindPlanViolations(s, beam_fails.plan()).empty());
+  for (std::size_t k = 1; k < beam_fails.iterations().size(); ++k) {
+    EXPECT_GE(beam_fails.iterations()[k].see_bound_bit_per_hz_per_j,
+              beam_fails.iterations()[k - 1].see_bound_bit_per_hz_per_j);
   }
 }
 

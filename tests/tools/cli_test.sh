@@ -148,7 +148,18 @@ for ra, rb in zip(a, b):
 PY
     for f in energy_per_iteration.png see_per_iteration.png trajectories.png; do
       cmp "out/$f" "again/$f" || fail "$f differs between two runs with the same seed"
+      # ... and they are the figures of docs/results.md.
+      cmp "out/$f" "$SRC/docs/figures/$f" || fail "$f differs from docs/figures/$f (regenerate docs on purpose)"
     done
+    /usr/bin/python3 - out/compare.csv "$SRC/docs/figures/paper_compare.csv" <<'PY' || fail "compare differs from docs/figures/paper_compare.csv"
+import csv, sys
+a, b = (list(csv.DictReader(open(f))) for f in sys.argv[1:])
+assert len(a) == len(b)
+for ra, rb in zip(a, b):
+    for k in ra:
+        if not k.endswith("time_s"):
+            assert ra[k] == rb[k], (ra["planner"], k, ra[k], rb[k])
+PY
     # The proposed planner's SEE history never decreases; its SEE beats every baseline's.
     /usr/bin/python3 - out <<'PY' || fail "AO properties"
 import csv, json, sys
@@ -172,13 +183,18 @@ PY
     run 2 "$UAVSEC" compare --out o --planners direct --option direct:init=missing.csv; has err.txt "missing.csv"
     touch afile
     run 2 "$UAVSEC" compare --out afile --planners direct; has err.txt "cannot use 'afile' as the output folder"
-    [ ! -e o/compare.csv ] || fail "a rejected compare wrote output"
+    run 2 "$UAVSEC" compare --out o --planners direct --option direct:init=; has err.txt "option init= needs a plan file"
+    run 2 "$UAVSEC" compare --out o --planners ../up; has err.txt "cannot be a folder name under --out"
+    [ ! -e o ] || fail "a rejected compare created its output folder"
     # A valid initial plan is taken; --no-plots draws nothing.
     "$UAVSEC" plan straight --out p.csv >/dev/null || fail "plan straight"
     run 0 "$UAVSEC" compare --out ok --planners direct,straight --option direct:init=p.csv \
         --option direct:max_iterations=1 --option straight:beam=eve --no-plots --bound-only
     [ -s ok/compare.csv ] && [ ! -e ok/trajectories.png ] || fail "--no-plots"
     has ok/direct/iterations.csv "iteration,see_bound"
+    # A non-iterative planner next to an AO one: the figures are still drawn.
+    run 0 "$UAVSEC" compare --out mixed --planners direct,straight --option direct:max_iterations=1 --bound-only
+    [ -s mixed/trajectories.png ] && [ -s mixed/see_per_iteration.png ] || fail "figures with a non-AO planner"
     ;;
   plugin)
     run 0 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --out out --quiet

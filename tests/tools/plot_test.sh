@@ -97,4 +97,19 @@ grep -q "'y'" <<<"$msg" || fail "no column y: message does not name the column: 
 [ "$(wc -l <<<"$msg")" -eq 1 ] || fail "no column y: message is not one line: $msg"
 [ -z "$(find "$work/fresh" -type f 2>/dev/null)" ] || fail "no column y: files written into OUTDIR"
 
+# --- a non-iterative planner (no iterations.csv) is drawn in the trajectory
+# figure only; a failed planner (status "failed", no folder) is skipped ---
+mixed=$work/mixed
+cp -r "$d" "$mixed"
+rm -f "$mixed"/*.png "$mixed/fixed/iterations.csv"
+/usr/bin/python3 - "$mixed/compare.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["planners"].append({"name": "broken", "dir": "broken", "status": "failed", "error": "x"})
+json.dump(j, open(sys.argv[1], "w"))
+PY
+"$py" "$script" "$mixed" || fail "a planner without iterations.csv or a failed one broke the figures"
+for f in $pngs; do [ -s "$mixed/$f" ] || fail "mixed: $f not written"; done
+cmp -s "$mixed/energy_per_iteration.png" "$d/energy_per_iteration.png" && fail "mixed: fixed still in the iteration figure"
+
 echo "plot_test: all checks passed"
