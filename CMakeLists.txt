@@ -72,6 +72,9 @@ add_library(uavsec_core
   sim/compare.cpp
   sim/engine.cpp
   sim/evaluator.cpp
+  sim/eve_sampler.cpp
+  sim/monte_carlo.cpp
+  sim/monte_carlo_output.cpp
   sim/ode_integrator.cpp
   sim/plan_csv.cpp
   sim/planner_factory.cpp

@@ -1,23 +1,37 @@
 #!/usr/bin/python3
-"""Plot the output folder of `uavsec compare` as the paper's three figures.
+"""Plot the output folder of `uavsec compare` or `uavsec montecarlo`.
 
 Usage:
     plot_compare.py DIR [--out OUTDIR]
 
-Reads DIR/compare.json and, for every planner listed there,
-DIR/<dir>/iterations.csv and DIR/<dir>/plan.csv.  Writes into OUTDIR
-(default DIR):
+If DIR holds compare.json (a `uavsec compare` folder), reads it and, for
+every planner listed there, DIR/<dir>/iterations.csv and DIR/<dir>/plan.csv,
+and writes the paper's three figures into OUTDIR (default DIR):
     energy_per_iteration.png  total energy [J] vs AO iteration
     see_per_iteration.png     SEE by the bound (solid) and worst case (dashed)
                               vs AO iteration, with the SEE ceiling
     trajectories.png          x-y trajectories with the nodes and eve disk
 
-Example:
-    uavsec compare --out results/cmp && tools/plot_compare.py results/cmp
+If DIR holds montecarlo.json (a `uavsec montecarlo` folder), reads it and
+DIR/trials.csv (column see_bit_per_hz_per_j.<name> for every planner listed
+in montecarlo.json) and writes:
+    see_cdf.png               empirical CDF of SEE over the trials, per
+                              planner, with its mean (dashed) and, where
+                              montecarlo.json gives it, its SEE by the bound
+                              (dotted)
+Empty cells (failed trials) are left out of the CDF; a planner without any
+finite SEE is left out of the figure with a note on stderr.
 
-On a bad input (missing folder, file or column; invalid compare.json) it
-prints one line naming the file on stderr, exits with code 2 and writes
-no PNG.  The same input gives byte-identical PNGs.
+A folder with both files gets all four figures; one with neither is an
+error.
+
+Examples:
+    uavsec compare --out results/cmp && tools/plot_compare.py results/cmp
+    uavsec montecarlo --out results/mc && tools/plot_compare.py results/mc
+
+On a bad input (missing folder, file or column; invalid compare.json or
+montecarlo.json) it prints one line naming the file on stderr, exits with
+code 2 and writes no PNG.  The same input gives byte-identical PNGs.
 """
 
 import argparse
@@ -28,6 +42,7 @@ import os
 import sys
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")  # headless: never needs a display
 import matplotlib.pyplot as plt  # noqa: E402
@@ -52,7 +67,7 @@ def load_json(path):
     except (OSError, ValueError) as e:
         raise InputError(f"{path}: invalid JSON ({e})") from None
     if not isinstance(doc, dict):
-        raise InputError(f"{path}: invalid compare.json (not an object)")
+        raise InputError(f"{path}: invalid {os.path.basename(path)} (not an object)")
     return doc
 
 
@@ -75,12 +90,8 @@ def point(nodes, key, path):
         raise InputError(f"{path}: key '{key}' is not a position") from None
 
 
-def read_columns(path, names, optional=()):
-    """The named columns of a CSV file as lists of floats.
-
-    Empty cells (e.g. no worst-case SEE) become NaN.  Optional columns that
-    are absent are returned as all-NaN.
-    """
+def read_csv(path):
+    """(header, data rows) of a CSV file; blank lines are dropped."""
     try:
         with open(path, newline="", encoding="utf-8") as f:
             rows = list(csv.reader(f))
@@ -88,12 +99,24 @@ def read_columns(path, names, optional=()):
         raise InputError(f"{path}: file not found") from None
     except OSError as e:
         raise InputError(f"{path}: cannot read ({e.strerror})") from None
+    except (csv.Error, UnicodeDecodeError) as e:
+        raise InputError(f"{path}: not a CSV file ({e})") from None
     if not rows:
         raise InputError(f"{path}: empty file (no header)")
     header = [h.strip() for h in rows[0]]
     data = [r for r in rows[1:] if r]
     if not data:
         raise InputError(f"{path}: no data rows")
+    return header, data
+
+
+def read_columns(path, names, optional=()):
+    """The named columns of a CSV file as lists of floats.
+
+    Empty cells (e.g. no worst-case SEE) become NaN.  Optional columns that
+    are absent are returned as all-NaN.
+    """
+    header, data = read_csv(path)
     out = {}
     for name in list(names) + list(optional):
         if name not in header:
@@ -114,10 +137,92 @@ def read_columns(path, names, optional=()):
     return out
 
 
+def read_arrays(path, names):
+    """The named columns of a (large) CSV file as float64 numpy arrays.
+
+    Like read_columns (empty cells become NaN, a missing column or a cell
+    that is not a number is an InputError), but converts whole columns at
+    once so that 100 000 rows take a fraction of a second.
+    """
+    header, data = read_csv(path)
+    out = {}
+    for name in names:
+        if name not in header:
+            raise InputError(f"{path}: missing column '{name}'")
+        i = header.index(name)
+        # Short rows (a truncated failed trial) count as empty cells.
+        cells = [(r[i].strip() or "nan") if i < len(r) else "nan" for r in data]
+        try:
+            out[name] = np.array(cells).astype(np.float64)
+        except ValueError:
+            # Find the first offending cell for the message.
+            for line, cell in enumerate(cells, start=2):
+                try:
+                    float(cell)
+                except ValueError:
+                    raise InputError(f"{path}: line {line}: column '{name}' "
+                                     f"is not a number: {cell!r}") from None
+            raise InputError(f"{path}: column '{name}' is not numeric") from None
+    return out, len(data)
+
+
 def load(dir_):
-    """Everything the figures need, read and checked up front."""
+    """Everything the figures need, read and checked up front.
+
+    {"compare": ... or None, "montecarlo": ... or None}; at least one is set.
+    """
     if not os.path.isdir(dir_):
         raise InputError(f"{dir_}: no such folder")
+    cpath = os.path.join(dir_, "compare.json")
+    mpath = os.path.join(dir_, "montecarlo.json")
+    has_compare, has_mc = os.path.exists(cpath), os.path.exists(mpath)
+    if not has_compare and not has_mc:
+        raise InputError(f"{dir_}: neither compare.json nor montecarlo.json found")
+    return {"compare": load_compare(dir_) if has_compare else None,
+            "montecarlo": load_montecarlo(dir_) if has_mc else None}
+
+
+def finite_number(value):
+    """value as a finite float, or None (absent, null, NaN, not a number)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    value = float(value)
+    return value if math.isfinite(value) else None
+
+
+def load_montecarlo(dir_):
+    """The see_cdf figure's input: montecarlo.json and trials.csv."""
+    mpath = os.path.join(dir_, "montecarlo.json")
+    doc = load_json(mpath)
+    planners = require(doc, "planners", mpath, list)
+    if not planners:
+        raise InputError(f"{mpath}: 'planners' is empty")
+    names = [str(require(p, "name", mpath)) for p in planners]
+    tpath = os.path.join(dir_, "trials.csv")
+    cols, rows = read_arrays(tpath, [f"see_bit_per_hz_per_j.{n}" for n in names])
+    info = {"trials": rows, "planners": [], "notes": []}
+    for index, (p, name) in enumerate(zip(planners, names)):
+        see = cols[f"see_bit_per_hz_per_j.{name}"]
+        see = np.sort(see[np.isfinite(see)])
+        if see.size == 0:
+            info["notes"].append(f"{tpath}: planner '{name}' has no finite SEE; "
+                                 f"left out of see_cdf.png")
+            continue
+        # The mean montecarlo.json reports (over the completed trials); the
+        # trials' own mean if it gives none.
+        mean = finite_number(p.get("mean_see_bit_per_hz_per_j"))
+        if mean is None:
+            mean = float(np.mean(see))
+        # The colour follows the planner's place in montecarlo.json.
+        info["planners"].append({
+            "name": name, "see": see, "mean": mean,
+            "bound": finite_number(p.get("bound_see_bit_per_hz_per_j")),
+            "colour": colour(index)})
+    return info
+
+
+def load_compare(dir_):
+    """The three compare figures' input: compare.json and the planner folders."""
     cpath = os.path.join(dir_, "compare.json")
     doc = load_json(cpath)
     planners = require(doc, "planners", cpath, list)
@@ -170,6 +275,7 @@ def colour(i):
 
 
 def fig_energy(info):
+    info = info["compare"]
     fig, ax = new_axes()
     for p in info["planners"]:
         if p["it"] is None:
@@ -185,6 +291,7 @@ def fig_energy(info):
 
 
 def fig_see(info):
+    info = info["compare"]
     fig, ax = new_axes()
     for p in info["planners"]:
         it = p["it"]
@@ -210,6 +317,7 @@ def fig_see(info):
 
 
 def fig_trajectories(info):
+    info = info["compare"]
     fig, ax = new_axes()
     for p in info["planners"]:
         ax.plot(p["plan"]["x"], p["plan"]["y"], marker=".", color=p["colour"],
@@ -234,19 +342,51 @@ def fig_trajectories(info):
     return fig
 
 
-FIGURES = [("energy_per_iteration.png", fig_energy),
-           ("see_per_iteration.png", fig_see),
-           ("trajectories.png", fig_trajectories)]
+def fig_see_cdf(info):
+    info = info["montecarlo"]
+    fig, ax = new_axes()
+    for p in info["planners"]:
+        see = p["see"]  # sorted, finite
+        n = see.size
+        # Fraction of trials <= x: 0 left of the smallest SEE, k/n from the
+        # k-th smallest on (one vectorised step path per planner).
+        x = np.concatenate(([see[0]], see))
+        y = np.arange(n + 1, dtype=np.float64) / n
+        ax.step(x, y, where="post", color=p["colour"], label=p["name"])
+        ax.axvline(p["mean"], linestyle="--", color=p["colour"], label=f"{p['name']} mean")
+        if p["bound"] is not None:
+            ax.axvline(p["bound"], linestyle=":", color=p["colour"],
+                       label=f"{p['name']} bound")
+    ax.set_ylim(0.0, 1.02)
+    ax.set_xlabel("SEE [bit/Hz/J]")
+    ax.set_ylabel("fraction of trials <= SEE")
+    ax.set_title(f"SEE over eve positions ({info['trials']} trials)")
+    # The CDFs rise from the lower left and reach 1 early on the right:
+    # the lower right is the empty corner.
+    if info["planners"]:
+        ax.legend(fontsize="small", loc="upper left")
+    return fig
+
+
+COMPARE_FIGURES = [("energy_per_iteration.png", fig_energy),
+                   ("see_per_iteration.png", fig_see),
+                   ("trajectories.png", fig_trajectories)]
+MONTECARLO_FIGURES = [("see_cdf.png", fig_see_cdf)]
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        description="Plot the output folder of `uavsec compare` as PNG figures\n"
-                    "(energy_per_iteration.png, see_per_iteration.png, trajectories.png).",
-        epilog="example:\n  uavsec compare --out results/cmp\n"
-               "  tools/plot_compare.py results/cmp --out figures/")
-    ap.add_argument("dir", metavar="DIR", help="output folder of `uavsec compare`")
+        description="Plot the output folder of `uavsec compare` or `uavsec montecarlo` as PNG\n"
+                    "figures: with compare.json, energy_per_iteration.png, see_per_iteration.png\n"
+                    "and trajectories.png; with montecarlo.json (and trials.csv), see_cdf.png\n"
+                    "(CDF of SEE over the eve positions); with both, all four.",
+        epilog="examples:\n  uavsec compare --out results/cmp\n"
+               "  tools/plot_compare.py results/cmp --out figures/\n"
+               "  uavsec montecarlo --out results/mc\n"
+               "  tools/plot_compare.py results/mc --out figures/")
+    ap.add_argument("dir", metavar="DIR",
+                    help="output folder of `uavsec compare` and/or `uavsec montecarlo`")
     ap.add_argument("--out", metavar="OUTDIR", help="where to write the PNGs (default: DIR)")
     args = ap.parse_args(argv)
     out = args.out or args.dir
@@ -255,10 +395,12 @@ def main(argv=None):
     temps = []
     try:
         info = load(args.dir)
+        figures = ((COMPARE_FIGURES if info["compare"] else []) +
+                   (MONTECARLO_FIGURES if info["montecarlo"] else []))
         os.makedirs(out, exist_ok=True)
         # Write every figure under a temporary name first and rename only
         # once all succeeded, so a failure never leaves a partial set.
-        for name, make in FIGURES:
+        for name, make in figures:
             fig = make(info)
             tmp = os.path.join(out, f".{name}.tmp")
             temps.append((tmp, os.path.join(out, name)))
@@ -266,6 +408,10 @@ def main(argv=None):
             plt.close(fig)
         for tmp, final in temps:
             os.replace(tmp, final)
+        # Notes (not errors) only once the figures are written, so an error
+        # stays the one line on stderr.
+        for note in (info["montecarlo"] or {}).get("notes", []):
+            print(f"{prog}: note: {note}", file=sys.stderr)
     except (InputError, OSError) as e:
         msg = str(e) if isinstance(e, InputError) else f"{e.filename}: {e.strerror}"
         print(f"{prog}: error: {msg}", file=sys.stderr)

@@ -7,15 +7,19 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <map>
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "models/scenario.hpp"
 #include "planners/ao_planner.hpp"
@@ -23,6 +27,8 @@
 #include "planners/registry.hpp"
 #include "sim/atomic_file.hpp"
 #include "sim/compare.hpp"
+#include "sim/monte_carlo.hpp"
+#include "sim/monte_carlo_output.hpp"
 #include "sim/engine.hpp"
 #include "sim/plugin_loader.hpp"
 #include "sim/run_output.hpp"
@@ -225,45 +231,60 @@ int RunPlotTool(const std::string& dir) {
   return WEXITSTATUS(status);
 }
 
-int RunCompare(const CompareArgs& a) {
-  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
-  std::vector<std::string> names;
-  for (std::size_t start = 0; start <= a.planners.size();) {
-    const std::size_t comma = std::min(a.planners.find(',', start), a.planners.size());
-    const std::string name = a.planners.substr(start, comma - start);
-    if (name.empty()) throw uavsec::InputError("compare: --planners '" + a.planners + "' has an empty name");
-    if (std::find(names.begin(), names.end(), name) != names.end()) {
-      throw uavsec::InputError("compare: planner '" + name + "' listed twice in --planners");
+// One planner of a --planners list, with its --option PLANNER:KEY=VALUE items.
+struct PlannerRequest {
+  std::string name;
+  uavsec::PlannerOptions options;
+  std::string plugin;  ///< empty for a built-in planner
+};
+
+// --planners A,B,... and --option PLANNER:KEY=VALUE of `command` (compare,
+// montecarlo): names unique, non-empty and usable as folder names, every
+// option for a listed planner; names that are not built-in come from `plugin`.
+std::vector<PlannerRequest> ParsePlannerRequests(const std::string& command, const std::string& list,
+                                                 const std::vector<std::string>& option_items,
+                                                 const std::string& plugin) {
+  std::vector<PlannerRequest> out;
+  auto find = [&](const std::string& name) {
+    return std::find_if(out.begin(), out.end(), [&](const PlannerRequest& r) { return r.name == name; });
+  };
+  for (std::size_t start = 0; start <= list.size();) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    const std::string name = list.substr(start, comma - start);
+    if (name.empty()) throw uavsec::InputError(command + ": --planners '" + list + "' has an empty name");
+    if (find(name) != out.end()) throw uavsec::InputError(command + ": planner '" + name + "' listed twice in --planners");
+    // The name becomes a folder or a column suffix: keep it plain.
+    if (name.find('/') != std::string::npos || name.find(',') != std::string::npos || name.front() == '.') {
+      throw uavsec::InputError(command + ": planner name '" + name + "' cannot be a folder name under --out");
     }
-    names.push_back(name);
+    const bool built_in = std::any_of(uavsec::BuiltInPlanners().begin(), uavsec::BuiltInPlanners().end(),
+                                      [&](const uavsec::PlannerEntry& e) { return e.name == name; });
+    out.push_back({name, {}, built_in ? std::string() : plugin});
     start = comma + 1;
   }
-  // --option PLANNER:KEY=VALUE, each for the planner it names.
   std::map<std::string, std::vector<std::string>> per_planner;
-  for (const std::string& item : a.options) {
+  for (const std::string& item : option_items) {
     const auto colon = item.find(':');
     if (colon == std::string::npos || colon == 0) {
-      throw uavsec::InputError("compare: --option '" + item + "': expected PLANNER:KEY=VALUE");
+      throw uavsec::InputError(command + ": --option '" + item + "': expected PLANNER:KEY=VALUE");
     }
     const std::string name = item.substr(0, colon);
-    if (std::find(names.begin(), names.end(), name) == names.end()) {
-      throw uavsec::InputError("compare: --option '" + item + "' names planner '" + name + "', which is not compared");
+    if (find(name) == out.end()) {
+      throw uavsec::InputError(command + ": --option '" + item + "' names planner '" + name + "', which is not listed");
     }
     per_planner[name].push_back(item.substr(colon + 1));
   }
+  for (PlannerRequest& r : out) r.options = ParseOptions(per_planner[r.name]);
+  return out;
+}
+
+int RunCompare(const CompareArgs& a) {
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
   std::vector<uavsec::CompareEntry> entries;
-  for (const std::string& name : names) {
-    // The name becomes a folder under DIR: keep it there.
-    if (name.find('/') != std::string::npos || name.front() == '.') {
-      throw uavsec::InputError("compare: planner name '" + name + "' cannot be a folder name under --out");
-    }
-    const uavsec::PlannerOptions options = ParseOptions(per_planner[name]);
-    const bool built_in = std::any_of(uavsec::BuiltInPlanners().begin(), uavsec::BuiltInPlanners().end(),
-                                      [&](const uavsec::PlannerEntry& e) { return e.name == name; });
-    const std::string plugin = built_in ? std::string() : a.plugin;
-    std::unique_ptr<uavsec::Planner> planner = uavsec::MakePlanner(name, options, plugin, loaded.scenario);
-    if (auto* ao = dynamic_cast<uavsec::AoPlanner*>(planner.get()); ao && !options.count("seed")) ao->SetSeed(a.seed);
-    entries.push_back({std::move(planner), options, plugin});
+  for (const PlannerRequest& r : ParsePlannerRequests("compare", a.planners, a.options, a.plugin)) {
+    std::unique_ptr<uavsec::Planner> planner = uavsec::MakePlanner(r.name, r.options, r.plugin, loaded.scenario);
+    if (auto* ao = dynamic_cast<uavsec::AoPlanner*>(planner.get()); ao && !r.options.count("seed")) ao->SetSeed(a.seed);
+    entries.push_back({std::move(planner), r.options, r.plugin});
   }
   // Only now, with every planner built and every option accepted, touch the disk.
   RequireWritableFolder("compare", a.out_dir);
@@ -292,6 +313,173 @@ int RunCompare(const CompareArgs& a) {
     }
   }
   return status;
+}
+
+struct MonteCarloArgs {
+  std::string scenario_path;
+  std::string out_dir{"montecarlo"};
+  std::string planners{"proposed,eve-oriented,direct,fixed-antenna"};
+  std::vector<std::string> options;
+  std::string plugin;
+  std::int64_t samples{1000};
+  std::uint64_t seed{1};
+  std::string mode{"evaluate"};
+  std::string distribution{"uniform"};
+  double sigma_m{25.0};
+  int threads{0};
+  std::string checkpoint;
+  bool no_plots = false;
+  bool quiet = false;
+};
+
+void PrintMonteCarloTable(const std::vector<uavsec::PlannerStatistics>& stats) {
+  std::printf("%-14s %12s %25s %11s %11s %11s %8s %8s %8s %7s %7s %11s %11s\n", "planner", "mean SEE", "95% CI",
+              "p5 SEE", "p50 SEE", "p95 SEE", "p5 sec", "p50 sec", "p95 sec", "out/slt", "out/msn", "worst SEE",
+              "bound SEE");
+  for (const uavsec::PlannerStatistics& s : stats) {
+    std::printf("%-14s %12.5e [%11.5e,%11.5e] %11.5e %11.5e %11.5e %8.2f %8.2f %8.2f %7.4f %7.4f %11.5e %11.5e\n",
+                s.name.c_str(), s.mean_see, s.ci95_low_see, s.ci95_high_see, s.p5_see, s.p50_see, s.p95_see,
+                s.p5_secrecy, s.p50_secrecy, s.p95_secrecy, s.outage_slot_probability, s.outage_mission_probability,
+                s.worst_see, s.bound_see);
+    if (s.failed_trials > 0) std::printf("  %s failed in %lld trials\n", s.name.c_str(), static_cast<long long>(s.failed_trials));
+  }
+  std::printf("SEE in bit/Hz/J, secrecy (sec) in bit/Hz; out/slt, out/msn: secrecy outage probability per slot and "
+              "over the mission; bound SEE: the plan's SEE by the paper's bound\n");
+}
+
+int RunMonteCarlo(const MonteCarloArgs& a) {
+  using namespace std::chrono;
+  const auto wall_start = steady_clock::now();
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
+  uavsec::MonteCarloOptions o;
+  if (a.mode == "evaluate") {
+    o.mode = uavsec::MonteCarloOptions::Mode::kEvaluate;
+  } else if (a.mode == "replan") {
+    o.mode = uavsec::MonteCarloOptions::Mode::kReplan;
+  } else {
+    throw uavsec::InputError("montecarlo: --mode " + a.mode + " (valid: evaluate, replan)");
+  }
+  if (a.distribution == "uniform") {
+    o.distribution.kind = uavsec::EveDistribution::Kind::kUniform;
+  } else if (a.distribution == "gaussian") {
+    o.distribution.kind = uavsec::EveDistribution::Kind::kGaussian;
+  } else {
+    throw uavsec::InputError("montecarlo: --distribution " + a.distribution + " (valid: uniform, gaussian)");
+  }
+  o.distribution.sigma_m = a.sigma_m;
+  o.samples = a.samples;
+  o.seed = a.seed;
+  o.threads = a.threads;
+  try {
+    o.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw uavsec::InputError(std::string("montecarlo: ") + e.what());
+  }
+
+  uavsec::MonteCarloDescription d;
+  d.scenario_yaml = uavsec::ScenarioToYaml(loaded.scenario);
+  d.mode = a.mode;
+  d.seed = a.seed;
+  d.distribution = a.distribution == "uniform" ? "uniform" : "gaussian sigma_m=" + uavsec::FieldChecker::Format(a.sigma_m);
+  std::vector<uavsec::MonteCarloPlanner> planners;
+  std::vector<std::string> names;
+  for (const PlannerRequest& r : ParsePlannerRequests("montecarlo", a.planners, a.options, a.plugin)) {
+    // Built once here so that bad options are bad input before any work.
+    (void)uavsec::MakePlanner(r.name, r.options, r.plugin, loaded.scenario);
+    std::string id = r.name;
+    for (const auto& [k, v] : r.options) id += " " + k + "=" + v;
+    if (!r.plugin.empty()) id += " plugin=" + r.plugin;
+    d.planners.push_back(id);
+    names.push_back(r.name);
+    const uavsec::Scenario* scenario = &loaded.scenario;
+    const std::uint64_t seed = a.seed;
+    planners.push_back({r.name, [r, scenario, seed] {
+                          std::unique_ptr<uavsec::Planner> p = uavsec::MakePlanner(r.name, r.options, r.plugin, *scenario);
+                          if (auto* ao = dynamic_cast<uavsec::AoPlanner*>(p.get()); ao && !r.options.count("seed")) {
+                            ao->SetSeed(seed);
+                          }
+                          return p;
+                        }});
+  }
+  std::vector<uavsec::Trial> trials;
+  if (!a.checkpoint.empty()) {
+    for (uavsec::Trial& t : uavsec::ReadCheckpoint(a.checkpoint, d)) {
+      if (t.index < a.samples) trials.push_back(std::move(t));
+    }
+  }
+  RequireWritableFolder("montecarlo", a.out_dir);
+  std::vector<std::int64_t> skip;
+  for (const uavsec::Trial& t : trials) skip.push_back(t.index);
+  std::sort(skip.begin(), skip.end());
+  const std::size_t resumed = trials.size();
+
+  // Checkpoint: every finished trial, rewritten atomically at most every
+  // two seconds (and at the end), so a kill loses at most that much work.
+  auto last_flush = steady_clock::now();
+  auto flush = [&] {
+    if (a.checkpoint.empty()) return;
+    std::vector<uavsec::Trial> sorted = trials;
+    std::sort(sorted.begin(), sorted.end(), [](const auto& x, const auto& y) { return x.index < y.index; });
+    uavsec::WriteCheckpoint(a.checkpoint, d, sorted);
+    last_flush = steady_clock::now();
+  };
+  const bool show = !a.quiet && ::isatty(STDERR_FILENO);
+  const auto run_start = steady_clock::now();
+  std::vector<double> bound_see;
+  uavsec::RunTrials(
+      loaded.scenario, planners, o, skip, {},
+      [&](const std::vector<uavsec::Trial>& batch) {
+        trials.insert(trials.end(), batch.begin(), batch.end());
+        if (steady_clock::now() - last_flush > seconds(2)) flush();
+      },
+      [&](std::int64_t done, std::int64_t total) {
+        if (!show) return;
+        const double elapsed = duration<double>(steady_clock::now() - run_start).count();
+        const double left = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
+        const int width = 30, filled = total > 0 ? static_cast<int>(width * done / total) : width;
+        std::fprintf(stderr, "\rmontecarlo [%s%s] %lld/%lld trials, %.0f s left   ", std::string(filled, '#').c_str(),
+                     std::string(width - filled, '.').c_str(), static_cast<long long>(done),
+                     static_cast<long long>(total), left);
+      },
+      &bound_see);
+  if (show) std::fprintf(stderr, "\n");
+  flush();
+  std::sort(trials.begin(), trials.end(), [](const auto& x, const auto& y) { return x.index < y.index; });
+
+  const int num_slots = loaded.scenario.mission.num_slots;
+  std::vector<uavsec::PlannerStatistics> stats = uavsec::Summarize(names, trials, num_slots);
+  for (std::size_t k = 0; k < stats.size(); ++k) stats[k].bound_see = k < bound_see.size() ? bound_see[k] : std::nan("");
+  const std::filesystem::path dir(a.out_dir);
+  const bool replan = o.mode == uavsec::MonteCarloOptions::Mode::kReplan;
+  uavsec::WriteFileAtomically((dir / "trials.csv").string(), uavsec::TrialsCsv(names, trials, replan));
+  uavsec::WriteFileAtomically((dir / "montecarlo.json").string(),
+                              uavsec::MonteCarloJson(d, loaded.source, a.samples, stats, num_slots));
+  char host[256] = "";
+  ::gethostname(host, sizeof host - 1);
+  const nlohmann::json info = {
+      {"wall_time_s", duration<double>(steady_clock::now() - wall_start).count()},
+      {"threads", a.threads > 0 ? a.threads : static_cast<int>(std::thread::hardware_concurrency())},
+      {"mpi_ranks", 1},
+      {"host", host},
+      {"resumed_trials", resumed},
+      {"uavsec_version", UAVSEC_VERSION}};
+  uavsec::WriteFileAtomically((dir / "run-info.json").string(), info.dump(2) + "\n");
+  if (!a.quiet) {
+    std::cout << "montecarlo on " << loaded.source << ": " << a.samples << " trials, mode " << a.mode << ", seed "
+              << a.seed << (resumed ? ", " + std::to_string(resumed) + " resumed from the checkpoint" : "") << "\n";
+    PrintMonteCarloTable(stats);
+    std::cout << "wrote " << a.out_dir << "/montecarlo.json, trials.csv, run-info.json\n";
+  }
+  if (!a.no_plots) {
+    const int plot = RunPlotTool(a.out_dir);
+    if (plot != 0) {
+      std::cerr << "uavsec montecarlo: the CDF figure failed (plot_compare.py exit " << plot << "); the data files in "
+                << a.out_dir << " are complete\n";
+      return 1;
+    }
+    if (!a.quiet) std::cout << "wrote " << a.out_dir << "/see_cdf.png\n";
+  }
+  return 0;
 }
 
 }  // namespace
@@ -391,6 +579,33 @@ int main(int argc, char** argv) {
       "DIR/{energy_per_iteration,see_per_iteration,trajectories}.png (docs/outputs.md).\n"
       "Exit status: 0 ok, 1 a planner or the figures failed (the rest is written), 2 bad input.\n");
 
+  MonteCarloArgs mc_args;
+  CLI::App* mc = app.add_subcommand("montecarlo", "Monte Carlo over the eve's true position in its disk");
+  mc->add_option("scenario", mc_args.scenario_path, "SCENARIO.yaml (default: built-in paper scenario)");
+  mc->add_option("--out", mc_args.out_dir, "Output folder (default: montecarlo)")->option_text("DIR");
+  mc->add_option("--planners", mc_args.planners,
+                 "Comma-separated planners, built-in or the plugin's (default: proposed,eve-oriented,direct,fixed-antenna)")
+      ->option_text("A,B,...");
+  mc->add_option("--samples", mc_args.samples, "Number of trials (default 1000)");
+  mc->add_option("--mode", mc_args.mode, "evaluate (plan once, score at each draw; default) or replan (plan per trial)");
+  mc->add_option("--distribution", mc_args.distribution, "True eve position: uniform over the disk (default) or gaussian");
+  mc->add_option("--sigma-m", mc_args.sigma_m, "Standard deviation per axis of the gaussian, truncated to the disk (default 25)");
+  mc->add_option("--seed", mc_args.seed, "Seed of every draw (default 1)");
+  mc->add_option("--threads", mc_args.threads, "Worker threads (default 0: every core)");
+  mc->add_option("--checkpoint", mc_args.checkpoint, "Resume from / keep finished trials in FILE")->option_text("FILE");
+  mc->add_option("--option", mc_args.options, "Option for one planner, repeatable")->option_text("PLANNER:KEY=VALUE");
+  mc->add_option("--plugin", mc_args.plugin, "Shared library providing a planner named in --planners")->option_text("LIB.so");
+  mc->add_flag("--no-plots", mc_args.no_plots, "Do not draw see_cdf.png (no Python needed)");
+  mc->add_flag("--quiet", mc_args.quiet, "No progress bar and no table");
+  mc->footer(
+      "Examples:\n"
+      "  uavsec montecarlo --samples 100000                      # four planners, paper scenario -> montecarlo/\n"
+      "  uavsec montecarlo --planners proposed,direct --distribution gaussian --sigma-m 20 --out mc\n"
+      "  uavsec montecarlo --mode replan --planners direct --samples 50 --checkpoint mc.ckpt --out mc_replan\n"
+      "Writes DIR/montecarlo.json and DIR/trials.csv (results only: two runs compare byte for byte),\n"
+      "DIR/run-info.json (timings, host) and DIR/see_cdf.png (docs/outputs.md).\n"
+      "Exit status: 0 ok, 1 a planner or the figure failed, 2 bad input.\n");
+
   CLI::App* scen = app.add_subcommand("scenario", "Check or print a scenario");
   scen->require_subcommand(1);
   std::string show_path, check_path;
@@ -418,6 +633,7 @@ int main(int argc, char** argv) {
     if (*eval) return RunEval(eval_files, json_path, bound_only);
     if (*straight) return RunPlanStraight(plan_scenario, plan_out);
     if (*compare) return RunCompare(compare_args);
+    if (*mc) return RunMonteCarlo(mc_args);
     if (*run) return RunMission(run_args);
     if (*show) {
       std::cout << uavsec::ScenarioToYaml(LoadScenarioOrBuiltIn(show_path).scenario);

@@ -177,7 +177,7 @@ PY
     run 2 "$UAVSEC" compare --out o --planners direct,direct; has err.txt "planner 'direct' listed twice"
     run 2 "$UAVSEC" compare --out o --planners direct, ; has err.txt "has an empty name"
     run 2 "$UAVSEC" compare --out o --option max_iterations=3; has err.txt "expected PLANNER:KEY=VALUE"
-    run 2 "$UAVSEC" compare --out o --planners direct --option straight:beam=eve; has err.txt "names planner 'straight', which is not compared"
+    run 2 "$UAVSEC" compare --out o --planners direct --option straight:beam=eve; has err.txt "names planner 'straight', which is not listed"
     run 2 "$UAVSEC" compare --out o --planners direct --option direct:max_iterations=x; has err.txt "option max_iterations=x is not a number"
     run 2 "$UAVSEC" compare --out o --planners straight --option straight:init=p.csv; has err.txt "planner 'straight' has no option 'init'"
     run 2 "$UAVSEC" compare --out o --planners direct --option direct:init=missing.csv; has err.txt "missing.csv"

@@ -1,5 +1,6 @@
 #!/bin/bash
-# Test of tools/plot_compare.py on a small synthetic `uavsec compare` folder.
+# Test of tools/plot_compare.py on small synthetic `uavsec compare` and
+# `uavsec montecarlo` folders.
 # Usage: plot_test.sh PATH/TO/plot_compare.py
 set -euo pipefail
 
@@ -111,5 +112,129 @@ PY
 "$py" "$script" "$mixed" || fail "a planner without iterations.csv or a failed one broke the figures"
 for f in $pngs; do [ -s "$mixed/$f" ] || fail "mixed: $f not written"; done
 cmp -s "$mixed/energy_per_iteration.png" "$d/energy_per_iteration.png" && fail "mixed: fixed still in the iteration figure"
+
+# === `uavsec montecarlo` folder: montecarlo.json + trials.csv -> see_cdf.png ===
+mc=$work/mc
+mkdir -p "$mc"
+# Two planners (one with '-' in its name), 200 trials; "fixed-ant" has empty
+# cells (failed trials) and no bound (null); the last row is cut short.
+/usr/bin/python3 - "$mc" <<'PY'
+import json, math, os, random, sys
+d = sys.argv[1]
+rng = random.Random(7)
+names = ["proposed", "fixed-ant"]
+json.dump({"mode": "evaluate", "samples": 200, "seed": 1,
+           "planners": [{"name": "proposed", "mean_see_bit_per_hz_per_j": 0.021,
+                         "bound_see_bit_per_hz_per_j": 0.047, "trials": 200},
+                        {"name": "fixed-ant", "mean_see_bit_per_hz_per_j": 0.015,
+                         "bound_see_bit_per_hz_per_j": None, "trials": 195}],
+           "ignored_key": [1, 2]}, open(os.path.join(d, "montecarlo.json"), "w"))
+with open(os.path.join(d, "trials.csv"), "w") as f:
+    cols = ["trial", "eve_x_m", "eve_y_m", "est_x_m", "est_y_m"]
+    for n in names:
+        cols += [f"see_bit_per_hz_per_j.{n}", f"secrecy_bit_per_hz.{n}", f"outage_slots.{n}"]
+    f.write(",".join(cols) + "\n")
+    for i in range(200):
+        x, y = 150 + rng.uniform(-50, 50), 100 + rng.uniform(-50, 50)
+        row = [str(i), f"{x:.3f}", f"{y:.3f}", "", ""]
+        a = 0.021 + 0.008 * math.tanh((x - 150) / 30)
+        row += [f"{a:.6f}", f"{a * 900:.3f}", str(rng.randint(0, 5))]
+        if i % 40 == 3:
+            row += ["", "", ""]          # failed trial: empty cells
+        else:
+            b = 0.015 + 0.005 * math.tanh((y - 100) / 30)
+            row += [f"{b:.6f}", f"{b * 900:.3f}", str(rng.randint(0, 5))]
+        if i == 199:
+            row = row[:-3]               # a row cut short: its cells count as empty
+        f.write(",".join(row) + "\n")
+PY
+
+# --- --help shows an example for montecarlo folders too ---
+"$py" "$script" --help | grep -q "uavsec montecarlo" || fail "--help has no montecarlo example"
+
+# --- montecarlo-only folder: see_cdf.png only, a PNG, no note, no temp file ---
+msg=$("$py" "$script" "$mc" 2>&1 >/dev/null) || fail "montecarlo: run failed: $msg"
+[ -z "$msg" ] || fail "montecarlo: unexpected stderr: $msg"
+[ -s "$mc/see_cdf.png" ] || fail "montecarlo: see_cdf.png not written"
+[ "$(head -c 8 "$mc/see_cdf.png" | od -An -tx1)" = "$sig" ] || fail "see_cdf.png is not a PNG"
+for f in $pngs; do [ ! -e "$mc/$f" ] || fail "montecarlo: compare figure $f written"; done
+[ -z "$(find "$mc" -name '*.tmp')" ] || fail "montecarlo: temporary file left behind"
+
+# --- second run: byte-identical ---
+"$py" "$script" "$mc" --out "$work/mc_again"
+cmp "$mc/see_cdf.png" "$work/mc_again/see_cdf.png" || fail "see_cdf.png differs between two runs"
+
+# --- a planner without any finite SEE is left out with a note, not an error ---
+allempty=$work/mc_allempty
+mkdir -p "$allempty"
+cp "$mc/montecarlo.json" "$allempty/"
+awk -F, -v OFS=, 'NR > 1 { $9 = "" } { print }' "$mc/trials.csv" >"$allempty/trials.csv"  # $9 = SEE of fixed-ant
+msg=$("$py" "$script" "$allempty" 2>&1 >/dev/null) || fail "no finite SEE: run failed: $msg"
+grep -q "note:.*fixed-ant" <<<"$msg" || fail "no finite SEE: no note naming the planner: $msg"
+[ -s "$allempty/see_cdf.png" ] || fail "no finite SEE: see_cdf.png not written"
+cmp -s "$allempty/see_cdf.png" "$mc/see_cdf.png" && fail "no finite SEE: planner still drawn"
+
+# --- both compare.json and montecarlo.json: all four figures ---
+both=$work/both
+cp -r "$d" "$both"
+rm -f "$both"/*.png
+cp "$mc/montecarlo.json" "$mc/trials.csv" "$both/"
+"$py" "$script" "$both" --out "$work/both_out"
+for f in $pngs see_cdf.png; do [ -s "$work/both_out/$f" ] || fail "both: $f not written"; done
+cmp "$work/both_out/see_cdf.png" "$mc/see_cdf.png" || fail "both: see_cdf.png differs from the montecarlo-only one"
+cmp "$work/both_out/trajectories.png" "$d/trajectories.png" || fail "both: trajectories.png differs"
+
+# --- error: trials.csv without see_bit_per_hz_per_j.X -> exit 2, names file and column, no PNG ---
+badmc=$work/badmc
+mkdir -p "$badmc"
+cp "$mc/trials.csv" "$badmc/"
+/usr/bin/python3 - "$mc/montecarlo.json" "$badmc/montecarlo.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["planners"].append({"name": "X", "mean_see_bit_per_hz_per_j": 0.01})
+json.dump(j, open(sys.argv[2], "w"))
+PY
+set +e
+msg=$("$py" "$script" "$badmc" --out "$work/fresh_mc" 2>&1 >/dev/null); rc=$?
+set -e
+[ $rc -eq 2 ] || fail "no SEE column: exit $rc, want 2"
+grep -q "badmc/trials.csv" <<<"$msg" || fail "no SEE column: message does not name trials.csv: $msg"
+grep -q "'see_bit_per_hz_per_j.X'" <<<"$msg" || fail "no SEE column: message does not name the column: $msg"
+[ "$(wc -l <<<"$msg")" -eq 1 ] || fail "no SEE column: message is not one line: $msg"
+[ -z "$(find "$work/fresh_mc" -type f 2>/dev/null)" ] || fail "no SEE column: files written into OUTDIR"
+
+# --- error: a bad montecarlo.json next to a good compare.json: no PNG at all ---
+cp -r "$d" "$work/both_bad"
+rm -f "$work/both_bad"/*.png
+cp "$badmc/montecarlo.json" "$badmc/trials.csv" "$work/both_bad/"
+set +e
+"$py" "$script" "$work/both_bad" --out "$work/fresh_both" 2>/dev/null; rc=$?
+set -e
+[ $rc -eq 2 ] || fail "both, bad montecarlo: exit $rc, want 2"
+[ -z "$(find "$work/fresh_both" -type f 2>/dev/null)" ] || fail "both, bad montecarlo: files written"
+
+# --- error: a SEE cell that is not a number -> exit 2, names line and column ---
+nonnum=$work/nonnum
+mkdir -p "$nonnum"
+cp "$mc/montecarlo.json" "$nonnum/"
+awk -F, -v OFS=, 'NR == 5 { $6 = "abc" } { print }' "$mc/trials.csv" >"$nonnum/trials.csv"
+set +e
+msg=$("$py" "$script" "$nonnum" 2>&1 >/dev/null); rc=$?
+set -e
+[ $rc -eq 2 ] || fail "non-number SEE: exit $rc, want 2"
+grep -q "trials.csv: line 5: column 'see_bit_per_hz_per_j.proposed'" <<<"$msg" \
+  || fail "non-number SEE: message does not name line and column: $msg"
+
+# --- error: a folder with neither compare.json nor montecarlo.json -> exit 2 ---
+neither=$work/neither
+mkdir -p "$neither"
+cp "$mc/trials.csv" "$neither/"
+set +e
+msg=$("$py" "$script" "$neither" 2>&1 >/dev/null); rc=$?
+set -e
+[ $rc -eq 2 ] || fail "neither json: exit $rc, want 2"
+{ grep -q "compare.json" <<<"$msg" && grep -q "montecarlo.json" <<<"$msg"; } \
+  || fail "neither json: message does not name what is missing: $msg"
+[ -z "$(find "$neither" -name '*.png')" ] || fail "neither json: PNG written"
 
 echo "plot_test: all checks passed"

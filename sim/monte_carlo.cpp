@@ -1,0 +1,269 @@
+#include "sim/monte_carlo.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "models/rates.hpp"
+#include "models/see_bound.hpp"
+#include "models/slot_scorer.hpp"
+#include "sim/engine.hpp"
+
+namespace uavsec {
+
+struct PointScorer::Prepared {
+  explicit Prepared(const Scenario& s) : scorer(s) {}
+  SlotScorer scorer;
+  std::vector<SlotState> slots;
+  std::vector<double> rate_user;
+  double total_energy_j{0.0};
+  double dt_s{1.0};
+};
+
+PointScorer::PointScorer(const Scenario& scenario, const Plan& plan) {
+  auto p = std::make_shared<Prepared>(scenario);
+  const BoundScore bound = ScorePlanByBound(p->scorer, plan);  // also checks the plan's shape
+  p->total_energy_j = bound.total_energy_j;
+  p->dt_s = scenario.dt_s();
+  for (int n = 1; n <= plan.num_slots(); ++n) {
+    const PlanRow& r = plan.rows[n];
+    p->slots.push_back(p->scorer.PrepareSlot(r.q_m, r.phi_rad, r.w));
+    p->rate_user.push_back(bound.slots[n - 1].rate_user_bps_per_hz);
+    slots_.push_back(n);
+  }
+  prepared_ = std::move(p);
+}
+
+TrialScore PointScorer::Score(const Eigen::Vector2d& eve) const {
+  const Prepared& p = *prepared_;
+  // The BS's signal at the eve does not depend on the slot: once per trial.
+  const double signal_w = p.scorer.EveSignal_w(eve.x(), eve.y());
+  TrialScore t;
+  t.ok = true;
+  double secrecy_rate_sum = 0.0;
+  for (std::size_t n = 0; n < p.slots.size(); ++n) {
+    const double jam_w = p.scorer.JammingAt(p.slots[n], eve.x(), eve.y()).power_w;
+    const double r_e = Rate_bps_per_hz(p.scorer.EveSinrFrom(signal_w, jam_w));
+    const double r_sec = SecrecyRate_bps_per_hz(p.rate_user[n], r_e);
+    if (r_sec == 0.0) ++t.outage_slots;
+    secrecy_rate_sum += r_sec;
+  }
+  t.secrecy_bit_per_hz = secrecy_rate_sum * p.dt_s;
+  t.see_bit_per_hz_per_j = t.secrecy_bit_per_hz / p.total_energy_j;
+  return t;
+}
+
+void MonteCarloOptions::Validate() const {
+  std::vector<FieldIssue> issues;
+  FieldChecker c(&issues, "");
+  c.Require(samples >= 1, "samples", std::to_string(samples), "must be >= 1");
+  c.Require(threads >= 0, "threads", std::to_string(threads), "must be >= 0 (0: every core)");
+  ThrowIfIssues("MonteCarloOptions", issues);
+  distribution.Validate();
+}
+
+namespace {
+
+// The commanded plan of one planner flown against `scenario` (the engine
+// checks every command; the worst-case search is not needed here).
+Plan PlanWith(const MonteCarloPlanner& p, const Scenario& scenario, double* bound_see) {
+  EngineOptions o;
+  o.evaluator.worst_case = false;
+  const Engine engine(scenario, o);
+  std::unique_ptr<Planner> planner = p.make();
+  const RunResult r = engine.Run(*planner);
+  if (!r.ok) throw std::runtime_error(r.error);
+  if (bound_see) *bound_see = r.planned.totals.see_bound_bit_per_hz_per_j;
+  return r.commanded;
+}
+
+}  // namespace
+
+std::vector<Trial> RunTrials(const Scenario& scenario, const std::vector<MonteCarloPlanner>& planners,
+                             const MonteCarloOptions& options, const std::vector<std::int64_t>& skip,
+                             const std::function<bool(std::int64_t)>& owns,
+                             const std::function<void(const std::vector<Trial>&)>& on_batch,
+                             const MonteCarloProgress& progress, std::vector<double>* bound_see) {
+  options.Validate();
+  const EveSampler sampler(scenario, options.distribution, options.seed);
+  const bool replan = options.mode == MonteCarloOptions::Mode::kReplan;
+
+  // evaluate mode: one plan per planner, against the nominal eve.
+  std::vector<PointScorer> fixed;
+  if (bound_see) bound_see->assign(planners.size(), std::nan(""));
+  if (!replan) {
+    for (std::size_t k = 0; k < planners.size(); ++k) {
+      double see = 0.0;
+      try {
+        fixed.emplace_back(scenario, PlanWith(planners[k], scenario, &see));
+      } catch (const std::exception& e) {
+        throw std::runtime_error("planner '" + planners[k].name + "' failed to plan: " + e.what());
+      }
+      if (bound_see) (*bound_see)[k] = see;
+    }
+  }
+
+  std::vector<std::int64_t> todo;
+  for (std::int64_t i = 0; i < options.samples; ++i) {
+    if ((!owns || owns(i)) && !std::binary_search(skip.begin(), skip.end(), i)) todo.push_back(i);
+  }
+  std::vector<Trial> out(todo.size());
+
+  auto run_trial = [&](std::int64_t index) {
+    Trial t;
+    t.index = index;
+    t.eve_m = sampler.TruePosition(static_cast<std::uint64_t>(index));
+    if (!replan) {
+      for (const PointScorer& s : fixed) t.scores.push_back(s.Score(t.eve_m));
+      return t;
+    }
+    t.estimate_m = sampler.Estimate(static_cast<std::uint64_t>(index), t.eve_m);
+    Scenario believed = scenario;
+    believed.eve.nominal_position_m = {t.estimate_m.x(), t.estimate_m.y(), 0.0};
+    for (const MonteCarloPlanner& p : planners) {
+      try {
+        t.scores.push_back(PointScorer(scenario, PlanWith(p, believed, nullptr)).Score(t.eve_m));
+      } catch (const std::exception&) {
+        t.scores.push_back(TrialScore{});  // ok = false: recorded, not fatal
+      }
+    }
+    return t;
+  };
+
+  // Chunks of trials handed out by an atomic counter; results land at their
+  // own index, so completion order cannot matter.
+  const std::size_t chunk = replan ? 1 : 512;
+  const std::size_t num_chunks = (todo.size() + chunk - 1) / chunk;
+  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(num_chunks, 1))));
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex mu;
+  std::vector<std::size_t> finished_chunks;  // not yet handed to on_batch
+  std::size_t chunks_finished = 0;
+  std::exception_ptr error;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t c = next.fetch_add(1);
+      if (c >= num_chunks || stop) return;
+      try {
+        for (std::size_t j = c * chunk; j < std::min(todo.size(), (c + 1) * chunk); ++j) out[j] = run_trial(todo[j]);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        stop = true;
+        return;
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      finished_chunks.push_back(c);
+      ++chunks_finished;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+
+  // The calling thread reports progress and hands finished trials to the
+  // checkpoint writer, so neither needs to be thread-safe.
+  std::int64_t done = 0;
+  auto drain = [&] {
+    std::vector<std::size_t> ready;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      ready.swap(finished_chunks);
+    }
+    if (ready.empty()) return;
+    std::vector<Trial> batch;
+    for (std::size_t c : ready) {
+      for (std::size_t j = c * chunk; j < std::min(todo.size(), (c + 1) * chunk); ++j) batch.push_back(out[j]);
+    }
+    done += static_cast<std::int64_t>(batch.size());
+    if (on_batch) on_batch(batch);
+    if (progress) progress(done, static_cast<std::int64_t>(todo.size()));
+  };
+  for (;;) {
+    bool all_done;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      all_done = error || chunks_finished == num_chunks;
+    }
+    drain();
+    if (all_done) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  drain();
+  return out;
+}
+
+namespace {
+
+// Linear interpolation between order statistics (Hyndman-Fan type 7, as
+// numpy's default percentile). `v` sorted, non-empty.
+double Percentile(const std::vector<double>& v, double p) {
+  const double h = (static_cast<double>(v.size()) - 1.0) * p;
+  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+}  // namespace
+
+std::vector<PlannerStatistics> Summarize(const std::vector<std::string>& names, const std::vector<Trial>& trials,
+                                         int num_slots) {
+  std::vector<PlannerStatistics> out;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    PlannerStatistics s;
+    s.name = names[k];
+    std::vector<double> see, secrecy;
+    double sum = 0.0;
+    std::int64_t outage_slots = 0, outage_missions = 0;
+    for (const Trial& t : trials) {  // index order: the sums are the same for any run
+      const TrialScore& x = t.scores.at(k);
+      if (!x.ok) {
+        ++s.failed_trials;
+        continue;
+      }
+      see.push_back(x.see_bit_per_hz_per_j);
+      secrecy.push_back(x.secrecy_bit_per_hz);
+      sum += x.see_bit_per_hz_per_j;
+      outage_slots += x.outage_slots;
+      if (x.secrecy_bit_per_hz == 0.0) ++outage_missions;
+      if (s.worst_trial < 0 || x.see_bit_per_hz_per_j < s.worst_see) {
+        s.worst_trial = t.index;
+        s.worst_see = x.see_bit_per_hz_per_j;
+        s.worst_eve_m = t.eve_m;
+      }
+    }
+    s.trials = static_cast<std::int64_t>(see.size());
+    if (s.trials > 0) {
+      const double n = static_cast<double>(s.trials);
+      s.mean_see = sum / n;
+      double ss = 0.0;
+      for (double v : see) ss += (v - s.mean_see) * (v - s.mean_see);
+      s.sd_see = s.trials > 1 ? std::sqrt(ss / (n - 1.0)) : 0.0;
+      const double half = 1.959963984540054 * s.sd_see / std::sqrt(n);
+      s.ci95_low_see = s.mean_see - half;
+      s.ci95_high_see = s.mean_see + half;
+      std::sort(see.begin(), see.end());
+      std::sort(secrecy.begin(), secrecy.end());
+      s.p5_see = Percentile(see, 0.05);
+      s.p50_see = Percentile(see, 0.50);
+      s.p95_see = Percentile(see, 0.95);
+      s.p5_secrecy = Percentile(secrecy, 0.05);
+      s.p50_secrecy = Percentile(secrecy, 0.50);
+      s.p95_secrecy = Percentile(secrecy, 0.95);
+      s.outage_slot_probability = static_cast<double>(outage_slots) / (n * num_slots);
+      s.outage_mission_probability = static_cast<double>(outage_missions) / n;
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+}  // namespace uavsec
