@@ -27,6 +27,8 @@ add_executable(uavsec_tests
   sim/compare_test.cpp
   sim/engine_test.cpp
   sim/evaluator_test.cpp
+  sim/eve_sampler_test.cpp
+  sim/monte_carlo_test.cpp
   sim/ode_integrator_test.cpp
   sim/plan_csv_test.cpp
   sim/report_json_test.cpp

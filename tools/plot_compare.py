@@ -361,8 +361,8 @@ def fig_see_cdf(info):
     ax.set_xlabel("SEE [bit/Hz/J]")
     ax.set_ylabel("fraction of trials <= SEE")
     ax.set_title(f"SEE over eve positions ({info['trials']} trials)")
-    # The CDFs rise from the lower left and reach 1 early on the right:
-    # the lower right is the empty corner.
+    # SEE CDFs of jammed missions rise late and steeply on the right
+    # (most trials near the bound): the upper left is the empty corner.
     if info["planners"]:
         ax.legend(fontsize="small", loc="upper left")
     return fig

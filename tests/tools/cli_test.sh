@@ -196,6 +196,46 @@ PY
     run 0 "$UAVSEC" compare --out mixed --planners direct,straight --option direct:max_iterations=1 --bound-only
     [ -s mixed/trajectories.png ] && [ -s mixed/see_per_iteration.png ] || fail "figures with a non-AO planner"
     ;;
+  montecarlo)
+    run 0 "$UAVSEC" montecarlo --planners straight,direct --option straight:beam=eve --option direct:max_iterations=1 \
+        --samples 3000 --threads 1 --out one
+    has out.txt "95% CI"; has out.txt "straight "; has out.txt "direct "
+    for f in montecarlo.json trials.csv run-info.json see_cdf.png; do [ -s "one/$f" ] || fail "no $f"; done
+    [ "$(wc -l <one/trials.csv)" = 3001 ] || fail "trials.csv should have a header and 3000 rows"
+    has one/trials.csv "see_bit_per_hz_per_j.direct"
+    # Bit-identical with two threads; timings only in run-info.json.
+    run 0 "$UAVSEC" montecarlo --planners straight,direct --option straight:beam=eve --option direct:max_iterations=1 \
+        --samples 3000 --threads 2 --out two --no-plots --quiet
+    cmp one/montecarlo.json two/montecarlo.json || fail "montecarlo.json differs between 1 and 2 threads"
+    cmp one/trials.csv two/trials.csv || fail "trials.csv differs between 1 and 2 threads"
+    has two/run-info.json '"threads": 2'
+    grep -q wall_time one/montecarlo.json && fail "montecarlo.json holds a timing"
+    # Bad input: exit 2, nothing written.
+    run 2 "$UAVSEC" montecarlo --mode sideways --out bad; has err.txt "--mode sideways (valid: evaluate, replan)"
+    run 2 "$UAVSEC" montecarlo --distribution flat --out bad; has err.txt "--distribution flat"
+    run 2 "$UAVSEC" montecarlo --samples 0 --out bad; has err.txt "samples = 0"
+    run 2 "$UAVSEC" montecarlo --distribution gaussian --sigma-m -1 --out bad; has err.txt "sigma_m = -1"
+    run 2 "$UAVSEC" montecarlo --planners nope --out bad; has err.txt "unknown planner 'nope'"
+    [ ! -e bad ] || fail "a rejected montecarlo created its output folder"
+    ;;
+  montecarlo_resume)
+    # Replan mode with the instant straight planner: ~1 ms a trial. A run
+    # killed mid-way and resumed ends with exactly the uninterrupted result.
+    args=(montecarlo --mode replan --planners straight --option straight:beam=eve --samples 12000 --no-plots --quiet)
+    run 0 "$UAVSEC" "${args[@]}" --threads 2 --out whole
+    timeout -s KILL 3 "$UAVSEC" "${args[@]}" --threads 1 --out part --checkpoint ck.txt && fail "the run was not killed (too fast?)"
+    [ -s ck.txt ] || fail "no checkpoint after 3 s"
+    done_before=$(($(wc -l <ck.txt) - 6))
+    [ "$done_before" -gt 0 ] || fail "the checkpoint holds no trial"
+    run 0 "$UAVSEC" "${args[@]}" --threads 2 --out part --checkpoint ck.txt
+    cmp whole/montecarlo.json part/montecarlo.json || fail "resumed montecarlo.json differs"
+    cmp whole/trials.csv part/trials.csv || fail "resumed trials.csv differs"
+    has part/run-info.json "\"resumed_trials\": $done_before"
+    # Another seed or scenario against that checkpoint is refused.
+    run 2 "$UAVSEC" "${args[@]}" --seed 2 --out x --checkpoint ck.txt; has err.txt "another seed (1, now 2)"
+    sed 's/radius_m: 50.0/radius_m: 40.0/' "$SRC/scenarios/paper.yaml" >small.yaml
+    run 2 "$UAVSEC" montecarlo small.yaml "${args[@]:1}" --out x --checkpoint ck.txt; has err.txt "another scenario"
+    ;;
   plugin)
     run 0 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --out out --quiet
     has out/summary.json '"status": "ok"'
