@@ -14,6 +14,7 @@ include(FeatureSummary)
 option(UAVSEC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(UAVSEC_BUILD_BENCHMARKS "Build the Google Benchmark targets (never run by the tests)" ON)
 option(UAVSEC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(UAVSEC_WITH_MPI "uavsec montecarlo across MPI ranks (when MPI is found)" ON)
 add_feature_info(UAVSEC_BUILD_TESTS UAVSEC_BUILD_TESTS "unit and command-line tests")
 add_feature_info(UAVSEC_BUILD_BENCHMARKS UAVSEC_BUILD_BENCHMARKS "Google Benchmark timings")
 
@@ -22,6 +23,14 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode nvecserial)
+if(UAVSEC_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "MPI not found: uavsec montecarlo runs in one process")
+    set(UAVSEC_WITH_MPI OFF)
+  endif()
+endif()
+add_feature_info(UAVSEC_WITH_MPI UAVSEC_WITH_MPI "montecarlo across MPI ranks (OpenMPI)")
 find_package(PkgConfig REQUIRED)
 # IPOPT 3.11 ships no CMake config. When MPI joins the link line it must come
 # before IPOPT: the sequential MUMPS inside IPOPT exports fake MPI symbols.
@@ -101,10 +110,20 @@ target_link_libraries(uavsec_core
           $<BUILD_INTERFACE:uavsec_warnings>)
 target_include_directories(uavsec_core SYSTEM PRIVATE ${RANDOM123_INCLUDE_DIR})
 
+# The MPI adapter lives outside the core so that only the CLI links MPI; MPI
+# must come before IPOPT on the link line (IPOPT's sequential MUMPS exports
+# fake MPI symbols), hence MPI::MPI_CXX ahead of uavsec::core below.
+add_library(uavsec_mpi STATIC sim/mpi_world.cpp)
+target_link_libraries(uavsec_mpi PUBLIC uavsec::core PRIVATE uavsec_warnings)
+if(UAVSEC_WITH_MPI)
+  target_compile_definitions(uavsec_mpi PRIVATE UAVSEC_WITH_MPI)
+  target_link_libraries(uavsec_mpi PRIVATE MPI::MPI_CXX)
+endif()
 add_executable(uavsec tools/uavsec_main.cpp tools/report_table.cpp)
 # compare draws its figures with the plotting tool of the source tree.
 target_compile_definitions(uavsec PRIVATE UAVSEC_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_compare.py")
-target_link_libraries(uavsec PRIVATE uavsec::core CLI11::CLI11 nlohmann_json::nlohmann_json uavsec_warnings)
+target_link_libraries(uavsec PRIVATE $<$<BOOL:${UAVSEC_WITH_MPI}>:MPI::MPI_CXX> uavsec_mpi uavsec::core CLI11::CLI11
+                      nlohmann_json::nlohmann_json uavsec_warnings)
 
 install(TARGETS uavsec_core EXPORT uavsecTargets ARCHIVE DESTINATION lib)
 install(TARGETS uavsec RUNTIME DESTINATION bin)

@@ -29,6 +29,7 @@
 #include "sim/compare.hpp"
 #include "sim/monte_carlo.hpp"
 #include "sim/monte_carlo_output.hpp"
+#include "sim/mpi_world.hpp"
 #include "sim/engine.hpp"
 #include "sim/plugin_loader.hpp"
 #include "sim/run_output.hpp"
@@ -350,6 +351,9 @@ void PrintMonteCarloTable(const std::vector<uavsec::PlannerStatistics>& stats) {
 int RunMonteCarlo(const MonteCarloArgs& a) {
   using namespace std::chrono;
   const auto wall_start = steady_clock::now();
+  // Under mpirun: trial i runs on rank i mod R; rank 0 gathers and writes.
+  const uavsec::MpiWorld world;
+  const bool root = world.rank() == 0;
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
   uavsec::MonteCarloOptions o;
   if (a.mode == "evaluate") {
@@ -401,13 +405,19 @@ int RunMonteCarlo(const MonteCarloArgs& a) {
                           return p;
                         }});
   }
+  // Each rank keeps its own checkpoint (its own share of the trials).
+  const std::string checkpoint =
+      a.checkpoint.empty() || world.size() == 1
+          ? a.checkpoint
+          : a.checkpoint + ".rank" + std::to_string(world.rank()) + "of" + std::to_string(world.size());
+  const auto owns = [&](std::int64_t i) { return i % world.size() == world.rank(); };
   std::vector<uavsec::Trial> trials;
-  if (!a.checkpoint.empty()) {
-    for (uavsec::Trial& t : uavsec::ReadCheckpoint(a.checkpoint, d)) {
-      if (t.index < a.samples) trials.push_back(std::move(t));
+  if (!checkpoint.empty()) {
+    for (uavsec::Trial& t : uavsec::ReadCheckpoint(checkpoint, d)) {
+      if (t.index < a.samples && owns(t.index)) trials.push_back(std::move(t));
     }
   }
-  RequireWritableFolder("montecarlo", a.out_dir);
+  if (root) RequireWritableFolder("montecarlo", a.out_dir);
   std::vector<std::int64_t> skip;
   for (const uavsec::Trial& t : trials) skip.push_back(t.index);
   std::sort(skip.begin(), skip.end());
@@ -417,17 +427,17 @@ int RunMonteCarlo(const MonteCarloArgs& a) {
   // two seconds (and at the end), so a kill loses at most that much work.
   auto last_flush = steady_clock::now();
   auto flush = [&] {
-    if (a.checkpoint.empty()) return;
+    if (checkpoint.empty()) return;
     std::vector<uavsec::Trial> sorted = trials;
     std::sort(sorted.begin(), sorted.end(), [](const auto& x, const auto& y) { return x.index < y.index; });
-    uavsec::WriteCheckpoint(a.checkpoint, d, sorted);
+    uavsec::WriteCheckpoint(checkpoint, d, sorted);
     last_flush = steady_clock::now();
   };
-  const bool show = !a.quiet && ::isatty(STDERR_FILENO);
+  const bool show = !a.quiet && root && ::isatty(STDERR_FILENO);
   const auto run_start = steady_clock::now();
   std::vector<double> bound_see;
   uavsec::RunTrials(
-      loaded.scenario, planners, o, skip, {},
+      loaded.scenario, planners, o, skip, owns,
       [&](const std::vector<uavsec::Trial>& batch) {
         trials.insert(trials.end(), batch.begin(), batch.end());
         if (steady_clock::now() - last_flush > seconds(2)) flush();
@@ -444,6 +454,8 @@ int RunMonteCarlo(const MonteCarloArgs& a) {
       &bound_see);
   if (show) std::fprintf(stderr, "\n");
   flush();
+  trials = world.GatherTrials(trials, static_cast<int>(planners.size()));
+  if (!root) return 0;
   std::sort(trials.begin(), trials.end(), [](const auto& x, const auto& y) { return x.index < y.index; });
 
   const int num_slots = loaded.scenario.mission.num_slots;
@@ -459,7 +471,7 @@ int RunMonteCarlo(const MonteCarloArgs& a) {
   const nlohmann::json info = {
       {"wall_time_s", duration<double>(steady_clock::now() - wall_start).count()},
       {"threads", a.threads > 0 ? a.threads : static_cast<int>(std::thread::hardware_concurrency())},
-      {"mpi_ranks", 1},
+      {"mpi_ranks", world.size()},
       {"host", host},
       {"resumed_trials", resumed},
       {"uavsec_version", UAVSEC_VERSION}};

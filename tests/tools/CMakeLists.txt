@@ -4,6 +4,10 @@ foreach(case help straight_then_eval bad_flags bad_scenario bad_plan invalid_pla
   add_test(NAME cli.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
 endforeach()
+if(UAVSEC_WITH_MPI)
+  add_test(NAME cli.montecarlo_mpi
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} montecarlo_mpi)
+endif()
 set_tests_properties(cli.plugin PROPERTIES ENVIRONMENT
   "UAVSEC_EXAMPLE_PLUGIN=$<TARGET_FILE:uavsec_example_plugin>;UAVSEC_NOT_A_PLUGIN=$<TARGET_FILE:uavsec_not_a_plugin>")
 

@@ -236,6 +236,22 @@ PY
     sed 's/radius_m: 50.0/radius_m: 40.0/' "$SRC/scenarios/paper.yaml" >small.yaml
     run 2 "$UAVSEC" montecarlo small.yaml "${args[@]:1}" --out x --checkpoint ck.txt; has err.txt "another scenario"
     ;;
+  montecarlo_mpi)
+    # Two MPI ranks on this machine (run as root in CI: --allow-run-as-root).
+    args=(montecarlo --planners straight,direct --option straight:beam=eve --option direct:max_iterations=1
+          --samples 3000 --no-plots --quiet)
+    run 0 "$UAVSEC" "${args[@]}" --threads 1 --out single
+    run 0 mpirun --allow-run-as-root --oversubscribe -np 2 "$UAVSEC" "${args[@]}" --threads 1 --out ranks
+    cmp single/montecarlo.json ranks/montecarlo.json || fail "montecarlo.json differs between 1 and 2 ranks"
+    cmp single/trials.csv ranks/trials.csv || fail "trials.csv differs between 1 and 2 ranks"
+    has ranks/run-info.json '"mpi_ranks": 2'
+    # Resume under MPI: each rank keeps its own checkpoint file.
+    run 0 mpirun --allow-run-as-root --oversubscribe -np 2 "$UAVSEC" "${args[@]}" --out ck --checkpoint ck.txt
+    [ -s ck.txt.rank0of2 ] && [ -s ck.txt.rank1of2 ] || fail "no per-rank checkpoints"
+    run 0 mpirun --allow-run-as-root --oversubscribe -np 2 "$UAVSEC" "${args[@]}" --out ck2 --checkpoint ck.txt
+    cmp single/trials.csv ck2/trials.csv || fail "a resumed MPI run differs"
+    has ck2/run-info.json '"resumed_trials": 1500'
+    ;;
   plugin)
     run 0 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --out out --quiet
     has out/summary.json '"status": "ok"'

@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// The one adapter around MPI (OpenMPI from Debian; built when CMake finds
+/// MPI, option UAVSEC_WITH_MPI). `uavsec montecarlo` under `mpirun -np R`
+/// splits trials by index (trial i runs on rank i mod R) and gathers them on
+/// rank 0, which alone writes the outputs. Without MPI (or a plain start
+/// without mpirun) the world is one rank. Every MPI call's return code is
+/// checked; a failure throws std::runtime_error naming the call.
+
+#include <vector>
+
+#include "sim/monte_carlo.hpp"
+
+namespace uavsec {
+
+class MpiWorld {
+ public:
+  /// Initializes MPI when it was built in and the process was started by a
+  /// launcher (mpirun sets OMPI_COMM_WORLD_SIZE or PMI_SIZE); otherwise the
+  /// world is this one process and MPI is never touched. Funneled threading:
+  /// only the main thread calls MPI, worker threads never do.
+  MpiWorld();
+  ~MpiWorld();  ///< MPI_Finalize
+  MpiWorld(const MpiWorld&) = delete;
+  MpiWorld& operator=(const MpiWorld&) = delete;
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  static bool built_with_mpi();
+
+  /// Every rank's trials, concatenated on rank 0 (unsorted); other ranks get
+  /// an empty vector. `num_planners` scores per trial on every rank.
+  std::vector<Trial> GatherTrials(const std::vector<Trial>& mine, int num_planners) const;
+
+  /// Ends every rank (after a fatal error on one: the others would wait).
+  [[noreturn]] void Abort(int code) const;
+
+ private:
+  int rank_{0};
+  int size_{1};
+  bool initialized_{false};
+};
+
+}  // namespace uavsec
