@@ -22,7 +22,7 @@ has() { grep -qF -- "$2" "$1" || { cat "$1"; fail "$1 lacks: $2"; }; }
 case "$CASE" in
   help)
     run 0 "$UAVSEC" --help; has out.txt "Examples:"; has out.txt "eval"
-    for sub in eval "plan straight" run compare "scenario show" "scenario check"; do
+    for sub in eval "plan straight" run compare montecarlo "scenario show" "scenario check"; do
       run 0 "$UAVSEC" $sub --help; has out.txt "Example"
     done
     run 0 "$UAVSEC" --version; has out.txt "uavsec 0."
@@ -217,6 +217,12 @@ PY
     run 2 "$UAVSEC" montecarlo --distribution gaussian --sigma-m -1 --out bad; has err.txt "sigma_m = -1"
     run 2 "$UAVSEC" montecarlo --planners nope --out bad; has err.txt "unknown planner 'nope'"
     [ ! -e bad ] || fail "a rejected montecarlo created its output folder"
+    ;;
+  montecarlo_paper)
+    # The acceptance run of docs/results.md: 100 000 trials, four planners.
+    run 0 "$UAVSEC" montecarlo --samples 100000 --out paper --quiet
+    cmp paper/montecarlo.json "$SRC/docs/figures/paper_montecarlo.json" || fail "montecarlo.json differs from docs/figures"
+    cmp paper/see_cdf.png "$SRC/docs/figures/see_cdf.png" || fail "see_cdf.png differs from docs/figures"
     ;;
   montecarlo_resume)
     # Replan mode with the instant straight planner: ~1 ms a trial. A run

@@ -1,0 +1,56 @@
+// Monte Carlo's hot path (docs/performance.md): one eve position scored on
+// one slot, array response included, and whole evaluate-mode trials on 1
+// and 2 threads.
+#include <benchmark/benchmark.h>
+
+#include "planners/registry.hpp"
+#include "sim/eve_sampler.hpp"
+#include "sim/monte_carlo.hpp"
+
+namespace uavsec {
+namespace {
+
+// The eve-oriented beam of the straight planner: jamming on in every slot,
+// so every evaluation computes the full array response.
+Plan JammingPlan(const Scenario& s) {
+  auto p = MakeBuiltInPlanner("straight", {{"beam", "eve"}});
+  p->Start(s);
+  Plan plan;
+  plan.rows.push_back({});
+  plan.rows[0].q_m = s.mission.start_m;
+  plan.rows[0].phi_rad = s.initial_angles_rad;
+  plan.rows[0].w = Eigen::VectorXcd::Zero(s.num_ma_elements());
+  for (int n = 1; n <= s.mission.num_slots; ++n) {
+    const SlotCommand c = p->Command({n, n * s.dt_s(), {}, {}, {}});
+    plan.rows.push_back({n * s.dt_s(), c.q_m, c.phi_rad, c.w});
+  }
+  return plan;
+}
+
+// items/s = eve-slot evaluations per second on one core.
+void BM_EveSlotEvaluations(benchmark::State& state) {
+  Scenario s = PaperScenario();
+  s.jammer.nx = s.jammer.ny = static_cast<int>(state.range(0));
+  const PointScorer scorer(s, JammingPlan(s));
+  const EveSampler sampler(s, {}, 1);
+  std::uint64_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(scorer.Score(sampler.TruePosition(i++)));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * scorer.slots());
+}
+BENCHMARK(BM_EveSlotEvaluations)->Arg(4)->Arg(8);
+
+// Whole trials (draw + score), the threads of RunTrials; items/s = eve-slot evaluations.
+void BM_EvaluateTrials(benchmark::State& state) {
+  const Scenario s = PaperScenario();
+  const std::vector<MonteCarloPlanner> planners = {
+      {"straight", [] { return MakeBuiltInPlanner("straight", {{"beam", "eve"}}); }}};
+  MonteCarloOptions o;
+  o.samples = 200000;
+  o.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(RunTrials(s, planners, o, {}, {}, {}, {}, nullptr).size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * o.samples * s.mission.num_slots);
+}
+BENCHMARK(BM_EvaluateTrials)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace uavsec
