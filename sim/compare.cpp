@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/atomic_file.hpp"
+#include "sim/plan_csv.hpp"
 #include "sim/run_output.hpp"
 
 namespace uavsec {
@@ -20,13 +21,6 @@ double PathLength_m(const Plan& plan) {
 }
 
 nlohmann::json Number(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
-
-void Cell(std::string& out, double v) {
-  out += ',';
-  if (std::isnan(v)) return;
-  char buf[32];
-  out.append(buf, std::snprintf(buf, sizeof buf, "%.17g", v));
-}
 
 std::array<double, 3> Vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -73,13 +67,13 @@ std::string ComparisonCsv(const Comparison& c) {
     for (double v : {t.see_bound_bit_per_hz_per_j, t.see_worst_bit_per_hz_per_j, t.see_bound_bit_per_hz_per_j / ceiling,
                      t.see_worst_bit_per_hz_per_j / ceiling, t.secrecy_bound_bit_per_hz, t.secrecy_worst_bit_per_hz,
                      t.propulsion_energy_j, t.ma_energy_j, t.transmit_energy_j, t.total_energy_j}) {
-      Cell(out, ok ? v : nan);
+      AppendCsvCell(out, ok ? v : nan);
     }
-    Cell(out, p.path_length_m);
-    for (double v : {f.see_bound_bit_per_hz_per_j, f.see_worst_bit_per_hz_per_j, f.total_energy_j}) Cell(out, ok ? v : nan);
+    AppendCsvCell(out, p.path_length_m);
+    for (double v : {f.see_bound_bit_per_hz_per_j, f.see_worst_bit_per_hz_per_j, f.total_energy_j}) AppendCsvCell(out, ok ? v : nan);
     out += ',' + (p.run.iterations.empty() ? std::string() : std::to_string(p.run.iterations.back().iteration));
-    Cell(out, p.run.planning_time_s);
-    Cell(out, p.run.wall_time_s);
+    AppendCsvCell(out, p.run.planning_time_s);
+    AppendCsvCell(out, p.run.wall_time_s);
     out += '\n';
   }
   return out;

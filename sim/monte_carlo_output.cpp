@@ -10,17 +10,11 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/atomic_file.hpp"
+#include "sim/plan_csv.hpp"
 #include "sim/input_error.hpp"
 
 namespace uavsec {
 namespace {
-
-void Cell(std::string& out, double v) {
-  out += ',';
-  if (std::isnan(v)) return;
-  char buf[32];
-  out.append(buf, std::snprintf(buf, sizeof buf, "%.17g", v));
-}
 
 // 64-bit FNV-1a: enough to notice that a scenario changed (the checkpoint
 // also names what else differs in plain text).
@@ -58,13 +52,13 @@ std::string TrialsCsv(const std::vector<std::string>& planners, const std::vecto
   const double nan = std::nan("");
   for (const Trial& t : trials) {
     out += std::to_string(t.index);
-    Cell(out, t.eve_m.x());
-    Cell(out, t.eve_m.y());
-    Cell(out, replan ? t.estimate_m.x() : nan);
-    Cell(out, replan ? t.estimate_m.y() : nan);
+    AppendCsvCell(out, t.eve_m.x());
+    AppendCsvCell(out, t.eve_m.y());
+    AppendCsvCell(out, replan ? t.estimate_m.x() : nan);
+    AppendCsvCell(out, replan ? t.estimate_m.y() : nan);
     for (const TrialScore& s : t.scores) {
-      Cell(out, s.ok ? s.see_bit_per_hz_per_j : nan);
-      Cell(out, s.ok ? s.secrecy_bit_per_hz : nan);
+      AppendCsvCell(out, s.ok ? s.see_bit_per_hz_per_j : nan);
+      AppendCsvCell(out, s.ok ? s.secrecy_bit_per_hz : nan);
       out += s.ok ? "," + std::to_string(s.outage_slots) : std::string(",");
     }
     out += '\n';

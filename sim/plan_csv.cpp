@@ -40,6 +40,11 @@ void AppendNumber(std::string& out, double v) {
 
 }  // namespace
 
+void AppendCsvCell(std::string& out, double v) {
+  out += ',';
+  if (!std::isnan(v)) AppendNumber(out, v);
+}
+
 std::vector<std::string> PlanCsvColumns(int num_elements) {
   std::vector<std::string> cols = {"n", "t", "x", "y", "z", "phi_x", "phi_y", "phi_z"};
   for (int k = 0; k < num_elements; ++k) {

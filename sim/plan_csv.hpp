@@ -30,6 +30,10 @@ Plan ReadPlanCsv(const std::string& path, int num_elements, int num_slots);
 /// The plan as CSV text. Every row must have the same beam size.
 std::string FormatPlanCsv(const Plan& plan);
 
+/// Appends ",<v>" in round-trip form (%.17g), or only "," for NaN (a value
+/// that was not computed): the number format of every CSV uavsec writes.
+void AppendCsvCell(std::string& out, double v);
+
 /// Writes atomically (sim/atomic_file.hpp).
 void WritePlanCsv(const std::string& path, const Plan& plan);
 

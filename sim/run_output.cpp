@@ -14,13 +14,6 @@
 namespace uavsec {
 namespace {
 
-void Cell(std::string& out, double v) {
-  out += ',';
-  if (std::isnan(v)) return;  // empty cell: not computed
-  char buf[32];
-  out.append(buf, std::snprintf(buf, sizeof buf, "%.17g", v));
-}
-
 std::string SlotsCsv(const RunResult& r, double dt) {
   std::string out =
       "n,t_s,speed_planned_mps,speed_flown_mps,propulsion_energy_planned_j,propulsion_energy_flown_j,"
@@ -34,21 +27,21 @@ std::string SlotsCsv(const RunResult& r, double dt) {
     const SlotMetrics* p = scored ? &r.planned.slots[n - 1] : nullptr;
     const SlotMetrics* q = scored ? &r.flown_eval.slots[n - 1] : nullptr;
     out += std::to_string(n);
-    Cell(out, n * dt);
-    Cell(out, (r.commanded.rows[n].q_m - r.commanded.rows[n - 1].q_m).norm() / dt);
-    Cell(out, (r.flown.rows[n].q_m - r.flown.rows[n - 1].q_m).norm() / dt);
-    Cell(out, p ? p->propulsion_energy_j : nan);
-    Cell(out, f.propulsion_energy_j);
-    Cell(out, f.max_deviation_m);
+    AppendCsvCell(out, n * dt);
+    AppendCsvCell(out, (r.commanded.rows[n].q_m - r.commanded.rows[n - 1].q_m).norm() / dt);
+    AppendCsvCell(out, (r.flown.rows[n].q_m - r.flown.rows[n - 1].q_m).norm() / dt);
+    AppendCsvCell(out, p ? p->propulsion_energy_j : nan);
+    AppendCsvCell(out, f.propulsion_energy_j);
+    AppendCsvCell(out, f.max_deviation_m);
     for (auto field : {&SlotMetrics::rate_user_bps_per_hz, &SlotMetrics::rate_eve_bound_bps_per_hz,
                        &SlotMetrics::rate_eve_worst_bps_per_hz}) {
-      Cell(out, p ? p->*field : nan);
-      Cell(out, q ? q->*field : nan);
+      AppendCsvCell(out, p ? p->*field : nan);
+      AppendCsvCell(out, q ? q->*field : nan);
     }
-    Cell(out, p ? p->secrecy_rate_bound_bps_per_hz : nan);
-    Cell(out, p ? p->secrecy_rate_worst_bps_per_hz : nan);
-    Cell(out, p ? p->rotation.energy_j : nan);
-    Cell(out, p ? p->transmit_energy_j : nan);
+    AppendCsvCell(out, p ? p->secrecy_rate_bound_bps_per_hz : nan);
+    AppendCsvCell(out, p ? p->secrecy_rate_worst_bps_per_hz : nan);
+    AppendCsvCell(out, p ? p->rotation.energy_j : nan);
+    AppendCsvCell(out, p ? p->transmit_energy_j : nan);
     out += '\n';
   }
   return out;
@@ -72,7 +65,7 @@ std::string IterationsCsv(const RunResult& r) {
     for (double v : {it.see_bound_bit_per_hz_per_j, r.iteration_see_worst_bit_per_hz_per_j[i],
                      it.secrecy_bound_bit_per_hz, it.propulsion_energy_j, it.ma_energy_j, it.transmit_energy_j,
                      it.total_energy_j, it.trajectory_time_s, it.angle_time_s, it.beam_time_s}) {
-      Cell(out, v);
+      AppendCsvCell(out, v);
     }
     for (int v : {it.trajectory_solves, it.angle_steps, it.beam_sdp_solves, it.beam_rank_one, it.beam_randomized}) {
       out += "," + std::to_string(v);

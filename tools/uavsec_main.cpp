@@ -196,16 +196,34 @@ int RunMission(const RunArgs& a) {
   return 0;
 }
 
-struct CompareArgs {
+// What compare and montecarlo share: a scenario, an output folder and a
+// list of planners with their options.
+struct PlannerListArgs {
   std::string scenario_path;
-  std::string out_dir{"compare"};
+  std::string out_dir;
   std::string planners{"proposed,eve-oriented,direct,fixed-antenna"};
   std::vector<std::string> options;
   std::string plugin;
-  std::uint64_t seed{1};
-  bool bound_only = false;
   bool no_plots = false;
   bool quiet = false;
+};
+
+void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string& default_out) {
+  a.out_dir = default_out;
+  app->add_option("scenario", a.scenario_path, "SCENARIO.yaml (default: built-in paper scenario)");
+  app->add_option("--out", a.out_dir, "Output folder (default: " + default_out + ")")->option_text("DIR");
+  app->add_option("--planners", a.planners,
+                  "Comma-separated planners, built-in or the plugin's (default: proposed,eve-oriented,direct,fixed-antenna)")
+      ->option_text("A,B,...");
+  app->add_option("--option", a.options, "Option for one planner, repeatable")->option_text("PLANNER:KEY=VALUE");
+  app->add_option("--plugin", a.plugin, "Shared library providing a planner named in --planners")->option_text("LIB.so");
+  app->add_flag("--no-plots", a.no_plots, "Do not draw the PNG figures (no Python needed)");
+  app->add_flag("--quiet", a.quiet, "No progress and no table on the terminal");
+}
+
+struct CompareArgs : PlannerListArgs {
+  std::uint64_t seed{1};
+  bool bound_only = false;
 };
 
 // Runs tools/plot_compare.py on the folder (no shell: the folder name is
@@ -316,12 +334,7 @@ int RunCompare(const CompareArgs& a) {
   return status;
 }
 
-struct MonteCarloArgs {
-  std::string scenario_path;
-  std::string out_dir{"montecarlo"};
-  std::string planners{"proposed,eve-oriented,direct,fixed-antenna"};
-  std::vector<std::string> options;
-  std::string plugin;
+struct MonteCarloArgs : PlannerListArgs {
   std::int64_t samples{1000};
   std::uint64_t seed{1};
   std::string mode{"evaluate"};
@@ -329,8 +342,6 @@ struct MonteCarloArgs {
   double sigma_m{25.0};
   int threads{0};
   std::string checkpoint;
-  bool no_plots = false;
-  bool quiet = false;
 };
 
 void PrintMonteCarloTable(const std::vector<uavsec::PlannerStatistics>& stats) {
@@ -568,19 +579,9 @@ int main(int argc, char** argv) {
 
   CompareArgs compare_args;
   CLI::App* compare = app.add_subcommand("compare", "Run several planners head to head; table, CSV/JSON and the paper's figures");
-  compare->add_option("scenario", compare_args.scenario_path, "SCENARIO.yaml (default: built-in paper scenario)");
-  compare->add_option("--out", compare_args.out_dir, "Output folder (default: compare)")->option_text("DIR");
-  compare->add_option("--planners", compare_args.planners,
-                      "Comma-separated planners, built-in or the plugin's (default: proposed,eve-oriented,direct,fixed-antenna)")
-      ->option_text("A,B,...");
-  compare->add_option("--option", compare_args.options, "Option for one planner, repeatable")
-      ->option_text("PLANNER:KEY=VALUE");
-  compare->add_option("--plugin", compare_args.plugin, "Shared library providing a planner named in --planners")
-      ->option_text("LIB.so");
+  AddPlannerListOptions(compare, compare_args, "compare");
   compare->add_option("--seed", compare_args.seed, "Seed of the beam block's Gaussian randomization (default 1)");
   compare->add_flag("--bound-only", compare_args.bound_only, "Skip the worst-case search over the eve disk");
-  compare->add_flag("--no-plots", compare_args.no_plots, "Do not draw the PNG figures (no Python needed)");
-  compare->add_flag("--quiet", compare_args.quiet, "No table on the terminal");
   compare->footer(
       "Examples:\n"
       "  uavsec compare                                  # paper scenario, four planners -> compare/\n"
@@ -593,11 +594,7 @@ int main(int argc, char** argv) {
 
   MonteCarloArgs mc_args;
   CLI::App* mc = app.add_subcommand("montecarlo", "Monte Carlo over the eve's true position in its disk");
-  mc->add_option("scenario", mc_args.scenario_path, "SCENARIO.yaml (default: built-in paper scenario)");
-  mc->add_option("--out", mc_args.out_dir, "Output folder (default: montecarlo)")->option_text("DIR");
-  mc->add_option("--planners", mc_args.planners,
-                 "Comma-separated planners, built-in or the plugin's (default: proposed,eve-oriented,direct,fixed-antenna)")
-      ->option_text("A,B,...");
+  AddPlannerListOptions(mc, mc_args, "montecarlo");
   mc->add_option("--samples", mc_args.samples, "Number of trials (default 1000)");
   mc->add_option("--mode", mc_args.mode, "evaluate (plan once, score at each draw; default) or replan (plan per trial)");
   mc->add_option("--distribution", mc_args.distribution, "True eve position: uniform over the disk (default) or gaussian");
@@ -605,10 +602,6 @@ int main(int argc, char** argv) {
   mc->add_option("--seed", mc_args.seed, "Seed of every draw (default 1)");
   mc->add_option("--threads", mc_args.threads, "Worker threads (default 0: every core)");
   mc->add_option("--checkpoint", mc_args.checkpoint, "Resume from / keep finished trials in FILE")->option_text("FILE");
-  mc->add_option("--option", mc_args.options, "Option for one planner, repeatable")->option_text("PLANNER:KEY=VALUE");
-  mc->add_option("--plugin", mc_args.plugin, "Shared library providing a planner named in --planners")->option_text("LIB.so");
-  mc->add_flag("--no-plots", mc_args.no_plots, "Do not draw see_cdf.png (no Python needed)");
-  mc->add_flag("--quiet", mc_args.quiet, "No progress bar and no table");
   mc->footer(
       "Examples:\n"
       "  uavsec montecarlo --samples 100000                      # four planners, paper scenario -> montecarlo/\n"
