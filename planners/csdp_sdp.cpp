@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -290,6 +291,10 @@ void SdpOptions::Check(const FieldChecker& c) const {
 
 SdpSolution SolveSdp(const SdpProblem& problem, const SdpOptions& options) {
   options.Validate();
+  // CSDP 6.2 is a C library written for one solve at a time (its sources
+  // keep timing statistics in globals); serialize the calls of a process.
+  static std::mutex csdp_mutex;
+  const std::lock_guard<std::mutex> lock(csdp_mutex);
   const int p = static_cast<int>(problem.shapes.size());
   const int k = static_cast<int>(problem.constraints.size());
   if (p == 0) Malformed("no blocks");

@@ -20,8 +20,10 @@
 /// owns every malloc'd CSDP array (freed with `free_prob` and the fill list,
 /// also when an exception is thrown).
 ///
-/// Thread safety: SolveSdp touches no global state (this CSDP build exports
-/// no data symbols), so concurrent calls on different problems are safe.
+/// Thread safety: SolveSdp may be called from several threads; the solves
+/// are serialized by a process-wide mutex, because CSDP was written for one
+/// solve at a time and its thread safety is not documented (this build
+/// exports no data symbols, but that is not a guarantee we can test).
 
 #include <string>
 #include <vector>

@@ -7,6 +7,7 @@
 #include <exception>
 #include <limits>
 #include <sstream>
+#include <mutex>
 #include <stdexcept>
 
 #include "models/validation.hpp"
@@ -242,6 +243,9 @@ std::string ToString(NlpStatus status) {
 NlpResult SolveNlp(const NlpProblem& problem, const NlpOptions& options) {
   options.Validate();
   CheckProblem(problem, options.exact_hessian);
+  // MUMPS (inside IPOPT) is not thread-safe: one solve at a time per process.
+  static std::mutex mumps_mutex;
+  const std::lock_guard<std::mutex> lock(mumps_mutex);
 
   // IPOPT 3.11 declares the factory as a global extern "C" function.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();

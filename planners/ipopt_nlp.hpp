@@ -10,10 +10,11 @@
 /// stay in ipopt_nlp.cpp: they are large and define names such as `Index`
 /// and `Number` that callers have no use for.
 ///
-/// Thread safety: SolveNlp creates its own IpoptApplication per call and
-/// IPOPT keeps no global state here (MUMPS is the sequential build), so
-/// distinct calls may run on distinct threads. The callbacks of one call run
-/// on the calling thread.
+/// Thread safety: SolveNlp may be called from several threads, but the
+/// solves themselves are serialized by a process-wide mutex: IPOPT 3.11
+/// calls MUMPS, which is not thread-safe (the IPOPT maintainers added the
+/// same guard in 3.14, coin-or/Ipopt#733). The callbacks of one call run on
+/// the calling thread.
 
 #include <functional>
 #include <string>

@@ -69,6 +69,13 @@ void MonteCarloOptions::Validate() const {
 
 namespace {
 
+// A planner that failed on one trial (the engine's report): recorded in
+// replan mode. Anything else (a bug, memory) still ends the run.
+class PlanFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // The commanded plan of one planner flown against `scenario` (the engine
 // checks every command; the worst-case search is not needed here).
 Plan PlanWith(const MonteCarloPlanner& p, const Scenario& scenario, double* bound_see) {
@@ -77,7 +84,7 @@ Plan PlanWith(const MonteCarloPlanner& p, const Scenario& scenario, double* boun
   const Engine engine(scenario, o);
   std::unique_ptr<Planner> planner = p.make();
   const RunResult r = engine.Run(*planner);
-  if (!r.ok) throw std::runtime_error(r.error);
+  if (!r.ok) throw PlanFailure(r.error);
   if (bound_see) *bound_see = r.planned.totals.see_bound_bit_per_hz_per_j;
   return r.commanded;
 }
@@ -128,7 +135,7 @@ std::vector<Trial> RunTrials(const Scenario& scenario, const std::vector<MonteCa
     for (const MonteCarloPlanner& p : planners) {
       try {
         t.scores.push_back(PointScorer(scenario, PlanWith(p, believed, nullptr)).Score(t.eve_m));
-      } catch (const std::exception&) {
+      } catch (const PlanFailure&) {
         t.scores.push_back(TrialScore{});  // ok = false: recorded, not fatal
       }
     }
@@ -241,7 +248,13 @@ std::vector<PlannerStatistics> Summarize(const std::vector<std::string>& names, 
       }
     }
     s.trials = static_cast<std::int64_t>(see.size());
-    if (s.trials > 0) {
+    if (s.trials == 0) {
+      // Nothing to summarize: NaN (null in the JSON), never a fake 0.
+      const double nan = std::nan("");
+      s.mean_see = s.ci95_low_see = s.ci95_high_see = s.sd_see = nan;
+      s.p5_see = s.p50_see = s.p95_see = s.p5_secrecy = s.p50_secrecy = s.p95_secrecy = nan;
+      s.outage_slot_probability = s.outage_mission_probability = s.worst_see = nan;
+    } else {
       const double n = static_cast<double>(s.trials);
       s.mean_see = sum / n;
       double ss = 0.0;

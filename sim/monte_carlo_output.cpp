@@ -74,17 +74,18 @@ std::string MonteCarloJson(const MonteCarloDescription& d, const std::string& so
     planners.push_back({{"name", s.name},
                         {"trials", s.trials},
                         {"failed_trials", s.failed_trials},
-                        {"mean_see_bit_per_hz_per_j", s.mean_see},
-                        {"ci95_see_bit_per_hz_per_j", {s.ci95_low_see, s.ci95_high_see}},
-                        {"sd_see_bit_per_hz_per_j", s.sd_see},
-                        {"see_percentiles_bit_per_hz_per_j", {{"p5", s.p5_see}, {"p50", s.p50_see}, {"p95", s.p95_see}}},
+                        {"mean_see_bit_per_hz_per_j", num(s.mean_see)},
+                        {"ci95_see_bit_per_hz_per_j", {num(s.ci95_low_see), num(s.ci95_high_see)}},
+                        {"sd_see_bit_per_hz_per_j", num(s.sd_see)},
+                        {"see_percentiles_bit_per_hz_per_j",
+                         {{"p5", num(s.p5_see)}, {"p50", num(s.p50_see)}, {"p95", num(s.p95_see)}}},
                         {"secrecy_percentiles_bit_per_hz",
-                         {{"p5", s.p5_secrecy}, {"p50", s.p50_secrecy}, {"p95", s.p95_secrecy}}},
-                        {"outage_probability_slot", s.outage_slot_probability},
-                        {"outage_probability_mission", s.outage_mission_probability},
+                         {{"p5", num(s.p5_secrecy)}, {"p50", num(s.p50_secrecy)}, {"p95", num(s.p95_secrecy)}}},
+                        {"outage_probability_slot", num(s.outage_slot_probability)},
+                        {"outage_probability_mission", num(s.outage_mission_probability)},
                         {"worst_trial",
                          {{"trial", s.worst_trial},
-                          {"see_bit_per_hz_per_j", s.worst_see},
+                          {"see_bit_per_hz_per_j", num(s.worst_see)},
                           {"eve_m", {s.worst_eve_m.x(), s.worst_eve_m.y(), 0.0}}}},
                         {"bound_see_bit_per_hz_per_j", num(s.bound_see)}});
   }
@@ -143,26 +144,41 @@ std::vector<Trial> ReadCheckpoint(const std::string& path, const MonteCarloDescr
   expect("distribution", d.distribution, "distribution");
   expect("planners", Join(d.planners), "planner list or options");
   int row = 6;
+  auto bad = [&](const std::string& why) {
+    return InputError("checkpoint " + path + ": line " + std::to_string(row) + " " + why +
+                      " (a damaged file: remove it to start over)");
+  };
+  // Every token must be a whole number of its kind: strtod stopping early
+  // (or at an empty token) means damage, not a zero.
+  auto real = [&](const std::string& token) {
+    char* end = nullptr;
+    const double v = std::strtod(token.c_str(), &end);
+    if (token.empty() || *end != '\0') throw bad("has '" + token + "' where a number belongs");
+    return v;
+  };
+  std::int64_t previous = -1;
   while (std::getline(in, line)) {
     ++row;
     std::istringstream ss(line);
     Trial t;
     std::string ex, ey, sx, sy;
-    if (!(ss >> t.index >> ex >> ey >> sx >> sy)) throw InputError("checkpoint " + path + ": line " + std::to_string(row) + " is malformed");
-    t.eve_m = {std::strtod(ex.c_str(), nullptr), std::strtod(ey.c_str(), nullptr)};
-    t.estimate_m = {std::strtod(sx.c_str(), nullptr), std::strtod(sy.c_str(), nullptr)};
+    if (!(ss >> t.index >> ex >> ey >> sx >> sy)) throw bad("is malformed");
+    if (t.index <= previous) throw bad("repeats or reorders trial " + std::to_string(t.index));
+    previous = t.index;
+    t.eve_m = {real(ex), real(ey)};
+    t.estimate_m = {real(sx), real(sy)};
     for (std::size_t k = 0; k < d.planners.size(); ++k) {
       int ok = 0;
       std::string see, secrecy;
       TrialScore s;
-      if (!(ss >> ok >> see >> secrecy >> s.outage_slots)) {
-        throw InputError("checkpoint " + path + ": line " + std::to_string(row) + " is malformed");
-      }
+      if (!(ss >> ok >> see >> secrecy >> s.outage_slots) || (ok != 0 && ok != 1)) throw bad("is malformed");
       s.ok = ok == 1;
-      s.see_bit_per_hz_per_j = std::strtod(see.c_str(), nullptr);
-      s.secrecy_bit_per_hz = std::strtod(secrecy.c_str(), nullptr);
+      s.see_bit_per_hz_per_j = real(see);
+      s.secrecy_bit_per_hz = real(secrecy);
       t.scores.push_back(s);
     }
+    std::string extra;
+    if (ss >> extra) throw bad("has more fields than the planners need");
     trials.push_back(std::move(t));
   }
   return trials;

@@ -1,6 +1,7 @@
 #include "sim/mpi_world.hpp"
 
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -34,11 +35,16 @@ bool MpiWorld::built_with_mpi() {
 
 MpiWorld::MpiWorld() {
 #ifdef UAVSEC_WITH_MPI
-  if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMI_SIZE")) return;
+  // Launched by mpirun (OpenMPI), a PMI launcher, or Slurm's PMIx srun.
+  if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMI_SIZE") && !std::getenv("PMIX_RANK")) return;
   int provided = 0;
   Check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
   initialized_ = true;
-  if (provided < MPI_THREAD_FUNNELED) throw std::runtime_error("MPI_Init_thread: the MPI library gives no thread support");
+  if (provided < MPI_THREAD_FUNNELED) {
+    MPI_Finalize();
+    initialized_ = false;
+    throw std::runtime_error("MPI_Init_thread: the MPI library gives no thread support");
+  }
   Check(MPI_Comm_rank(MPI_COMM_WORLD, &rank_), "MPI_Comm_rank");
   Check(MPI_Comm_size(MPI_COMM_WORLD, &size_), "MPI_Comm_size");
 #endif
@@ -63,13 +69,19 @@ std::vector<Trial> MpiWorld::GatherTrials(const std::vector<Trial>& mine, int nu
                                static_cast<double>(s.outage_slots)});
     }
   }
+  // MPI counts are ints: a share beyond 2^31 doubles (about 100 M trials
+  // of four planners on one rank) must be split across more ranks.
+  if (send.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throw std::runtime_error("MPI_Gatherv: this rank's trials exceed 2^31 values; use more ranks");
+  }
   int count = static_cast<int>(send.size());
   std::vector<int> counts(size_), offsets(size_);
   Check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
   std::vector<double> all;
   if (rank_ == 0) {
-    long total = 0;
+    long long total = 0;
     for (int r = 0; r < size_; ++r) {
+      if (total > std::numeric_limits<int>::max()) throw std::runtime_error("MPI_Gatherv: more than 2^31 values in all");
       offsets[r] = static_cast<int>(total);
       total += counts[r];
     }

@@ -342,6 +342,7 @@ struct MonteCarloArgs : PlannerListArgs {
   double sigma_m{25.0};
   int threads{0};
   std::string checkpoint;
+  bool sigma_given = false;  ///< --sigma-m on the command line
 };
 
 void PrintMonteCarloTable(const std::vector<uavsec::PlannerStatistics>& stats) {
@@ -359,11 +360,28 @@ void PrintMonteCarloTable(const std::vector<uavsec::PlannerStatistics>& stats) {
               "over the mission; bound SEE: the plan's SEE by the paper's bound\n");
 }
 
+int RunMonteCarloOn(const uavsec::MpiWorld& world, const MonteCarloArgs& a);
+
+// Under mpirun: trial i runs on rank i mod R; rank 0 gathers and writes. An
+// error on one rank ends every rank (the others would wait in the gather).
 int RunMonteCarlo(const MonteCarloArgs& a) {
+  const uavsec::MpiWorld world;
+  if (world.size() == 1) return RunMonteCarloOn(world, a);
+  int code = 1;
+  try {
+    return RunMonteCarloOn(world, a);
+  } catch (const uavsec::InputError& e) {
+    std::cerr << "uavsec: rank " << world.rank() << ": " << e.what() << "\n";
+    code = kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "uavsec: rank " << world.rank() << ": error: " << e.what() << "\n";
+  }
+  world.Abort(code);
+}
+
+int RunMonteCarloOn(const uavsec::MpiWorld& world, const MonteCarloArgs& a) {
   using namespace std::chrono;
   const auto wall_start = steady_clock::now();
-  // Under mpirun: trial i runs on rank i mod R; rank 0 gathers and writes.
-  const uavsec::MpiWorld world;
   const bool root = world.rank() == 0;
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
   uavsec::MonteCarloOptions o;
@@ -380,6 +398,9 @@ int RunMonteCarlo(const MonteCarloArgs& a) {
     o.distribution.kind = uavsec::EveDistribution::Kind::kGaussian;
   } else {
     throw uavsec::InputError("montecarlo: --distribution " + a.distribution + " (valid: uniform, gaussian)");
+  }
+  if (a.sigma_given && o.distribution.kind != uavsec::EveDistribution::Kind::kGaussian) {
+    throw uavsec::InputError("montecarlo: --sigma-m applies to --distribution gaussian only");
   }
   o.distribution.sigma_m = a.sigma_m;
   o.samples = a.samples;
@@ -493,6 +514,13 @@ int RunMonteCarlo(const MonteCarloArgs& a) {
     PrintMonteCarloTable(stats);
     std::cout << "wrote " << a.out_dir << "/montecarlo.json, trials.csv, run-info.json\n";
   }
+  int status = 0;
+  for (const uavsec::PlannerStatistics& s : stats) {
+    if (s.trials == 0) {
+      std::cerr << "uavsec montecarlo: planner '" << s.name << "' failed in every trial (its statistics are null)\n";
+      status = 1;
+    }
+  }
   if (!a.no_plots) {
     const int plot = RunPlotTool(a.out_dir);
     if (plot != 0) {
@@ -502,7 +530,7 @@ int RunMonteCarlo(const MonteCarloArgs& a) {
     }
     if (!a.quiet) std::cout << "wrote " << a.out_dir << "/see_cdf.png\n";
   }
-  return 0;
+  return status;
 }
 
 }  // namespace
@@ -598,7 +626,7 @@ int main(int argc, char** argv) {
   mc->add_option("--samples", mc_args.samples, "Number of trials (default 1000)");
   mc->add_option("--mode", mc_args.mode, "evaluate (plan once, score at each draw; default) or replan (plan per trial)");
   mc->add_option("--distribution", mc_args.distribution, "True eve position: uniform over the disk (default) or gaussian");
-  mc->add_option("--sigma-m", mc_args.sigma_m, "Standard deviation per axis of the gaussian, truncated to the disk (default 25)");
+  CLI::Option* sigma_option = mc->add_option("--sigma-m", mc_args.sigma_m, "Standard deviation per axis of the gaussian, truncated to the disk (default 25)");
   mc->add_option("--seed", mc_args.seed, "Seed of every draw (default 1)");
   mc->add_option("--threads", mc_args.threads, "Worker threads (default 0: every core)");
   mc->add_option("--checkpoint", mc_args.checkpoint, "Resume from / keep finished trials in FILE")->option_text("FILE");
@@ -638,7 +666,10 @@ int main(int argc, char** argv) {
     if (*eval) return RunEval(eval_files, json_path, bound_only);
     if (*straight) return RunPlanStraight(plan_scenario, plan_out);
     if (*compare) return RunCompare(compare_args);
-    if (*mc) return RunMonteCarlo(mc_args);
+    if (*mc) {
+      mc_args.sigma_given = sigma_option->count() > 0;
+      return RunMonteCarlo(mc_args);
+    }
     if (*run) return RunMission(run_args);
     if (*show) {
       std::cout << uavsec::ScenarioToYaml(LoadScenarioOrBuiltIn(show_path).scenario);

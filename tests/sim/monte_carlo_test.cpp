@@ -1,12 +1,15 @@
 #include "sim/monte_carlo.hpp"
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
 #include "models/see_bound.hpp"
 #include "models/slot_scorer.hpp"
 #include "planners/registry.hpp"
+#include "sim/eve_sampler.hpp"
 #include "sim/input_error.hpp"
 #include "sim/monte_carlo_output.hpp"
 
@@ -117,6 +120,87 @@ TEST(MonteCarloTest, CheckpointRoundTripsExactlyAndRefusesAnotherRun) {
   other = d;
   other.scenario_yaml = "changed";
   EXPECT_THROW(ReadCheckpoint(path, other), InputError);
+  std::filesystem::remove(path);
+}
+
+TEST(MonteCarloTest, SummaryConfidenceIntervalHoldsAClosedFormMean) {
+  // Trials whose "SEE" is r^2 of a uniform draw over the disk: the closed
+  // form E[r^2] = eps^2 / 2 must lie in Summarize's own 95% interval, and
+  // the percentiles of r^2 / eps^2 ~ U(0, 1) must be near 0.05, 0.5, 0.95.
+  const Scenario s = PaperScenario();
+  const EveSampler sampler(s, {}, 11);
+  const Eigen::Vector2d c = s.eve.nominal_position_m.head<2>();
+  const double eps2 = s.eve.radius_m * s.eve.radius_m;
+  std::vector<Trial> trials;
+  for (int i = 0; i < 20000; ++i) {
+    Trial t;
+    t.index = i;
+    t.eve_m = sampler.TruePosition(i);
+    const double r2 = (t.eve_m - c).squaredNorm();
+    t.scores.push_back({true, r2, r2, 0});
+    trials.push_back(t);
+  }
+  const PlannerStatistics st = Summarize({"r2"}, trials, 40)[0];
+  EXPECT_LE(st.ci95_low_see, eps2 / 2);
+  EXPECT_GE(st.ci95_high_see, eps2 / 2);
+  EXPECT_LT(st.ci95_high_see - st.ci95_low_see, 0.02 * eps2);  // 20000 draws: a narrow interval
+  EXPECT_NEAR(st.p5_see / eps2, 0.05, 0.01);
+  EXPECT_NEAR(st.p50_see / eps2, 0.50, 0.01);
+  EXPECT_NEAR(st.p95_see / eps2, 0.95, 0.01);
+  EXPECT_EQ(st.outage_mission_probability, 0.0);
+  // A planner that failed everywhere has no statistics, not zeros.
+  for (Trial& t : trials) t.scores[0].ok = false;
+  const PlannerStatistics none = Summarize({"r2"}, trials, 40)[0];
+  EXPECT_EQ(none.trials, 0);
+  EXPECT_EQ(none.failed_trials, 20000);
+  EXPECT_TRUE(std::isnan(none.mean_see));
+}
+
+TEST(MonteCarloTest, ReplanWithAPointDiskIsTheDeterministicPlanEveryTrialOnAnyThreadCount) {
+  // Replan mode, eps = 0: the estimate is the truth is the nominal eve, so
+  // every trial's plan is the one deterministic plan, scored where the bound
+  // is exact. fixed-antenna runs IPOPT and CSDP: 1 and 2 threads must agree.
+  Scenario s = PaperScenario();
+  s.eve.radius_m = 0.0;
+  s.mission.num_slots = 10;
+  MonteCarloOptions o;
+  o.mode = MonteCarloOptions::Mode::kReplan;
+  o.samples = 4;
+  o.threads = 1;
+  const auto planners = Planners({{"fixed-antenna", {{"max_iterations", "1"}}}});
+  const auto one = RunTrials(s, planners, o, {}, {}, {}, {}, nullptr);
+  o.threads = 2;
+  const auto two = RunTrials(s, planners, o, {}, {}, {}, {}, nullptr);
+  EXPECT_TRUE(SameTrials(one, two));
+  MonteCarloOptions evaluate;
+  evaluate.samples = 1;
+  std::vector<double> bound;
+  RunTrials(s, planners, evaluate, {}, {}, {}, {}, &bound);
+  for (const Trial& t : one) {
+    ASSERT_TRUE(t.scores[0].ok);
+    EXPECT_NEAR(t.scores[0].see_bit_per_hz_per_j, bound[0], 1e-15) << t.index;
+  }
+}
+
+TEST(MonteCarloTest, DamagedCheckpointIsRefused) {
+  MonteCarloDescription d{"s", "evaluate", 1, "uniform", {"straight"}};
+  const auto path = (std::filesystem::temp_directory_path() / "uavsec_mc_damaged").string();
+  Trial t;
+  t.index = 3;
+  t.scores.push_back({true, 0.5, 1.0, 2});
+  WriteCheckpoint(path, d, {t, t});  // trial 3 twice
+  EXPECT_THROW(ReadCheckpoint(path, d), InputError);
+  WriteCheckpoint(path, d, {t});
+  {
+    std::ofstream out(path, std::ios::app);
+    out << "4 0x0p+0 0x0p+0 nan nan 1 0x1p-1 zero 2\n";  // a word where a number belongs
+  }
+  try {
+    ReadCheckpoint(path, d);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 8 has 'zero' where a number belongs"), std::string::npos) << e.what();
+  }
   std::filesystem::remove(path);
 }
 

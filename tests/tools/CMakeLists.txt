@@ -7,6 +7,7 @@ endforeach()
 if(UAVSEC_WITH_MPI)
   add_test(NAME cli.montecarlo_mpi
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} montecarlo_mpi)
+  set_tests_properties(cli.montecarlo_mpi PROPERTIES ENVIRONMENT "UAVSEC_MPIEXEC=${MPIEXEC_EXECUTABLE}")
 endif()
 set_tests_properties(cli.plugin PROPERTIES ENVIRONMENT
   "UAVSEC_EXAMPLE_PLUGIN=$<TARGET_FILE:uavsec_example_plugin>;UAVSEC_NOT_A_PLUGIN=$<TARGET_FILE:uavsec_not_a_plugin>")

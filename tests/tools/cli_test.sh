@@ -229,8 +229,13 @@ PY
     # killed mid-way and resumed ends with exactly the uninterrupted result.
     args=(montecarlo --mode replan --planners straight --option straight:beam=eve --samples 12000 --no-plots --quiet)
     run 0 "$UAVSEC" "${args[@]}" --threads 2 --out whole
-    timeout -s KILL 3 "$UAVSEC" "${args[@]}" --threads 1 --out part --checkpoint ck.txt && fail "the run was not killed (too fast?)"
-    [ -s ck.txt ] || fail "no checkpoint after 3 s"
+    # Kill it once its first checkpoint is on disk (written after ~2 s).
+    "$UAVSEC" "${args[@]}" --threads 1 --out part --checkpoint ck.txt &
+    pid=$!
+    for _ in $(seq 300); do [ -s ck.txt ] && break; sleep 0.1; done
+    kill -KILL "$pid" 2>/dev/null || fail "the run ended before it could be killed (too fast?)"
+    wait "$pid" 2>/dev/null
+    [ -s ck.txt ] || fail "no checkpoint after 30 s"
     done_before=$(($(wc -l <ck.txt) - 6))
     [ "$done_before" -gt 0 ] || fail "the checkpoint holds no trial"
     run 0 "$UAVSEC" "${args[@]}" --threads 2 --out part --checkpoint ck.txt
@@ -247,16 +252,21 @@ PY
     args=(montecarlo --planners straight,direct --option straight:beam=eve --option direct:max_iterations=1
           --samples 3000 --no-plots --quiet)
     run 0 "$UAVSEC" "${args[@]}" --threads 1 --out single
-    run 0 mpirun --allow-run-as-root --oversubscribe -np 2 "$UAVSEC" "${args[@]}" --threads 1 --out ranks
+    mpi=(${UAVSEC_MPIEXEC:-mpirun} --allow-run-as-root --oversubscribe -np 2)
+    run 0 "${mpi[@]}" "$UAVSEC" "${args[@]}" --threads 1 --out ranks
     cmp single/montecarlo.json ranks/montecarlo.json || fail "montecarlo.json differs between 1 and 2 ranks"
     cmp single/trials.csv ranks/trials.csv || fail "trials.csv differs between 1 and 2 ranks"
     has ranks/run-info.json '"mpi_ranks": 2'
-    # Resume under MPI: each rank keeps its own checkpoint file.
-    run 0 mpirun --allow-run-as-root --oversubscribe -np 2 "$UAVSEC" "${args[@]}" --out ck --checkpoint ck.txt
+    # Each rank keeps its own checkpoint file, and a rerun takes its trials from it.
+    run 0 "${mpi[@]}" "$UAVSEC" "${args[@]}" --out ck --checkpoint ck.txt
     [ -s ck.txt.rank0of2 ] && [ -s ck.txt.rank1of2 ] || fail "no per-rank checkpoints"
-    run 0 mpirun --allow-run-as-root --oversubscribe -np 2 "$UAVSEC" "${args[@]}" --out ck2 --checkpoint ck.txt
+    run 0 "${mpi[@]}" "$UAVSEC" "${args[@]}" --out ck2 --checkpoint ck.txt
     cmp single/trials.csv ck2/trials.csv || fail "a resumed MPI run differs"
     has ck2/run-info.json '"resumed_trials": 1500'
+    # An error on one rank only (rank 0 cannot write --out) ends every rank, no hang.
+    touch afile
+    run 2 timeout 60 "${mpi[@]}" "$UAVSEC" "${args[@]}" --out afile
+    has err.txt "cannot use 'afile' as the output folder"
     ;;
   plugin)
     run 0 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --out out --quiet
