@@ -36,6 +36,8 @@ if(UAVSEC_WITH_MPI)
   endif()
 endif()
 add_feature_info(UAVSEC_WITH_MPI UAVSEC_WITH_MPI "montecarlo across MPI ranks (OpenMPI)")
+# OctoMap 1.9: targets `octomap` and `octomath` (no namespace).
+find_package(octomap REQUIRED)
 find_package(PkgConfig REQUIRED)
 # IPOPT 3.11 ships no CMake config. When MPI joins the link line it must come
 # before IPOPT: the sequential MUMPS inside IPOPT exports fake MPI symbols.
@@ -62,6 +64,7 @@ add_library(uavsec_core
   models/array_response.cpp
   models/channel.cpp
   models/energy.cpp
+  models/environment.cpp
   models/plan.cpp
   models/propulsion.cpp
   models/rates.cpp
@@ -109,7 +112,7 @@ target_compile_definitions(uavsec_core PUBLIC UAVSEC_VERSION="${PROJECT_VERSION}
 # worst-case search's hot path avoids a libm call per evaluation.
 target_compile_options(uavsec_core PRIVATE -fno-math-errno)
 target_link_libraries(uavsec_core
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen octomap octomath
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json SUNDIALS::arkode SUNDIALS::nvecserial
           PkgConfig::IPOPT ${CSDP_LIBRARY} ${CMAKE_DL_LIBS}
           $<BUILD_INTERFACE:uavsec_warnings>)

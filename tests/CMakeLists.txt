@@ -6,6 +6,7 @@ add_executable(uavsec_tests
   models/array_response_test.cpp
   models/channel_test.cpp
   models/energy_test.cpp
+  models/environment_test.cpp
   models/plan_test.cpp
   models/propulsion_test.cpp
   models/rates_test.cpp
