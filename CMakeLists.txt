@@ -92,6 +92,7 @@ add_library(uavsec_core
   sim/eve_sampler.cpp
   sim/monte_carlo.cpp
   sim/monte_carlo_output.cpp
+  sim/map_io.cpp
   sim/ode_integrator.cpp
   sim/plan_csv.cpp
   sim/planner_factory.cpp

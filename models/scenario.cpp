@@ -115,6 +115,7 @@ std::vector<FieldIssue> Scenario::Check() const {
                 "phi_y must be 0 (the panel turns about X' and Z' only)");
   }
   dynamics.Check(root.Nested("dynamics"));
+  environment.Check(root.Nested("environment"));
   return issues;
 }
 

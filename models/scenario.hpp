@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "models/energy.hpp"
+#include "models/environment.hpp"
 #include "models/propulsion.hpp"
 #include "models/rotor_dynamics.hpp"
 #include "models/validation.hpp"
@@ -81,6 +82,7 @@ struct Scenario {
   MaRotationParams ma_rotation;
   Eigen::Vector3d initial_angles_rad{0.0, 0.0, 0.0};  ///< phi[0]; YAML ma_rotation.initial_angles_rad
   RotorDynamicsParams dynamics;  ///< the engine's flight model (YAML `dynamics:`, optional)
+  EnvironmentParams environment;  ///< buildings and map (YAML `environment:`, optional; none by default)
 
   /// Every broken rule, keyed by YAML path (e.g. "eve.radius_m").
   std::vector<FieldIssue> Check() const;

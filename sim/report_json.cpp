@@ -26,6 +26,18 @@ nlohmann::json ScenarioToJson(const Scenario& scenario) {
         },
         value);
   });
+  nlohmann::json boxes = nlohmann::json::array(), cylinders = nlohmann::json::array();
+  for (const BoxObstacle& b : scenario.environment.boxes) {
+    boxes.push_back({{"min_xy_m", {b.min_xy_m.x(), b.min_xy_m.y()}},
+                     {"max_xy_m", {b.max_xy_m.x(), b.max_xy_m.y()}},
+                     {"height_m", b.height_m}});
+  }
+  for (const CylinderObstacle& c : scenario.environment.cylinders) {
+    cylinders.push_back(
+        {{"center_xy_m", {c.center_xy_m.x(), c.center_xy_m.y()}}, {"radius_m", c.radius_m}, {"height_m", c.height_m}});
+  }
+  j["environment"]["boxes"] = boxes;
+  j["environment"]["cylinders"] = cylinders;
   return j;
 }
 

@@ -114,9 +114,19 @@ const std::vector<Section>& Schema() {
         {"gravity_mps2", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::gravity_mps2)},
         {"rtol", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::rtol)},
         {"atol", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::atol)}}},
+      // Last, so the writer can append the obstacle lists (kObstacleLists)
+      // to the open section.
+      {"environment",
+       {{"resolution_m", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::resolution_m)},
+        {"blocked_loss_db", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::blocked_loss_db)},
+        {"loss_db_per_m", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::loss_db_per_m)},
+        {"map_file", Kind::kString, false, Field(&Scenario::environment, &EnvironmentParams::map_file)}}},
   };
   return schema;
 }
+
+// environment's lists of obstacles, read and written apart from the flat keys.
+constexpr const char* kObstacleLists[] = {"boxes", "cylinders"};
 
 // Defaults of the optional keys (documented in docs/scenario.md).
 Scenario OptionalDefaults() {
@@ -172,8 +182,11 @@ class Loader {
       }
       std::vector<std::string> names;
       for (const Key& k : sec.keys) names.push_back(k.name);
+      const bool environment = std::string(sec.name) == "environment";
+      if (environment) names.insert(names.end(), std::begin(kObstacleLists), std::end(kObstacleLists));
       CheckKeys(node, std::string(sec.name) + ".", names);
       ReadKeys(node, std::string(sec.name) + ".", sec.keys, s);
+      if (environment) ReadObstacles(node, s.environment);
     }
     // Range rules run even after other errors, so one pass lists every
     // problem; once something failed to read, only rules on values that were
@@ -263,6 +276,66 @@ class Loader {
     return true;
   }
 
+  // A list of [x, y] pairs of numbers.
+  bool Pair(const YAML::Node& node, const std::string& path, Eigen::Vector2d& out) {
+    if (!node || !node.IsSequence() || node.size() != 2) {
+      Error(node ? node.Mark() : YAML::Mark::null_mark(), "'" + path + "' must be a list of 2 numbers [x, y]");
+      return false;
+    }
+    bool ok = Number(node[0], path + "[0]", out.x());
+    return Number(node[1], path + "[1]", out.y()) && ok;
+  }
+
+  // environment.boxes: [{min_xy_m: [x, y], max_xy_m: [x, y], height_m: h}, ...]
+  // and environment.cylinders: [{center_xy_m: [x, y], radius_m: r, height_m: h}, ...].
+  void ReadObstacles(const YAML::Node& env, EnvironmentParams& e) {
+    for (const char* list : kObstacleLists) {
+      const YAML::Node items = env[list];
+      if (!items) continue;
+      const std::string base = std::string("environment.") + list;
+      if (!items.IsSequence()) {
+        Error(items.Mark(), "'" + base + "' must be a list of obstacles");
+        continue;
+      }
+      const bool boxes = std::string(list) == "boxes";
+      const std::vector<std::string> keys = boxes ? std::vector<std::string>{"min_xy_m", "max_xy_m", "height_m"}
+                                                  : std::vector<std::string>{"center_xy_m", "radius_m", "height_m"};
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        const YAML::Node item = items[i];
+        const std::string path = base + "[" + std::to_string(i) + "]";
+        if (!item.IsMap()) {
+          Error(item.Mark(), "'" + path + "' must be a mapping with keys " + keys[0] + ", " + keys[1] + ", " + keys[2]);
+          continue;
+        }
+        CheckKeys(item, path + ".", keys);
+        for (const std::string& k : keys) {
+          if (!item[k]) Error(item.Mark(), "missing required key '" + path + "." + k + "'");
+        }
+        double h = 0.0;
+        if (item["height_m"] && Number(item["height_m"], path + ".height_m", h)) marks_[path + ".height_m"] = item["height_m"].Mark();
+        if (boxes) {
+          BoxObstacle b;
+          b.height_m = h;
+          if (item["min_xy_m"] && Pair(item["min_xy_m"], path + ".min_xy_m", b.min_xy_m)) {
+            marks_[path + ".min_xy_m"] = item["min_xy_m"].Mark();
+          }
+          if (item["max_xy_m"]) Pair(item["max_xy_m"], path + ".max_xy_m", b.max_xy_m);
+          e.boxes.push_back(b);
+        } else {
+          CylinderObstacle c;
+          c.height_m = h;
+          if (item["center_xy_m"]) Pair(item["center_xy_m"], path + ".center_xy_m", c.center_xy_m);
+          double r = 0.0;
+          if (item["radius_m"] && Number(item["radius_m"], path + ".radius_m", r)) {
+            marks_[path + ".radius_m"] = item["radius_m"].Mark();
+          }
+          c.radius_m = r;
+          e.cylinders.push_back(c);
+        }
+      }
+    }
+  }
+
   void ReadKeys(const YAML::Node& map, const std::string& prefix, const std::vector<Key>& keys, Scenario& s) {
     for (const Key& key : keys) {
       const std::string path = prefix + key.name;
@@ -335,7 +408,13 @@ Scenario LoadScenarioFile(const std::string& path) {
   if (text.str().find_first_not_of(" \t\r\n") == std::string::npos) {
     throw InputError(path + ": the scenario file is empty (start from `uavsec scenario show`)");
   }
-  return LoadScenarioYaml(text.str(), path);
+  Scenario s = LoadScenarioYaml(text.str(), path);
+  // A relative map file is relative to the scenario file, as a reader of it expects.
+  std::string& map = s.environment.map_file;
+  if (!map.empty() && std::filesystem::path(map).is_relative()) {
+    map = (std::filesystem::path(path).parent_path() / map).lexically_normal().string();
+  }
+  return s;
 }
 
 void ForEachScenarioKey(const Scenario& scenario,
@@ -374,6 +453,25 @@ std::string ScenarioToYaml(const Scenario& scenario) {
       out << YAML::Flow << YAML::BeginSeq << q.x() << q.y() << q.z() << YAML::EndSeq;
     }
   });
+  // The environment's obstacle lists close its section (it is the schema's last).
+  const EnvironmentParams& e = scenario.environment;
+  auto pair = [&](const Eigen::Vector2d& v) { out << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << YAML::EndSeq; };
+  out << YAML::Key << "boxes" << YAML::Value << YAML::BeginSeq;
+  for (const BoxObstacle& b : e.boxes) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "min_xy_m" << YAML::Value;
+    pair(b.min_xy_m);
+    out << YAML::Key << "max_xy_m" << YAML::Value;
+    pair(b.max_xy_m);
+    out << YAML::Key << "height_m" << YAML::Value << b.height_m << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::Key << "cylinders" << YAML::Value << YAML::BeginSeq;
+  for (const CylinderObstacle& c : e.cylinders) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "center_xy_m" << YAML::Value;
+    pair(c.center_xy_m);
+    out << YAML::Key << "radius_m" << YAML::Value << c.radius_m << YAML::Key << "height_m" << YAML::Value << c.height_m
+        << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
   if (!open_section.empty()) out << YAML::EndMap;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

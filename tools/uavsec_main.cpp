@@ -35,6 +35,7 @@
 #include "sim/run_output.hpp"
 #include "sim/evaluator.hpp"
 #include "sim/input_error.hpp"
+#include "sim/map_io.hpp"
 #include "sim/plan_csv.hpp"
 #include "sim/planner_factory.hpp"
 #include "sim/report_json.hpp"
@@ -639,6 +640,14 @@ int main(int argc, char** argv) {
       "DIR/run-info.json (timings, host) and DIR/see_cdf.png (docs/outputs.md).\n"
       "Exit status: 0 ok, 1 a planner or the figure failed, 2 bad input.\n");
 
+  std::string map_scenario, map_out;
+  CLI::App* map = app.add_subcommand("map", "Build the scenario's environment and write it as an OctoMap file");
+  map->add_option("scenario", map_scenario, "SCENARIO.yaml (default: built-in paper scenario, which has no buildings)");
+  map->add_option("--out", map_out, "OctoMap binary tree to write (.bt)")->required()->option_text("FILE.bt");
+  map->footer(
+      "Example:\n  uavsec map scenarios/urban.yaml --out city.bt && octovis city.bt\n"
+      "Buildings come from environment.boxes / environment.cylinders and environment.map_file (docs/scenario.md).\n");
+
   CLI::App* scen = app.add_subcommand("scenario", "Check or print a scenario");
   scen->require_subcommand(1);
   std::string show_path, check_path;
@@ -666,6 +675,17 @@ int main(int argc, char** argv) {
     if (*eval) return RunEval(eval_files, json_path, bound_only);
     if (*straight) return RunPlanStraight(plan_scenario, plan_out);
     if (*compare) return RunCompare(compare_args);
+    if (*map) {
+      if (std::filesystem::path(map_out).extension() != ".bt") {
+        throw uavsec::InputError("map: --out " + map_out + ": the file must end in .bt (OctoMap binary tree)");
+      }
+      const LoadedScenario loaded = LoadScenarioOrBuiltIn(map_scenario);
+      const std::unique_ptr<uavsec::Environment> env = uavsec::BuildEnvironment(loaded.scenario);
+      uavsec::WriteMapFile(map_out, *env);
+      std::cout << "wrote " << map_out << ": " << env->occupied_voxels() << " occupied voxels of "
+                << loaded.scenario.environment.resolution_m << " m (" << loaded.source << ")\n";
+      return 0;
+    }
     if (*mc) {
       mc_args.sigma_given = sigma_option->count() > 0;
       return RunMonteCarlo(mc_args);

@@ -21,7 +21,10 @@ TEST(ReportJsonTest, ScenarioJsonHasTheYamlLayout) {
   ForEachScenarioKey(PaperScenario(), [&](const char*, const char*, const ScenarioValue&) { ++keys; });
   int json_keys = 0;
   for (const auto& [k, v] : j.items()) json_keys += v.is_object() ? static_cast<int>(v.size()) : 1;
-  EXPECT_EQ(json_keys, keys);
+  // Plus the environment's two obstacle lists, which are not flat keys.
+  EXPECT_EQ(json_keys, keys + 2);
+  EXPECT_TRUE(j["environment"]["boxes"].is_array());
+  EXPECT_TRUE(j["environment"]["cylinders"].is_array());
 }
 
 TEST(ReportJsonTest, EvaluationTotalsAndSlotsRoundTripExactly) {

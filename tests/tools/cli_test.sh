@@ -268,6 +268,50 @@ PY
     run 2 timeout 60 "${mpi[@]}" "$UAVSEC" "${args[@]}" --out afile
     has err.txt "cannot use 'afile' as the output folder"
     ;;
+  map)
+    cp "$SRC/scenarios/paper.yaml" city.yaml
+    cat >>city.yaml <<'YAML'
+environment:
+  resolution_m: 1.0
+  boxes:
+    - {min_xy_m: [40, -10], max_xy_m: [60, 10], height_m: 70}
+  cylinders:
+    - {center_xy_m: [200, 50], radius_m: 5, height_m: 30}
+YAML
+    run 0 "$UAVSEC" map city.yaml --out city.bt
+    has out.txt "occupied voxels"
+    [ "$(head -c 28 city.bt)" = "# Octomap OcTree binary file" ] || fail "city.bt is not an OctoMap binary tree"
+    # The written map, loaded back as the map of a scenario without boxes, has the same voxels.
+    boxes=$(grep -o '[0-9]* occupied voxels' out.txt)
+    cp "$SRC/scenarios/paper.yaml" frommap.yaml
+    printf 'environment:\n  map_file: city.bt\n' >>frommap.yaml
+    run 0 "$UAVSEC" map frommap.yaml --out again.bt
+    has out.txt "$boxes"
+    # Bad maps and map flags: exit 2, named.
+    printf 'environment:\n  map_file: missing.bt\n' | cat "$SRC/scenarios/paper.yaml" - >missing.yaml
+    run 2 "$UAVSEC" map missing.yaml --out x.bt; has err.txt "map file missing.bt: no such file"
+    echo "not a map" >bad.bt
+    printf 'environment:\n  map_file: bad.bt\n' | cat "$SRC/scenarios/paper.yaml" - >bad.yaml
+    run 2 "$UAVSEC" map bad.yaml --out x.bt; has err.txt "map file bad.bt: not a valid OctoMap binary tree"
+    cp bad.bt bad.ot
+    printf 'environment:\n  map_file: bad.ot\n' | cat "$SRC/scenarios/paper.yaml" - >badot.yaml
+    run 2 "$UAVSEC" map badot.yaml --out x.bt; has err.txt "map file bad.ot: not a valid OctoMap tree"
+    printf 'environment:\n  map_file: city.png\n' | cat "$SRC/scenarios/paper.yaml" - >png.yaml
+    touch city.png
+    run 2 "$UAVSEC" map png.yaml --out x.bt; has err.txt "unknown extension '.png'"
+    run 2 "$UAVSEC" map city.yaml --out city.txt; has err.txt "must end in .bt"
+    printf 'environment:\n  boxes:\n    - {min_xy_m: [0, 0], max_xy_m: [-1, 5], height_m: -3, roof: 1}\n' |
+        cat "$SRC/scenarios/paper.yaml" - >badbox.yaml
+    run 2 "$UAVSEC" scenario check badbox.yaml
+    has err.txt "unknown key 'environment.boxes[0].roof'"
+    has err.txt "environment.boxes[0].height_m = -3"
+    has err.txt "environment.boxes[0].min_xy_m"
+    [ ! -e x.bt ] || fail "a rejected map was written"
+    # show -> check round trip keeps the obstacles.
+    run 0 "$UAVSEC" scenario show city.yaml; cp out.txt shown.yaml
+    run 0 "$UAVSEC" scenario show shown.yaml; cmp out.txt shown.yaml || fail "environment does not round-trip"
+    has shown.yaml "height_m: 70"
+    ;;
   plugin)
     run 0 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --out out --quiet
     has out/summary.json '"status": "ok"'
