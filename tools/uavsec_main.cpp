@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <initializer_list>
 #include <map>
 #include <filesystem>
 #include <iostream>
@@ -227,6 +228,13 @@ struct CompareArgs : PlannerListArgs {
   bool bound_only = false;
 };
 
+// With --no-plots, figures left in DIR by an earlier run would no longer
+// match its data files: remove them.
+void RemoveStaleFigures(const std::string& dir, std::initializer_list<const char*> names) {
+  std::error_code ec;
+  for (const char* n : names) std::filesystem::remove(std::filesystem::path(dir) / n, ec);
+}
+
 // Runs tools/plot_compare.py on the folder (no shell: the folder name is
 // passed as one argument whatever it contains). Returns its exit status.
 int RunPlotTool(const std::string& dir) {
@@ -322,6 +330,7 @@ int RunCompare(const CompareArgs& a) {
   }
   int status = c.all_ok() ? 0 : 1;
   if (!c.all_ok()) std::cerr << "uavsec compare: at least one planner failed (see the table and compare.json)\n";
+  if (a.no_plots) RemoveStaleFigures(a.out_dir, {"energy_per_iteration.png", "see_per_iteration.png", "trajectories.png"});
   if (!a.no_plots) {
     const int plot = RunPlotTool(a.out_dir);
     if (plot != 0) {
@@ -522,6 +531,7 @@ int RunMonteCarloOn(const uavsec::MpiWorld& world, const MonteCarloArgs& a) {
       status = 1;
     }
   }
+  if (a.no_plots) RemoveStaleFigures(a.out_dir, {"see_cdf.png"});
   if (!a.no_plots) {
     const int plot = RunPlotTool(a.out_dir);
     if (plot != 0) {

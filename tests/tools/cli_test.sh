@@ -191,6 +191,10 @@ PY
     run 0 "$UAVSEC" compare --out ok --planners direct,straight --option direct:init=p.csv \
         --option direct:max_iterations=1 --option straight:beam=eve --no-plots --bound-only
     [ -s ok/compare.csv ] && [ ! -e ok/trajectories.png ] || fail "--no-plots"
+    # Into a folder with figures of an earlier run: those go, they no longer match.
+    touch ok/see_per_iteration.png
+    run 0 "$UAVSEC" compare --out ok --planners straight --no-plots --bound-only
+    [ ! -e ok/see_per_iteration.png ] || fail "a stale figure was left next to new data"
     has ok/direct/iterations.csv "iteration,see_bound"
     # A non-iterative planner next to an AO one: the figures are still drawn.
     run 0 "$UAVSEC" compare --out mixed --planners direct,straight --option direct:max_iterations=1 --bound-only
