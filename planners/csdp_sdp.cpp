@@ -24,6 +24,18 @@ T* Malloc(std::size_t count) {
   return static_cast<T*>(p);
 }
 
+// A linked list of CSDP sparse blocks, each with its three malloc'd arrays.
+void FreeSparseBlocks(sparseblock* p) {
+  while (p != nullptr) {
+    sparseblock* next = p->next;
+    std::free(p->entries);
+    std::free(p->iindices);
+    std::free(p->jindices);
+    std::free(p);
+    p = next;
+  }
+}
+
 [[noreturn]] void Malformed(const std::string& what) { throw std::invalid_argument("SolveSdp: " + what); }
 
 std::string Where(int block, int constraint) {
@@ -89,14 +101,7 @@ class CsdpWorkspace {
     for (double* v : workvec) std::free(v);
     for (double* v : {diagO, besty, rhs, dy, dy1, Fp, O}) std::free(v);
     std::free(byblocks);
-    for (sparseblock* p = fill.blocks; p != nullptr;) {
-      sparseblock* next = p->next;
-      std::free(p->entries);
-      std::free(p->iindices);
-      std::free(p->jindices);
-      std::free(p);
-      p = next;
-    }
+    FreeSparseBlocks(fill.blocks);
     if (have_solution) {
       free_prob(n, k, C, a, constraints, X, y, Z);
       return;
@@ -110,14 +115,7 @@ class CsdpWorkspace {
     }
     if (constraints != nullptr) {
       for (int i = 1; i <= k; ++i) {
-        for (sparseblock* p = constraints[i].blocks; p != nullptr;) {
-          sparseblock* next = p->next;
-          std::free(p->entries);
-          std::free(p->iindices);
-          std::free(p->jindices);
-          std::free(p);
-          p = next;
-        }
+        FreeSparseBlocks(constraints[i].blocks);
       }
       std::free(constraints);
     }
