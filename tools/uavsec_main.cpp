@@ -306,12 +306,20 @@ std::vector<PlannerRequest> ParsePlannerRequests(const std::string& command, con
   return out;
 }
 
+// The planner a request names; the command's --seed goes to an AO planner's
+// Gaussian randomization unless the request gives its own seed option.
+std::unique_ptr<uavsec::Planner> MakeRequestedPlanner(const PlannerRequest& r, const uavsec::Scenario& scenario,
+                                                      std::uint64_t seed) {
+  std::unique_ptr<uavsec::Planner> p = uavsec::MakePlanner(r.name, r.options, r.plugin, scenario);
+  if (auto* ao = dynamic_cast<uavsec::AoPlanner*>(p.get()); ao && !r.options.count("seed")) ao->SetSeed(seed);
+  return p;
+}
+
 int RunCompare(const CompareArgs& a) {
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
   std::vector<uavsec::CompareEntry> entries;
   for (const PlannerRequest& r : ParsePlannerRequests("compare", a.planners, a.options, a.plugin)) {
-    std::unique_ptr<uavsec::Planner> planner = uavsec::MakePlanner(r.name, r.options, r.plugin, loaded.scenario);
-    if (auto* ao = dynamic_cast<uavsec::AoPlanner*>(planner.get()); ao && !r.options.count("seed")) ao->SetSeed(a.seed);
+    std::unique_ptr<uavsec::Planner> planner = MakeRequestedPlanner(r, loaded.scenario, a.seed);
     entries.push_back({std::move(planner), r.options, r.plugin});
   }
   // Only now, with every planner built and every option accepted, touch the disk.
@@ -439,13 +447,7 @@ int RunMonteCarloOn(const uavsec::MpiWorld& world, const MonteCarloArgs& a) {
     names.push_back(r.name);
     const uavsec::Scenario* scenario = &loaded.scenario;
     const std::uint64_t seed = a.seed;
-    planners.push_back({r.name, [r, scenario, seed] {
-                          std::unique_ptr<uavsec::Planner> p = uavsec::MakePlanner(r.name, r.options, r.plugin, *scenario);
-                          if (auto* ao = dynamic_cast<uavsec::AoPlanner*>(p.get()); ao && !r.options.count("seed")) {
-                            ao->SetSeed(seed);
-                          }
-                          return p;
-                        }});
+    planners.push_back({r.name, [r, scenario, seed] { return MakeRequestedPlanner(r, *scenario, seed); }});
   }
   // Each rank keeps its own checkpoint (its own share of the trials).
   const std::string checkpoint =
