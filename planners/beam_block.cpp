@@ -87,18 +87,34 @@ SlotBeamOptimizer::SlotBeamOptimizer(const BoundLinkBudget& b, double dt_s, int 
   g_e_ = b.g_eve;
   const Eigen::Index k = g_u_.size();
   if (options_.reduce_to_span) {
-    // Gram-Schmidt on (g_u, g_e); a g_e parallel to g_u leaves r = 1.
-    const Eigen::VectorXcd q1 = g_u_.normalized();
+    // Gram-Schmidt on (g_u, g_e); a g_e parallel to g_u leaves r = 1. The
+    // phases are chosen so that h_e = Q^H g_e is real (q1^H g_e >= 0 by q1's
+    // phase; q2^H g_e = |v| >= 0), and h_u = (q1^H g_u, 0) has a real
+    // h_u h_u^H whatever its phase: see "Real Y" in the file comment.
+    Eigen::VectorXcd q1 = g_u_.normalized();
+    const std::complex<double> c = q1.dot(g_e_);
+    if (std::abs(c) > 0.0) q1 *= c / std::abs(c);
     const Eigen::VectorXcd v = g_e_ - q1 * q1.dot(g_e_);
     const bool parallel = v.norm() <= 1e-10 * g_e_.norm();
     basis_.resize(k, parallel ? 1 : 2);
     basis_.col(0) = q1;
     if (!parallel) basis_.col(1) = v.normalized();
+    real_ = true;
   } else {
     basis_ = Eigen::MatrixXcd::Identity(k, k);
   }
   h_u_ = basis_.adjoint() * g_u_;
   h_e_ = basis_.adjoint() * g_e_;
+  if (real_) {
+    // Imaginary parts are rounding (~1e-16 of the real ones).
+    hu_hat_ = (h_u_ * h_u_.adjoint()).real();
+    he_hat_ = (h_e_ * h_e_.adjoint()).real();
+    hu_hat_ = 0.5 * (hu_hat_ + hu_hat_.transpose()).eval();
+    he_hat_ = 0.5 * (he_hat_ + he_hat_.transpose()).eval();
+  } else {
+    hu_hat_ = Embed(h_u_ * h_u_.adjoint());
+    he_hat_ = Embed(h_e_ * h_e_.adjoint());
+  }
 }
 
 double SlotBeamOptimizer::SmoothObjective(const Eigen::VectorXcd& w, double mu) const {
@@ -113,7 +129,7 @@ double SlotBeamOptimizer::Objective(const Eigen::VectorXcd& w, double mu) const 
   return dt_s_ * (SecrecyRate_bps_per_hz(r_u, r_e) - mu * w.squaredNorm());
 }
 
-SlotBeamResult SlotBeamOptimizer::Improve(const Eigen::VectorXcd& w_start, double mu, int round) const {
+void SlotBeamOptimizer::CheckStep(const Eigen::VectorXcd& w_start, double mu) const {
   if (w_start.size() != g_u_.size()) {
     throw std::invalid_argument("SlotBeamOptimizer::Improve: beam has " + std::to_string(w_start.size()) +
                                 " entries, the array " + std::to_string(g_u_.size()));
@@ -122,57 +138,129 @@ SlotBeamResult SlotBeamOptimizer::Improve(const Eigen::VectorXcd& w_start, doubl
     throw std::invalid_argument("SlotBeamOptimizer::Improve: power_price = " + FieldChecker::Format(mu) +
                                 " must be finite and >= 0");
   }
+}
+
+void SlotBeamOptimizer::AppendShapes(SdpProblem* p) const {
+  // Blocks: Y (real r x r, or embedded 2r x 2r); the LMIs [[v, 1], [1, u/u0]] of f1
+  // and f4; the slack of tr Y <= 1.
+  const int r = static_cast<int>(basis_.cols());
+  p->shapes.push_back({SdpBlockType::kMatrix, real_ ? r : 2 * r});
+  p->shapes.push_back({SdpBlockType::kMatrix, 2});
+  p->shapes.push_back({SdpBlockType::kMatrix, 2});
+  p->shapes.push_back({SdpBlockType::kDiagonal, 1});
+}
+
+void SlotBeamOptimizer::FillSurrogate(const Eigen::VectorXcd& w, double mu, int b, SdpProblem* p) const {
+  const Eigen::Index dim = hu_hat_.rows();
+  const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(dim, dim);
+  // tr(M Y) = tr(M^ X) / 2 in the real embedding; = tr(M X) for a real Y.
+  const double half = real_ ? 1.0 : 0.5;
+  const double x_u0 = SquaredGain(g_u_, w), x_e0 = SquaredGain(g_e_, w);
+  // Tangents of the convex -f2, -f3 at the current beam.
+  const double d2 = a_u_ / (kLn2 * (1.0 + a_u_ * x_u0));
+  const double d3 = a_e_ / (kLn2 * (1.0 + snr_e_ + a_e_ * x_e0));
+  // Minorants of f1 = log2(c1 + a_u x_u), f4 = log2(1 + a_e x_e) at u0.
+  const double u1 = 1.0 + snr_u_ + a_u_ * x_u0, u4 = 1.0 + a_e_ * x_e0;
+
+  p->c[b] = half * (-d2 * hu_hat_ - d3 * he_hat_ - mu * eye);
+  for (const int j : {b + 1, b + 2}) {
+    p->c[j] = Eigen::MatrixXd::Zero(2, 2);
+    p->c[j](0, 0) = -1.0 / kLn2;
+  }
+  p->c[b + 3] = Eigen::MatrixXd::Zero(1, 1);
+
+  SdpConstraint trace{p->EmptyBlocks(), 1.0};  // tr Y + s = 1
+  trace.a[b] = half * eye;
+  trace.a[b + 3] = Eigen::MatrixXd::Constant(1, 1, 1.0);
+  p->constraints.push_back(std::move(trace));
+  for (const int j : {b + 1, b + 2}) {
+    SdpConstraint one{p->EmptyBlocks(), 1.0};  // the LMI's off-diagonal entry is 1
+    one.a[j] = Eigen::MatrixXd::Zero(2, 2);
+    one.a[j](0, 1) = 0.5;  // upper triangle; CSDP counts it twice
+    p->constraints.push_back(std::move(one));
+  }
+  // u/u0 - (a/u0) x = c0/u0 for f1 (with the LMI block b + 1) and f4 (b + 2).
+  const double u0s[] = {u1, u4};
+  const double a_s[] = {a_u_, a_e_};
+  const double c0s[] = {1.0 + snr_u_, 1.0};
+  const Eigen::MatrixXd* hats[] = {&hu_hat_, &he_hat_};
+  for (int t = 0; t < 2; ++t) {
+    SdpConstraint lin{p->EmptyBlocks(), c0s[t] / u0s[t]};
+    lin.a[b] = -half * (a_s[t] / u0s[t]) * *hats[t];
+    lin.a[b + 1 + t] = Eigen::MatrixXd::Zero(2, 2);
+    lin.a[b + 1 + t](1, 1) = 1.0;
+    p->constraints.push_back(std::move(lin));
+  }
+}
+
+Eigen::VectorXcd SlotBeamOptimizer::RecoverBeam(const Eigen::MatrixXd& y_block, double mu, int round, int sca,
+                                                SlotBeamResult* res) const {
+  const int r = static_cast<int>(basis_.cols());
+  const Eigen::MatrixXcd y_best =
+      real_ ? Eigen::MatrixXcd(0.5 * (y_block + y_block.transpose()).cast<std::complex<double>>()) : Unembed(y_block);
+  // The surrogate's optimum bounds the step's gain, but CSDP returns it to
+  // ~1e-8 only and steps near convergence gain less: SCA stops on the
+  // measured gain instead.
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> eig(y_best);
+  const Eigen::VectorXd lambda = eig.eigenvalues().cwiseMax(0.0);  // ascending
+  const double l1 = lambda(r - 1);
+  const double l2 = r > 1 ? lambda(r - 2) : 0.0;
+  Eigen::VectorXcd w_new = basis_ * (std::sqrt(l1) * eig.eigenvectors().col(r - 1));
+  ClipNorm(w_new);
+  if (l2 <= options_.rank_one_tolerance * l1) {
+    ++res->rank_one_exact;  // Y = l1 v v^H up to the tolerance: w is exact
+    return w_new;
+  }
+  ++res->randomized;
+  double best = SmoothObjective(w_new, mu);
+  const double trace = lambda.sum();
+  const Eigen::MatrixXcd root = eig.eigenvectors() * lambda.cwiseSqrt().asDiagonal();
+  // Key (seed, slot), counter (round, SCA step, draw, chunk): the draws do
+  // not depend on thread count or the order slots are visited in.
+  r123::Philox4x64 rng;
+  const r123::Philox4x64::key_type key = {{options_.seed, static_cast<std::uint64_t>(slot_)}};
+  Eigen::VectorXcd z(r);
+  for (int d = 0; d < options_.randomization_draws; ++d) {
+    for (int i = 0; i < r; i += 2) {
+      const r123::Philox4x64::ctr_type ctr = {{static_cast<std::uint64_t>(round), static_cast<std::uint64_t>(sca),
+                                               static_cast<std::uint64_t>(d), static_cast<std::uint64_t>(i)}};
+      const r123::Philox4x64::ctr_type u = rng(ctr, key);
+      const r123::double2 n01 = r123::boxmuller(u[0], u[1]);
+      const r123::double2 n23 = r123::boxmuller(u[2], u[3]);
+      z(i) = std::complex<double>(n01.x, n01.y) * std::sqrt(0.5);  // CN(0, 1)
+      if (i + 1 < r) z(i + 1) = std::complex<double>(n23.x, n23.y) * std::sqrt(0.5);
+    }
+    const Eigen::VectorXcd xi = basis_ * (root * z);  // ~ CN(0, W)
+    const double norm = xi.norm();
+    if (!(norm > 0.0)) continue;
+    // Two scalings of each draw: as drawn (clipped to |w| <= 1) and to the
+    // relaxed solution's power tr W.
+    for (const double scale : {std::min(1.0, 1.0 / norm), std::sqrt(std::min(trace, 1.0)) / norm}) {
+      Eigen::VectorXcd cand = scale * xi;
+      ClipNorm(cand);
+      const double value = SmoothObjective(cand, mu);
+      if (value > best) {
+        best = value;
+        w_new = cand;
+      }
+    }
+  }
+  return w_new;
+}
+
+SlotBeamResult SlotBeamOptimizer::Improve(const Eigen::VectorXcd& w_start, double mu, int round) const {
+  CheckStep(w_start, mu);
   SlotBeamResult res;
   res.w = w_start;
   res.objective = Objective(w_start, mu);
 
-  const int r = static_cast<int>(basis_.cols());
-  const Eigen::MatrixXd hu_hat = Embed(h_u_ * h_u_.adjoint());
-  const Eigen::MatrixXd he_hat = Embed(h_e_ * h_e_.adjoint());
-  const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(2 * r, 2 * r);
-
   Eigen::VectorXcd w = w_start;
   double f = SmoothObjective(w, mu);
-
-  // Blocks: 1 the embedded Y (2r x 2r); 2, 3 the LMIs [[v, 1], [1, u/u0]] of
-  // f1 and f4; 4 the slack of tr Y <= 1.
-  SdpProblem p;
-  p.shapes = {{SdpBlockType::kMatrix, 2 * r},
-              {SdpBlockType::kMatrix, 2},
-              {SdpBlockType::kMatrix, 2},
-              {SdpBlockType::kDiagonal, 1}};
-  p.c = p.ZeroBlocks();
-  p.c[1](0, 0) = p.c[2](0, 0) = -1.0 / kLn2;
-  {
-    SdpConstraint trace{p.ZeroBlocks(), 1.0};  // tr Y + s = 1
-    trace.a[0] = 0.5 * eye;
-    trace.a[3](0, 0) = 1.0;
-    p.constraints.push_back(std::move(trace));
-    for (const int j : {1, 2}) {
-      SdpConstraint one{p.ZeroBlocks(), 1.0};  // the LMI's off-diagonal entry is 1
-      one.a[j](0, 1) = 0.5;                     // upper triangle; CSDP counts it twice
-      p.constraints.push_back(std::move(one));
-    }
-    // u/u0 - (a/u0) x = c0/u0, rows 3 and 4, filled per SCA step.
-    p.constraints.push_back({p.ZeroBlocks(), 0.0});
-    p.constraints.push_back({p.ZeroBlocks(), 0.0});
-    p.constraints[3].a[1](1, 1) = 1.0;
-    p.constraints[4].a[2](1, 1) = 1.0;
-  }
-
   for (int sca = 0; sca < options_.max_sca_iterations; ++sca) {
-    const double x_u0 = SquaredGain(g_u_, w), x_e0 = SquaredGain(g_e_, w);
-    // Tangents of the convex -f2, -f3 at the current beam.
-    const double d2 = a_u_ / (kLn2 * (1.0 + a_u_ * x_u0));
-    const double d3 = a_e_ / (kLn2 * (1.0 + snr_e_ + a_e_ * x_e0));
-    // Minorants of f1 = log2(c1 + a_u x_u), f4 = log2(1 + a_e x_e) at u0.
-    const double u1 = 1.0 + snr_u_ + a_u_ * x_u0, u4 = 1.0 + a_e_ * x_e0;
-    p.c[0] = 0.5 * (-d2 * hu_hat - d3 * he_hat - mu * eye);
-    p.constraints[3].a[0] = -0.5 * (a_u_ / u1) * hu_hat;
-    p.constraints[3].b = (1.0 + snr_u_) / u1;
-    p.constraints[4].a[0] = -0.5 * (a_e_ / u4) * he_hat;
-    p.constraints[4].b = 1.0 / u4;
-
+    SdpProblem p;
+    AppendShapes(&p);
+    p.c.resize(p.shapes.size());
+    FillSurrogate(w, mu, 0, &p);
     const SdpSolution sol = SolveSdp(p, options_.sdp);
     ++res.sdp_solves;
     if (!sol.usable()) {
@@ -183,56 +271,7 @@ SlotBeamResult SlotBeamOptimizer::Improve(const Eigen::VectorXcd& w_start, doubl
       res.objective = Objective(w_start, mu);
       return res;
     }
-    const Eigen::MatrixXcd y_best = Unembed(sol.x[0]);
-    // The surrogate's optimum bounds the step's gain, but CSDP returns it to
-    // ~1e-8 only and steps near convergence gain less: SCA stops on the
-    // measured gain instead.
-
-    // Recovery of a beam from Y (r x r).
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> eig(y_best);
-    const Eigen::VectorXd lambda = eig.eigenvalues().cwiseMax(0.0);  // ascending
-    const double l1 = lambda(r - 1);
-    const double l2 = r > 1 ? lambda(r - 2) : 0.0;
-    Eigen::VectorXcd w_new = basis_ * (std::sqrt(l1) * eig.eigenvectors().col(r - 1));
-    ClipNorm(w_new);
-    if (l2 <= options_.rank_one_tolerance * l1) {
-      ++res.rank_one_exact;  // Y = l1 v v^H up to the tolerance: w is exact
-    } else {
-      ++res.randomized;
-      double best = SmoothObjective(w_new, mu);
-      const double trace = lambda.sum();
-      const Eigen::MatrixXcd root = eig.eigenvectors() * lambda.cwiseSqrt().asDiagonal();
-      // Key (seed, slot), counter (round, SCA step, draw, chunk): the draws
-      // do not depend on thread count or the order slots are visited in.
-      r123::Philox4x64 rng;
-      const r123::Philox4x64::key_type key = {{options_.seed, static_cast<std::uint64_t>(slot_)}};
-      Eigen::VectorXcd z(r);
-      for (int d = 0; d < options_.randomization_draws; ++d) {
-        for (int i = 0; i < r; i += 2) {
-          const r123::Philox4x64::ctr_type ctr = {{static_cast<std::uint64_t>(round), static_cast<std::uint64_t>(sca),
-                                                   static_cast<std::uint64_t>(d), static_cast<std::uint64_t>(i)}};
-          const r123::Philox4x64::ctr_type u = rng(ctr, key);
-          const r123::double2 n01 = r123::boxmuller(u[0], u[1]);
-          const r123::double2 n23 = r123::boxmuller(u[2], u[3]);
-          z(i) = std::complex<double>(n01.x, n01.y) * std::sqrt(0.5);  // CN(0, 1)
-          if (i + 1 < r) z(i + 1) = std::complex<double>(n23.x, n23.y) * std::sqrt(0.5);
-        }
-        const Eigen::VectorXcd xi = basis_ * (root * z);  // ~ CN(0, W)
-        const double norm = xi.norm();
-        if (!(norm > 0.0)) continue;
-        // Two scalings of each draw: as drawn (clipped to |w| <= 1) and to the
-        // relaxed solution's power tr W.
-        for (const double scale : {std::min(1.0, 1.0 / norm), std::sqrt(std::min(trace, 1.0)) / norm}) {
-          Eigen::VectorXcd cand = scale * xi;
-          ClipNorm(cand);
-          const double value = SmoothObjective(cand, mu);
-          if (value > best) {
-            best = value;
-            w_new = cand;
-          }
-        }
-      }
-    }
+    const Eigen::VectorXcd w_new = RecoverBeam(sol.x[0], mu, round, sca, &res);
     const double f_new = SmoothObjective(w_new, mu);
     if (!(f_new > f)) break;  // recovery lost the gain: keep the current beam
     const double gain = f_new - f;

@@ -43,9 +43,10 @@
 /// Why not tangent cuts (hypograph variables in an LP block, Kelley cutting
 /// planes, the first version of this file): exact for f1, f4 but it needed
 /// ~12 CSDP solves per SCA step and a cut pool of hundreds of constraints;
-/// on the paper scenario it took 258 s for SEE 0.04459 where this takes
-/// ~0.7 s from zero beams (1438 solves of ~0.5 ms, all rank one) and ~25 ms
-/// from converged beams, for SEE 0.0445938.
+/// on the paper scenario it took 258 s for SEE 0.04459 where this took
+/// ~0.7 s from zero beams (1438 solves of ~0.5 ms, all rank one, with the
+/// 4 x 4 embedded Y of the time) and ~25 ms from converged beams, for SEE
+/// 0.0445938.
 ///
 /// Span reduction (reduce_to_span): let P project onto S = span{g_u, g_e}.
 /// For any feasible W, W' = P W P is feasible and no worse: it is PSD,
@@ -54,9 +55,17 @@
 /// trace is of a PSD matrix), which with mu >= 0 does not lower the
 /// objective. So the optimum is attained with W = Q Y Q^H, Q an orthonormal
 /// basis of S (dim r <= 2), Y >= 0 r x r with tr Y <= 1, and w = Q y. The
-/// SDP then has a 2r x 2r real block instead of 2K x 2K (K = 16 elements).
+/// SDP then has an r x r real block (see "Real Y") instead of 2K x 2K (K =
+/// 16 elements).
 ///
-/// Complex Hermitian Y enters CSDP as its real embedding
+/// Real Y: the span basis is phased so that h_e = Q^H g_e is real, and
+/// h_u = (q1^H g_u, 0) gives a real h_u h_u^H. With real symmetric data
+/// G_u, G_e the complex problem has a real optimum: for any feasible Y,
+/// Re Y = (Y + conj Y) / 2 is PSD, has the same trace and the same
+/// tr(G Y). So with the span reduction Y is a real r x r block (2 x 2:
+/// 7 rows of X per slot instead of 9, measured in docs/performance.md).
+///
+/// Without the span reduction, complex Hermitian Y enters CSDP as its real embedding
 /// [[Re Y, -Im Y], [Im Y, Re Y]] (PSD iff Y is; tr(M Y) = tr(M^ Y^) / 2 for
 /// Hermitian M). The solver's block need not have that structure exactly;
 /// it is symmetrized back (Y = (X11 + X22)/2 + i (X21 - X12)/2), which keeps
@@ -142,6 +151,7 @@ class SlotBeamOptimizer {
   /// random draws' counter. Never returns a beam with a lower objective().
   SlotBeamResult Improve(const Eigen::VectorXcd& w_start, double power_price, int round) const;
 
+
   /// dt (max(0, r_u - r_e) - mu |w|^2) [bit/Hz], the true parametric objective.
   double Objective(const Eigen::VectorXcd& w, double power_price) const;
   /// dt (r_u - r_e - mu |w|^2) [bit/Hz], the smooth objective SCA ascends.
@@ -150,6 +160,17 @@ class SlotBeamOptimizer {
   int sdp_dimension() const { return static_cast<int>(basis_.cols()); }
 
  private:
+  void CheckStep(const Eigen::VectorXcd& w_start, double power_price) const;
+  // The slot's four blocks, appended to p->shapes.
+  void AppendShapes(SdpProblem* p) const;
+  // The surrogate at beam w: C's blocks first_block .. first_block + 3 and
+  // the slot's five constraints (appended; other blocks' entries left empty).
+  void FillSurrogate(const Eigen::VectorXcd& w, double power_price, int first_block, SdpProblem* p) const;
+  // A beam from the solution's embedded Y block (principal eigenvector, or
+  // Gaussian randomization when Y is not rank one), counted in res.
+  Eigen::VectorXcd RecoverBeam(const Eigen::MatrixXd& y_block, double power_price, int round, int sca,
+                               SlotBeamResult* res) const;
+
   BeamBlockOptions options_;
   double dt_s_;
   int slot_;
@@ -157,12 +178,15 @@ class SlotBeamOptimizer {
   Eigen::MatrixXcd basis_;            // K x r, orthonormal columns
   Eigen::VectorXcd g_u_, g_e_;        // K
   Eigen::VectorXcd h_u_, h_e_;        // r: basis^H g
+  bool real_{false};                  // Y real r x r (span basis), else embedded 2r x 2r
+  Eigen::MatrixXd hu_hat_, he_hat_;   // h h^H as the SDP block sees it
 };
 
 /// Returns `plan` with new beams in rows 1..N (positions and angles are not
 /// touched). Slots are solved one after another; the random draws depend
-/// only on (seed, slot, iteration), so the result does not depend on order. The result's SEE by the bound is never below the input's: a
-/// slot's new beam is kept only if it does not lower the objective.
+/// only on (seed, slot, iteration, SCA step), so the result does not depend
+/// on the order slots are visited in. The result's SEE by the bound is never below the
+/// input's: a slot's new beam is kept only if it does not lower the objective.
 Plan OptimizeBeams(const SlotScorer& scorer, const Plan& plan, const BeamBlockOptions& options,
                    BeamBlockReport* report = nullptr);
 

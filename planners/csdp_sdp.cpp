@@ -46,6 +46,7 @@ std::string Where(int block, int constraint) {
 // Checks that `m` has the shape of block `j`; `need_symmetric` for C (CSDP
 // exits the process on an asymmetric C; constraints are read upper-only).
 void CheckBlock(const SdpBlockShape& shape, const Eigen::MatrixXd& m, int j, int constraint, bool need_symmetric) {
+  if (constraint >= 0 && m.size() == 0) return;  // an empty constraint block stands for zero
   const bool matrix = shape.type == SdpBlockType::kMatrix;
   const Eigen::Index rows = shape.size, cols = matrix ? shape.size : 1;
   if (m.rows() != rows || m.cols() != cols) {
@@ -156,6 +157,7 @@ void BuildConstraint(const SdpProblem& problem, int i, CsdpWorkspace& ws) {
   for (int j = 1; j <= static_cast<int>(problem.shapes.size()); ++j) {
     const SdpBlockShape& shape = problem.shapes[j - 1];
     const Eigen::MatrixXd& m = con.a[j - 1];
+    if (m.size() == 0) continue;  // zero block
     const bool matrix = shape.type == SdpBlockType::kMatrix;
     int count = 0;
     for (int c = 0; c < m.cols(); ++c) {
@@ -316,6 +318,7 @@ SdpSolution SolveSdp(const SdpProblem& problem, const SdpOptions& options) {
     for (int j = 0; j < p; ++j) {
       CheckBlock(problem.shapes[j], con.a[j], j + 1, i + 1, false);
       const Eigen::MatrixXd& m = con.a[j];
+      if (m.size() == 0) continue;
       any = any || (problem.shapes[j].type == SdpBlockType::kMatrix
                         ? m.triangularView<Eigen::Upper>().toDenseMatrix().any()
                         : m.any());

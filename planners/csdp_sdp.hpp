@@ -52,8 +52,9 @@ struct SdpBlockShape {
 using SdpBlocks = std::vector<Eigen::MatrixXd>;
 
 /// tr(A X) = b. Blocks of A that are entirely zero are simply not passed to
-/// CSDP; a constraint whose blocks are all zero is rejected (CSDP would
-/// exit the process).
+/// CSDP; an empty (0 x 0) block of A also stands for a zero block, so a
+/// constraint need only fill the blocks it touches. A constraint whose blocks are all zero is
+/// rejected (CSDP would exit the process).
 struct SdpConstraint {
   SdpBlocks a;
   double b{0.0};
@@ -66,6 +67,8 @@ struct SdpProblem {
 
   /// Zero C and zero constraint matrices shaped like `shapes`.
   SdpBlocks ZeroBlocks() const;
+  /// One empty (= zero) block per shape: a constraint's blocks to fill sparsely.
+  SdpBlocks EmptyBlocks() const { return SdpBlocks(shapes.size()); }
 };
 
 /// What the caller acts on; codes as CSDP's `sdp()` returns them.

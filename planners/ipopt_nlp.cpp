@@ -223,6 +223,7 @@ void NlpOptions::Validate() const {
   const FieldChecker c(&issues, "");
   c.AtLeast("max_iterations", max_iterations, 0);
   c.Positive("tolerance", tolerance);
+  c.Positive("mu_init", mu_init);
   c.Require(print_level >= 0 && print_level <= 12, "print_level", std::to_string(print_level), "must be in [0, 12]");
   c.AtLeast("mumps_mem_percent", mumps_mem_percent, 0);
   ThrowIfIssues("NlpOptions", issues);
@@ -263,6 +264,7 @@ NlpResult SolveNlp(const NlpProblem& problem, const NlpOptions& options) {
   set(opts->SetIntegerValue("mumps_mem_percent", options.mumps_mem_percent), "mumps_mem_percent");
   set(opts->SetStringValue("hessian_approximation", options.exact_hessian ? "exact" : "limited-memory"),
       "hessian_approximation");
+  set(opts->SetNumericValue("mu_init", options.mu_init), "mu_init");
 
   // Initialize() would read ./ipopt.opt; an empty stream reads nothing.
   std::istringstream no_option_file;

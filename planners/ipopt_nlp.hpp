@@ -67,6 +67,10 @@ struct NlpOptions {
   /// problem solves ~1/3 faster with a small value; IPOPT doubles it and
   /// refactorizes if MUMPS runs out (error -9), so a small value is safe.
   int mumps_mem_percent{1000};
+  /// IPOPT mu_init (> 0): the barrier parameter it starts from. IPOPT's
+  /// default 0.1 suits a cold start; a caller that starts at a feasible point
+  /// near the optimum (an SCA round) saves iterations with a smaller one.
+  double mu_init{0.1};
 
   /// @throws std::invalid_argument naming every bad field.
   void Validate() const;

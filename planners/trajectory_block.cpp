@@ -103,6 +103,8 @@ constexpr int kBacktracks = 3;
 constexpr double kMinTrustRegionShare = 1e-3;
 // MUMPS workspace margin for these small KKT systems (see NlpOptions).
 constexpr int kMumpsMemPercent = 10;
+// IPOPT's starting barrier parameter for an SCA round (see OptimizeTrajectory).
+constexpr double kIpoptMuInit = 1e-5;
 
 /// Value, gradient and Hessian of a scalar function of one 2-D point.
 struct Quad2 {
@@ -608,6 +610,11 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
   nlp_options.max_iterations = options.ipopt_max_iterations;
   nlp_options.tolerance = options.ipopt_tolerance;
   nlp_options.mumps_mem_percent = kMumpsMemPercent;
+  // Every round starts at the current, feasible trajectory, at most a trust
+  // region away from the round's optimum: a small barrier start suits that
+  // (IPOPT's 0.1 -> 1e-5 cut the block's instruction count by 36 % on the
+  // paper scenario for the same SEE to 1e-11, docs/performance.md).
+  nlp_options.mu_init = kIpoptMuInit;
   double delta = options.trust_region_m;
   for (int round = 1; round <= options.max_sca_iterations; ++round) {
     rep.sca_iterations = round;

@@ -108,9 +108,12 @@ TEST(BeamBlock, OrthogonalDirectionsMatchStationarityCondition) {
     ASSERT_TRUE(r.ok) << r.csdp_code;
     EXPECT_NEAR(r.objective, c.Objective(), 1e-9 * std::abs(c.Objective())) << "reduce " << reduce;
     // The optimum is flat (h''(p*) ~ -1.9 per unit p), so the objective pins
-    // p only to ~sqrt(rounding); the 32 x 32 relaxation (reduce = false) is
-    // solved less accurately by CSDP than the 4 x 4 one.
-    const double p_tol = (reduce ? 1e-6 : 1e-4) * p;
+    // p only to ~sqrt(rounding): SCA stops when a step's gain is no longer
+    // measurable (~4e-14 of 18.9), and its slow linear rate rho (~70 steps)
+    // leaves |p - p*| ~ sqrt(2 * 4e-14 / (1.9 (1 - rho^2))) ~ 1e-6 of p. The
+    // 32 x 32 relaxation (reduce = false) is solved less accurately by CSDP
+    // than the 2 x 2 one.
+    const double p_tol = (reduce ? 1e-5 : 1e-4) * p;
     EXPECT_NEAR(r.w.squaredNorm(), p, p_tol) << "reduce " << reduce;
     EXPECT_NEAR(std::norm(g_e.dot(r.w)), kK * p, kK * p_tol);
     EXPECT_LT(std::norm(g_u.dot(r.w)), 1e-6);  // a null toward the user

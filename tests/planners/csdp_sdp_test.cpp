@@ -90,6 +90,30 @@ TEST(CsdpSdp, MixedBlocksMatchCsdpExample) {
   EXPECT_GE(s.x[2].minCoeff(), -1e-12);
 }
 
+TEST(CsdpSdp, EmptyConstraintBlocksStandForZero) {
+  // The same example with every zero block left empty: the same optimum.
+  SdpProblem p;
+  p.shapes = {{SdpBlockType::kMatrix, 2}, {SdpBlockType::kMatrix, 3}, {SdpBlockType::kDiagonal, 2}};
+  Eigen::Matrix2d c1;
+  c1 << 2, 1, 1, 2;
+  Eigen::Matrix3d c2;
+  c2 << 3, 0, 1, 0, 2, 0, 1, 0, 3;
+  p.c = {c1, c2, Eigen::Vector2d(0, 0)};
+  SdpConstraint a1{p.EmptyBlocks(), 1.0};
+  a1.a[0] = (Eigen::Matrix2d() << 3, 1, 1, 3).finished();
+  a1.a[2] = Eigen::Vector2d(1, 0);
+  SdpConstraint a2{p.EmptyBlocks(), 2.0};
+  a2.a[1] = (Eigen::Matrix3d() << 3, 0, 1, 0, 4, 0, 1, 0, 5).finished();
+  a2.a[2] = Eigen::Vector2d(0, 1);
+  p.constraints = {a1, a2};
+  const SdpSolution s = SolveSdp(p);
+  ASSERT_EQ(s.status, SdpStatus::kOptimal);
+  EXPECT_NEAR(s.primal_objective, 2.75, 1e-7);
+  // All blocks empty is still "no nonzero entry".
+  p.constraints = {{p.EmptyBlocks(), 1.0}};
+  EXPECT_THROW(SolveSdp(p), std::invalid_argument);
+}
+
 TEST(CsdpSdp, InfeasibleAndUnboundedAreReported) {
   SdpProblem infeasible;  // x = -1 with x >= 0
   infeasible.shapes = {{SdpBlockType::kDiagonal, 1}};
