@@ -65,6 +65,7 @@ add_library(uavsec_core
   models/channel.cpp
   models/energy.cpp
   models/environment.cpp
+  models/keep_out.cpp
   models/plan.cpp
   models/propulsion.cpp
   models/rates.cpp
@@ -79,6 +80,7 @@ add_library(uavsec_core
   planners/beam_block.cpp
   planners/beam_transport.cpp
   planners/csdp_sdp.cpp
+  planners/detour_path.cpp
   planners/direct_path.cpp
   planners/ipopt_nlp.cpp
   planners/planner.cpp

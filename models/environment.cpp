@@ -1,9 +1,14 @@
 #include "models/environment.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <octomap/OcTree.h>
 
@@ -14,7 +19,202 @@ octomap::point3d P(const Eigen::Vector3d& v) {
   return octomap::point3d(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
 }
 
+// The point OctoMap's ray walk really starts from: P(v), back in double.
+Eigen::Vector3d Pd(const Eigen::Vector3d& v) {
+  const octomap::point3d f = P(v);
+  return {f.x(), f.y(), f.z()};
+}
+
+// The keys [bottom, top] of the occupied voxels of a column (or a tile of
+// columns); empty when bottom > top.
+struct Span {
+  std::uint16_t bottom{0xFFFF}, top{0};
+  bool empty() const { return bottom > top; }
+  void Add(int lo, int hi) {
+    bottom = static_cast<std::uint16_t>(std::min<int>(bottom, lo));
+    top = static_cast<std::uint16_t>(std::max<int>(top, hi));
+  }
+  bool Overlaps(int lo, int hi) const { return lo <= top && hi >= bottom && !empty(); }
+};
+
+// floor(v) for v in int's range, without the libm call of std::floor on
+// plain x86-64.
+int FloorToInt(double v) {
+  const int i = static_cast<int>(v);
+  return i - (static_cast<double>(i) > v);
+}
+
+// The segment o + t d, t in [0, 1], with the reciprocals of d (0 where d
+// is 0) that spare the walks below their divisions.
+struct Line {
+  Eigen::Vector3d o, d, inv;
+  Line(const Eigen::Vector3d& from, const Eigen::Vector3d& to) : o(from), d(to - from) {
+    for (int i = 0; i < 3; ++i) inv[i] = std::abs(d[i]) < 1e-300 ? 0.0 : 1.0 / d[i];
+  }
+  double At(int axis, double t) const { return o[axis] + t * d[axis]; }
+  // Narrows [u0, u1] to the t at which coordinate `axis` lies in [lo, hi];
+  // false when no t is left.
+  bool Clip(int axis, double lo, double hi, double& u0, double& u1) const {
+    if (inv[axis] == 0.0) return o[axis] >= lo && o[axis] <= hi && u0 <= u1;
+    double t0 = (lo - o[axis]) * inv[axis], t1 = (hi - o[axis]) * inv[axis];
+    if (t0 > t1) std::swap(t0, t1);
+    u0 = std::max(u0, t0);
+    u1 = std::min(u1, t1);
+    return u0 <= u1;
+  }
+};
+
+// The 2-D cells (i, j) in [i_lo, i_hi] x [j_lo, j_hi] of the grid with
+// corner (x0, y0) and edge cell_m that the part t in [u0, u1] of the line
+// comes within `margin` of (in x and in y: a superset of every cell a tube
+// of that radius touches). Calls f(i, j, v0, v1) with the part [v0, v1] of
+// the line over the cell and its margin, and stops at the first true.
+// A slab walk (column by column in x, then the cells of that column in y):
+// it visits what Amanatides-Woo does plus the cells within the margin.
+template <typename F>
+bool Walk(const Line& l, double u0, double u1, double margin, double x0, double y0, double cell_m, int i_lo,
+          int i_hi, int j_lo, int j_hi, F&& f) {
+  const double per_cell = 1.0 / cell_m;
+  auto index = [&](double v, double v0, int lo, int hi) {
+    return FloorToInt(std::clamp((v - v0) * per_cell, double(lo), double(hi)));
+  };
+  const double xa = l.At(0, u0), xb = l.At(0, u1);
+  const int i_first = index(std::min(xa, xb) - margin, x0, i_lo, i_hi);
+  const int i_last = index(std::max(xa, xb) + margin, x0, i_lo, i_hi);
+  for (int i = i_first; i <= i_last; ++i) {
+    double v0 = u0, v1 = u1;
+    if (!l.Clip(0, x0 + i * cell_m - margin, x0 + (i + 1) * cell_m + margin, v0, v1)) continue;
+    const double ya = l.At(1, v0), yb = l.At(1, v1);
+    const int j_first = index(std::min(ya, yb) - margin, y0, j_lo, j_hi);
+    const int j_last = index(std::max(ya, yb) + margin, y0, j_lo, j_hi);
+    for (int j = j_first; j <= j_last; ++j) {
+      double w0 = v0, w1 = v1;
+      if (!l.Clip(1, y0 + j * cell_m - margin, y0 + (j + 1) * cell_m + margin, w0, w1)) continue;
+      if (f(i, j, w0, w1)) return true;
+    }
+  }
+  return false;
+}
+
+// OctoMap's computeRayKeys (OcTreeBaseImpl.hxx, 1.9), statement for
+// statement so that it visits the same keys, in the same order, but hands
+// each to `visit` instead of storing it, and stops when visit returns true.
+// False when an end lies outside the map's range.
+template <typename F>
+bool WalkRayKeys(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end, F&& visit) {
+  octomap::OcTreeKey key_origin, key_end;
+  if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end)) return false;
+  if (key_origin == key_end) return true;  // same tree cell, we're done
+  if (visit(key_origin)) return true;
+  octomap::point3d direction = (end - origin);
+  float length = (float)direction.norm();
+  direction /= length;
+  int step[3];
+  double t_max[3];
+  double t_delta[3];
+  octomap::OcTreeKey current_key = key_origin;
+  for (unsigned int i = 0; i < 3; ++i) {
+    if (direction(i) > 0.0) {
+      step[i] = 1;
+    } else if (direction(i) < 0.0) {
+      step[i] = -1;
+    } else {
+      step[i] = 0;
+    }
+    if (step[i] != 0) {
+      double voxel_border = tree.keyToCoord(current_key[i]);
+      voxel_border += (float)(step[i] * tree.getResolution() * 0.5);
+      t_max[i] = (voxel_border - origin(i)) / direction(i);
+      t_delta[i] = tree.getResolution() / std::fabs(direction(i));
+    } else {
+      t_max[i] = std::numeric_limits<double>::max();
+      t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  while (true) {
+    unsigned int dim;
+    if (t_max[0] < t_max[1]) {
+      dim = t_max[0] < t_max[2] ? 0 : 2;
+    } else {
+      dim = t_max[1] < t_max[2] ? 1 : 2;
+    }
+    current_key[dim] = static_cast<octomap::key_type>(current_key[dim] + step[dim]);
+    t_max[dim] += t_delta[dim];
+    if (current_key == key_end) break;
+    // Past the end by accumulated rounding: OctoMap stops here too.
+    const double dist_from_origin = std::min(std::min(t_max[0], t_max[1]), t_max[2]);
+    if (dist_from_origin > length) break;
+    if (visit(current_key)) break;
+  }
+  return true;
+}
+
 }  // namespace
+
+// Per voxel column of the occupied bounding box: the keys of its lowest and
+// highest occupied voxel; per tile of kTile x kTile columns the same. Every
+// occupied voxel lies inside its column's span, so a query that stays
+// outside the spans of all columns it comes near cannot meet one. Very
+// large loaded maps get coarser columns (2^shift voxels wide) so that the
+// map stays below kMaxCells columns. Besides, one bit per voxel of the box
+// (when it has at most kMaxBits voxels) answers "occupied?" without the
+// descent of the octree.
+struct Environment::Columns {
+  static constexpr int kTile = 8;
+  static constexpr long kMaxCells = 1L << 22;  // 16 MB of spans
+  static constexpr long kMaxBits = 1L << 28;   // 32 MB of bits
+
+  double res_m{1.0};
+  int key_offset{0};   // the key of the voxel [0, res_m)
+  int shift{0};        // a column is 2^shift voxels wide
+  int kx0{0}, ky0{0};  // the key of the first column's first voxel
+  int nx{0}, ny{0}, tnx{0}, tny{0};
+  std::vector<Span> cells, tiles;  // x fastest
+  int min_key[3]{}, max_key[3]{};  // the occupied voxels' bounding box
+  bool all_finest{true};           // every occupied leaf is one voxel (no pruned leaves)
+  std::vector<std::uint64_t> bits;  // x fastest, then y, then z; empty over kMaxBits
+  long stride_y{0}, stride_z{0};
+
+  explicit Columns(const octomap::OcTree& tree);
+
+  double Edge_m(int key) const { return (key - key_offset) * res_m; }  // lower face of voxel `key`
+  double cell_m() const { return res_m * static_cast<double>(1 << shift); }
+  const Span* CellAt(int kx, int ky) const {
+    if (kx < kx0 || ky < ky0) return nullptr;
+    const int cx = (kx - kx0) >> shift, cy = (ky - ky0) >> shift;
+    if (cx >= nx || cy >= ny) return nullptr;
+    return &cells[static_cast<std::size_t>(cy) * nx + cx];
+  }
+  // Exactly tree.search(k) && tree.isNodeOccupied(...): the bits, or the
+  // search where the column's span does not rule the voxel out.
+  bool Occupied(const octomap::OcTree& tree, const octomap::OcTreeKey& k) const {
+    const Span* s = CellAt(k[0], k[1]);
+    if (!s || !s->Overlaps(k[2], k[2])) return false;
+    if (!bits.empty()) {
+      if (k[0] > max_key[0] || k[1] > max_key[1]) return false;
+      const long i = (k[2] - min_key[2]) * stride_z + (k[1] - min_key[1]) * stride_y + (k[0] - min_key[0]);
+      return (bits[static_cast<std::size_t>(i >> 6)] >> (i & 63)) & 1U;
+    }
+    const octomap::OcTreeNode* n = tree.search(k);
+    return n && tree.isNodeOccupied(n);
+  }
+  // Whether a point with z in [za, zb] widened by margin lies in the span.
+  bool ZOverlaps(const Span& s, double za, double zb, double margin) const {
+    return !s.empty() && std::min(za, zb) - margin <= Edge_m(s.top + 1) &&
+           std::max(za, zb) + margin >= Edge_m(s.bottom);
+  }
+
+  // False only when OctoMap's ray walk from P(a) to P(b) meets no occupied voxel.
+  bool RayMayHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  // Exactly the test of InCollision's leaf loop over the key box [lo, hi]
+  // when all_finest (as the tree is built: lazily, never pruned); else true.
+  bool NearOccupied(const octomap::OcTree& tree, const Eigen::Vector3d& p, double radius_m,
+                    const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi) const;
+  // Sorted disjoint t-intervals of a -> b outside which no point of the
+  // segment comes within reach_m of an occupied voxel.
+  std::vector<std::pair<double, double>> HotIntervals(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                                      double reach_m) const;
+};
 
 void EnvironmentParams::Check(const FieldChecker& c) const {
   c.Positive("resolution_m", resolution_m);
@@ -35,6 +235,7 @@ void EnvironmentParams::Check(const FieldChecker& c) const {
   }
   c.NonNegative("blocked_loss_db", blocked_loss_db);
   c.NonNegative("loss_db_per_m", loss_db_per_m);
+  c.NonNegative("safety_radius_m", safety_radius_m);
 }
 
 void EnvironmentParams::Validate() const { ValidateByCheck("EnvironmentParams", *this); }
@@ -77,31 +278,210 @@ Environment::Environment(const EnvironmentParams& params, const octomap::OcTree*
   for (auto it = tree_->begin_leafs(); it != tree_->end_leafs(); ++it) {
     if (tree_->isNodeOccupied(*it)) occupied_voxels_ += std::lround(std::pow(it.getSize() / res, 3));
   }
+  if (occupied_voxels_ > 0) columns_ = std::make_unique<const Columns>(*tree_);
 }
 
-Environment::~Environment() = default;
+Environment::Columns::Columns(const octomap::OcTree& tree)
+    : res_m(tree.getResolution()), key_offset(tree.coordToKey(0.0)) {
+  const unsigned depth = tree.getTreeDepth();
+  // The key range [lo, hi] of each occupied leaf, a pruned one covering
+  // several voxels.
+  auto for_each_leaf = [&](auto&& f) {
+    for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+      if (!tree.isNodeOccupied(*it)) continue;
+      const octomap::OcTreeKey k = it.getIndexKey();
+      const int n = 1 << (depth - it.getDepth());
+      f(it.getDepth() == depth, std::array<int, 3>{k[0], k[1], k[2]}, n);
+    }
+  };
+  for (int i = 0; i < 3; ++i) {
+    min_key[i] = std::numeric_limits<int>::max();
+    max_key[i] = std::numeric_limits<int>::min();
+  }
+  for_each_leaf([&](bool finest, const std::array<int, 3>& k, int n) {
+    all_finest = all_finest && finest;
+    for (int i = 0; i < 3; ++i) {
+      min_key[i] = std::min(min_key[i], k[i]);
+      max_key[i] = std::max(max_key[i], k[i] + n - 1);
+    }
+  });
+  kx0 = min_key[0];
+  ky0 = min_key[1];
+  auto count = [&](int s) {
+    return (static_cast<long>((max_key[0] - kx0) >> s) + 1) * (static_cast<long>((max_key[1] - ky0) >> s) + 1);
+  };
+  while (count(shift) > kMaxCells) ++shift;
+  nx = ((max_key[0] - kx0) >> shift) + 1;
+  ny = ((max_key[1] - ky0) >> shift) + 1;
+  tnx = (nx + kTile - 1) / kTile;
+  tny = (ny + kTile - 1) / kTile;
+  cells.assign(static_cast<std::size_t>(nx) * ny, Span{});
+  tiles.assign(static_cast<std::size_t>(tnx) * tny, Span{});
+  stride_y = max_key[0] - min_key[0] + 1;
+  stride_z = stride_y * (max_key[1] - min_key[1] + 1);
+  const long voxels = stride_z * (max_key[2] - min_key[2] + 1);
+  if (voxels <= kMaxBits) bits.assign(static_cast<std::size_t>((voxels + 63) / 64), 0);
+  for_each_leaf([&](bool, const std::array<int, 3>& k, int n) {
+    for (int cy = (k[1] - ky0) >> shift; cy <= (k[1] + n - 1 - ky0) >> shift; ++cy) {
+      for (int cx = (k[0] - kx0) >> shift; cx <= (k[0] + n - 1 - kx0) >> shift; ++cx) {
+        cells[static_cast<std::size_t>(cy) * nx + cx].Add(k[2], k[2] + n - 1);
+        tiles[static_cast<std::size_t>(cy / kTile) * tnx + cx / kTile].Add(k[2], k[2] + n - 1);
+      }
+    }
+    if (bits.empty()) return;
+    for (int z = k[2]; z < k[2] + n; ++z) {
+      for (int y = k[1]; y < k[1] + n; ++y) {
+        for (int x = k[0]; x < k[0] + n; ++x) {
+          const long i = (z - min_key[2]) * stride_z + (y - min_key[1]) * stride_y + (x - min_key[0]);
+          bits[static_cast<std::size_t>(i >> 6)] |= std::uint64_t{1} << (i & 63);
+        }
+      }
+    }
+  });
+}
 
-bool Environment::Blocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-  if (empty()) return false;
-  octomap::KeyRay ray;
-  if (!tree_->computeRayKeys(P(a), P(b), ray)) return false;
-  for (const octomap::OcTreeKey& k : ray) {
-    const octomap::OcTreeNode* n = tree_->search(k);
-    if (n && tree_->isNodeOccupied(n)) return true;
+bool Environment::Columns::RayMayHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  if (!a.allFinite() || !b.allFinite()) return true;
+  // OctoMap walks the float segment with a float direction: the voxels it
+  // visits lie within a few float epsilons of the coordinates' size of the
+  // segment P(a) -> P(b). The margin is ~100 times that.
+  const Line l(Pd(a), Pd(b));
+  const double margin = 1e-4 * res_m + 1e-5 * std::max(l.o.cwiseAbs().maxCoeff(), (l.o + l.d).cwiseAbs().maxCoeff());
+  double u0 = 0.0, u1 = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    if (!l.Clip(i, Edge_m(min_key[i]) - margin, Edge_m(max_key[i] + 1) + margin, u0, u1)) return false;
+  }
+  const double x0 = Edge_m(kx0), y0 = Edge_m(ky0), c = cell_m();
+  return Walk(l, u0, u1, margin, x0, y0, c * kTile, 0, tnx - 1, 0, tny - 1, [&](int ti, int tj, double v0, double v1) {
+    if (!ZOverlaps(tiles[static_cast<std::size_t>(tj) * tnx + ti], l.At(2, v0), l.At(2, v1), margin)) return false;
+    return Walk(l, v0, v1, margin, x0, y0, c, ti * kTile, std::min(nx - 1, ti * kTile + kTile - 1), tj * kTile,
+                std::min(ny - 1, tj * kTile + kTile - 1), [&](int i, int j, double w0, double w1) {
+                  return ZOverlaps(cells[static_cast<std::size_t>(j) * nx + i], l.At(2, w0), l.At(2, w1), margin);
+                });
+  });
+}
+
+bool Environment::Columns::NearOccupied(const octomap::OcTree& tree, const Eigen::Vector3d& p, double radius_m,
+                                        const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi) const {
+  if (!all_finest) return true;
+  // The test of the leaf loop, for the one-voxel leaves it would visit.
+  const double half_diagonal = tree.getNodeSize(tree.getTreeDepth()) * std::sqrt(3.0) / 2.0;
+  const double bound = radius_m + half_diagonal;
+  if (!(bound >= 0.0)) return false;  // a distance is never below it
+  // Only to skip voxels: looser than the exact test by far more than its rounding.
+  const double skip = bound * (1.0 + 1e-9) + 1e-9, skip2 = skip * skip;
+  // Voxel centers are float, and the key bounds below have half a voxel to
+  // spare besides.
+  const double z_pad = 1e-6 * (1.0 + std::abs(p.z()) + skip);
+  const int x_lo = std::max<int>(lo[0], min_key[0]), x_hi = std::min<int>(hi[0], max_key[0]);
+  const int y_lo = std::max<int>(lo[1], min_key[1]), y_hi = std::min<int>(hi[1], max_key[1]);
+  const int z_lo = std::max<int>(lo[2], min_key[2]), z_hi = std::min<int>(hi[2], max_key[2]);
+  if (x_lo > x_hi || y_lo > y_hi || z_lo > z_hi) return false;
+  auto key_of = [&](double v) {
+    return FloorToInt(std::clamp(v / res_m + key_offset, double(z_lo) - 1, double(z_hi) + 1));
+  };
+  static_assert(kTile == 8, "tiles are 2^3 columns wide");
+  const int ts = shift + 3;
+  for (int ty = (y_lo - ky0) >> ts; ty <= (y_hi - ky0) >> ts; ++ty) {
+    for (int tx = (x_lo - kx0) >> ts; tx <= (x_hi - kx0) >> ts; ++tx) {
+      if (!tiles[static_cast<std::size_t>(ty) * tnx + tx].Overlaps(z_lo, z_hi)) continue;
+      const int ky_end = std::min(y_hi, ky0 + ((ty + 1) << ts) - 1);
+      const int kx_end = std::min(x_hi, kx0 + ((tx + 1) << ts) - 1);
+      for (int ky = std::max(y_lo, ky0 + (ty << ts)); ky <= ky_end; ++ky) {
+        const double dy = static_cast<float>(tree.keyToCoord(static_cast<octomap::key_type>(ky))) - p.y();
+        if (dy * dy > skip2) continue;
+        for (int kx = std::max(x_lo, kx0 + (tx << ts)); kx <= kx_end; ++kx) {
+          const Span& s = *CellAt(kx, ky);
+          if (!s.Overlaps(z_lo, z_hi)) continue;
+          const double dx = static_cast<float>(tree.keyToCoord(static_cast<octomap::key_type>(kx))) - p.x();
+          const double dxy2 = dx * dx + dy * dy;
+          if (dxy2 > skip2) continue;
+          const double dz = std::sqrt(skip2 - dxy2) + z_pad;
+          const int kz_end = std::min({z_hi, int(s.top), key_of(p.z() + dz)});
+          for (int kz = std::max({z_lo, int(s.bottom), key_of(p.z() - dz)}); kz <= kz_end; ++kz) {
+            const octomap::OcTreeKey k(static_cast<octomap::key_type>(kx), static_cast<octomap::key_type>(ky),
+                                       static_cast<octomap::key_type>(kz));
+            if (!Occupied(tree, k)) continue;
+            const octomap::point3d c = tree.keyToCoord(k);
+            if ((Eigen::Vector3d(c.x(), c.y(), c.z()) - p).norm() <= radius_m + half_diagonal) return true;
+          }
+        }
+      }
+    }
   }
   return false;
 }
 
-double Environment::OccupiedLength_m(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-  if (empty()) return 0.0;
-  octomap::KeyRay ray;
-  if (!tree_->computeRayKeys(P(a), P(b), ray) || ray.size() == 0) return 0.0;
-  std::size_t hit = 0;
-  for (const octomap::OcTreeKey& k : ray) {
-    const octomap::OcTreeNode* n = tree_->search(k);
-    if (n && tree_->isNodeOccupied(n)) ++hit;
+std::vector<std::pair<double, double>> Environment::Columns::HotIntervals(const Eigen::Vector3d& a,
+                                                                          const Eigen::Vector3d& b,
+                                                                          double reach_m) const {
+  std::vector<std::pair<double, double>> hot;
+  // The samples a + (b - a) i / n and their float boxes stray from the
+  // segment and its reach by rounding only; the margin covers that.
+  const Line l(a, b);
+  const double margin =
+      reach_m + 1e-4 * res_m + 1e-5 * (std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff()) + std::abs(reach_m));
+  double u0 = 0.0, u1 = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    if (!l.Clip(i, Edge_m(min_key[i]) - margin, Edge_m(max_key[i] + 1) + margin, u0, u1)) return hot;
   }
-  return (b - a).norm() * static_cast<double>(hit) / static_cast<double>(ray.size());
+  const double x0 = Edge_m(kx0), y0 = Edge_m(ky0), c = cell_m();
+  Walk(l, u0, u1, margin, x0, y0, c * kTile, 0, tnx - 1, 0, tny - 1, [&](int ti, int tj, double v0, double v1) {
+    if (!ZOverlaps(tiles[static_cast<std::size_t>(tj) * tnx + ti], l.At(2, v0), l.At(2, v1), margin)) return false;
+    Walk(l, v0, v1, margin, x0, y0, c, ti * kTile, std::min(nx - 1, ti * kTile + kTile - 1), tj * kTile,
+         std::min(ny - 1, tj * kTile + kTile - 1), [&](int i, int j, double w0, double w1) {
+           if (!ZOverlaps(cells[static_cast<std::size_t>(j) * nx + i], l.At(2, w0), l.At(2, w1), margin)) return false;
+           // Neighbouring cells mostly overlap in t: merging them now keeps the sort short.
+           if (!hot.empty() && w0 <= hot.back().second && w1 >= hot.back().first) {
+             hot.back() = {std::min(hot.back().first, w0), std::max(hot.back().second, w1)};
+           } else {
+             hot.emplace_back(w0, w1);
+           }
+           return false;
+         });
+    return false;
+  });
+  std::sort(hot.begin(), hot.end());
+  std::size_t n = 0;
+  for (const auto& h : hot) {
+    if (n > 0 && h.first <= hot[n - 1].second) {
+      hot[n - 1].second = std::max(hot[n - 1].second, h.second);
+    } else {
+      hot[n++] = h;
+    }
+  }
+  hot.resize(n);
+  return hot;
+}
+
+Environment::~Environment() = default;
+
+double Environment::max_top_m() const {
+  return columns_ ? columns_->Edge_m(columns_->max_key[2] + 1) : -std::numeric_limits<double>::infinity();
+}
+
+bool Environment::Blocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  if (empty() || !columns_->RayMayHit(a, b)) return false;
+  bool hit = false;
+  WalkRayKeys(*tree_, P(a), P(b), [&](const octomap::OcTreeKey& k) {
+    hit = columns_->Occupied(*tree_, k);
+    return hit;  // the first occupied voxel decides
+  });
+  return hit;
+}
+
+double Environment::OccupiedLength_m(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  if (empty() || !columns_->RayMayHit(a, b)) return 0.0;
+  std::size_t hit = 0, size = 0;
+  if (!WalkRayKeys(*tree_, P(a), P(b), [&](const octomap::OcTreeKey& k) {
+        ++size;
+        hit += columns_->Occupied(*tree_, k);
+        return false;
+      }) ||
+      size == 0) {
+    return 0.0;
+  }
+  return (b - a).norm() * static_cast<double>(hit) / static_cast<double>(size);
 }
 
 double Environment::LinkPowerFactor(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
@@ -114,6 +494,12 @@ bool Environment::InCollision(const Eigen::Vector3d& p, double radius_m) const {
   if (empty()) return false;
   const double reach = radius_m + params_.resolution_m * std::sqrt(3.0) / 2.0;
   const octomap::point3d lo(P(p - Eigen::Vector3d::Constant(reach))), hi(P(p + Eigen::Vector3d::Constant(reach)));
+  // OctoMap's bbx iterator does not stop at an invalid box (it would visit
+  // the root with a null tree): outside the map's range counts as free.
+  octomap::OcTreeKey lo_key, hi_key;
+  if (!tree_->coordToKeyChecked(lo, lo_key) || !tree_->coordToKeyChecked(hi, hi_key)) return false;
+  if (!columns_->NearOccupied(*tree_, p, radius_m, lo_key, hi_key)) return false;
+  if (columns_->all_finest) return true;  // NearOccupied was the exact test
   for (auto it = tree_->begin_leafs_bbx(lo, hi); it != tree_->end_leafs_bbx(); ++it) {
     if (!tree_->isNodeOccupied(*it)) continue;
     const octomap::point3d c = it.getCoordinate();
@@ -127,12 +513,28 @@ bool Environment::SegmentCollision(const Eigen::Vector3d& a, const Eigen::Vector
                                    Eigen::Vector3d* first) const {
   if (empty()) return false;
   const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * params_.resolution_m))));
-  for (int i = 0; i <= steps; ++i) {
+  auto sample = [&](int i) {
     const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(i) / steps);
-    if (InCollision(p, radius_m)) {
-      if (first) *first = p;
-      return true;
+    if (!InCollision(p, radius_m)) return false;
+    if (first) *first = p;
+    return true;
+  };
+  const double reach = radius_m + params_.resolution_m * std::sqrt(3.0) / 2.0;
+  if (!a.allFinite() || !b.allFinite() || !(reach >= 0.0) || !std::isfinite(reach)) {
+    for (int i = 0; i <= steps; ++i) {
+      if (sample(i)) return true;
     }
+    return false;
+  }
+  // Only the samples near a column that reaches the segment's height can
+  // collide; the rest are skipped, in order, so `first` stays the first.
+  int next = 0;
+  for (const auto& [t0, t1] : columns_->HotIntervals(a, b, reach)) {
+    const int i_end = std::min(steps, static_cast<int>(std::ceil(t1 * steps)) + 1);
+    for (int i = std::max(next, static_cast<int>(std::floor(t0 * steps)) - 1); i <= i_end; ++i) {
+      if (sample(i)) return true;
+    }
+    next = std::max(next, i_end + 1);
   }
   return false;
 }

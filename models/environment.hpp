@@ -10,9 +10,26 @@
 /// Loading and writing map files is I/O and lives in sim/map_io.hpp; this
 /// model takes an already loaded tree.
 ///
+/// Speed: the worst-case search and Monte Carlo cast millions of rays, most
+/// of which pass above every roof. At construction the model keeps, per
+/// voxel column, the lowest and highest occupied voxel (and the same per
+/// 8 x 8-column tile); a ray or a collision query first walks these columns
+/// (a 2-D Amanatides-Woo walk with a margin of about 1e-5 of the coordinates'
+/// size, far above OctoMap's float rounding) and only when the column test
+/// cannot rule out an occupied voxel does it walk the octree: OctoMap's ray
+/// walk (computeRayKeys, replayed key by key so that Blocked stops at the
+/// first occupied voxel) or the voxels near the point, each looked up in one
+/// bit per voxel of the occupied bounding box instead of the octree. The
+/// column test is conservative, so every answer is exactly the one of the
+/// plain octree walk (tests/models/environment_test.cpp compares the two).
+/// Memory: 4 bytes per column and a bit per voxel of the occupied bounding
+/// box (a 400 m x 300 m x 70 m city at 1 m: 0.5 MB + 1 MB); maps whose box
+/// would need more than 16 MB of columns get coarser columns, over 32 MB of
+/// bits the octree is searched instead.
+///
 /// Thread safety: after construction every method is const and only reads
-/// the tree (OctoMap's search and key computations do not modify it), so
-/// concurrent calls are safe.
+/// the tree and the column map (OctoMap's search and key computations do not
+/// modify it), so concurrent calls are safe.
 
 #include <memory>
 #include <string>
@@ -52,6 +69,9 @@ struct EnvironmentParams {
   double blocked_loss_db{20.0};
   /// ... or, when > 0, a loss per metre of occupied space the ray crosses [dB/m].
   double loss_db_per_m{0.0};
+  /// Clearance the UAV keeps from every obstacle [m]: planned and flown
+  /// paths closer than this count as colliding.
+  double safety_radius_m{5.0};
 
   /// True when there is nothing to build (then every link is line of sight).
   bool empty() const { return boxes.empty() && cylinders.empty() && map_file.empty(); }
@@ -75,6 +95,9 @@ class Environment {
   long occupied_voxels() const { return occupied_voxels_; }
   const EnvironmentParams& params() const { return params_; }
   const octomap::OcTree& tree() const { return *tree_; }
+  /// Top of the highest occupied voxel [m]; -infinity when empty(). A point
+  /// above max_top_m() + radius + half a voxel diagonal is never InCollision.
+  double max_top_m() const;
 
   /// Whether an occupied voxel lies on the segment a -> b (the voxel of b
   /// itself excluded, so a receiver standing next to a wall is not blocked
@@ -90,6 +113,7 @@ class Environment {
 
   /// Whether any occupied voxel comes within radius_m of p (voxels taken as
   /// their bounding spheres: conservative by at most half a voxel diagonal).
+  /// A point whose neighbourhood leaves the map's range counts as free.
   bool InCollision(const Eigen::Vector3d& p, double radius_m) const;
   /// The first point (from a) of the segment a -> b, sampled every half
   /// voxel, that is InCollision; false if none.
@@ -97,9 +121,12 @@ class Environment {
                         Eigen::Vector3d* first = nullptr) const;
 
  private:
+  struct Columns;  // the per-column occupied z ranges of the fast tests
+
   EnvironmentParams params_;
   std::unique_ptr<octomap::OcTree> tree_;
   long occupied_voxels_{0};
+  std::unique_ptr<const Columns> columns_;  // null when empty()
 };
 
 }  // namespace uavsec

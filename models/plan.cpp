@@ -1,6 +1,7 @@
 #include "models/plan.hpp"
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <sstream>
 
@@ -108,6 +109,23 @@ void AppendRowViolations(const Scenario& s, const PlanRow* prev, const PlanRow& 
   if (n == n_slots && (r.q_m - s.mission.end_m).norm() > tol.position_m) {
     out.push_back({"endpoint", n, "q[N] = " + Vec(r.q_m) + " m, expected q_F = " + Vec(s.mission.end_m) + " m"});
   }
+  if (const std::optional<PathCollision> c = FirstPathCollision(s, {prev->q_m, r.q_m})) {
+    out.push_back({"collision", n,
+                   "q[" + std::to_string(n - 1) + "] -> q[" + std::to_string(n) + "] comes within safety_radius_m = " +
+                       Num(s.environment.safety_radius_m) + " m of an obstacle at " + Vec(c->point_m) + " m"});
+  }
+}
+
+std::optional<PathCollision> FirstPathCollision(const Scenario& s, const std::vector<Eigen::Vector3d>& path_m) {
+  const std::shared_ptr<const Environment> env = s.BuiltEnvironment();
+  if (!env) return std::nullopt;
+  for (std::size_t i = 0; i + 1 < path_m.size(); ++i) {
+    Eigen::Vector3d first;
+    if (env->SegmentCollision(path_m[i], path_m[i + 1], s.environment.safety_radius_m, &first)) {
+      return PathCollision{static_cast<int>(i), first};
+    }
+  }
+  return std::nullopt;
 }
 
 std::string FormatViolations(const std::vector<PlanViolation>& violations) {

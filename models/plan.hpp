@@ -4,6 +4,7 @@
 /// plan's feasibility rules (paper eqs. 13a-13d plus the conventions'
 /// tolerances). Plan-file I/O lives in sim/plan_csv.hpp.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,7 @@ struct PlanTolerances {
 
 /// One broken constraint of one row.
 struct PlanViolation {
-  std::string constraint;  ///< "endpoint", "speed", "altitude", "angle_range", "angle_rate", "beam_norm", "time", "shape", "initial_angles", "phi_y", "finite"
+  std::string constraint;  ///< "endpoint", "speed", "altitude", "angle_range", "angle_rate", "beam_norm", "time", "shape", "initial_angles", "phi_y", "finite", "collision"
   int row{0};              ///< plan row n (0..N)
   std::string detail;      ///< value and limit, human readable
 };
@@ -61,5 +62,18 @@ void AppendRowViolations(const Scenario& scenario, const PlanRow* previous, cons
 
 /// "row 3: speed: |q[3] - q[2]| = 15.2 m > V_max dt = 15 m" lines.
 std::string FormatViolations(const std::vector<PlanViolation>& violations);
+
+/// Where a path first comes within the scenario's safety radius of an obstacle.
+struct PathCollision {
+  int segment{0};                                    ///< path_m[segment] -> path_m[segment + 1]
+  Eigen::Vector3d point_m{Eigen::Vector3d::Zero()};  ///< the first colliding point along it
+};
+
+/// Checks the polyline `path_m` segment by segment against the scenario's
+/// map (Scenario::BuiltEnvironment, Environment::SegmentCollision with
+/// environment.safety_radius_m); nullopt over open ground or when clear.
+/// Plan rows are checked this way between consecutive waypoints
+/// ("collision" violations), the engine's flown path between its samples.
+std::optional<PathCollision> FirstPathCollision(const Scenario& scenario, const std::vector<Eigen::Vector3d>& path_m);
 
 }  // namespace uavsec

@@ -1,7 +1,9 @@
 #include "models/scenario.hpp"
 
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 
 #include "models/channel.hpp"
@@ -125,6 +127,20 @@ double Scenario::wavelength_m() const { return Wavelength_m(radio.frequency_hz);
 double Scenario::beta0() const { return Beta0(wavelength_m()); }
 double Scenario::noise_user_w() const { return DbmToWatts(radio.noise_user_dbm); }
 double Scenario::noise_eve_w() const { return DbmToWatts(radio.noise_eve_dbm); }
+
+std::shared_ptr<const Environment> Scenario::BuiltEnvironment() const {
+  std::shared_ptr<const Environment> map = environment_map;
+  if (!map) {
+    if (environment.empty()) return nullptr;
+    if (!environment.map_file.empty()) {
+      throw std::invalid_argument("Scenario '" + name + "': environment.map_file '" + environment.map_file +
+                                  "' is not loaded (load the scenario with LoadScenario, or set environment_map "
+                                  "with BuildEnvironment from sim/map_io.hpp)");
+    }
+    map = std::make_shared<const Environment>(environment);
+  }
+  return map->empty() ? nullptr : map;
+}
 
 Scenario PaperScenario() { return Scenario{}; }
 

@@ -5,6 +5,7 @@
 /// sim/scenario_yaml.hpp. Field groups and names mirror the YAML keys
 /// (docs/scenario.md) so that a FieldIssue's dotted key is also the YAML path.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,18 @@ struct Scenario {
   Eigen::Vector3d initial_angles_rad{0.0, 0.0, 0.0};  ///< phi[0]; YAML ma_rotation.initial_angles_rad
   RotorDynamicsParams dynamics;  ///< the engine's flight model (YAML `dynamics:`, optional)
   EnvironmentParams environment;  ///< buildings and map (YAML `environment:`, optional; none by default)
+  /// The map built from `environment`, shared by copies of the scenario.
+  /// LoadScenario (sim/scenario_yaml.hpp) sets it, with the map file merged
+  /// in; when null, BuiltEnvironment() builds one from the boxes and
+  /// cylinders. Not a parameter: never read from or written to YAML.
+  std::shared_ptr<const Environment> environment_map;
+
+  /// The obstacles models and planners use: environment_map, else a map
+  /// built now from the boxes and cylinders; null when there are none (open
+  /// ground: every link line of sight, nothing to collide with).
+  /// @throws std::invalid_argument if environment.map_file is set but no map
+  ///   was loaded (reading files is sim's job: sim/map_io.hpp).
+  std::shared_ptr<const Environment> BuiltEnvironment() const;
 
   /// Every broken rule, keyed by YAML path (e.g. "eve.radius_m").
   std::vector<FieldIssue> Check() const;

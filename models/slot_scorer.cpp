@@ -19,6 +19,12 @@ SlotScorer::SlotScorer(const Scenario& scenario)
       noise_eve_w_(scenario.noise_eve_w()) {
   const Eigen::Vector3d u = (scenario.user.position_m - scenario.base_station.position_m).normalized();
   w_B_ = MrtBeam(bs_.Response(u.x(), u.y()));
+  // Built once and kept in the scenario copy, so that everything that reads
+  // scorer.scenario() (plan checks, planner blocks) shares this map.
+  if (!scenario_.environment_map && !scenario_.environment.empty()) scenario_.environment_map = scenario_.BuiltEnvironment();
+  env_ = scenario_.BuiltEnvironment();
+  bs_user_factor_ = Factor(scenario_.base_station.position_m, scenario_.user.position_m);
+  bs_eve_nominal_factor_ = Factor(scenario_.base_station.position_m, scenario_.eve.nominal_position_m);
 }
 
 SlotState SlotScorer::PrepareSlot(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad,
@@ -36,11 +42,14 @@ SlotState SlotScorer::PrepareSlot(const Eigen::Vector3d& q_J_m, const Eigen::Vec
   s.y_axis_W = R_WA.col(1);
   s.w_J = w_J;
   s.beam_norm_sq = w_J.squaredNorm();
+  s.user_link_factor = Factor(q_J_m, scenario_.user.position_m);
+  s.eve_nominal_link_factor = Factor(q_J_m, scenario_.eve.nominal_position_m);
   return s;
 }
 
 EveLink SlotScorer::Link(const SlotState& slot, const Eigen::Vector3d& p_WR, double d_bs_m, double d_jammer_m,
-                         double alpha_bs, double alpha_jammer, double noise_w) const {
+                         double alpha_bs, double alpha_jammer, double noise_w, double bs_factor,
+                         double jam_factor) const {
   const Eigen::Vector3d from_bs = p_WR - scenario_.base_station.position_m;
   const Eigen::Vector3d from_uav = p_WR - slot.q_J_m;
   const double bs_dir = from_bs.x() / from_bs.norm();  // ULA along world x: only u_x matters
@@ -49,8 +58,9 @@ EveLink SlotScorer::Link(const SlotState& slot, const Eigen::Vector3d& p_WR, dou
   EveLink link;
   link.jammer_array_gain =
       ma_.Gain(slot.x_axis_W.dot(from_uav) * inv_uav, slot.y_axis_W.dot(from_uav) * inv_uav, slot.w_J.data());
-  const double bs_gain = PathGain(beta0_, d_bs_m, alpha_bs) * std::norm(bs_af);
-  const double jam_gain = PathGain(beta0_, d_jammer_m, alpha_jammer) * std::norm(link.jammer_array_gain);
+  // Without a map both factors are exactly 1: the products are bit-identical to open ground.
+  const double bs_gain = PathGain(beta0_, d_bs_m, alpha_bs) * std::norm(bs_af) * bs_factor;
+  const double jam_gain = PathGain(beta0_, d_jammer_m, alpha_jammer) * std::norm(link.jammer_array_gain) * jam_factor;
   link.sinr = Sinr(scenario_.base_station.power_w, bs_gain, scenario_.jammer.power_w, jam_gain, noise_w);
   return link;
 }
@@ -60,7 +70,9 @@ double SlotScorer::UserRate_bps_per_hz(const SlotState& slot) const {
   const double d_bs = (q_u - scenario_.base_station.position_m).norm();
   const double d_uav = (q_u - slot.q_J_m).norm();
   const PathLossParams& a = scenario_.path_loss;
-  return Rate_bps_per_hz(Link(slot, q_u, d_bs, d_uav, a.bs_user, a.jammer_user, noise_user_w_).sinr);
+  return Rate_bps_per_hz(
+      Link(slot, q_u, d_bs, d_uav, a.bs_user, a.jammer_user, noise_user_w_, bs_user_factor_, slot.user_link_factor)
+          .sinr);
 }
 
 double SlotScorer::EveRateBound_bps_per_hz(const SlotState& slot) const {
@@ -72,7 +84,9 @@ double SlotScorer::EveRateBound_bps_per_hz(const SlotState& slot) const {
   const double d_bs = BoundBsEveDistance_m(scenario_.bs_height_m(), rho_bs, eps);
   const double d_uav = BoundJammerEveDistance_m(scenario_.mission.altitude_m, rho_uav, eps);
   const PathLossParams& a = scenario_.path_loss;
-  return Rate_bps_per_hz(Link(slot, q_e, d_bs, d_uav, a.bs_eve, a.jammer_eve, noise_eve_w_).sinr);
+  return Rate_bps_per_hz(Link(slot, q_e, d_bs, d_uav, a.bs_eve, a.jammer_eve, noise_eve_w_, bs_eve_nominal_factor_,
+                              slot.eve_nominal_link_factor)
+                             .sinr);
 }
 
 BoundLinkBudget SlotScorer::BoundBudget(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad) const {
@@ -94,12 +108,16 @@ BoundLinkBudget SlotScorer::BoundBudget(const Eigen::Vector3d& q_J_m, const Eige
   b.g_user = response(q_u);
   b.g_eve = response(q_e);
   b.bs_signal_user_w = s.base_station.power_w *
-                       PathGain(beta0_, (q_u - s.base_station.position_m).norm(), a.bs_user) * bs_gain(q_u);
+                       PathGain(beta0_, (q_u - s.base_station.position_m).norm(), a.bs_user) * bs_gain(q_u) *
+                       bs_user_factor_;
   const double d_bs_e = BoundBsEveDistance_m(s.bs_height_m(), (q_e - s.base_station.position_m).head<2>().norm(), eps);
-  b.bs_signal_eve_w = s.base_station.power_w * PathGain(beta0_, d_bs_e, a.bs_eve) * bs_gain(q_e);
-  b.jam_user_w_per_gain = s.jammer.power_w * PathGain(beta0_, (q_u - q_J_m).norm(), a.jammer_user);
+  b.bs_signal_eve_w = s.base_station.power_w * PathGain(beta0_, d_bs_e, a.bs_eve) * bs_gain(q_e) * bs_eve_nominal_factor_;
+  b.jam_user_link_factor = Factor(q_J_m, q_u);
+  b.jam_eve_link_factor = Factor(q_J_m, q_e);
+  b.jam_user_w_per_gain =
+      s.jammer.power_w * PathGain(beta0_, (q_u - q_J_m).norm(), a.jammer_user) * b.jam_user_link_factor;
   const double d_j_e = BoundJammerEveDistance_m(s.mission.altitude_m, (q_e - q_J_m).head<2>().norm(), eps);
-  b.jam_eve_w_per_gain = s.jammer.power_w * PathGain(beta0_, d_j_e, a.jammer_eve);
+  b.jam_eve_w_per_gain = s.jammer.power_w * PathGain(beta0_, d_j_e, a.jammer_eve) * b.jam_eve_link_factor;
   b.noise_user_w = noise_user_w_;
   b.noise_eve_w = noise_eve_w_;
   return b;
@@ -111,7 +129,9 @@ double SlotScorer::EveSignal_w(double x_m, double y_m) const {
   const double d2 = dx * dx + dy * dy + dz * dz;
   const std::complex<double> af = bs_.Gain(dx / std::sqrt(d2), 0.0, w_B_.data());
   // beta0 d^-alpha as (d^2)^(-alpha/2): one pow, no extra sqrt.
-  return scenario_.base_station.power_w * beta0_ * std::pow(d2, -0.5 * scenario_.path_loss.bs_eve) * std::norm(af);
+  const double p =
+      scenario_.base_station.power_w * beta0_ * std::pow(d2, -0.5 * scenario_.path_loss.bs_eve) * std::norm(af);
+  return env_ ? p * env_->LinkPowerFactor(q_B, Eigen::Vector3d(x_m, y_m, 0.0)) : p;
 }
 
 Jamming SlotScorer::JammingAt(const SlotState& slot, double x_m, double y_m) const {
@@ -124,6 +144,7 @@ Jamming SlotScorer::JammingAt(const SlotState& slot, double x_m, double y_m) con
   j.array_gain = ma_.Gain(u_x, u_y, slot.w_J.data());
   j.power_w = scenario_.jammer.power_w * beta0_ * std::pow(d2, -0.5 * scenario_.path_loss.jammer_eve) *
               std::norm(j.array_gain);
+  if (env_) j.power_w *= env_->LinkPowerFactor(slot.q_J_m, Eigen::Vector3d(x_m, y_m, 0.0));
   return j;
 }
 

@@ -6,6 +6,7 @@
 /// MRT beam) is prepared once per slot in a SlotState.
 
 #include <complex>
+#include <memory>
 
 #include <Eigen/Core>
 
@@ -21,6 +22,8 @@ struct SlotState {
   Eigen::Vector3d y_axis_W{Eigen::Vector3d::UnitY()};  ///< panel Y' in world (row 1 of R_WA^T)
   Eigen::VectorXcd w_J;                             ///< jamming beam
   double beam_norm_sq{0.0};                         ///< |w_J|^2
+  double user_link_factor{1.0};         ///< UAV -> user power factor of the map (1: line of sight)
+  double eve_nominal_link_factor{1.0};  ///< UAV -> nominal eve qe~, for the bound
 };
 
 /// Per-slot link budget at one eve position.
@@ -39,7 +42,9 @@ struct Jamming {
 /// varies one variable with the others fixed:
 ///   gamma_u  = bs_signal_user_w / (jam_user_w_per_gain |g_user^H w|^2 + noise_user_w)
 ///   gamma_e~ = bs_signal_eve_w / (jam_eve_w_per_gain |g_eve^H w|^2 + noise_eve_w)
-/// with the bound's worst-case distances in the eve terms.
+/// with the bound's worst-case distances in the eve terms. With a map, every
+/// power includes its link's blockage factor (Environment::LinkPowerFactor;
+/// the eve terms toward the nominal eve, like the array responses).
 struct BoundLinkBudget {
   Eigen::VectorXcd g_user;          ///< MA response toward the user (array frame)
   Eigen::VectorXcd g_eve;           ///< MA response toward the nominal eve qe~
@@ -47,6 +52,8 @@ struct BoundLinkBudget {
   double bs_signal_eve_w{0.0};      ///< P_B beta_Be(dBe~) |g_Be~^H w_B|^2
   double jam_user_w_per_gain{0.0};  ///< P_J beta_Ju(|q_J - q_u|)
   double jam_eve_w_per_gain{0.0};   ///< P_J beta_Je(dJe~)
+  double jam_user_link_factor{1.0};  ///< the blockage factor inside jam_user_w_per_gain
+  double jam_eve_link_factor{1.0};   ///< the blockage factor inside jam_eve_w_per_gain
   double noise_user_w{0.0};
   double noise_eve_w{0.0};
 };
@@ -60,6 +67,8 @@ class SlotScorer {
   explicit SlotScorer(const Scenario& scenario);
 
   const Scenario& scenario() const { return scenario_; }
+  /// The map every link is checked against; null over open ground.
+  const Environment* environment() const { return env_.get(); }
   const UniformPlanarArray& ma_array() const { return ma_; }
   const UniformPlanarArray& bs_array() const { return bs_; }
   /// The BS's MRT beam toward the user; the same in every slot (fixed BS and user).
@@ -84,9 +93,10 @@ class SlotScorer {
   /// responses. The hot path of the worst-case search and Monte Carlo.
   EveLink EveAt(const SlotState& slot, double x_m, double y_m) const;
   /// The BS signal an eve at (x, y, 0) receives, P_B beta_Be |g_Be^H w_B|^2
-  /// [W]. The same in every slot, so searches may cache it.
+  /// [W] (times the map's factor of the BS -> eve link). The same in every
+  /// slot, so searches may cache it.
   double EveSignal_w(double x_m, double y_m) const;
-  /// The jamming at (x, y, 0) in `slot`.
+  /// The jamming at (x, y, 0) in `slot` (with the UAV -> eve link's factor).
   Jamming JammingAt(const SlotState& slot, double x_m, double y_m) const;
   /// gamma_e from its two parts: signal / (jamming + sigma_e^2).
   double EveSinrFrom(double signal_w, double jamming_w) const { return signal_w / (jamming_w + noise_eve_w_); }
@@ -97,10 +107,18 @@ class SlotScorer {
  private:
   /// gamma at receiver p_WR, with the two path distances given explicitly (the
   /// bound substitutes its own) and array responses toward p_WR.
+  /// bs_factor and jam_factor: the two links' blockage factors.
   EveLink Link(const SlotState& slot, const Eigen::Vector3d& p_WR, double d_bs_m, double d_jammer_m,
-               double alpha_bs, double alpha_jammer, double noise_w) const;
+               double alpha_bs, double alpha_jammer, double noise_w, double bs_factor, double jam_factor) const;
+  /// The map's power factor of the link a -> b (1 without a map).
+  double Factor(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    return env_ ? env_->LinkPowerFactor(a, b) : 1.0;
+  }
 
   Scenario scenario_;
+  std::shared_ptr<const Environment> env_;  // null over open ground: no factor is ever applied
+  double bs_user_factor_{1.0};              // BS -> user, fixed nodes: computed once
+  double bs_eve_nominal_factor_{1.0};       // BS -> qe~
   UniformPlanarArray ma_;
   UniformPlanarArray bs_;
   Eigen::VectorXcd w_B_;

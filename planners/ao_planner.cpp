@@ -8,10 +8,11 @@
 #include <utility>
 #include <vector>
 
+#include "models/keep_out.hpp"
 #include "models/see_bound.hpp"
 #include "models/slot_scorer.hpp"
 #include "planners/beam_transport.hpp"
-#include "planners/direct_path.hpp"
+#include "planners/detour_path.hpp"
 
 namespace uavsec {
 namespace {
@@ -151,9 +152,10 @@ std::unique_ptr<Planner> AoPlanner::MakeFixedAntenna(const PlannerOptions& optio
   return std::make_unique<AoPlanner>("fixed-antenna", AoPlannerOptions::FromOptions(options, o));
 }
 
-void AoPlanner::DoStart(const Scenario& scenario) {
+void AoPlanner::DoStart(const Scenario& input) {
   using Clock = std::chrono::steady_clock;
-  const SlotScorer scorer(scenario);
+  const SlotScorer scorer(input);
+  const Scenario& scenario = scorer.scenario();  // with its map built once
   iterations_.clear();
 
   Plan plan;
@@ -164,11 +166,15 @@ void AoPlanner::DoStart(const Scenario& scenario) {
     }
     plan = *initial_plan_;
   } else {
-    plan = DirectPathPlan(scenario);  // zero beams, initial orientation
+    // The straight line (zero beams, initial orientation), or around the
+    // buildings in its way by the shortest collision-free path; throws,
+    // saying why, if there is none within the speed limit.
+    plan = DetourPathPlan(scenario, FlightKeepOuts(scenario));
   }
   if (!options_.optimize_trajectory) {
-    // The direct baseline flies the straight line whatever it started from.
-    const Plan straight = DirectPathPlan(scenario);
+    // The direct baseline flies the straight line (or, in a city, the
+    // shortest collision-free path) whatever it started from.
+    const Plan straight = DetourPathPlan(scenario, FlightKeepOuts(scenario));
     for (int n = 0; n <= plan.num_slots(); ++n) plan.rows[n].q_m = straight.rows[n].q_m;
   }
   auto set_angles = [&](Plan& p) {

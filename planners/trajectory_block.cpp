@@ -78,8 +78,10 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "models/keep_out.hpp"
 #include "models/propulsion.hpp"
 #include "models/rates.hpp"
 #include "models/see_bound.hpp"
@@ -101,6 +103,9 @@ constexpr double kMaxTangentDrop = 0.75;
 // array gains then mislead the model at any scale worth a solve).
 constexpr int kBacktracks = 3;
 constexpr double kMinTrustRegionShare = 1e-3;
+// Extra clearance of the keep-out lines beyond the grown shapes [m]: IPOPT
+// meets constraints only to ~1e-8.
+constexpr double kKeepOutMargin_m = 1e-3;
 // MUMPS workspace margin for these small KKT systems (see NlpOptions).
 constexpr int kMumpsMemPercent = 10;
 // IPOPT's starting barrier parameter for an SCA round (see OptimizeTrajectory).
@@ -222,7 +227,11 @@ SlotRateModel BuildRateModel(const SlotScorer& scorer, const PlanRow& row, const
 
   m.u_xy = s.user.position_m.head<2>();
   m.dz2_u = std::pow(row.q_m.z() - s.user.position_m.z(), 2);
-  m.k_u = jam0 * gain_u / b.noise_user_w;
+  // The map's blockage factors enter as constants of the round, taken at
+  // q_k: they are piecewise constant in q (no useful gradient), and the
+  // round's result is accepted only if the true SEE (at the new q, with the
+  // new factors) does not fall.
+  m.k_u = jam0 * b.jam_user_link_factor * gain_u / b.noise_user_w;
   m.a_u = 1.0 + b.bs_signal_user_w / b.noise_user_w;
   m.p_u = 0.5 * s.path_loss.jammer_user;
   m.d_k = (row.q_m - s.user.position_m).squaredNorm();
@@ -231,7 +240,7 @@ SlotRateModel BuildRateModel(const SlotScorer& scorer, const PlanRow& row, const
   m.e_xy = s.eve.nominal_position_m.head<2>();
   m.h2 = s.mission.altitude_m * s.mission.altitude_m;
   m.eps = s.eve.radius_m;
-  m.k_e = jam0 * gain_e / b.noise_eve_w;
+  m.k_e = jam0 * b.jam_eve_link_factor * gain_e / b.noise_eve_w;
   m.a_e = 1.0 + b.bs_signal_eve_w / b.noise_eve_w;
   m.p_e = 0.5 * s.path_loss.jammer_eve;
   const Eigen::Vector2d to_eve = m.q_k - m.e_xy;
@@ -263,7 +272,7 @@ SlotRateModel BuildRateModel(const SlotScorer& scorer, const PlanRow& row, const
 class TrajectoryNlp {
  public:
   TrajectoryNlp(const SlotScorer& scorer, const Plan& plan, const BoundScore& score, double trust_region_m,
-                PropulsionSurrogate propulsion)
+                PropulsionSurrogate propulsion, const std::vector<KeepOut>& keep_outs)
       : s_(scorer.scenario()),
         n_(plan.num_slots()),
         m_(n_ - 1),
@@ -283,6 +292,7 @@ class TrajectoryNlp {
     }
     for (int j = 1; j <= m_; ++j) rates_.push_back(BuildRateModel(scorer, plan.rows[j], score.slots[j - 1]));
     trust_region_m_ = trust_region_m;
+    BuildKeepOutRows(keep_outs);
     BuildHessianStructure();
     expected_objective_ = lambda_ * score.total_energy_j;
     for (int j = 1; j <= m_; ++j) {
@@ -307,7 +317,11 @@ class TrajectoryNlp {
   Eigen::Vector2d Step(const double* x, int n) const { return Point(x, n) - Point(x, n - 1); }
   int NumVariables() const { return 2 * m_ + (induced_sca_ ? n_ : 0); }
   void BuildHessianStructure();
-  int NumConstraints() const { return n_ + m_ + (induced_sca_ ? n_ : 0); }
+  int NumConstraints() const {
+    return n_ + m_ + (induced_sca_ ? n_ : 0) + static_cast<int>(keep_out_rows_.size());
+  }
+  int KeepOutRow0() const { return n_ + m_ + (induced_sca_ ? n_ : 0); }
+  void BuildKeepOutRows(const std::vector<KeepOut>& keep_outs);
 
   Quad2 SlotEnergy(const double* x, int n) const {
     const Eigen::Vector2d d = Step(x, n);
@@ -364,6 +378,13 @@ class TrajectoryNlp {
   std::vector<double> step_limit_m_;  // slot n at n - 1
   std::vector<double> y_k_;           // slot n at n - 1
   std::vector<SlotRateModel> rates_;  // point j at j - 1
+  // Linearized keep-out constraints a^T q_j >= lower (see BuildKeepOutRows).
+  struct KeepOutRow {
+    int j{0};
+    Eigen::Vector2d a{Eigen::Vector2d::Zero()};
+    double lower{0.0};
+  };
+  std::vector<KeepOutRow> keep_out_rows_;
   // Hessian structure: per point its 2x2 lower triangle, per pair of
   // consecutive free points their 2x2 cross block, per chi its diagonal.
   std::vector<int> hess_rows_, hess_cols_;
@@ -371,6 +392,69 @@ class TrajectoryNlp {
   std::vector<int> cross_pos_;  // slot n's 4 (point n, point n-1) entries start at cross_pos_[n - 1]
   int y_hess_pos_{0};           // chi_1's diagonal entry
 };
+
+/// The closest pair of points of segment a -> b and a convex shape: the
+/// distance to the shape is convex along the segment, so a golden-section
+/// search on its parameter finds it.
+std::pair<Eigen::Vector2d, Eigen::Vector2d> ClosestPair(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                                        const KeepOut& shape) {
+  const auto at = [&](double t) { return Eigen::Vector2d(a + t * (b - a)); };
+  const auto dist = [&](double t) { return (at(t) - shape.ClosestPoint(at(t))).norm(); };
+  const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
+  double lo = 0.0, hi = 1.0;
+  double t1 = hi - phi * (hi - lo), t2 = lo + phi * (hi - lo);
+  double f1 = dist(t1), f2 = dist(t2);
+  for (int i = 0; i < 60; ++i) {  // (0.618)^60 ~ 3e-13 of the segment
+    if (f1 <= f2) {
+      hi = t2, t2 = t1, f2 = f1;
+      t1 = hi - phi * (hi - lo), f1 = dist(t1);
+    } else {
+      lo = t1, t1 = t2, f1 = f2;
+      t2 = lo + phi * (hi - lo), f2 = dist(t2);
+    }
+  }
+  double t = 0.5 * (lo + hi);
+  for (const double end : {0.0, 1.0}) {
+    if (dist(end) < dist(t)) t = end;
+  }
+  return {at(t), shape.ClosestPoint(at(t))};
+}
+
+void TrajectoryNlp::BuildKeepOutRows(const std::vector<KeepOut>& keep_outs) {
+  // Separating lines: for slot n's segment at q_k and a shape, the closest
+  // pair (s, p) gives the line through p normal to s - p, with the shape on
+  // one side and the whole segment on the other. Requiring both (free)
+  // endpoints of the new segment on the segment's side keeps the whole new
+  // segment out of the shape (the side is convex): a linear, conservative
+  // constraint, re-linearized every round as the path slides along the
+  // shape. A shape farther from the segment than the trust region lets its
+  // endpoints move (half per coordinate, so sqrt(2) half in distance)
+  // cannot be reached and adds no row. The bound is never tighter than the
+  // current point, so q_k stays feasible even where a valid plan grazes a
+  // grown shape by less than its voxel margin.
+  const double reach = std::sqrt(2.0) * trust_region_m_ + kKeepOutMargin_m;
+  for (int n = 1; n <= n_; ++n) {
+    const Eigen::Vector2d qa = q_k_[n - 1], qb = q_k_[n];
+    for (const KeepOut& shape : keep_outs) {
+      const auto [on_segment, on_shape] = ClosestPair(qa, qb, shape);
+      const double d = (on_segment - on_shape).norm();
+      if (d > reach) continue;
+      Eigen::Vector2d a = on_segment - on_shape;
+      if (d <= 1e-12) {
+        // The segment touches the grown shape: push away from its middle.
+        const Eigen::Vector2d mid = shape.kind == KeepOut::Kind::kDisc ? shape.center_xy_m
+                                                                       : Eigen::Vector2d(0.5 * (shape.min_xy_m + shape.max_xy_m));
+        a = 0.5 * (qa + qb) - mid;
+        if (a.norm() <= 1e-12) a = Eigen::Vector2d::UnitX();
+      }
+      a.normalize();
+      const double target = a.dot(on_shape) + kKeepOutMargin_m;
+      for (const int j : {n - 1, n}) {
+        if (Free(j)) keep_out_rows_.push_back({j, a, std::min(target, a.dot(q_k_[j]))});
+      }
+    }
+  }
+}
 
 void TrajectoryNlp::BuildHessianStructure() {
   const auto add = [&](int r, int c) { hess_rows_.push_back(r), hess_cols_.push_back(c); };
@@ -430,6 +514,10 @@ NlpProblem TrajectoryNlp::Problem() const {
   p.g_upper.assign(p.num_constraints, 0.0);
   for (int n = 1; n <= n_; ++n) p.g_upper[n - 1] = std::pow(step_limit_m_[n - 1], 2) - dz2_[n - 1];
   for (int j = 1; j <= m_; ++j) p.g_upper[n_ + j - 1] = trust_region_m_ * trust_region_m_;
+  for (std::size_t r = 0; r < keep_out_rows_.size(); ++r) {
+    p.g_lower[KeepOutRow0() + r] = keep_out_rows_[r].lower;
+    p.g_upper[KeepOutRow0() + r] = kNlpInfinity;
+  }
 
   // Jacobian structure, in the order jacobian() fills it.
   const auto add_point = [&](int row, int j) {
@@ -446,6 +534,7 @@ NlpProblem TrajectoryNlp::Problem() const {
       p.jacobian_rows.push_back(row), p.jacobian_cols.push_back(Yi(n));
     }
   }
+  for (std::size_t r = 0; r < keep_out_rows_.size(); ++r) add_point(KeepOutRow0() + static_cast<int>(r), keep_out_rows_[r].j);
 
   p.hessian_rows = hess_rows_;
   p.hessian_cols = hess_cols_;
@@ -478,6 +567,9 @@ NlpProblem TrajectoryNlp::Problem() const {
             1.0 / (y * y) - 2.0 * yk * y + yk * yk - (2.0 * dk.dot(Step(x, n)) - dk.squaredNorm()) / v0dt2;
       }
     }
+    for (std::size_t r = 0; r < keep_out_rows_.size(); ++r) {
+      g[KeepOutRow0() + r] = keep_out_rows_[r].a.dot(Point(x, keep_out_rows_[r].j));
+    }
   };
   p.jacobian = [this, v0dt2](const double* x, double* v) {
     int k = 0;
@@ -497,6 +589,7 @@ NlpProblem TrajectoryNlp::Problem() const {
         v[k++] = -2.0 / (y * y * y) - 2.0 * y_k_[n - 1];
       }
     }
+    for (const KeepOutRow& r : keep_out_rows_) put_point(r.j, r.a);  // linear: no Hessian term
   };
   const int nnz_h = static_cast<int>(p.hessian_rows.size());
   p.hessian = [this, nnz_h, rate_scale](const double* x, double sigma, const double* lambda, double* v) {
@@ -513,6 +606,14 @@ NlpProblem TrajectoryNlp::Problem() const {
     }
   };
   return p;
+}
+
+/// Whether no segment of `plan` collides with the scenario's map.
+bool CollisionFree(const Scenario& s, const Plan& plan) {
+  std::vector<Eigen::Vector3d> path;
+  path.reserve(plan.rows.size());
+  for (const PlanRow& r : plan.rows) path.push_back(r.q_m);
+  return !FirstPathCollision(s, path).has_value();
 }
 
 /// `plan` with rows 1..N-1 moved horizontally to `x`.
@@ -615,10 +716,12 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
   // (IPOPT's 0.1 -> 1e-5 cut the block's instruction count by 36 % on the
   // paper scenario for the same SEE to 1e-11, docs/performance.md).
   nlp_options.mu_init = kIpoptMuInit;
+  // The buildings the path must keep out of (none over open ground).
+  const std::vector<KeepOut> keep_outs = FlightKeepOuts(s);
   double delta = options.trust_region_m;
   for (int round = 1; round <= options.max_sca_iterations; ++round) {
     rep.sca_iterations = round;
-    const TrajectoryNlp nlp(scorer, current, score, delta, options.propulsion);
+    const TrajectoryNlp nlp(scorer, current, score, delta, options.propulsion, keep_outs);
     const NlpProblem problem = nlp.Problem();
     // The surrogate must equal the true Dinkelbach objective at q_k, or the
     // monotonicity argument above fails: a mismatch is a bug, not an outcome.
@@ -646,6 +749,12 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
     for (int b = 0; b <= kBacktracks; ++b) {
       const double t = std::ldexp(1.0, -b);
       Plan trial = b == 0 ? full : Blend(current, full, t);
+      // The keep-out lines hold for every blend (convexity); the map's own
+      // check is the judge all the same (a trial it rejects counts as no gain).
+      if (!keep_outs.empty() && !CollisionFree(s, trial)) {
+        gain = -1.0;
+        continue;
+      }
       if (options.transport_beams) TransportBeams(scorer, current, trial);
       const BoundScore trial_score = ScorePlanByBound(scorer, trial);
       gain = trial_score.see_bit_per_hz_per_j - score.see_bit_per_hz_per_j;

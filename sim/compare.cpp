@@ -14,6 +14,28 @@
 namespace uavsec {
 namespace {
 
+// The scenario's boxes and cylinders, for the trajectory figure's building
+// footprints (a loaded map file's voxels are not drawn).
+nlohmann::json BuildingsJson(const Scenario& scenario) {
+  // in_flight_level: the UAV must fly around it (models/keep_out.hpp's rule).
+  const EnvironmentParams& e = scenario.environment;
+  const double floor_m = scenario.mission.altitude_m - e.safety_radius_m - e.resolution_m * std::sqrt(3.0) / 2.0;
+  nlohmann::json boxes = nlohmann::json::array(), cylinders = nlohmann::json::array();
+  for (const BoxObstacle& b : e.boxes) {
+    boxes.push_back({{"min_xy_m", {b.min_xy_m.x(), b.min_xy_m.y()}},
+                     {"max_xy_m", {b.max_xy_m.x(), b.max_xy_m.y()}},
+                     {"height_m", b.height_m},
+                     {"in_flight_level", b.height_m > floor_m}});
+  }
+  for (const CylinderObstacle& c : e.cylinders) {
+    cylinders.push_back({{"center_xy_m", {c.center_xy_m.x(), c.center_xy_m.y()}},
+                         {"radius_m", c.radius_m},
+                         {"height_m", c.height_m},
+                         {"in_flight_level", c.height_m > floor_m}});
+  }
+  return {{"boxes", boxes}, {"cylinders", cylinders}};
+}
+
 double PathLength_m(const Plan& plan) {
   double length = 0.0;
   for (int n = 1; n <= plan.num_slots(); ++n) length += (plan.rows[n].q_m - plan.rows[n - 1].q_m).norm();
@@ -132,6 +154,7 @@ void WriteComparison(const std::string& dir, const Comparison& c, const Scenario
         {"eve_radius_m", scenario.eve.radius_m},
         {"start_m", Vec3(scenario.mission.start_m)},
         {"end_m", Vec3(scenario.mission.end_m)}}},
+      {"buildings", BuildingsJson(scenario)},
       {"planners", planners}};
   WriteFileAtomically((base / "compare.csv").string(), ComparisonCsv(c));
   WriteFileAtomically((base / "compare.json").string(), root.dump(2) + "\n");

@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
+#include <vector>
 
 #include "models/propulsion.hpp"
 #include "models/rotor_dynamics.hpp"
@@ -19,8 +21,21 @@ void EngineOptions::Validate() const {
   evaluator.Validate();
 }
 
+namespace {
+
+// The scenario with its map built once (if it has one and none is built),
+// shared by the evaluator, the planner and the engine's own checks.
+Scenario WithMap(const Scenario& scenario) {
+  scenario.Validate();
+  Scenario s = scenario;
+  if (!s.environment_map && !s.environment.empty()) s.environment_map = s.BuiltEnvironment();
+  return s;
+}
+
+}  // namespace
+
 Engine::Engine(const Scenario& scenario, EngineOptions options)
-    : scenario_((scenario.Validate(), scenario)),
+    : scenario_(WithMap(scenario)),
       options_((options.Validate(), options)),
       evaluator_(scenario_, options_.evaluator) {}
 
@@ -69,6 +84,8 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
   }
   Eigen::VectorXd y = Eigen::VectorXd::Zero(8);
   y.head<3>() = s.mission.start_m;
+  // The flown path at every deviation sample, for the collision check.
+  std::vector<Eigen::Vector3d> flown_path{s.mission.start_m};
   Eigen::Vector3d phi = s.initial_angles_rad;
   bool ode_started = false;
   for (int n = 1; n <= n_slots && result.error.empty(); ++n) {
@@ -107,6 +124,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
       for (int k = 1; k <= options_.deviation_samples_per_slot; ++k) {
         const double t = t0 + dt * k / options_.deviation_samples_per_slot;
         y = ode.AdvanceTo(k == options_.deviation_samples_per_slot ? n * dt : t);
+        flown_path.push_back(y.head<3>());
         const Eigen::Vector3d p_ref = ref.from_m + (t - t0) * ref.velocity_mps;
         flown.max_deviation_m = std::max(flown.max_deviation_m, (y.head<3>() - p_ref).norm());
         const Eigen::Vector3d a =
@@ -145,6 +163,19 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
     std::vector<double> energies;
     for (const FlownSlot& f : result.slots) energies.push_back(f.propulsion_energy_j);
     result.flown_eval = evaluator_.EvaluateFlown(result.flown, energies);
+    // Between its samples (not only at slot ends) the flown path must keep
+    // the safety radius: the commanded one does by the row checks above,
+    // but the UAV lags and overshoots its reference.
+    if (const std::optional<PathCollision> c = FirstPathCollision(s, flown_path)) {
+      const int slot = c->segment / options_.deviation_samples_per_slot + 1;
+      result.flown_eval.valid = false;
+      result.flown_eval.violations.push_back(
+          {"collision", slot,
+           "the flown path comes within safety_radius_m = " + FieldChecker::Format(s.environment.safety_radius_m) +
+               " m of an obstacle at (" + FieldChecker::Format(c->point_m.x()) + ", " +
+               FieldChecker::Format(c->point_m.y()) + ", " + FieldChecker::Format(c->point_m.z()) + ") m in slot " +
+               std::to_string(slot)});
+    }
   }
   result.iterations = planner.iterations();
   for (const PlannerIteration& it : result.iterations) {

@@ -55,7 +55,10 @@ struct EvaluationTotals {
 struct Evaluation {
   bool valid{false};
   std::vector<PlanViolation> violations;  ///< non-empty iff !valid
-  std::vector<SlotMetrics> slots;         ///< slots 1..N; empty when invalid
+  /// Slots 1..N; empty when a plan is invalid. A flown path (EvaluateFlown)
+  /// is always scored; the engine marks it invalid, with a "collision"
+  /// violation, when it comes too close to an obstacle.
+  std::vector<SlotMetrics> slots;
   EvaluationTotals totals;
 };
 

@@ -120,6 +120,11 @@ void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario&
     j["flown"] = Totals(r.flown_eval);
     j["flown"]["end_error_m"] = (r.flown.rows.back().q_m - scenario.mission.end_m).norm();
     j["flown"]["reached_end"] = r.reached_end;
+    nlohmann::json collisions = nlohmann::json::array();
+    for (const PlanViolation& v : r.flown_eval.violations) {
+      collisions.push_back({{"constraint", v.constraint}, {"slot", v.row}, {"detail", v.detail}});
+    }
+    j["flown"]["violations"] = collisions;
     double level = 0.0;
     for (const FlownSlot& f : r.slots) level += f.propulsion_energy_level_j;
     j["flown"]["propulsion_energy_level_j"] = level;

@@ -15,6 +15,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "sim/input_error.hpp"
+#include "sim/map_io.hpp"
 
 namespace uavsec {
 namespace {
@@ -120,6 +121,7 @@ const std::vector<Section>& Schema() {
        {{"resolution_m", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::resolution_m)},
         {"blocked_loss_db", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::blocked_loss_db)},
         {"loss_db_per_m", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::loss_db_per_m)},
+        {"safety_radius_m", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::safety_radius_m)},
         {"map_file", Kind::kString, false, Field(&Scenario::environment, &EnvironmentParams::map_file)}}},
   };
   return schema;
@@ -414,6 +416,8 @@ Scenario LoadScenarioFile(const std::string& path) {
   if (!map.empty() && std::filesystem::path(map).is_relative()) {
     map = (std::filesystem::path(path).parent_path() / map).lexically_normal().string();
   }
+  // Built once here, shared by every copy of the scenario (planners, scorers, threads).
+  if (!s.environment.empty()) s.environment_map = BuildEnvironment(s);
   return s;
 }
 

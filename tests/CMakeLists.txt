@@ -20,6 +20,7 @@ add_executable(uavsec_tests
   planners/ao_planner_test.cpp
   planners/beam_block_test.cpp
   planners/csdp_sdp_test.cpp
+  planners/detour_path_test.cpp
   planners/direct_path_test.cpp
   planners/ipopt_nlp_test.cpp
   planners/registry_test.cpp

@@ -221,6 +221,22 @@ def load_montecarlo(dir_):
     return info
 
 
+def load_buildings(doc, cpath):
+    """Footprints from compare.json's optional 'buildings' (older folders have none)."""
+    b = doc.get("buildings") or {}
+    out = {"boxes": [], "cylinders": []}
+    try:
+        for box in b.get("boxes", []):
+            out["boxes"].append((tuple(map(float, box["min_xy_m"])), tuple(map(float, box["max_xy_m"])),
+                                 float(box["height_m"]), bool(box["in_flight_level"])))
+        for cyl in b.get("cylinders", []):
+            out["cylinders"].append((tuple(map(float, cyl["center_xy_m"])), float(cyl["radius_m"]),
+                                     float(cyl["height_m"]), bool(cyl["in_flight_level"])))
+    except (KeyError, TypeError, ValueError):
+        raise InputError(f"{cpath}: 'buildings' is malformed") from None
+    return out
+
+
 def load_compare(dir_):
     """The three compare figures' input: compare.json and the planner folders."""
     cpath = os.path.join(dir_, "compare.json")
@@ -240,6 +256,7 @@ def load_compare(dir_):
         "nodes": {k: point(nodes, k, cpath) for k in
                   ("base_station_m", "user_m", "eve_nominal_m", "start_m", "end_m")},
         "planners": [],
+        "buildings": load_buildings(doc, cpath),
     }
     for index, p in enumerate(planners):
         name = str(require(p, "name", cpath))
@@ -316,12 +333,37 @@ def fig_see(info):
     return fig
 
 
+def draw_buildings(ax, buildings):
+    """Building footprints: dark when they reach the flight level (the UAV
+    must fly around them), light when it flies over them (they only block
+    links); each labelled with its height."""
+    first = {True: True, False: True}
+    for kind, items in (("box", buildings["boxes"]), ("cylinder", buildings["cylinders"])):
+        for item in items:
+            height, tall = item[2], item[3]
+            label = None
+            if first[tall]:
+                label = "building in the flight level" if tall else "building below the flight level"
+                first[tall] = False
+            style = dict(facecolor="0.45" if tall else "0.8", edgecolor="0.3", alpha=0.8, label=label,
+                         zorder=0)
+            if kind == "box":
+                (x0, y0), (x1, y1) = item[0], item[1]
+                ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, **style))
+                centre = ((x0 + x1) / 2, (y0 + y1) / 2)
+            else:
+                centre = item[0]
+                ax.add_patch(plt.Circle(centre, item[1], **style))
+            ax.annotate(f"{height:g} m", centre, ha="center", va="center", fontsize="x-small", zorder=1)
+
+
 def fig_trajectories(info):
     info = info["compare"]
     fig, ax = new_axes()
     for p in info["planners"]:
         ax.plot(p["plan"]["x"], p["plan"]["y"], marker=".", color=p["colour"],
                 label=p["name"])
+    draw_buildings(ax, info["buildings"])
     n = info["nodes"]
     eve = n["eve_nominal_m"]
     ax.add_patch(plt.Circle(eve, info["eve_radius"], fill=False, linestyle="--",

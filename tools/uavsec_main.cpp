@@ -190,6 +190,9 @@ int RunMission(const RunArgs& a) {
     std::printf("max deviation of the flown path: %.4f m; end error %.4f m; wall time %.3f s\n",
                 result.max_deviation_m, end_error, result.wall_time_s);
   }
+  for (const uavsec::PlanViolation& v : result.flown_eval.violations) {
+    std::fprintf(stderr, "uavsec run: warning: slot %d: %s\n", v.row, v.detail.c_str());
+  }
   if (!result.reached_end) {
     std::fprintf(stderr, "uavsec run: warning: the flown path ends %.3f m from q_F (more than %.3g m): the dynamics "
                  "could not follow the commands; the flown figures cover a shorter mission\n",

@@ -1,8 +1,16 @@
 #include "models/environment.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+#include <set>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 namespace uavsec {
 namespace {
@@ -79,6 +87,344 @@ TEST(EnvironmentTest, BadParamsAreNamed) {
     EXPECT_NE(m.find("cylinders[0].radius_m = 0"), std::string::npos) << m;
   }
   EXPECT_NO_THROW(EnvironmentParams{}.Validate());
+}
+
+TEST(EnvironmentTest, ARayOverABuildingToItsFarSideIsBlockedOneBesideItIsNot) {
+  EnvironmentParams p;
+  p.resolution_m = 1.0;
+  p.boxes.push_back({{0.0, 0.0}, {10.0, 10.0}, 20.0});  // 20 m tall: voxel tops at 20 m
+  const Environment env(p);
+  EXPECT_DOUBLE_EQ(env.max_top_m(), 20.0);
+  // UAV at 50 m, 10 m before the wall, receiver on the ground 10 m beyond
+  // the far wall: z(x) = 50 - 5/3 (x + 10) crosses the roof (20 m) at
+  // x = 8 and leaves the far wall (x = 10) at 16.7 m.
+  EXPECT_TRUE(env.Blocked({-10, 5, 50}, {20, 5, 0}));
+  EXPECT_FALSE(env.Blocked({-10, 15, 50}, {20, 15, 0}));  // 5 m beside the wall
+  // From 80 m the ray is at 33.3 m over the far wall: clear.
+  EXPECT_FALSE(env.Blocked({-10, 5, 80}, {20, 5, 0}));
+  // Inside: 2 m x 3.3 m of building = 3.9 m of the 58.3 m ray.
+  EXPECT_NEAR(env.OccupiedLength_m({-10, 5, 50}, {20, 5, 0}), std::hypot(2.0, 10.0 / 3.0), 1.0);
+  EXPECT_EQ(env.OccupiedLength_m({-10, 15, 50}, {20, 15, 0}), 0.0);
+  // The receiver's own voxel does not count: a receiver in the wall's
+  // first voxel still sees a transmitter level with it, one a voxel deeper
+  // does not.
+  EXPECT_FALSE(env.Blocked({-10, 5, 1.5}, {0.5, 5, 1.5}));
+  EXPECT_TRUE(env.Blocked({-10, 5, 1.5}, {1.5, 5, 1.5}));
+  // Vertical rays: down the wall's outer face is clear, into the roof is not.
+  EXPECT_FALSE(env.Blocked({10.5, 5, 50}, {10.5, 5, 0}));
+  EXPECT_TRUE(env.Blocked({9.5, 5, 50}, {9.5, 5, 0}));
+  // A 5 m safety radius at 50 m over the roof is clear; at 24 m it is not
+  // (roof voxel centers at 19.5 m, + 0.87 m half diagonal).
+  EXPECT_FALSE(env.InCollision({5, 5, 50}, 5.0));
+  EXPECT_TRUE(env.InCollision({5.5, 5.5, 24.0}, 5.0));
+  EXPECT_FALSE(env.InCollision({5.5, 5.5, 25.5}, 5.0));
+  EXPECT_EQ(Environment(EnvironmentParams{}).max_top_m(), -std::numeric_limits<double>::infinity());
+}
+
+// The plain octree walks the fast methods must agree with: OctoMap's ray
+// keys searched one by one, and the bbx leaf loop (guarded against a box
+// outside the map's range, where OctoMap's iterator is not safe).
+octomap::point3d F(const Eigen::Vector3d& v) {
+  return octomap::point3d(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
+}
+
+struct Reference {
+  const octomap::OcTree& tree;
+  double res_m;
+
+  // Number of occupied keys of the ray and the ray's size; false when OctoMap refuses it.
+  bool Walk(const Eigen::Vector3d& a, const Eigen::Vector3d& b, std::size_t* hit, std::size_t* size) const {
+    static octomap::KeyRay ray;
+    if (!tree.computeRayKeys(F(a), F(b), ray)) return false;
+    *hit = 0;
+    for (const octomap::OcTreeKey& k : ray) {
+      const octomap::OcTreeNode* n = tree.search(k);
+      if (n && tree.isNodeOccupied(n)) ++*hit;
+    }
+    *size = ray.size();
+    return true;
+  }
+  bool Blocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    std::size_t hit = 0, size = 0;
+    return Walk(a, b, &hit, &size) && hit > 0;
+  }
+  double OccupiedLength_m(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    std::size_t hit = 0, size = 0;
+    if (!Walk(a, b, &hit, &size) || size == 0) return 0.0;
+    return (b - a).norm() * static_cast<double>(hit) / static_cast<double>(size);
+  }
+  bool InCollision(const Eigen::Vector3d& p, double radius_m) const {
+    const double reach = radius_m + res_m * std::sqrt(3.0) / 2.0;
+    const octomap::point3d lo(F(p - Eigen::Vector3d::Constant(reach))), hi(F(p + Eigen::Vector3d::Constant(reach)));
+    octomap::OcTreeKey k;
+    if (!tree.coordToKeyChecked(lo, k) || !tree.coordToKeyChecked(hi, k)) return false;
+    for (auto it = tree.begin_leafs_bbx(lo, hi); it != tree.end_leafs_bbx(); ++it) {
+      if (!tree.isNodeOccupied(*it)) continue;
+      const octomap::point3d c = it.getCoordinate();
+      if ((Eigen::Vector3d(c.x(), c.y(), c.z()) - p).norm() <= radius_m + it.getSize() * std::sqrt(3.0) / 2.0) {
+        return true;
+      }
+    }
+    return false;
+  }
+  bool SegmentCollision(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius_m,
+                        Eigen::Vector3d* first) const {
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * res_m))));
+    for (int i = 0; i <= steps; ++i) {
+      const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(i) / steps);
+      if (InCollision(p, radius_m)) {
+        *first = p;
+        return true;
+      }
+    }
+    return false;
+  }
+};
+
+// Boxes and cylinders with edges and roofs off the voxel grid, a thin wall,
+// and a loaded map with a bridge (occupied voxels floating 12-14 m over
+// the ground) and a coarse 2 m block over a roof.
+struct City {
+  EnvironmentParams params;
+  octomap::OcTree loaded{1.0};
+  std::unique_ptr<Environment> env;
+  std::vector<double> roofs_m;  // the voxel tops the rays graze
+
+  explicit City(double res_m) {
+    params.resolution_m = res_m;
+    params.boxes.push_back({{10.3, 12.7}, {30.2, 25.1}, 20.0});
+    params.boxes.push_back({{40.0, 40.0}, {55.0, 48.0}, 35.4});
+    params.boxes.push_back({{60.0, 55.0}, {61.0, 75.0}, 28.0});  // a wall one voxel thick at 1 m
+    params.cylinders.push_back({{70.0, 20.0}, 6.3, 42.0});
+    params.cylinders.push_back({{25.0, 60.0}, 4.0, 15.2});
+    for (double x = 30.5; x < 40.0; x += 1.0) {
+      for (double y = 30.5; y < 33.0; y += 1.0) {
+        for (double z = 12.5; z < 14.0; z += 1.0) loaded.setNodeValue(x, y, z, loaded.getClampingThresMaxLog());
+      }
+    }
+    // Eight voxels that OctoMap prunes into one 2 m leaf: [44, 46]^2 x [36, 38],
+    // floating a metre over the box's roof (35 m).
+    for (double x = 44.5; x < 46.0; x += 1.0) {
+      for (double y = 44.5; y < 46.0; y += 1.0) {
+        for (double z = 36.5; z < 38.0; z += 1.0) loaded.setNodeValue(x, y, z, loaded.getClampingThresMaxLog());
+      }
+    }
+    loaded.updateInnerOccupancy();
+    env = std::make_unique<Environment>(params, &loaded);
+    std::set<double> tops;
+    for (auto it = env->tree().begin_leafs(); it != env->tree().end_leafs(); ++it) {
+      tops.insert(it.getZ() + it.getSize() / 2.0);
+    }
+    roofs_m.assign(tops.begin(), tops.end());
+  }
+};
+
+// Rays of every kind the fast column test must not get wrong.
+std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> HardRays(const City& city, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto xy = [&] { return Eigen::Vector2d(-10.0 + 100.0 * u(rng), -10.0 + 100.0 * u(rng)); };
+  auto pick = [&](const std::vector<double>& v) { return v[static_cast<std::size_t>(u(rng) * v.size()) % v.size()]; };
+  const std::vector<double> eps = {-1e-3, -1e-5, 0.0, 1e-6, 1e-5, 1e-4, 1e-3, 0.02};
+  const double res = city.params.resolution_m;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> rays;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d a, b;
+    const Eigen::Vector2d p = xy(), q = xy();
+    switch (i % 8) {
+      case 0:  // anywhere, also under ground and far over the roofs
+        a << p, -5.0 + 60.0 * u(rng);
+        b << q, -5.0 + 60.0 * u(rng);
+        break;
+      case 1:  // UAV to a ground receiver
+        a << p, 30.0 + 30.0 * u(rng);
+        b << q, 0.0;
+        break;
+      case 2: {  // level, grazing a roof from just above or below
+        const double z = pick(city.roofs_m) + pick(eps);
+        a << p, z;
+        b << q, z;
+        break;
+      }
+      case 3: {  // sloped, ending on a roof level
+        a << p, 30.0 + 30.0 * u(rng);
+        b << q, pick(city.roofs_m) + pick(eps);
+        break;
+      }
+      case 4: {  // through a voxel corner (x, y on the grid) at a roof level
+        const Eigen::Vector2d c(std::round(p.x() / res) * res, std::round(p.y() / res) * res);
+        const Eigen::Vector2d d = Eigen::Vector2d(u(rng) - 0.5, u(rng) - 0.5).normalized() * 30.0;
+        const double z = pick(city.roofs_m) + pick(eps), dz = u(rng) < 0.5 ? 0.0 : 3.0 * (u(rng) - 0.5);
+        a << c - d, z - dz;
+        b << c + d, z + dz;
+        break;
+      }
+      case 5:  // vertical, on voxel faces or anywhere
+        a << (u(rng) < 0.5 ? Eigen::Vector2d(std::round(p.x()) + pick(eps), std::round(p.y()) + pick(eps)) : p),
+            60.0 * u(rng);
+        b << a.head<2>(), 60.0 * u(rng);
+        break;
+      case 6:  // short, from inside a building out or the other way
+        a << p, 40.0 * u(rng);
+        b = a + Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 8.0;
+        if (u(rng) < 0.5) std::swap(a, b);
+        break;
+      default:  // one end outside the map's range, or a point ray
+        a << p, 50.0 * u(rng);
+        b << q, 50.0 * u(rng);
+        if (u(rng) < 0.3) {
+          b.x() = 40000.0 * res;
+        } else if (u(rng) < 0.3) {
+          b = a;
+        }
+        break;
+    }
+    rays.emplace_back(a, b);
+  }
+  return rays;
+}
+
+TEST(EnvironmentTest, FastRayTestsEqualTheOctreeWalkOnHardRays) {
+  for (const double res : {1.0, 0.5, 0.7}) {
+    City city(res);
+    const Environment& env = *city.env;
+    const Reference ref{env.tree(), res};
+    EnvironmentParams per_metre = city.params;
+    per_metre.loss_db_per_m = 0.8;
+    const Environment env_per_metre(per_metre, &city.loaded);
+    int blocked = 0, n = 0;
+    for (const auto& [a, b] : HardRays(city, 4000, 17)) {
+      SCOPED_TRACE(testing::Message() << "res " << res << " ray " << n++ << ": " << a.transpose() << " -> "
+                                      << b.transpose());
+      const bool want = ref.Blocked(a, b);
+      blocked += want;
+      ASSERT_EQ(env.Blocked(a, b), want);
+      ASSERT_EQ(env.OccupiedLength_m(a, b), ref.OccupiedLength_m(a, b));
+      ASSERT_EQ(env.LinkPowerFactor(a, b), want ? std::pow(10.0, -2.0) : 1.0);
+      ASSERT_EQ(env_per_metre.LinkPowerFactor(a, b), std::pow(10.0, -0.8 * ref.OccupiedLength_m(a, b) / 10.0));
+    }
+    // Both outcomes are well represented.
+    EXPECT_GT(blocked, 800) << res;
+    EXPECT_LT(blocked, 3200) << res;
+  }
+}
+
+// Rays that pass a vertical edge of an occupied voxel within float rounding
+// (1e-7 to 1e-5 m), where OctoMap's float ray walk and the exact segment can
+// lie on different sides of the edge: the column test's margin is for them.
+TEST(EnvironmentTest, RaysGrazingVoxelEdgesEqualTheOctreeWalk) {
+  City city(1.0);
+  const Environment& env = *city.env;
+  const Reference ref{env.tree(), 1.0};
+  // (x, y) of a vertical voxel edge on the outside of a building, z in the voxel.
+  const octomap::OcTree& tree = env.tree();
+  auto occupied = [&](double x, double y, double z) {
+    const octomap::OcTreeNode* n = tree.search(x, y, z);
+    return n && tree.isNodeOccupied(n);
+  };
+  std::vector<Eigen::Vector3d> edges;
+  for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+    const double h = it.getSize() / 2.0;
+    for (const double sx : {-h, h}) {
+      for (const double sy : {-h, h}) {
+        const double x = it.getX() + sx, y = it.getY() + sy, z = it.getZ();
+        if (occupied(x + 0.5, y + 0.5, z) && occupied(x - 0.5, y + 0.5, z) && occupied(x + 0.5, y - 0.5, z) &&
+            occupied(x - 0.5, y - 0.5, z)) {
+          continue;
+        }
+        edges.emplace_back(x, y, z);
+      }
+    }
+  }
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::vector<double> offsets = {0.0, 1e-7, -1e-7, 3e-7, -3e-7, 1e-6, -1e-6, 1e-5, -1e-5};
+  int blocked = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d& e = edges[static_cast<std::size_t>(u(rng) * edges.size()) % edges.size()];
+    // Along a wall or diagonal past a corner, within a milliradian.
+    const double phi = M_PI / 4.0 * std::floor(8.0 * u(rng)) + 1e-3 * (u(rng) - 0.5), length = 10.0 + 40.0 * u(rng);
+    const Eigen::Vector3d along(std::cos(phi), std::sin(phi), 0.0), across(-std::sin(phi), std::cos(phi), 0.0);
+    const Eigen::Vector3d c = e + across * offsets[i % offsets.size()] + Eigen::Vector3d(0, 0, u(rng) - 0.5);
+    const double dz = i % 2 ? 0.0 : 0.1 * (u(rng) - 0.5);
+    const Eigen::Vector3d a = c - along * length * (i % 3 ? u(rng) : 0.0) - Eigen::Vector3d(0, 0, dz);
+    const Eigen::Vector3d b = c + along * length * u(rng) + Eigen::Vector3d(0, 0, dz);
+    SCOPED_TRACE(testing::Message() << "ray " << i << ": " << a.transpose() << " -> " << b.transpose());
+    const bool want = ref.Blocked(a, b);
+    blocked += want;
+    ASSERT_EQ(env.Blocked(a, b), want);
+    ASSERT_EQ(env.OccupiedLength_m(a, b), ref.OccupiedLength_m(a, b));
+  }
+  EXPECT_GT(blocked, 2000) << "of 20000";
+  EXPECT_LT(blocked, 19000) << "of 20000";
+}
+
+TEST(EnvironmentTest, FastCollisionTestsEqualTheOctreeLeafLoop) {
+  for (const double res : {1.0, 0.5}) {
+    City city(res);
+    const Environment& env = *city.env;
+    const Reference ref{env.tree(), res};
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const std::vector<double> radii = {0.0, 0.3, 1.0, 2.5, 5.0, 7.3};
+    int colliding = 0;
+    for (int i = 0; i < 3000; ++i) {
+      Eigen::Vector3d p(-15.0 + 110.0 * u(rng), -15.0 + 110.0 * u(rng), -5.0 + 60.0 * u(rng));
+      if (i % 3 == 0) p.z() = city.roofs_m[i % city.roofs_m.size()] + 6.0 * (u(rng) - 0.5);
+      if (i % 50 == 0) p.x() = 40000.0 * res;  // outside the map's range
+      const double r = radii[i % radii.size()];
+      SCOPED_TRACE(testing::Message() << "res " << res << " point " << p.transpose() << " r " << r);
+      const bool want = ref.InCollision(p, r);
+      colliding += want;
+      ASSERT_EQ(env.InCollision(p, r), want);
+    }
+    EXPECT_GT(colliding, 150);
+    EXPECT_LT(colliding, 2700);
+    // Points on the boundary: at the distance the test compares, to the
+    // rounding of a double, from the nearest voxel center of a wall.
+    const double half_diagonal = res * std::sqrt(3.0) / 2.0;
+    for (const double r : radii) {
+      for (const double d : {-1e-9, 0.0, 1e-9}) {
+        const octomap::point3d c = env.tree().keyToCoord(env.tree().coordToKey(30.0, 20.0, 10.0));  // x = 30.2 wall
+        const Eigen::Vector3d p = Eigen::Vector3d(c.x(), c.y(), c.z()) + Eigen::Vector3d(r + half_diagonal + d, 0, 0);
+        EXPECT_EQ(env.InCollision(p, r), ref.InCollision(p, r)) << r << " " << d;
+      }
+    }
+    int segments_colliding = 0;
+    for (int i = 0; i < 300; ++i) {
+      const Eigen::Vector3d a(-10.0 + 100.0 * u(rng), -10.0 + 100.0 * u(rng), 60.0 * u(rng));
+      const Eigen::Vector3d b =
+          i % 2 ? Eigen::Vector3d(-10.0 + 100.0 * u(rng), -10.0 + 100.0 * u(rng), 60.0 * u(rng))
+                : Eigen::Vector3d(a + Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, 0.2 * (u(rng) - 0.5)) * 40.0);
+      const double r = radii[i % radii.size()];
+      Eigen::Vector3d got = Eigen::Vector3d::Constant(-1.0), want = Eigen::Vector3d::Constant(-2.0);
+      const bool hit = ref.SegmentCollision(a, b, r, &want);
+      segments_colliding += hit;
+      ASSERT_EQ(env.SegmentCollision(a, b, r, &got), hit) << a.transpose() << " -> " << b.transpose() << " r " << r;
+      if (hit) {
+        EXPECT_EQ(got, want);
+      }
+    }
+    EXPECT_GT(segments_colliding, 50);
+    EXPECT_LT(segments_colliding, 250);
+  }
+}
+
+TEST(EnvironmentTest, APathClearsTheRoofsByTheSafetyRadiusOrHitsTheFirstOneInReach) {
+  const City city(1.0);
+  const Environment& env = *city.env;
+  // Along y = 36 at 50 m, the nearest voxel centers are the 35.4 m box's
+  // roof (y >= 40.5, z <= 34.5) and the cylinder's (y <= 25.5, z <= 41.5):
+  // farther than 5 m + 0.87 m.
+  EXPECT_FALSE(env.SegmentCollision({0, 36, 50}, {90, 36, 50}, 5.0));
+  // Along y = 45 at 42 m the box's roof is 7.5 m below, but the loaded 2 m
+  // block on it (voxel centers x, y in {44.5, 45.5}, z <= 37.5) comes within
+  // 5.87 m where (x - 44.5)^2 + 0.5^2 + 4.5^2 <= 5.87^2, from x = 40.77 on:
+  // the first half-metre sample is x = 41.
+  Eigen::Vector3d first;
+  ASSERT_TRUE(env.SegmentCollision({0, 45, 42}, {90, 45, 42}, 5.0, &first));
+  EXPECT_NEAR(first.x(), 41.0, 1e-9);
+  EXPECT_DOUBLE_EQ(env.max_top_m(), 42.0);  // the cylinder
 }
 
 }  // namespace

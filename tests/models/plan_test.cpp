@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -73,6 +75,50 @@ TEST(PlanTest, ToleranceEdgesHold) {
   EXPECT_TRUE(FindPlanViolations(s, p).empty()) << FormatViolations(FindPlanViolations(s, p));
   p.rows[40].q_m.x() += 0.2e-6;
   EXPECT_FALSE(FindPlanViolations(s, p).empty());
+}
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+TEST(PlanCollisionTest, APlanThroughABuildingIsReportedAtTheSegmentThatEntersIt) {
+  // The direct path flies y = 0 at 50 m, 10 m per slot from x = -100: a
+  // 70 m tower over x in [40, 60] is entered between q[13] (x = 30) and
+  // q[14] (x = 40), within the 5 m safety radius already from x ~ 34.
+  Scenario s = PaperScenario();
+  s.environment.boxes.push_back({{40.0, -10.0}, {60.0, 10.0}, 70.0});
+  const Plan plan = DirectPathPlan(s);
+  const std::vector<PlanViolation> v = FindPlanViolations(s, plan);
+  ASSERT_FALSE(v.empty());
+  EXPECT_EQ(v.front().constraint, "collision");
+  EXPECT_EQ(v.front().row, 14);
+  EXPECT_NE(v.front().detail.find("q[13] -> q[14] comes within safety_radius_m = 5 m"), std::string::npos)
+      << v.front().detail;
+  for (const PlanViolation& x : v) EXPECT_EQ(x.constraint, "collision");  // nothing else is wrong
+  // Rows 14..17 collide (segments from x = 30 to 70 m: the last starts at
+  // 60 m, within 5 m + half a voxel diagonal of the tower's far side).
+  EXPECT_EQ(v.size(), 4u) << FormatViolations(v);
+
+  // The same tower 20 m beside the path, and a 30 m block under it: clear.
+  Scenario beside = PaperScenario();
+  beside.environment.boxes.push_back({{40.0, 20.0}, {60.0, 40.0}, 70.0});
+  beside.environment.boxes.push_back({{100.0, -10.0}, {120.0, 10.0}, 30.0});
+  EXPECT_TRUE(FindPlanViolations(beside, DirectPathPlan(beside)).empty());
+}
+
+TEST(PlanCollisionTest, PathsAreCheckedBetweenTheirPointsNotOnlyAtThem) {
+  Scenario s = PaperScenario();
+  s.environment.boxes.push_back({{40.0, -10.0}, {60.0, 10.0}, 70.0});
+  s.environment_map = s.BuiltEnvironment();
+  // Both ends 20 m clear of the tower, the segment through it.
+  const auto c = FirstPathCollision(s, {{0.0, 0.0, 50.0}, {20.0, 0.0, 50.0}, {80.0, 0.0, 50.0}});
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->segment, 1);
+  EXPECT_GT(c->point_m.x(), 30.0);  // first point within 5 m (+ half a voxel diagonal) of x = 40
+  EXPECT_LT(c->point_m.x(), 40.0);
+  EXPECT_FALSE(FirstPathCollision(PaperScenario(), {{0.0, 0.0, 50.0}, {80.0, 0.0, 50.0}}).has_value());
 }
 
 }  // namespace

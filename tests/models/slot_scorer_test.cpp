@@ -1,7 +1,10 @@
 #include "models/slot_scorer.hpp"
 
 #include <cmath>
+#include <complex>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -93,6 +96,79 @@ TEST(SlotScorerTest, BeamOfWrongSizeIsRejected) {
   const SlotScorer scorer(PaperScenario());
   EXPECT_THROW(scorer.PrepareSlot({0, 0, 50}, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(4)),
                std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+TEST(SlotScorerMapTest, ABuildingThatBlocksNothingChangesNoDigit) {
+  // With no link blocked every factor is exactly 1, and x * 1.0 == x: the
+  // scores are bit-identical to open ground.
+  Scenario city = PaperScenario();
+  city.environment.boxes.push_back({{900.0, 900.0}, {920.0, 920.0}, 30.0});
+  const SlotScorer open(PaperScenario()), map(city);
+  ASSERT_NE(map.environment(), nullptr);
+  Eigen::VectorXcd w(16);
+  for (int i = 0; i < 16; ++i) w(i) = std::polar(0.25, 0.7 * i);
+  for (const Eigen::Vector3d& q : {Eigen::Vector3d(-100, 0, 50), Eigen::Vector3d(120, 60, 50)}) {
+    const Eigen::Vector3d phi(0.3, 0.0, -0.2);
+    const SlotState a = open.PrepareSlot(q, phi, w), b = map.PrepareSlot(q, phi, w);
+    EXPECT_EQ(open.UserRate_bps_per_hz(a), map.UserRate_bps_per_hz(b));
+    EXPECT_EQ(open.EveRateBound_bps_per_hz(a), map.EveRateBound_bps_per_hz(b));
+    for (const double x : {110.0, 150.0, 190.0}) EXPECT_EQ(open.EveSinr(a, x, 100.0), map.EveSinr(b, x, 100.0));
+    const BoundLinkBudget ba = open.BoundBudget(q, phi), bb = map.BoundBudget(q, phi);
+    EXPECT_EQ(ba.bs_signal_user_w, bb.bs_signal_user_w);
+    EXPECT_EQ(ba.bs_signal_eve_w, bb.bs_signal_eve_w);
+    EXPECT_EQ(ba.jam_user_w_per_gain, bb.jam_user_w_per_gain);
+    EXPECT_EQ(ba.jam_eve_w_per_gain, bb.jam_eve_w_per_gain);
+  }
+}
+
+TEST(SlotScorerMapTest, ABlockedLinkTakesTheScenarioLoss) {
+  // A 40 m wall between the UAV at (100, 100, 50) and the user at (100, 150):
+  // the ray crosses y = 120..125 at z = 30..25 m. Nothing else is blocked.
+  Scenario city = PaperScenario();
+  city.environment.boxes.push_back({{90.0, 120.0}, {110.0, 125.0}, 40.0});
+  const SlotScorer open(PaperScenario()), map(city);
+  const Eigen::Vector3d q(100, 100, 50), phi(0.1, 0.0, 0.0);
+  const SlotState s = map.PrepareSlot(q, phi, Eigen::VectorXcd::Zero(16));
+  EXPECT_EQ(s.user_link_factor, 0.01);  // 20 dB, the default blocked_loss_db
+  EXPECT_EQ(s.eve_nominal_link_factor, 1.0);
+  const BoundLinkBudget ba = open.BoundBudget(q, phi), bb = map.BoundBudget(q, phi);
+  EXPECT_DOUBLE_EQ(bb.jam_user_w_per_gain, 0.01 * ba.jam_user_w_per_gain);
+  EXPECT_EQ(bb.jam_user_link_factor, 0.01);
+  EXPECT_EQ(bb.jam_eve_w_per_gain, ba.jam_eve_w_per_gain);
+  EXPECT_EQ(bb.bs_signal_user_w, ba.bs_signal_user_w);  // the BS -> user line passes west of the wall
+
+  // The jamming an eve right behind the wall receives, by hand: 20 dB down.
+  const SlotState o = open.PrepareSlot(q, phi, Eigen::VectorXcd::Constant(16, 0.25));
+  const SlotState m = map.PrepareSlot(q, phi, Eigen::VectorXcd::Constant(16, 0.25));
+  EXPECT_DOUBLE_EQ(map.JammingAt(m, 100.0, 140.0).power_w, 0.01 * open.JammingAt(o, 100.0, 140.0).power_w);
+  EXPECT_EQ(map.JammingAt(m, 100.0, 60.0).power_w, open.JammingAt(o, 100.0, 60.0).power_w);
+
+  // Per-metre loss instead: 10^(-0.5 L / 10) with L the occupied length.
+  city.environment.loss_db_per_m = 0.5;
+  const SlotScorer per_m(city);
+  const SlotState p = per_m.PrepareSlot(q, phi, Eigen::VectorXcd::Zero(16));
+  const double length = per_m.environment()->OccupiedLength_m(q, city.user.position_m);
+  // 5 m of wall crossed at 45 degrees: 7.07 m, to the voxel walk's resolution.
+  EXPECT_GT(length, 5.0);
+  EXPECT_LT(length, 9.0);
+  EXPECT_DOUBLE_EQ(p.user_link_factor, std::pow(10.0, -0.5 * length / 10.0));
+}
+
+TEST(SlotScorerMapTest, AMapFileThatWasNotLoadedIsNamed) {
+  Scenario s = PaperScenario();
+  s.environment.map_file = "city.bt";
+  try {
+    const SlotScorer scorer(s);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("environment.map_file 'city.bt' is not loaded"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -1,7 +1,13 @@
 #include "planners/ao_planner.hpp"
 
+#include <stdexcept>
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
 
+#include "models/keep_out.hpp"
+#include "models/plan.hpp"
 #include "models/rotation.hpp"
 #include "models/see_bound.hpp"
 #include "planners/direct_path.hpp"
@@ -162,6 +168,57 @@ TEST_F(PaperAo, SameSeedSameBeamsAndAGivenInitialPlanIsItsStart) {
   AoPlanner broken(std::string("proposed"), one);
   broken.SetInitialPlan(bad);
   EXPECT_THROW(broken.Start(*scenario_), PlannerError);
+}
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+TEST(AoPlannerCityTest, TheProposedPathKeepsOutOfABuildingInTheWayOfItsOpenGroundOptimum) {
+  // Over open ground the proposed path bows north toward the eve (y up to
+  // ~65 m around x = 100 - 170). A 70 m tower over [110, 140] x [30, 80]
+  // stands in that bow; the straight line (y = 0) is clear of it.
+  Scenario city = PaperScenario();
+  city.environment.boxes.push_back({{110.0, 30.0}, {140.0, 80.0}, 70.0});
+  city.environment_map = city.BuiltEnvironment();
+  const std::vector<KeepOut> keep = FlightKeepOuts(city);
+  ASSERT_EQ(keep.size(), 1u);
+  const auto enters = [&](const Plan& p) {
+    for (int n = 1; n <= p.num_slots(); ++n) {
+      if (keep[0].Intersects(p.rows[n - 1].q_m.head<2>(), p.rows[n].q_m.head<2>())) return true;
+    }
+    return false;
+  };
+  auto open = MakeBuiltInPlanner("proposed");
+  open->Start(PaperScenario());
+  ASSERT_TRUE(enters(dynamic_cast<const AoPlanner&>(*open).plan())) << "the test needs the tower in the way";
+
+  auto planner = MakeBuiltInPlanner("proposed");
+  planner->Start(city);
+  const AoPlanner& ao = dynamic_cast<const AoPlanner&>(*planner);
+  EXPECT_TRUE(FindPlanViolations(city, ao.plan()).empty()) << FormatViolations(FindPlanViolations(city, ao.plan()));
+  EXPECT_FALSE(enters(ao.plan()));
+  for (const PlannerIteration& it : ao.iterations()) EXPECT_TRUE(FindPlanViolations(city, it.plan).empty());
+  // Still better than the straight line's direct baseline.
+  auto direct = MakeBuiltInPlanner("direct");
+  direct->Start(city);
+  EXPECT_GT(ao.iterations().back().see_bound_bit_per_hz_per_j,
+            dynamic_cast<const AoPlanner&>(*direct).iterations().back().see_bound_bit_per_hz_per_j);
+}
+
+TEST(AoPlannerCityTest, NoCollisionFreePathIsSaidClearly) {
+  // A wall across the whole corridor, taller than the flight level.
+  Scenario city = PaperScenario();
+  city.environment.boxes.push_back({{40.0, -400.0}, {50.0, 400.0}, 70.0});
+  auto planner = MakeBuiltInPlanner("proposed");
+  try {
+    planner->Start(city);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("longer than V_max T"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

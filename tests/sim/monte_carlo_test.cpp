@@ -1,13 +1,16 @@
 #include "sim/monte_carlo.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
+#include "models/plan.hpp"
 #include "models/see_bound.hpp"
 #include "models/slot_scorer.hpp"
+#include "planners/direct_path.hpp"
 #include "planners/registry.hpp"
 #include "sim/eve_sampler.hpp"
 #include "sim/input_error.hpp"
@@ -209,6 +212,47 @@ TEST(MonteCarloTest, OptionsAreValidated) {
   EXPECT_NO_THROW(o.Validate());
   o.samples = 0;
   EXPECT_THROW(o.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+TEST(MonteCarloTest, HonoursBlockageOfTheBsEveLinks) {
+  // A 30 m wall between the BS and the whole eve disk (directions 13 to 55
+  // degrees at 55 - 65 m from the BS, the disk spanning 17.6 to 49.8), 10 m
+  // beside the straight path. Without jamming (direct path, w = 0) the eve
+  // hears the BS 20 dB weaker everywhere in the disk, so every trial's
+  // secrecy is sum_n max(0, r_u - log2(1 + 0.01 S(p) / sigma_e^2)) dt, by
+  // hand from the open-ground signal S(p) (over open ground: without the 0.01).
+  Scenario city = PaperScenario();
+  city.environment.boxes.push_back({{55.0, 10.0}, {65.0, 80.0}, 30.0});
+  city.environment_map = city.BuiltEnvironment();
+  const Plan plan = DirectPathPlan(city);
+  ASSERT_TRUE(FindPlanViolations(city, plan).empty());
+  const PointScorer mc_city(city, plan), mc_open(PaperScenario(), plan);
+  const SlotScorer open(PaperScenario()), scorer(city);
+  const Eigen::Vector3d q_B = city.base_station.position_m;
+  const EveSampler sampler(city, EveDistribution{}, 1);
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Vector2d p = sampler.TruePosition(i);
+    ASSERT_TRUE(scorer.environment()->Blocked(q_B, {p.x(), p.y(), 0.0})) << p.transpose();
+    const double snr = open.EveSignal_w(p.x(), p.y()) / open.noise_eve_w();
+    const double r_e_city = std::log2(1.0 + 0.01 * snr), r_e_open = std::log2(1.0 + snr);
+    double secrecy_city = 0.0, secrecy_open = 0.0;
+    for (int n = 1; n <= plan.num_slots(); ++n) {
+      const SlotState slot = scorer.PrepareSlot(plan.rows[n].q_m, plan.rows[n].phi_rad, plan.rows[n].w);
+      const double r_u = scorer.UserRate_bps_per_hz(slot);  // the wall is off the BS -> user line
+      secrecy_city += std::max(0.0, r_u - r_e_city) * city.dt_s();
+      secrecy_open += std::max(0.0, r_u - r_e_open) * city.dt_s();
+    }
+    EXPECT_NEAR(mc_city.Score(p).secrecy_bit_per_hz, secrecy_city, 1e-9 * secrecy_city);
+    EXPECT_NEAR(mc_open.Score(p).secrecy_bit_per_hz, secrecy_open, 1e-9 * (1.0 + secrecy_open));
+    // 20 dB off the eve's SNR is worth ~6.6 bit/s/Hz in every one of 40 slots.
+    EXPECT_GT(secrecy_city, secrecy_open + 200.0);
+  }
 }
 
 }  // namespace

@@ -181,3 +181,55 @@ TEST(WorstCaseTest, OptionsDefaultsValidate) {
 
 }  // namespace
 }  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+// A 20 m block between the BS and the south-west of the eve disk: it
+// shadows the BS -> eve links toward directions 20.6 to 45 degrees, which
+// include the disk's point nearest the BS (where the open-ground worst case
+// without jamming lies).
+Scenario ShadowedDisk() {
+  Scenario s = PaperScenario();
+  s.environment.boxes.push_back({{70.0, 30.0}, {80.0, 70.0}, 20.0});
+  return s;
+}
+
+TEST(WorstCaseTest, HonoursBlockageOfTheBsEveLinks) {
+  const Scenario open = PaperScenario(), city = ShadowedDisk();
+  const SlotScorer open_scorer(open), city_scorer(city);
+  ASSERT_NE(city_scorer.environment(), nullptr);
+  WorstCaseSearch open_search(open_scorer), city_search(city_scorer);
+  const Eigen::Vector3d q_B = city.base_station.position_m;
+  const Eigen::Vector2d c = city.eve.nominal_position_m.head<2>();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const Eigen::Vector3d& q_J : {Eigen::Vector3d(-100, 0, 50), Eigen::Vector3d(150, 30, 50)}) {
+    // No jamming: the eve's rate is the BS signal alone, attenuated by
+    // 20 dB where the block is in the way.
+    const SlotState open_slot = open_scorer.PrepareSlot(q_J, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(16));
+    const SlotState city_slot = city_scorer.PrepareSlot(q_J, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(16));
+    const WorstCaseResult o = open_search.Find(open_slot);
+    const WorstCaseResult w = city_search.Find(city_slot);
+    const auto ground = [](const Eigen::Vector2d& p) { return Eigen::Vector3d(p.x(), p.y(), 0.0); };
+    // The open-ground worst point is in the shadow, so the city's worst case
+    // must lie elsewhere, in line of sight, and be lower.
+    ASSERT_TRUE(city_scorer.environment()->Blocked(q_B, ground(o.position_m)));
+    EXPECT_FALSE(city_scorer.environment()->Blocked(q_B, ground(w.position_m)));
+    EXPECT_LT(w.rate_bps_per_hz, o.rate_bps_per_hz);
+    EXPECT_NEAR(w.rate_bps_per_hz, city_scorer.EveRate_bps_per_hz(city_slot, w.position_m.x(), w.position_m.y()),
+                1e-12);
+    // And it is still the maximum over the disk: no sampled point beats it.
+    double sampled_max = 0.0;
+    for (int k = 0; k < 4000; ++k) {
+      const double r = k % 10 == 0 ? city.eve.radius_m : city.eve.radius_m * std::sqrt(unit(rng));
+      const double a = 2 * kPi * unit(rng);
+      sampled_max = std::max(sampled_max, city_scorer.EveRate_bps_per_hz(city_slot, c.x() + r * std::cos(a),
+                                                                         c.y() + r * std::sin(a)));
+    }
+    EXPECT_GE(w.rate_bps_per_hz, sampled_max - 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace uavsec

@@ -1,6 +1,6 @@
 # Command-line tests: each case of cli_test.sh is one CTest test.
 foreach(case help straight_then_eval bad_flags bad_scenario bad_plan invalid_plan odd_inputs scenario_show run compare
-             compare_bad montecarlo montecarlo_paper montecarlo_resume map plugin)
+             compare_bad compare_urban montecarlo montecarlo_paper montecarlo_resume map plugin)
   add_test(NAME cli.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
 endforeach()

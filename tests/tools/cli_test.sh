@@ -172,6 +172,33 @@ for name in see:
     assert all(b >= a for a, b in zip(h, h[1:])), (name, h)
 PY
     ;;
+  compare_urban)
+    # The urban acceptance run (docs/results.md, "Urban"): every planner's
+    # plan is collision-free (the engine rejects a colliding command, so all
+    # four completing says so; the flown paths too), the proposed planner's
+    # SEE by the bound is at least each baseline's, and the direct baseline
+    # detours around the tower that blocks the straight line.
+    run 0 "$UAVSEC" compare "$SRC/scenarios/urban.yaml" --out urban --quiet
+    [ -s urban/trajectories.png ] || fail "no trajectory figure"
+    /usr/bin/python3 - urban <<'PY' || fail "urban acceptance"
+import csv, json, sys
+d = sys.argv[1]
+rows = {r["planner"]: r for r in csv.DictReader(open(f"{d}/compare.csv"))}
+assert set(rows) == {"proposed", "eve-oriented", "direct", "fixed-antenna"}, rows.keys()
+for name, r in rows.items():
+    assert r["status"] == "ok", (name, r["status"])
+    summary = json.load(open(f"{d}/{name}/summary.json"))
+    assert summary["flown"]["violations"] == [], (name, summary["flown"]["violations"])
+see = {n: float(r["see_bound_bit_per_hz_per_j"]) for n, r in rows.items()}
+for n in see:
+    assert see["proposed"] >= see[n], see
+# The straight line would cross the 70 m tower over x in [40, 70], |y| <= 15.
+ys = [float(r["y"]) for r in csv.DictReader(open(f"{d}/direct/plan.csv")) if 30 <= float(r["x"]) <= 80]
+assert ys and min(abs(y) for y in ys) > 15 + 5, ys
+buildings = json.load(open(f"{d}/compare.json"))["buildings"]
+assert len(buildings["boxes"]) == 3 and len(buildings["cylinders"]) == 1, buildings
+PY
+    ;;
   compare_bad)
     run 2 "$UAVSEC" compare --out o --planners proposed,nope; has err.txt "unknown planner 'nope'"
     run 2 "$UAVSEC" compare --out o --planners direct,direct; has err.txt "planner 'direct' listed twice"

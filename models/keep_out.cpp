@@ -1,0 +1,117 @@
+#include "models/keep_out.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <set>
+#include <utility>
+
+#include <octomap/OcTree.h>
+
+namespace uavsec {
+
+bool KeepOut::Contains(const Eigen::Vector2d& p) const {
+  if (kind == Kind::kDisc) return (p - center_xy_m).squaredNorm() < radius_m * radius_m;
+  return (p.array() > min_xy_m.array()).all() && (p.array() < max_xy_m.array()).all();
+}
+
+Eigen::Vector2d KeepOut::ClosestPoint(const Eigen::Vector2d& p) const {
+  if (kind == Kind::kDisc) {
+    const Eigen::Vector2d r = p - center_xy_m;
+    const double d = r.norm();
+    return d <= radius_m ? p : Eigen::Vector2d(center_xy_m + r * (radius_m / d));
+  }
+  return p.cwiseMax(min_xy_m).cwiseMin(max_xy_m);
+}
+
+bool KeepOut::Intersects(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+  const Eigen::Vector2d d = b - a;
+  if (kind == Kind::kDisc) {
+    // Distance from the center to the segment below the radius.
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((center_xy_m - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    return (a + t * d - center_xy_m).squaredNorm() < radius_m * radius_m;
+  }
+  // Slab clipping (Liang-Barsky) against the open rectangle.
+  double t0 = 0.0, t1 = 1.0;
+  for (int i = 0; i < 2; ++i) {
+    if (d(i) == 0.0) {
+      if (!(a(i) > min_xy_m(i) && a(i) < max_xy_m(i))) return false;
+      continue;
+    }
+    double lo = (min_xy_m(i) - a(i)) / d(i), hi = (max_xy_m(i) - a(i)) / d(i);
+    if (lo > hi) std::swap(lo, hi);
+    t0 = std::max(t0, lo);
+    t1 = std::min(t1, hi);
+    if (!(t0 < t1)) return false;
+  }
+  return true;
+}
+
+std::vector<KeepOut> FlightKeepOuts(const Environment& environment, double altitude_m, double safety_radius_m) {
+  const EnvironmentParams& p = environment.params();
+  // The map marks every voxel whose center lies in a solid, and
+  // Environment::InCollision takes a voxel as its bounding sphere: a point
+  // farther than radius + half a voxel diagonal from a solid can never
+  // collide. Growing by that much makes "outside every shape" imply "no
+  // collision" for the map's own check.
+  const double grow_m = safety_radius_m + p.resolution_m * std::sqrt(3.0) / 2.0;
+  const double floor_m = altitude_m - grow_m;  // what reaches above this is in the way
+  std::vector<KeepOut> out;
+  for (const BoxObstacle& b : p.boxes) {
+    if (!(b.height_m > floor_m)) continue;
+    KeepOut k;
+    k.kind = KeepOut::Kind::kRectangle;
+    k.min_xy_m = b.min_xy_m - Eigen::Vector2d::Constant(grow_m);
+    k.max_xy_m = b.max_xy_m + Eigen::Vector2d::Constant(grow_m);
+    out.push_back(k);
+  }
+  for (const CylinderObstacle& c : p.cylinders) {
+    if (!(c.height_m > floor_m)) continue;
+    KeepOut k;
+    k.kind = KeepOut::Kind::kDisc;
+    k.center_xy_m = c.center_xy_m;
+    k.radius_m = c.radius_m + grow_m;
+    out.push_back(k);
+  }
+  if (!p.map_file.empty() && !environment.empty()) {
+    // Occupied voxels of the band [floor, altitude + radius] that no box or
+    // cylinder accounts for: one grown square per voxel column. (Voxels of
+    // the scenario's own solids are covered by their shapes above; a voxel
+    // inside a grown shape adds nothing.)
+    const octomap::OcTree& tree = environment.tree();
+    const double top_m = altitude_m + grow_m;
+    std::set<std::pair<long, long>> columns;
+    const double res = p.resolution_m;
+    for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
+      if (!tree.isNodeOccupied(*it)) continue;
+      const double half = it.getSize() / 2.0;
+      const octomap::point3d c = it.getCoordinate();
+      if (c.z() + half <= floor_m || c.z() - half >= top_m) continue;
+      // A coarse leaf spans several columns of the map's resolution.
+      for (double x = c.x() - half + res / 2; x < c.x() + half; x += res) {
+        for (double y = c.y() - half + res / 2; y < c.y() + half; y += res) {
+          const Eigen::Vector2d xy(x, y);
+          const bool covered = std::any_of(out.begin(), out.end(), [&](const KeepOut& k) { return k.Contains(xy); });
+          if (!covered) columns.insert({std::lround(std::floor(x / res)), std::lround(std::floor(y / res))});
+        }
+      }
+    }
+    for (const auto& [i, j] : columns) {
+      KeepOut k;
+      k.kind = KeepOut::Kind::kRectangle;
+      k.min_xy_m = Eigen::Vector2d(i * res, j * res) - Eigen::Vector2d::Constant(grow_m);
+      k.max_xy_m = Eigen::Vector2d((i + 1) * res, (j + 1) * res) + Eigen::Vector2d::Constant(grow_m);
+      out.push_back(k);
+    }
+  }
+  return out;
+}
+
+std::vector<KeepOut> FlightKeepOuts(const Scenario& scenario) {
+  const std::shared_ptr<const Environment> env = scenario.BuiltEnvironment();
+  if (!env) return {};
+  return FlightKeepOuts(*env, scenario.mission.altitude_m, scenario.environment.safety_radius_m);
+}
+
+}  // namespace uavsec
