@@ -3,6 +3,8 @@
 // and 2 threads.
 #include <benchmark/benchmark.h>
 
+#include "models/keep_out.hpp"
+#include "planners/detour_path.hpp"
 #include "planners/registry.hpp"
 #include "sim/eve_sampler.hpp"
 #include "sim/monte_carlo.hpp"
@@ -38,6 +40,36 @@ void BM_EveSlotEvaluations(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * scorer.slots());
 }
 BENCHMARK(BM_EveSlotEvaluations)->Arg(4)->Arg(8);
+
+// The buildings of scenarios/urban.yaml, in code (the benchmark runs from
+// any directory).
+Scenario UrbanScenario() {
+  Scenario s = PaperScenario();
+  s.name = "urban";
+  s.environment.boxes = {{{40.0, -15.0}, {70.0, 15.0}, 70.0},
+                         {{130.0, 35.0}, {190.0, 48.0}, 30.0},
+                         {{105.0, 135.0}, {120.0, 160.0}, 25.0}};
+  s.environment.cylinders = {{{230.0, -8.0}, 6.0, 60.0}};
+  s.environment_map = s.BuiltEnvironment();
+  return s;
+}
+
+// The same with the map: every eve-slot evaluation casts the UAV -> eve
+// ray (the BS -> eve one is cached per trial). The plan flies the
+// collision-free detour (the straight line crosses the tower) with the
+// straight planner's eve-oriented beams.
+void BM_EveSlotEvaluationsUrban(benchmark::State& state) {
+  const Scenario s = UrbanScenario();
+  Plan plan = JammingPlan(s);
+  const Plan detour = DetourPathPlan(s, FlightKeepOuts(s));
+  for (int n = 0; n <= s.mission.num_slots; ++n) plan.rows[n].q_m = detour.rows[n].q_m;
+  const PointScorer scorer(s, plan);
+  const EveSampler sampler(s, {}, 1);
+  std::uint64_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(scorer.Score(sampler.TruePosition(i++)));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * scorer.slots());
+}
+BENCHMARK(BM_EveSlotEvaluationsUrban);
 
 // Whole trials (draw + score), the threads of RunTrials; items/s = eve-slot evaluations.
 void BM_EvaluateTrials(benchmark::State& state) {

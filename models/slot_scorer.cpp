@@ -134,14 +134,19 @@ double SlotScorer::EveSignal_w(double x_m, double y_m) const {
   return env_ ? p * env_->LinkPowerFactor(q_B, Eigen::Vector3d(x_m, y_m, 0.0)) : p;
 }
 
+std::complex<double> SlotScorer::JammingArrayGain(const SlotState& slot, double x_m, double y_m) const {
+  const double dx = x_m - slot.q_J_m.x(), dy = y_m - slot.q_J_m.y(), dz = -slot.q_J_m.z();
+  const double inv = 1.0 / std::sqrt(dx * dx + dy * dy + dz * dz);
+  const double u_x = (slot.x_axis_W.x() * dx + slot.x_axis_W.y() * dy + slot.x_axis_W.z() * dz) * inv;
+  const double u_y = (slot.y_axis_W.x() * dx + slot.y_axis_W.y() * dy + slot.y_axis_W.z() * dz) * inv;
+  return ma_.Gain(u_x, u_y, slot.w_J.data());
+}
+
 Jamming SlotScorer::JammingAt(const SlotState& slot, double x_m, double y_m) const {
   const double dx = x_m - slot.q_J_m.x(), dy = y_m - slot.q_J_m.y(), dz = -slot.q_J_m.z();
   const double d2 = dx * dx + dy * dy + dz * dz;
-  const double inv = 1.0 / std::sqrt(d2);
-  const double u_x = (slot.x_axis_W.x() * dx + slot.x_axis_W.y() * dy + slot.x_axis_W.z() * dz) * inv;
-  const double u_y = (slot.y_axis_W.x() * dx + slot.y_axis_W.y() * dy + slot.y_axis_W.z() * dz) * inv;
   Jamming j;
-  j.array_gain = ma_.Gain(u_x, u_y, slot.w_J.data());
+  j.array_gain = JammingArrayGain(slot, x_m, y_m);
   j.power_w = scenario_.jammer.power_w * beta0_ * std::pow(d2, -0.5 * scenario_.path_loss.jammer_eve) *
               std::norm(j.array_gain);
   if (env_) j.power_w *= env_->LinkPowerFactor(slot.q_J_m, Eigen::Vector3d(x_m, y_m, 0.0));

@@ -96,6 +96,9 @@ class SlotScorer {
   /// [W] (times the map's factor of the BS -> eve link). The same in every
   /// slot, so searches may cache it.
   double EveSignal_w(double x_m, double y_m) const;
+  /// g_Je^H w_J toward (x, y, 0) alone: no path gain, no ray cast (what a
+  /// search for the jamming beam's zeros needs).
+  std::complex<double> JammingArrayGain(const SlotState& slot, double x_m, double y_m) const;
   /// The jamming at (x, y, 0) in `slot` (with the UAV -> eve link's factor).
   Jamming JammingAt(const SlotState& slot, double x_m, double y_m) const;
   /// gamma_e from its two parts: signal / (jamming + sigma_e^2).

@@ -242,11 +242,11 @@ bool WorstCaseSearch::NewtonZero(const SlotState& slot, Point start, double limi
   // progress means no zero nearby (a deep minimum), so give up early.
   for (int it = 0; it < 12; ++it) {
     best.evaluations += 3;
-    const std::complex<double> f = scorer_.JammingAt(slot, p.x, p.y).array_gain;
+    const std::complex<double> f = scorer_.JammingArrayGain(slot, p.x, p.y);
     if (std::abs(f) >= last_abs) return false;
     last_abs = std::abs(f);
-    const std::complex<double> fx = (scorer_.JammingAt(slot, p.x + h, p.y).array_gain - f) / h;
-    const std::complex<double> fy = (scorer_.JammingAt(slot, p.x, p.y + h).array_gain - f) / h;
+    const std::complex<double> fx = (scorer_.JammingArrayGain(slot, p.x + h, p.y) - f) / h;
+    const std::complex<double> fy = (scorer_.JammingArrayGain(slot, p.x, p.y + h) - f) / h;
     const double det = fx.real() * fy.imag() - fy.real() * fx.imag();
     if (!(std::abs(det) > 0.0)) return false;
     // [fx fy] [dx dy]^T = -f in real 2x2 form (Cramer's rule).

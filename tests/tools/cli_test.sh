@@ -198,6 +198,18 @@ assert ys and min(abs(y) for y in ys) > 15 + 5, ys
 buildings = json.load(open(f"{d}/compare.json"))["buildings"]
 assert len(buildings["boxes"]) == 3 and len(buildings["cylinders"]) == 1, buildings
 PY
+    # ... and it is the table and the trajectory figure of docs/results.md.
+    cmp urban/trajectories.png "$SRC/docs/figures/urban_trajectories.png" ||
+      fail "trajectories.png differs from docs/figures/urban_trajectories.png (regenerate docs on purpose)"
+    /usr/bin/python3 - urban/compare.csv "$SRC/docs/figures/urban_compare.csv" <<'PY' || fail "compare differs from docs/figures/urban_compare.csv"
+import csv, sys
+a, b = (list(csv.DictReader(open(f))) for f in sys.argv[1:])
+assert len(a) == len(b)
+for ra, rb in zip(a, b):
+    for k in ra:
+        if not k.endswith("time_s"):
+            assert ra[k] == rb[k], (ra["planner"], k, ra[k], rb[k])
+PY
     ;;
   compare_bad)
     run 2 "$UAVSEC" compare --out o --planners proposed,nope; has err.txt "unknown planner 'nope'"
