@@ -40,6 +40,21 @@ double BruteForce(const SlotScorer& scorer, const SlotState& slot, double h, boo
   return best;
 }
 
+// Largest rate over 4000 random points of the disk: uniform (sqrt radius),
+// every tenth on the boundary.
+double SampledMax(const SlotScorer& scorer, const SlotState& slot, std::mt19937& rng) {
+  const Scenario& s = scorer.scenario();
+  const Eigen::Vector2d c = s.eve.nominal_position_m.head<2>();
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double best = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    const double r = k % 10 == 0 ? s.eve.radius_m : s.eve.radius_m * std::sqrt(unit(rng));
+    const double a = 2 * kPi * unit(rng);
+    best = std::max(best, scorer.EveRate_bps_per_hz(slot, c.x() + r * std::cos(a), c.y() + r * std::sin(a)));
+  }
+  return best;
+}
+
 TEST(WorstCaseTest, PointDiskIsThePointRate) {
   Scenario s = PaperScenario();
   s.eve.radius_m = 0.0;
@@ -68,14 +83,7 @@ TEST(WorstCaseTest, NeverBelowTheRateAtAnySampledPointOfTheDisk) {
     EXPECT_LE((worst.position_m - c).norm(), s.eve.radius_m + 1e-9);
     EXPECT_NEAR(worst.rate_bps_per_hz, scorer.EveRate_bps_per_hz(slot, worst.position_m.x(), worst.position_m.y()),
                 1e-12);
-    double sampled_max = 0.0;
-    for (int k = 0; k < 4000; ++k) {
-      // Uniform in the disk (sqrt radius), and every tenth sample on the boundary.
-      const double r = k % 10 == 0 ? s.eve.radius_m : s.eve.radius_m * std::sqrt(unit(rng));
-      const double a = 2 * kPi * unit(rng);
-      sampled_max = std::max(sampled_max, scorer.EveRate_bps_per_hz(slot, c.x() + r * std::cos(a), c.y() + r * std::sin(a)));
-    }
-    EXPECT_GE(worst.rate_bps_per_hz, sampled_max - 1e-12) << "trial " << trial;
+    EXPECT_GE(worst.rate_bps_per_hz, SampledMax(scorer, slot, rng) - 1e-12) << "trial " << trial;
   }
 }
 
@@ -201,9 +209,7 @@ TEST(WorstCaseTest, HonoursBlockageOfTheBsEveLinks) {
   ASSERT_NE(city_scorer.environment(), nullptr);
   WorstCaseSearch open_search(open_scorer), city_search(city_scorer);
   const Eigen::Vector3d q_B = city.base_station.position_m;
-  const Eigen::Vector2d c = city.eve.nominal_position_m.head<2>();
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (const Eigen::Vector3d& q_J : {Eigen::Vector3d(-100, 0, 50), Eigen::Vector3d(150, 30, 50)}) {
     // No jamming: the eve's rate is the BS signal alone, attenuated by
     // 20 dB where the block is in the way.
@@ -220,14 +226,7 @@ TEST(WorstCaseTest, HonoursBlockageOfTheBsEveLinks) {
     EXPECT_NEAR(w.rate_bps_per_hz, city_scorer.EveRate_bps_per_hz(city_slot, w.position_m.x(), w.position_m.y()),
                 1e-12);
     // And it is still the maximum over the disk: no sampled point beats it.
-    double sampled_max = 0.0;
-    for (int k = 0; k < 4000; ++k) {
-      const double r = k % 10 == 0 ? city.eve.radius_m : city.eve.radius_m * std::sqrt(unit(rng));
-      const double a = 2 * kPi * unit(rng);
-      sampled_max = std::max(sampled_max, city_scorer.EveRate_bps_per_hz(city_slot, c.x() + r * std::cos(a),
-                                                                         c.y() + r * std::sin(a)));
-    }
-    EXPECT_GE(w.rate_bps_per_hz, sampled_max - 1e-12);
+    EXPECT_GE(w.rate_bps_per_hz, SampledMax(city_scorer, city_slot, rng) - 1e-12);
   }
 }
 

@@ -18,6 +18,18 @@ run() {
   [ "$got" = "$want" ] || { cat out.txt err.txt; fail "'$*' exited $got, expected $want"; }
 }
 has() { grep -qF -- "$2" "$1" || { cat "$1"; fail "$1 lacks: $2"; }; }
+# Two compare.csv files hold the same planners and numbers, wall times aside.
+same_numbers() {
+  /usr/bin/python3 - "$1" "$2" <<'PY'
+import csv, sys
+a, b = (list(csv.DictReader(open(f))) for f in sys.argv[1:])
+assert len(a) == len(b)
+for ra, rb in zip(a, b):
+    for k in ra:
+        if not k.endswith("time_s"):
+            assert ra[k] == rb[k], (ra["planner"], k, ra[k], rb[k])
+PY
+}
 
 case "$CASE" in
   help)
@@ -138,28 +150,14 @@ PY
     [ "$(wc -l <out/compare.csv)" = 5 ] || fail "compare.csv should have a header and 4 rows"
     # Same seed, same numbers (every column but the wall times) and the same figures.
     run 0 "$UAVSEC" compare --out again --quiet
-    /usr/bin/python3 - out/compare.csv again/compare.csv <<'PY' || fail "a second compare gave other numbers"
-import csv, sys
-a, b = (list(csv.DictReader(open(f))) for f in sys.argv[1:])
-for ra, rb in zip(a, b):
-    for k in ra:
-        if not k.endswith("time_s"):
-            assert ra[k] == rb[k], (ra["planner"], k, ra[k], rb[k])
-PY
+    same_numbers out/compare.csv again/compare.csv || fail "a second compare gave other numbers"
     for f in energy_per_iteration.png see_per_iteration.png trajectories.png; do
       cmp "out/$f" "again/$f" || fail "$f differs between two runs with the same seed"
       # ... and they are the figures of docs/results.md.
       cmp "out/$f" "$SRC/docs/figures/$f" || fail "$f differs from docs/figures/$f (regenerate docs on purpose)"
     done
-    /usr/bin/python3 - out/compare.csv "$SRC/docs/figures/paper_compare.csv" <<'PY' || fail "compare differs from docs/figures/paper_compare.csv"
-import csv, sys
-a, b = (list(csv.DictReader(open(f))) for f in sys.argv[1:])
-assert len(a) == len(b)
-for ra, rb in zip(a, b):
-    for k in ra:
-        if not k.endswith("time_s"):
-            assert ra[k] == rb[k], (ra["planner"], k, ra[k], rb[k])
-PY
+    same_numbers out/compare.csv "$SRC/docs/figures/paper_compare.csv" ||
+      fail "compare differs from docs/figures/paper_compare.csv"
     # The proposed planner's SEE history never decreases; its SEE beats every baseline's.
     /usr/bin/python3 - out <<'PY' || fail "AO properties"
 import csv, json, sys
@@ -201,15 +199,8 @@ PY
     # ... and it is the table and the trajectory figure of docs/results.md.
     cmp urban/trajectories.png "$SRC/docs/figures/urban_trajectories.png" ||
       fail "trajectories.png differs from docs/figures/urban_trajectories.png (regenerate docs on purpose)"
-    /usr/bin/python3 - urban/compare.csv "$SRC/docs/figures/urban_compare.csv" <<'PY' || fail "compare differs from docs/figures/urban_compare.csv"
-import csv, sys
-a, b = (list(csv.DictReader(open(f))) for f in sys.argv[1:])
-assert len(a) == len(b)
-for ra, rb in zip(a, b):
-    for k in ra:
-        if not k.endswith("time_s"):
-            assert ra[k] == rb[k], (ra["planner"], k, ra[k], rb[k])
-PY
+    same_numbers urban/compare.csv "$SRC/docs/figures/urban_compare.csv" ||
+      fail "compare differs from docs/figures/urban_compare.csv"
     ;;
   compare_bad)
     run 2 "$UAVSEC" compare --out o --planners proposed,nope; has err.txt "unknown planner 'nope'"
