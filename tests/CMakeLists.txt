@@ -7,6 +7,7 @@ add_executable(uavsec_tests
   models/channel_test.cpp
   models/energy_test.cpp
   models/environment_test.cpp
+  models/keep_out_test.cpp
   models/plan_test.cpp
   models/propulsion_test.cpp
   models/rates_test.cpp

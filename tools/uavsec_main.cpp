@@ -629,6 +629,7 @@ int main(int argc, char** argv) {
   compare->footer(
       "Examples:\n"
       "  uavsec compare                                  # paper scenario, four planners -> compare/\n"
+      "  uavsec compare scenarios/urban.yaml --out urban      # the paper's geometry in a city (buildings)\n"
       "  uavsec compare my.yaml --out cmp --planners proposed,direct --option proposed:max_iterations=5\n"
       "  uavsec compare --plugin ./libmine.so --planners proposed,mine --out cmp\n"
       "  tools/plot_compare.py cmp                       # redraw the figures of an existing folder\n"
