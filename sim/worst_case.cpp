@@ -310,11 +310,15 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   const int circle_n = std::max(16, static_cast<int>(std::ceil(2.0 * kPi * radius_m_ / h)));
   circle_.resize(circle_n);
   circle_sinr_.resize(circle_n);
-  circle_signal_w_.resize(circle_n);
+  auto memo = std::find_if(circle_signal_memo_.begin(), circle_signal_memo_.end(),
+                           [&](const auto& m) { return m.first == circle_n; });
+  const bool known = memo != circle_signal_memo_.end();
+  if (!known) memo = circle_signal_memo_.insert(circle_signal_memo_.end(), {circle_n, std::vector<double>(circle_n)});
+  circle_signal_w_ = memo->second;
   for (int c = 0; c < circle_n; ++c) {
     const double a = 2.0 * kPi * c / circle_n;
     circle_[c] = {center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)};
-    circle_signal_w_[c] = scorer_.EveSignal_w(circle_[c].x, circle_[c].y);
+    if (!known) circle_signal_w_[c] = memo->second[c] = scorer_.EveSignal_w(circle_[c].x, circle_[c].y);
     ++best.evaluations;
     circle_sinr_[c] = scorer_.EveSinrFrom(circle_signal_w_[c], scorer_.JammingAt(slot, circle_[c].x, circle_[c].y).power_w);
     Consider(circle_[c], circle_sinr_[c], best);

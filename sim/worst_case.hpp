@@ -25,6 +25,7 @@
 
 #include <complex>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -113,6 +114,10 @@ class WorstCaseSearch {
   std::vector<Point> circle_;
   std::vector<double> circle_sinr_;
   std::vector<double> circle_signal_w_;
+  // The BS signal on the boundary circle depends only on its point count
+  // (the slot's stride): kept per count, so a slot pays no BS -> eve ray
+  // (with a map) or BS array sum again. Few counts occur (strides 1 to 4).
+  std::vector<std::pair<int, std::vector<double>>> circle_signal_memo_;
   std::vector<Candidate> candidates_;
   std::vector<Point> zeros_;
 };
