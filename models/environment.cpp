@@ -246,32 +246,55 @@ Environment::Environment(const EnvironmentParams& params, const octomap::OcTree*
   const float occupied = tree_->getClampingThresMaxLog();
   // Every voxel whose center lies inside the solid: walk the voxel centers
   // of its bounding box (centers sit at (k + 1/2) res in OctoMap's grid).
+  // Returns the number of voxels set.
   auto fill = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, auto&& inside) {
     auto first = [&](double v) { return (std::ceil(v / res - 0.5) + 0.5) * res; };
+    long set = 0;
     for (double x = first(lo.x()); x <= hi.x(); x += res) {
       for (double y = first(lo.y()); y <= hi.y(); y += res) {
         if (!inside(x, y)) continue;
-        for (double z = first(lo.z()); z <= hi.z(); z += res) tree_->setNodeValue(x, y, z, occupied, true);
+        for (double z = first(lo.z()); z <= hi.z(); z += res, ++set) tree_->setNodeValue(x, y, z, occupied, true);
       }
     }
+    return set;
   };
-  for (const BoxObstacle& b : params_.boxes) {
-    fill({b.min_xy_m.x(), b.min_xy_m.y(), 0.0}, {b.max_xy_m.x(), b.max_xy_m.y(), b.height_m},
-         [](double, double) { return true; });
+  // A solid thinner than a voxel could hold no voxel center and silently
+  // vanish from the map (no blockage, no collision): refuse it instead.
+  const auto vanished = [&](const std::string& what) {
+    throw std::invalid_argument("Environment: " + what + " contains no voxel center at resolution_m = " +
+                                FieldChecker::Format(res) +
+                                " m, so it would be missing from the map: make it at least a voxel wide and "
+                                "high, or lower resolution_m");
+  };
+  for (std::size_t i = 0; i < params_.boxes.size(); ++i) {
+    const BoxObstacle& b = params_.boxes[i];
+    if (fill({b.min_xy_m.x(), b.min_xy_m.y(), 0.0}, {b.max_xy_m.x(), b.max_xy_m.y(), b.height_m},
+             [](double, double) { return true; }) == 0) {
+      vanished("environment.boxes[" + std::to_string(i) + "]");
+    }
   }
-  for (const CylinderObstacle& c : params_.cylinders) {
+  for (std::size_t i = 0; i < params_.cylinders.size(); ++i) {
+    const CylinderObstacle& c = params_.cylinders[i];
     const Eigen::Vector2d o = c.center_xy_m;
-    fill({o.x() - c.radius_m, o.y() - c.radius_m, 0.0}, {o.x() + c.radius_m, o.y() + c.radius_m, c.height_m},
-         [&](double x, double y) { return std::hypot(x - o.x(), y - o.y()) <= c.radius_m; });
+    if (fill({o.x() - c.radius_m, o.y() - c.radius_m, 0.0}, {o.x() + c.radius_m, o.y() + c.radius_m, c.height_m},
+             [&](double x, double y) { return std::hypot(x - o.x(), y - o.y()) <= c.radius_m; }) == 0) {
+      vanished("environment.cylinders[" + std::to_string(i) + "]");
+    }
   }
   if (loaded) {
+    // Every voxel of ours that a loaded leaf overlaps is occupied: a coarse
+    // leaf fills the voxels it covers, and a leaf finer than our voxels
+    // (a scanned surface) still marks the voxel it lies in, rather than
+    // vanishing whenever it misses a voxel center. (eps keeps a leaf that
+    // only touches a voxel's face from marking it.)
+    const double eps = 1e-9 * res;
     for (auto it = loaded->begin_leafs(); it != loaded->end_leafs(); ++it) {
       if (!loaded->isNodeOccupied(*it)) continue;
-      // A coarse leaf of the loaded map covers several voxels of ours.
       const double half = it.getSize() / 2.0;
       const octomap::point3d c = it.getCoordinate();
-      const Eigen::Vector3d lo(c.x() - half, c.y() - half, c.z() - half), hi(c.x() + half, c.y() + half, c.z() + half);
-      fill(lo, hi, [](double, double) { return true; });
+      const Eigen::Vector3d reach = Eigen::Vector3d::Constant(half + res / 2.0 - eps);
+      const Eigen::Vector3d center(c.x(), c.y(), c.z());
+      fill(center - reach, center + reach, [](double, double) { return true; });
     }
   }
   tree_->updateInnerOccupancy();

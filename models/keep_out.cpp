@@ -91,8 +91,20 @@ std::vector<KeepOut> FlightKeepOuts(const Environment& environment, double altit
       // A coarse leaf spans several columns of the map's resolution.
       for (double x = c.x() - half + res / 2; x < c.x() + half; x += res) {
         for (double y = c.y() - half + res / 2; y < c.y() + half; y += res) {
+          // Skipped only when the voxel is one of the scenario's own solids
+          // (its center inside the footprint itself): that solid's grown
+          // shape then covers the voxel's whole collision reach. A loaded
+          // voxel merely inside a grown shape may reach beyond it.
           const Eigen::Vector2d xy(x, y);
-          const bool covered = std::any_of(out.begin(), out.end(), [&](const KeepOut& k) { return k.Contains(xy); });
+          const bool covered =
+              std::any_of(p.boxes.begin(), p.boxes.end(),
+                          [&](const BoxObstacle& b) {
+                            return (xy.array() >= b.min_xy_m.array()).all() && (xy.array() <= b.max_xy_m.array()).all() &&
+                                   c.z() - half < b.height_m;
+                          }) ||
+              std::any_of(p.cylinders.begin(), p.cylinders.end(), [&](const CylinderObstacle& cyl) {
+                return (xy - cyl.center_xy_m).norm() <= cyl.radius_m && c.z() - half < cyl.height_m;
+              });
           if (!covered) columns.insert({std::lround(std::floor(x / res)), std::lround(std::floor(y / res))});
         }
       }

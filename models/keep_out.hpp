@@ -11,8 +11,9 @@
 /// reaches above altitude_m - g becomes its footprint grown by g (a box's
 /// rounded-corner offset is approximated by the grown rectangle:
 /// conservative). Occupied voxels of a loaded map within the band
-/// [altitude - g, altitude + g] that no such shape covers become one grown
-/// square per voxel column.
+/// [altitude - g, altitude + g] that are not the scenario's own solids become
+/// one grown square per voxel column. (Many voxels make many squares: a
+/// scanned city map plans slowly; boxes and cylinders are the fast way.)
 
 #include <vector>
 

@@ -85,7 +85,7 @@ struct Scenario {
   RotorDynamicsParams dynamics;  ///< the engine's flight model (YAML `dynamics:`, optional)
   EnvironmentParams environment;  ///< buildings and map (YAML `environment:`, optional; none by default)
   /// The map built from `environment`, shared by copies of the scenario.
-  /// LoadScenario (sim/scenario_yaml.hpp) sets it, with the map file merged
+  /// LoadScenarioFile (sim/scenario_yaml.hpp) sets it, with the map file merged
   /// in; when null, BuiltEnvironment() builds one from the boxes and
   /// cylinders. Not a parameter: never read from or written to YAML.
   std::shared_ptr<const Environment> environment_map;

@@ -6,6 +6,8 @@
 #include <memory>
 #include <random>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -425,6 +427,39 @@ TEST(EnvironmentTest, APathClearsTheRoofsByTheSafetyRadiusOrHitsTheFirstOneInRea
   ASSERT_TRUE(env.SegmentCollision({0, 45, 42}, {90, 45, 42}, 5.0, &first));
   EXPECT_NEAR(first.x(), 41.0, 1e-9);
   EXPECT_DOUBLE_EQ(env.max_top_m(), 42.0);  // the cylinder
+}
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+TEST(EnvironmentTest, ASolidThinnerThanAVoxelIsAnErrorNotAHole) {
+  EnvironmentParams p;
+  p.boxes = {{{60.2, -10.0}, {60.4, 10.0}, 70.0}};  // 0.2 m thick at 1 m voxels: no voxel center inside
+  try {
+    const Environment env(p);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("environment.boxes[0] contains no voxel center"), std::string::npos)
+        << e.what();
+  }
+  p.resolution_m = 0.1;  // fine enough: two voxels thick
+  EXPECT_NO_THROW(Environment{p});
+}
+
+TEST(EnvironmentTest, ALoadedLeafFinerThanOurVoxelsMarksTheVoxelItLiesIn) {
+  // A 0.1 m leaf at (5.23, 0.77, 3.31) misses every 1 m voxel center but
+  // lies in voxel [5, 6] x [0, 1] x [3, 4]: that voxel, and only it, is occupied.
+  octomap::OcTree fine(0.1);
+  fine.updateNode(octomap::point3d(5.23f, 0.77f, 3.31f), true);
+  EnvironmentParams p;
+  p.map_file = "scan.bt";
+  const Environment env(p, &fine);
+  EXPECT_EQ(env.occupied_voxels(), 1);
+  EXPECT_TRUE(env.Blocked({0.0, 0.5, 3.5}, {10.0, 0.5, 3.5}));
+  EXPECT_FALSE(env.Blocked({0.0, 1.5, 3.5}, {10.0, 1.5, 3.5}));
 }
 
 }  // namespace
