@@ -87,7 +87,9 @@ struct Scenario {
   /// The map built from `environment`, shared by copies of the scenario.
   /// LoadScenarioFile (sim/scenario_yaml.hpp) sets it, with the map file merged
   /// in; when null, BuiltEnvironment() builds one from the boxes and
-  /// cylinders. Not a parameter: never read from or written to YAML.
+  /// cylinders. Not a parameter: never read from or written to YAML. A
+  /// caller that edits `environment` after loading (a sweep over cities)
+  /// must reset it (= nullptr) so that the new obstacles are built.
   std::shared_ptr<const Environment> environment_map;
 
   /// The obstacles models and planners use: environment_map, else a map
