@@ -65,8 +65,9 @@ TEST(CsdpSdp, LpBlockAloneIsAnLp) {
   EXPECT_NEAR(s.x[0](2, 0), 0.0, 1e-6);
 }
 
-TEST(CsdpSdp, MixedBlocksMatchCsdpExample) {
-  // CSDP's example.c (two matrix blocks and a diagonal block): optimum 2.75.
+// CSDP's example.c (two matrix blocks and a diagonal block): optimum 2.75.
+// With `empty_zeros` every zero block of a constraint is left empty.
+SdpProblem CsdpExample(bool empty_zeros) {
   SdpProblem p;
   p.shapes = {{SdpBlockType::kMatrix, 2}, {SdpBlockType::kMatrix, 3}, {SdpBlockType::kDiagonal, 2}};
   Eigen::Matrix2d c1;
@@ -74,38 +75,30 @@ TEST(CsdpSdp, MixedBlocksMatchCsdpExample) {
   Eigen::Matrix3d c2;
   c2 << 3, 0, 1, 0, 2, 0, 1, 0, 3;
   p.c = {c1, c2, Eigen::Vector2d(0, 0)};
-  SdpConstraint a1{p.ZeroBlocks(), 1.0};
-  a1.a[0] << 3, 1, 1, 3;
-  a1.a[2] << 1, 0;
-  SdpConstraint a2{p.ZeroBlocks(), 2.0};
-  a2.a[1] << 3, 0, 1, 0, 4, 0, 1, 0, 5;
-  a2.a[2] << 0, 1;
+  SdpConstraint a1{empty_zeros ? p.EmptyBlocks() : p.ZeroBlocks(), 1.0};
+  a1.a[0] = (Eigen::Matrix2d() << 3, 1, 1, 3).finished();
+  a1.a[2] = Eigen::Vector2d(1, 0);
+  SdpConstraint a2{empty_zeros ? p.EmptyBlocks() : p.ZeroBlocks(), 2.0};
+  a2.a[1] = (Eigen::Matrix3d() << 3, 0, 1, 0, 4, 0, 1, 0, 5).finished();
+  a2.a[2] = Eigen::Vector2d(0, 1);
   p.constraints = {a1, a2};
+  return p;
+}
+
+TEST(CsdpSdp, MixedBlocksMatchCsdpExample) {
+  const SdpProblem p = CsdpExample(false);
   const SdpSolution s = SolveSdp(p);
   ASSERT_EQ(s.status, SdpStatus::kOptimal);
   EXPECT_NEAR(s.primal_objective, 2.75, 1e-7);
   EXPECT_NEAR(s.dual_objective, 2.75, 1e-7);
   // Feasibility of the returned X.
-  EXPECT_NEAR((a1.a[0].cwiseProduct(s.x[0])).sum() + s.x[2](0, 0), 1.0, 1e-7);
+  EXPECT_NEAR((p.constraints[0].a[0].cwiseProduct(s.x[0])).sum() + s.x[2](0, 0), 1.0, 1e-7);
   EXPECT_GE(s.x[2].minCoeff(), -1e-12);
 }
 
 TEST(CsdpSdp, EmptyConstraintBlocksStandForZero) {
   // The same example with every zero block left empty: the same optimum.
-  SdpProblem p;
-  p.shapes = {{SdpBlockType::kMatrix, 2}, {SdpBlockType::kMatrix, 3}, {SdpBlockType::kDiagonal, 2}};
-  Eigen::Matrix2d c1;
-  c1 << 2, 1, 1, 2;
-  Eigen::Matrix3d c2;
-  c2 << 3, 0, 1, 0, 2, 0, 1, 0, 3;
-  p.c = {c1, c2, Eigen::Vector2d(0, 0)};
-  SdpConstraint a1{p.EmptyBlocks(), 1.0};
-  a1.a[0] = (Eigen::Matrix2d() << 3, 1, 1, 3).finished();
-  a1.a[2] = Eigen::Vector2d(1, 0);
-  SdpConstraint a2{p.EmptyBlocks(), 2.0};
-  a2.a[1] = (Eigen::Matrix3d() << 3, 0, 1, 0, 4, 0, 1, 0, 5).finished();
-  a2.a[2] = Eigen::Vector2d(0, 1);
-  p.constraints = {a1, a2};
+  SdpProblem p = CsdpExample(true);
   const SdpSolution s = SolveSdp(p);
   ASSERT_EQ(s.status, SdpStatus::kOptimal);
   EXPECT_NEAR(s.primal_objective, 2.75, 1e-7);
