@@ -44,8 +44,17 @@ std::vector<PlanViolation> FindPlanViolations(const Scenario& s, const Plan& pla
   }
   if (!out.empty()) return out;
 
+  // A scenario made in code may carry boxes but no built map: build it once
+  // here rather than once per row's collision check.
+  Scenario with_map;
+  const Scenario* checked = &s;
+  if (!s.environment_map && !s.environment.empty()) {
+    with_map = s;
+    with_map.environment_map = s.BuiltEnvironment();
+    checked = &with_map;
+  }
   for (int n = 0; n <= n_slots; ++n) {
-    AppendRowViolations(s, n == 0 ? nullptr : &plan.rows[n - 1], plan.rows[n], n, tol, out);
+    AppendRowViolations(*checked, n == 0 ? nullptr : &plan.rows[n - 1], plan.rows[n], n, tol, out);
   }
   return out;
 }
