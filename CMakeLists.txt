@@ -17,6 +17,9 @@ option(UAVSEC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(UAVSEC_WITH_MPI "uavsec montecarlo across MPI ranks (when MPI is found)" ON)
 # CI sets this: a machine without MPI must fail the build, not skip the MPI test.
 option(UAVSEC_REQUIRE_MPI "Fail the configuration when MPI is not found" OFF)
+# CI sets this too: the solver tests must run under both BLAS libraries
+# Debian offers (tests/CMakeLists.txt), not only under those present.
+option(UAVSEC_REQUIRE_BOTH_BLAS "Fail the configuration unless the reference BLAS and OpenBLAS are both installed" OFF)
 add_feature_info(UAVSEC_BUILD_TESTS UAVSEC_BUILD_TESTS "unit and command-line tests")
 add_feature_info(UAVSEC_BUILD_BENCHMARKS UAVSEC_BUILD_BENCHMARKS "Google Benchmark timings")
 
@@ -92,6 +95,7 @@ add_library(uavsec_core
   sim/engine.cpp
   sim/evaluator.cpp
   sim/eve_sampler.cpp
+  sim/linked_libraries.cpp
   sim/monte_carlo.cpp
   sim/monte_carlo_output.cpp
   sim/map_io.cpp

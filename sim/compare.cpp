@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/atomic_file.hpp"
+#include "sim/linked_libraries.hpp"
 #include "sim/plan_csv.hpp"
 #include "sim/run_output.hpp"
 
@@ -140,6 +141,7 @@ void WriteComparison(const std::string& dir, const Comparison& c, const Scenario
   }
   nlohmann::json root = {
       {"uavsec_version", UAVSEC_VERSION},
+      {"linear_algebra", LinearAlgebraJson()},
       {"scenario", scenario_source},
       {"worst_case", engine.evaluator.worst_case},
       {"ceiling_bit_per_hz_per_j", c.ceiling.see_bit_per_hz_per_j},

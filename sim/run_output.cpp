@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/atomic_file.hpp"
+#include "sim/linked_libraries.hpp"
 #include "sim/plan_csv.hpp"
 #include "sim/report_json.hpp"
 
@@ -92,6 +93,7 @@ void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario&
 
   nlohmann::json j;
   j["uavsec_version"] = UAVSEC_VERSION;
+  j["linear_algebra"] = LinearAlgebraJson();
   j["status"] = r.ok ? "ok" : "failed";
   if (!r.ok) {
     j["error"] = r.error;

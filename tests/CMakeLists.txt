@@ -31,6 +31,7 @@ add_executable(uavsec_tests
   sim/engine_test.cpp
   sim/evaluator_test.cpp
   sim/eve_sampler_test.cpp
+  sim/linked_libraries_test.cpp
   sim/monte_carlo_test.cpp
   sim/ode_integrator_test.cpp
   sim/plan_csv_test.cpp
@@ -40,7 +41,64 @@ add_executable(uavsec_tests
 )
 target_link_libraries(uavsec_tests PRIVATE uavsec::core GTest::gtest_main nlohmann_json::nlohmann_json uavsec_warnings)
 target_compile_definitions(uavsec_tests PRIVATE UAVSEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(uavsec_tests DISCOVERY_TIMEOUT 60)
+
+# --- BLAS variants -----------------------------------------------------------
+# IPOPT (MUMPS) and CSDP load libblas.so.3 / liblapack.so.3, which Debian
+# resolves to whichever library the system's alternative selects (the
+# reference BLAS, OpenBLAS, ...). Different libraries round differently and
+# the plans move in their last digits, so every test that runs a solver runs
+# once under each BLAS Debian offers, selected for that test alone by putting
+# the library's own folder first on LD_LIBRARY_PATH, whatever the system's
+# default is. A fixture per BLAS first checks that the loader really picks it.
+set(_lib "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}")
+set(UAVSEC_BLAS_VARIANTS "")
+if(EXISTS "${_lib}/blas/libblas.so.3" AND EXISTS "${_lib}/lapack/liblapack.so.3")
+  list(APPEND UAVSEC_BLAS_VARIANTS refblas)
+  set(UAVSEC_BLAS_refblas_DIRS "${_lib}/blas:${_lib}/lapack")
+  set(UAVSEC_BLAS_refblas_LABEL blas-reference)
+endif()
+if(EXISTS "${_lib}/openblas-pthread/libblas.so.3" AND EXISTS "${_lib}/openblas-pthread/liblapack.so.3")
+  list(APPEND UAVSEC_BLAS_VARIANTS openblas)
+  set(UAVSEC_BLAS_openblas_DIRS "${_lib}/openblas-pthread:${_lib}/openblas-pthread")
+  set(UAVSEC_BLAS_openblas_LABEL blas-openblas)
+endif()
+list(LENGTH UAVSEC_BLAS_VARIANTS _n_blas)
+if(UAVSEC_REQUIRE_BOTH_BLAS AND NOT _n_blas EQUAL 2)
+  message(FATAL_ERROR "UAVSEC_REQUIRE_BOTH_BLAS is on but found only [${UAVSEC_BLAS_VARIANTS}] of [refblas openblas] "
+                      "in ${_lib}/{blas,lapack,openblas-pthread} (tools/setup.sh installs libblas3, liblapack3 and "
+                      "libopenblas0-pthread)")
+endif()
+if(_n_blas EQUAL 0)
+  message(WARNING "neither the reference BLAS nor OpenBLAS found in ${_lib}: the solver tests run once, "
+                  "under whatever libblas.so.3 the system provides")
+endif()
+foreach(v IN LISTS UAVSEC_BLAS_VARIANTS)
+  string(REPLACE ":" ";" _dirs "${UAVSEC_BLAS_${v}_DIRS}")
+  list(GET _dirs 0 _blas_dir)
+  list(GET _dirs 1 _lapack_dir)
+  add_test(NAME ${v}.selected
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} blas_selected)
+  set_tests_properties(${v}.selected PROPERTIES
+    ENVIRONMENT "UAVSEC_EXPECT_BLAS_DIR=${_blas_dir};UAVSEC_EXPECT_LAPACK_DIR=${_lapack_dir}"
+    ENVIRONMENT_MODIFICATION "LD_LIBRARY_PATH=path_list_prepend:${UAVSEC_BLAS_${v}_DIRS}"
+    FIXTURES_SETUP ${v} LABELS ${UAVSEC_BLAS_${v}_LABEL})
+endforeach()
+
+# The suites that call IPOPT or CSDP, directly or through a planner.
+set(UAVSEC_SOLVER_SUITES
+    AoPlannerTest AoPlannerCityTest PaperAo BeamBlock CsdpSdp IpoptNlp TrajectoryBlock CompareTest MonteCarloTest)
+list(TRANSFORM UAVSEC_SOLVER_SUITES APPEND ".*" OUTPUT_VARIABLE _suites)
+list(JOIN _suites ":" _solver_filter)
+if(_n_blas EQUAL 0)
+  gtest_discover_tests(uavsec_tests DISCOVERY_TIMEOUT 60)
+else()
+  gtest_discover_tests(uavsec_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${_solver_filter}")
+  foreach(v IN LISTS UAVSEC_BLAS_VARIANTS)
+    gtest_discover_tests(uavsec_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${_solver_filter}" TEST_PREFIX "${v}."
+      PROPERTIES ENVIRONMENT_MODIFICATION "LD_LIBRARY_PATH=path_list_prepend:${UAVSEC_BLAS_${v}_DIRS}"
+                 FIXTURES_REQUIRED ${v} LABELS ${UAVSEC_BLAS_${v}_LABEL})
+  endforeach()
+endif()
 
 # The example planner plugin of docs/planners.md, and a library that is not
 # a plugin, for the CLI's --plugin tests.

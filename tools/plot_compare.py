@@ -3,6 +3,7 @@
 
 Usage:
     plot_compare.py DIR [--out OUTDIR]
+    plot_compare.py FIGURES.json [--out OUTDIR]
 
 If DIR holds compare.json (a `uavsec compare` folder), reads it and, for
 every planner listed there, DIR/<dir>/iterations.csv and DIR/<dir>/plan.csv,
@@ -25,13 +26,21 @@ finite SEE is left out of the figure with a note on stderr.
 A folder with both files gets all four figures; one with neither is an
 error.
 
+Next to the PNGs it writes figures.json: every number, name and colour the
+figures show (for see_cdf.png the CDF's step vertices, at most 1001 per
+planner: the order statistics at fractions j/1000).  The PNGs are drawn
+from that data alone, so two runs' figures are compared by comparing their
+figures.json numbers, and `plot_compare.py figures.json` redraws them.
+
 Examples:
     uavsec compare --out results/cmp && tools/plot_compare.py results/cmp
     uavsec montecarlo --out results/mc && tools/plot_compare.py results/mc
+    tools/plot_compare.py results/cmp/figures.json --out restyled/
 
 On a bad input (missing folder, file or column; invalid compare.json or
 montecarlo.json) it prints one line naming the file on stderr, exits with
-code 2 and writes no PNG.  The same input gives byte-identical PNGs.
+code 2 and writes no PNG.  The same input gives byte-identical PNGs (on
+one machine: the rasterizer's rounding is not part of the data).
 """
 
 import argparse
@@ -281,6 +290,100 @@ def load_compare(dir_):
     return info
 
 
+# The figures are drawn from one plain dictionary, written next to the PNGs
+# as figures.json: every number, name and colour a figure shows is in it,
+# so two runs can be compared by their figures' data to a tolerance (PNG
+# bytes also depend on the rasterizer), and the figures can be redrawn or
+# restyled from figures.json alone.
+FIGURE_DATA_FORMAT = "uavsec-figures-1"
+# At most this many points of a CDF are drawn (and kept in figures.json):
+# finer than the figure's pixels, small enough to keep the data of a
+# 100 000-trial run in docs/figures.
+CDF_POINTS = 1001
+
+
+def json_number(v):
+    """A float for JSON: NaN (a value that is absent) becomes null."""
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+def json_list(values):
+    return [json_number(v) for v in values]
+
+
+def cdf_vertices(see):
+    """(SEE, fraction) vertices of the empirical CDF's step path: the value
+    rises to k/n at the k-th smallest SEE.  Above CDF_POINTS trials, only
+    the steps at fractions j/(CDF_POINTS-1) are kept: the smallest SEE whose
+    fraction reaches that level (an order statistic, not an interpolation)."""
+    n = see.size
+    if n + 1 <= CDF_POINTS:
+        x = np.concatenate(([see[0]], see))
+        y = np.arange(n + 1, dtype=np.float64) / n
+        return x, y
+    levels = np.arange(CDF_POINTS, dtype=np.float64) / (CDF_POINTS - 1)
+    # k-th smallest with k = ceil(level * n) (k >= 1): F(x_k) = k/n >= level.
+    k = np.maximum(np.ceil(levels * n - 1e-9).astype(np.int64), 1)
+    return see[k - 1], k / n
+
+
+def figure_data(info):
+    """The JSON-ready data every figure is drawn from (see figures.json in
+    docs/outputs.md)."""
+    data = {"format": FIGURE_DATA_FORMAT}
+    c = info["compare"]
+    if c is not None:
+        b = c["buildings"]
+        data["compare"] = {
+            "ceiling_bit_per_hz_per_j": c["ceiling"],
+            "eve_radius_m": c["eve_radius"],
+            "nodes": {k: list(v) for k, v in c["nodes"].items()},
+            "buildings": {
+                "boxes": [{"min_xy_m": list(lo), "max_xy_m": list(hi), "height_m": h,
+                           "in_flight_level": tall} for lo, hi, h, tall in b["boxes"]],
+                "cylinders": [{"center_xy_m": list(ctr), "radius_m": r, "height_m": h,
+                               "in_flight_level": tall} for ctr, r, h, tall in b["cylinders"]]},
+            "planners": [{
+                "name": p["name"], "colour": p["colour"],
+                "iterations": None if p["it"] is None else {
+                    "iteration": [int(v) for v in p["it"]["iteration"]],
+                    "see_bound_bit_per_hz_per_j": json_list(p["it"]["see_bound_bit_per_hz_per_j"]),
+                    "see_worst_bit_per_hz_per_j": json_list(p["it"]["see_worst_bit_per_hz_per_j"]),
+                    "total_energy_j": json_list(p["it"]["total_energy_j"])},
+                "x_m": json_list(p["plan"]["x"]), "y_m": json_list(p["plan"]["y"]),
+            } for p in c["planners"]]}
+    m = info["montecarlo"]
+    if m is not None:
+        planners = []
+        for p in m["planners"]:
+            x, y = cdf_vertices(p["see"])
+            planners.append({"name": p["name"], "colour": p["colour"],
+                             "mean_see_bit_per_hz_per_j": p["mean"],
+                             "bound_see_bit_per_hz_per_j": p["bound"],
+                             "cdf": {"see_bit_per_hz_per_j": json_list(x), "fraction": json_list(y)}})
+        data["montecarlo"] = {"trials": m["trials"], "planners": planners}
+    return data
+
+
+FIGURE_DATA_FILE = "figures.json"
+
+
+def load_figure_data(path):
+    """A figures.json written by this tool, checked for what the figures read."""
+    data = load_json(path)
+    if data.get("format") != FIGURE_DATA_FORMAT:
+        raise InputError(f"{path}: not a figures.json of this tool (format is not '{FIGURE_DATA_FORMAT}')")
+    if "compare" not in data and "montecarlo" not in data:
+        raise InputError(f"{path}: holds neither 'compare' nor 'montecarlo' figures")
+    return data
+
+
+def series(values):
+    """A figures.json list as floats (null -> NaN)."""
+    return [math.nan if v is None else float(v) for v in values]
+
+
 def new_axes():
     fig, ax = plt.subplots(figsize=FIGSIZE)
     ax.grid(True, alpha=0.3)
@@ -291,13 +394,14 @@ def colour(i):
     return f"C{i % 10}"
 
 
-def fig_energy(info):
-    info = info["compare"]
+def fig_energy(data):
+    data = data["compare"]
     fig, ax = new_axes()
-    for p in info["planners"]:
-        if p["it"] is None:
+    for p in data["planners"]:
+        it = p["iterations"]
+        if it is None:
             continue
-        ax.plot(p["it"]["iteration"], p["it"]["total_energy_j"], marker="o",
+        ax.plot(it["iteration"], series(it["total_energy_j"]), marker="o",
                 color=p["colour"], label=p["name"])
     ax.set_xlabel("AO iteration")
     ax.set_ylabel("total energy [J]")
@@ -307,21 +411,21 @@ def fig_energy(info):
     return fig
 
 
-def fig_see(info):
-    info = info["compare"]
+def fig_see(data):
+    data = data["compare"]
     fig, ax = new_axes()
-    for p in info["planners"]:
-        it = p["it"]
+    for p in data["planners"]:
+        it = p["iterations"]
         if it is None:
             continue
-        ax.plot(it["iteration"], it["see_bound_bit_per_hz_per_j"], marker="o",
+        ax.plot(it["iteration"], series(it["see_bound_bit_per_hz_per_j"]), marker="o",
                 color=p["colour"], label=f"{p['name']} (bound)")
         worst = it["see_worst_bit_per_hz_per_j"]
         # The worst case is not always evaluated; skip it when absent.
-        if any(not math.isnan(v) for v in worst):
-            ax.plot(it["iteration"], worst, linestyle="--", marker="s",
+        if any(v is not None for v in worst):
+            ax.plot(it["iteration"], series(worst), linestyle="--", marker="s",
                     color=p["colour"], label=f"{p['name']} (worst case)")
-    ax.axhline(info["ceiling"], linestyle=":", color="black",
+    ax.axhline(data["ceiling_bit_per_hz_per_j"], linestyle=":", color="black",
                label="ceiling r_u,max / min P_UAV")
     ax.set_xlabel("AO iteration")
     ax.set_ylabel("SEE [bit/Hz/J]")
@@ -340,7 +444,7 @@ def draw_buildings(ax, buildings):
     first = {True: True, False: True}
     for kind, items in (("box", buildings["boxes"]), ("cylinder", buildings["cylinders"])):
         for item in items:
-            height, tall = item[2], item[3]
+            height, tall = item["height_m"], item["in_flight_level"]
             label = None
             if first[tall]:
                 label = "building in the flight level" if tall else "building below the flight level"
@@ -348,25 +452,25 @@ def draw_buildings(ax, buildings):
             style = dict(facecolor="0.45" if tall else "0.8", edgecolor="0.3", alpha=0.8, label=label,
                          zorder=0)
             if kind == "box":
-                (x0, y0), (x1, y1) = item[0], item[1]
+                (x0, y0), (x1, y1) = item["min_xy_m"], item["max_xy_m"]
                 ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, **style))
                 centre = ((x0 + x1) / 2, (y0 + y1) / 2)
             else:
-                centre = item[0]
-                ax.add_patch(plt.Circle(centre, item[1], **style))
+                centre = tuple(item["center_xy_m"])
+                ax.add_patch(plt.Circle(centre, item["radius_m"], **style))
             ax.annotate(f"{height:g} m", centre, ha="center", va="center", fontsize="x-small", zorder=1)
 
 
-def fig_trajectories(info):
-    info = info["compare"]
+def fig_trajectories(data):
+    data = data["compare"]
     fig, ax = new_axes()
-    for p in info["planners"]:
-        ax.plot(p["plan"]["x"], p["plan"]["y"], marker=".", color=p["colour"],
+    for p in data["planners"]:
+        ax.plot(series(p["x_m"]), series(p["y_m"]), marker=".", color=p["colour"],
                 label=p["name"])
-    draw_buildings(ax, info["buildings"])
-    n = info["nodes"]
+    draw_buildings(ax, data["buildings"])
+    n = {k: tuple(v) for k, v in data["nodes"].items()}
     eve = n["eve_nominal_m"]
-    ax.add_patch(plt.Circle(eve, info["eve_radius"], fill=False, linestyle="--",
+    ax.add_patch(plt.Circle(eve, data["eve_radius_m"], fill=False, linestyle="--",
                             color="red", label="eve uncertainty disk"))
     for key, marker, col, label in [
             ("base_station_m", "^", "black", "base station"),
@@ -384,28 +488,27 @@ def fig_trajectories(info):
     return fig
 
 
-def fig_see_cdf(info):
-    info = info["montecarlo"]
+def fig_see_cdf(data):
+    data = data["montecarlo"]
     fig, ax = new_axes()
-    for p in info["planners"]:
-        see = p["see"]  # sorted, finite
-        n = see.size
-        # Fraction of trials <= x: 0 left of the smallest SEE, k/n from the
-        # k-th smallest on (one vectorised step path per planner).
-        x = np.concatenate(([see[0]], see))
-        y = np.arange(n + 1, dtype=np.float64) / n
-        ax.step(x, y, where="post", color=p["colour"], label=p["name"])
-        ax.axvline(p["mean"], linestyle="--", color=p["colour"], label=f"{p['name']} mean")
-        if p["bound"] is not None:
-            ax.axvline(p["bound"], linestyle=":", color=p["colour"],
+    for p in data["planners"]:
+        cdf = p["cdf"]
+        # Fraction of trials <= x: 0 left of the smallest SEE, then a step
+        # at each vertex (one vectorised step path per planner).
+        ax.step(series(cdf["see_bit_per_hz_per_j"]), series(cdf["fraction"]), where="post",
+                color=p["colour"], label=p["name"])
+        ax.axvline(p["mean_see_bit_per_hz_per_j"], linestyle="--", color=p["colour"],
+                   label=f"{p['name']} mean")
+        if p["bound_see_bit_per_hz_per_j"] is not None:
+            ax.axvline(p["bound_see_bit_per_hz_per_j"], linestyle=":", color=p["colour"],
                        label=f"{p['name']} bound")
     ax.set_ylim(0.0, 1.02)
     ax.set_xlabel("SEE [bit/Hz/J]")
     ax.set_ylabel("fraction of trials <= SEE")
-    ax.set_title(f"SEE over eve positions ({info['trials']} trials)")
+    ax.set_title(f"SEE over eve positions ({data['trials']} trials)")
     # SEE CDFs of jammed missions rise late and steeply on the right
     # (most trials near the bound): the upper left is the empty corner.
-    if info["planners"]:
+    if data["planners"]:
         ax.legend(fontsize="small", loc="upper left")
     return fig
 
@@ -426,33 +529,58 @@ def main(argv=None):
         epilog="examples:\n  uavsec compare --out results/cmp\n"
                "  tools/plot_compare.py results/cmp --out figures/\n"
                "  uavsec montecarlo --out results/mc\n"
-               "  tools/plot_compare.py results/mc --out figures/")
+               "  tools/plot_compare.py results/mc --out figures/\n"
+               "  tools/plot_compare.py results/cmp/figures.json --out restyled/")
     ap.add_argument("dir", metavar="DIR",
-                    help="output folder of `uavsec compare` and/or `uavsec montecarlo`")
-    ap.add_argument("--out", metavar="OUTDIR", help="where to write the PNGs (default: DIR)")
+                    help="output folder of `uavsec compare` and/or `uavsec montecarlo`, "
+                         "or a figures.json written by this tool")
+    ap.add_argument("--out", metavar="OUTDIR",
+                    help="where to write the PNGs and figures.json (default: DIR, or the "
+                         "folder of FIGURES.json)")
     args = ap.parse_args(argv)
     out = args.out or args.dir
     prog = os.path.basename(sys.argv[0])
 
     temps = []
     try:
-        info = load(args.dir)
-        figures = ((COMPARE_FIGURES if info["compare"] else []) +
-                   (MONTECARLO_FIGURES if info["montecarlo"] else []))
+        from_data = os.path.isfile(args.dir)
+        if from_data:
+            # A figures.json: redraw its figures, next to it unless --out.
+            data, notes = load_figure_data(args.dir), []
+            out = args.out or os.path.dirname(args.dir) or "."
+        else:
+            info = load(args.dir)
+            data, notes = figure_data(info), (info["montecarlo"] or {}).get("notes", [])
+        figures = ((COMPARE_FIGURES if "compare" in data else []) +
+                   (MONTECARLO_FIGURES if "montecarlo" in data else []))
         os.makedirs(out, exist_ok=True)
-        # Write every figure under a temporary name first and rename only
-        # once all succeeded, so a failure never leaves a partial set.
+        # Write every figure (and figures.json) under a temporary name first
+        # and rename only once all succeeded, so a failure never leaves a
+        # partial set.
         for name, make in figures:
-            fig = make(info)
+            try:
+                fig = make(data)
+            except (KeyError, TypeError, ValueError, IndexError) as e:
+                if not from_data:
+                    raise  # figure_data() made it: a bug here, not bad input
+                raise InputError(f"{args.dir}: malformed figure data for {name} "
+                                 f"({type(e).__name__}: {e})") from None
             tmp = os.path.join(out, f".{name}.tmp")
             temps.append((tmp, os.path.join(out, name)))
             fig.savefig(tmp, format="png", dpi=DPI, metadata=PNG_METADATA)
             plt.close(fig)
+        if not from_data:
+            tmp = os.path.join(out, ".figures.json.tmp")
+            temps.append((tmp, os.path.join(out, FIGURE_DATA_FILE)))
+            with open(tmp, "w", encoding="utf-8") as f:
+                # Floats as repr: the shortest text that reads back the same double.
+                json.dump(data, f, indent=1, sort_keys=True, allow_nan=False)
+                f.write("\n")
         for tmp, final in temps:
             os.replace(tmp, final)
         # Notes (not errors) only once the figures are written, so an error
         # stays the one line on stderr.
-        for note in (info["montecarlo"] or {}).get("notes", []):
+        for note in notes:
             print(f"{prog}: note: {note}", file=sys.stderr)
     except (InputError, OSError) as e:
         msg = str(e) if isinstance(e, InputError) else f"{e.filename}: {e.strerror}"

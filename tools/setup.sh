@@ -11,6 +11,9 @@ PACKAGES=(
   libopenmpi-dev openmpi-bin liboctomap-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-yaml python3-matplotlib
+  # Both BLAS/LAPACK builds Debian offers: the solver tests run under each
+  # (tests/CMakeLists.txt, "BLAS variants"), whichever the system selects.
+  libblas3 liblapack3 libopenblas0-pthread
 )
 
 missing=()
@@ -27,6 +30,25 @@ fi
 
 SUDO=()
 if [ "$(id -u)" -ne 0 ]; then SUDO=(sudo); fi
+
+# Installing OpenBLAS makes it the system's libblas.so.3 / liblapack.so.3 if
+# the alternatives are in auto mode (it has the higher priority). A machine
+# that had chosen another BLAS keeps it: uavsec's tests pick each BLAS
+# themselves, and the user's other programs should not change underfoot.
+declare -A before=()
+while read -r name _mode value; do
+  case "$name" in libblas.so.3-* | liblapack.so.3-*) before[$name]=$value ;; esac
+done < <(update-alternatives --get-selections 2>/dev/null || true)
+
 echo "setup: installing ${missing[*]}"
 "${SUDO[@]}" apt-get update -qq
 DEBIAN_FRONTEND=noninteractive "${SUDO[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+
+for name in "${!before[@]}"; do
+  old=${before[$name]}
+  now=$(update-alternatives --query "$name" 2>/dev/null | sed -n 's/^Value: //p' || true)
+  if [ "$old" != "$now" ]; then
+    echo "setup: keeping the system's $name at $old (the install had switched it to $now)"
+    "${SUDO[@]}" update-alternatives --set "$name" "$old" >/dev/null
+  fi
+done

@@ -28,6 +28,7 @@
 #include "planners/registry.hpp"
 #include "sim/atomic_file.hpp"
 #include "sim/compare.hpp"
+#include "sim/linked_libraries.hpp"
 #include "sim/monte_carlo.hpp"
 #include "sim/monte_carlo_output.hpp"
 #include "sim/mpi_world.hpp"
@@ -341,7 +342,9 @@ int RunCompare(const CompareArgs& a) {
   }
   int status = c.all_ok() ? 0 : 1;
   if (!c.all_ok()) std::cerr << "uavsec compare: at least one planner failed (see the table and compare.json)\n";
-  if (a.no_plots) RemoveStaleFigures(a.out_dir, {"energy_per_iteration.png", "see_per_iteration.png", "trajectories.png"});
+  if (a.no_plots) {
+    RemoveStaleFigures(a.out_dir, {"energy_per_iteration.png", "see_per_iteration.png", "trajectories.png", "figures.json"});
+  }
   if (!a.no_plots) {
     const int plot = RunPlotTool(a.out_dir);
     if (plot != 0) {
@@ -349,7 +352,8 @@ int RunCompare(const CompareArgs& a) {
                 << a.out_dir << " are complete\n";
       status = 1;
     } else if (!a.quiet) {
-      std::cout << "wrote " << a.out_dir << "/{energy_per_iteration,see_per_iteration,trajectories}.png\n";
+      std::cout << "wrote " << a.out_dir
+                << "/{energy_per_iteration,see_per_iteration,trajectories}.png and figures.json (their data)\n";
     }
   }
   return status;
@@ -521,7 +525,8 @@ int RunMonteCarloOn(const uavsec::MpiWorld& world, const MonteCarloArgs& a) {
       {"mpi_ranks", world.size()},
       {"host", host},
       {"resumed_trials", resumed},
-      {"uavsec_version", UAVSEC_VERSION}};
+      {"uavsec_version", UAVSEC_VERSION},
+      {"linear_algebra", uavsec::LinearAlgebraJson()}};
   uavsec::WriteFileAtomically((dir / "run-info.json").string(), info.dump(2) + "\n");
   if (!a.quiet) {
     std::cout << "montecarlo on " << loaded.source << ": " << a.samples << " trials, mode " << a.mode << ", seed "
@@ -536,7 +541,7 @@ int RunMonteCarloOn(const uavsec::MpiWorld& world, const MonteCarloArgs& a) {
       status = 1;
     }
   }
-  if (a.no_plots) RemoveStaleFigures(a.out_dir, {"see_cdf.png"});
+  if (a.no_plots) RemoveStaleFigures(a.out_dir, {"see_cdf.png", "figures.json"});
   if (!a.no_plots) {
     const int plot = RunPlotTool(a.out_dir);
     if (plot != 0) {
@@ -544,7 +549,7 @@ int RunMonteCarloOn(const uavsec::MpiWorld& world, const MonteCarloArgs& a) {
                 << a.out_dir << " are complete\n";
       return 1;
     }
-    if (!a.quiet) std::cout << "wrote " << a.out_dir << "/see_cdf.png\n";
+    if (!a.quiet) std::cout << "wrote " << a.out_dir << "/see_cdf.png and figures.json (its data)\n";
   }
   return status;
 }
@@ -556,7 +561,13 @@ int main(int argc, char** argv) {
                "Scenario files are YAML (docs/scenario.md); with no SCENARIO the built-in paper scenario\n"
                "(scenarios/paper.yaml, the paper's Table I) is used.",
                "uavsec"};
-  app.set_version_flag("--version", std::string("uavsec ") + UAVSEC_VERSION);
+  // With the BLAS and LAPACK files actually loaded: they decide the last
+  // digits of every solver result (docs/performance.md, "BLAS and rounding").
+  app.set_version_flag("--version", [] {
+    const uavsec::LinearAlgebraLibraries libs = uavsec::LoadedLinearAlgebraLibraries();
+    return std::string("uavsec ") + UAVSEC_VERSION + "\nBLAS:   " + (libs.blas.empty() ? "(not loaded)" : libs.blas) +
+           "\nLAPACK: " + (libs.lapack.empty() ? "(not loaded)" : libs.lapack);
+  });
   app.require_subcommand(1);
   app.footer(
       "Examples:\n"
@@ -634,7 +645,8 @@ int main(int argc, char** argv) {
       "  uavsec compare --plugin ./libmine.so --planners proposed,mine --out cmp\n"
       "  tools/plot_compare.py cmp                       # redraw the figures of an existing folder\n"
       "Writes DIR/compare.csv, DIR/compare.json, DIR/<planner>/ (run outputs + iterations.csv) and\n"
-      "DIR/{energy_per_iteration,see_per_iteration,trajectories}.png (docs/outputs.md).\n"
+      "DIR/{energy_per_iteration,see_per_iteration,trajectories}.png with their data in DIR/figures.json\n"
+      "(docs/outputs.md).\n"
       "Exit status: 0 ok, 1 a planner or the figures failed (the rest is written), 2 bad input.\n");
 
   MonteCarloArgs mc_args;
@@ -653,7 +665,7 @@ int main(int argc, char** argv) {
       "  uavsec montecarlo --planners proposed,direct --distribution gaussian --sigma-m 20 --out mc\n"
       "  uavsec montecarlo --mode replan --planners direct --samples 50 --checkpoint mc.ckpt --out mc_replan\n"
       "Writes DIR/montecarlo.json and DIR/trials.csv (results only: two runs compare byte for byte),\n"
-      "DIR/run-info.json (timings, host) and DIR/see_cdf.png (docs/outputs.md).\n"
+      "DIR/run-info.json (timings, host, BLAS), DIR/see_cdf.png and its data DIR/figures.json (docs/outputs.md).\n"
       "Exit status: 0 ok, 1 a planner or the figure failed, 2 bad input.\n");
 
   std::string map_scenario, map_out;

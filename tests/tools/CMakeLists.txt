@@ -1,14 +1,47 @@
 # Command-line tests: each case of cli_test.sh is one CTest test.
-foreach(case help straight_then_eval bad_flags bad_scenario bad_plan invalid_plan odd_inputs scenario_show run compare
-             compare_bad compare_urban montecarlo montecarlo_paper montecarlo_resume map plugin)
+foreach(case help straight_then_eval bad_flags bad_scenario bad_plan invalid_plan odd_inputs scenario_show run
+             compare_bad montecarlo_resume map plugin)
   add_test(NAME cli.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
 endforeach()
+
+# The cases that plan with IPOPT and CSDP run once under each BLAS
+# (tests/CMakeLists.txt): <variant>.cli.<case>, e.g. openblas.cli.compare.
+set(solver_cases compare compare_urban montecarlo montecarlo_paper)
 if(UAVSEC_WITH_MPI)
-  add_test(NAME cli.montecarlo_mpi
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} montecarlo_mpi)
-  set_tests_properties(cli.montecarlo_mpi PROPERTIES ENVIRONMENT "UAVSEC_MPIEXEC=${MPIEXEC_EXECUTABLE}")
+  list(APPEND solver_cases montecarlo_mpi)
 endif()
+set(variants ${UAVSEC_BLAS_VARIANTS})
+if(NOT variants)
+  set(variants none)  # no known BLAS folder: once, under the system's libblas.so.3
+endif()
+foreach(v IN LISTS variants)
+  foreach(case IN LISTS solver_cases)
+    if(v STREQUAL "none")
+      set(name cli.${case})
+    else()
+      set(name ${v}.cli.${case})
+    endif()
+    add_test(NAME ${name}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
+    set(env "")
+    if(case STREQUAL "montecarlo_mpi")
+      list(APPEND env "UAVSEC_MPIEXEC=${MPIEXEC_EXECUTABLE}")
+    endif()
+    if(NOT v STREQUAL "none")
+      # cli_test.sh checks that the run's output files name this BLAS.
+      string(REPLACE ":" ";" dirs "${UAVSEC_BLAS_${v}_DIRS}")
+      list(GET dirs 0 blas_dir)
+      list(APPEND env "UAVSEC_EXPECT_BLAS_DIR=${blas_dir}")
+      set_tests_properties(${name} PROPERTIES
+        ENVIRONMENT_MODIFICATION "LD_LIBRARY_PATH=path_list_prepend:${UAVSEC_BLAS_${v}_DIRS}"
+        FIXTURES_REQUIRED ${v} LABELS ${UAVSEC_BLAS_${v}_LABEL})
+    endif()
+    if(env)
+      set_tests_properties(${name} PROPERTIES ENVIRONMENT "${env}")
+    endif()
+  endforeach()
+endforeach()
 set_tests_properties(cli.plugin PROPERTIES ENVIRONMENT
   "UAVSEC_EXAMPLE_PLUGIN=$<TARGET_FILE:uavsec_example_plugin>;UAVSEC_NOT_A_PLUGIN=$<TARGET_FILE:uavsec_not_a_plugin>")
 

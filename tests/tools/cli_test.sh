@@ -31,7 +31,34 @@ for ra, rb in zip(a, b):
 PY
 }
 
+# close EXPECTED ACTUAL: the same numbers to the solvers' accuracy (the
+# tolerance and its derivation: numbers_close.py); wall times are skipped.
+# For results committed under docs/figures, made on another machine with
+# another BLAS or compiler: byte equality is a property of one build only.
+close() {
+  local e=$1 a=$2; shift 2
+  /usr/bin/python3 "$SRC/tests/tools/numbers_close.py" "$e" "$a" --skip-suffix time_s "$@" >close.txt ||
+    { cat close.txt; return 1; }
+}
+# check_blas FILE.json: a BLAS variant of this test (tests/CMakeLists.txt)
+# really ran with that BLAS: the file's linear_algebra.blas is in its folder.
+check_blas() {
+  [ -n "${UAVSEC_EXPECT_BLAS_DIR:-}" ] || return 0
+  /usr/bin/python3 - "$1" "$UAVSEC_EXPECT_BLAS_DIR" <<'PY' || fail "$1 was not made with the BLAS in $UAVSEC_EXPECT_BLAS_DIR"
+import json, sys
+blas = json.load(open(sys.argv[1]))["linear_algebra"]["blas"]
+assert blas and blas.startswith(sys.argv[2] + "/"), blas
+PY
+}
+
 case "$CASE" in
+  blas_selected)
+    # The fixture of each BLAS variant: with its LD_LIBRARY_PATH, the loader
+    # maps that folder's BLAS and LAPACK (uavsec --version names the files).
+    run 0 "$UAVSEC" --version
+    has out.txt "BLAS:   $UAVSEC_EXPECT_BLAS_DIR/"
+    has out.txt "LAPACK: $UAVSEC_EXPECT_LAPACK_DIR/"
+    ;;
   help)
     run 0 "$UAVSEC" --help; has out.txt "Examples:"; has out.txt "eval"
     for sub in eval "plan straight" run compare montecarlo "scenario show" "scenario check"; do
@@ -151,13 +178,17 @@ PY
     # Same seed, same numbers (every column but the wall times) and the same figures.
     run 0 "$UAVSEC" compare --out again --quiet
     same_numbers out/compare.csv again/compare.csv || fail "a second compare gave other numbers"
-    for f in energy_per_iteration.png see_per_iteration.png trajectories.png; do
+    for f in energy_per_iteration.png see_per_iteration.png trajectories.png figures.json; do
       cmp "out/$f" "again/$f" || fail "$f differs between two runs with the same seed"
-      # ... and they are the figures of docs/results.md.
-      cmp "out/$f" "$SRC/docs/figures/$f" || fail "$f differs from docs/figures/$f (regenerate docs on purpose)"
     done
-    same_numbers out/compare.csv "$SRC/docs/figures/paper_compare.csv" ||
-      fail "compare differs from docs/figures/paper_compare.csv"
+    # ... and they are the table and figures of docs/results.md: the same
+    # numbers, and the figures drawn from the same data (figures.json holds
+    # every number, name and colour the three PNGs show).
+    check_blas out/compare.json
+    close "$SRC/docs/figures/paper_compare.csv" out/compare.csv ||
+      fail "compare differs from docs/figures/paper_compare.csv (regenerate docs on purpose)"
+    close "$SRC/docs/figures/paper_compare_figures.json" out/figures.json ||
+      fail "the figures' data differ from docs/figures/paper_compare_figures.json (regenerate docs on purpose)"
     # The proposed planner's SEE history never decreases; its SEE beats every baseline's.
     /usr/bin/python3 - out <<'PY' || fail "AO properties"
 import csv, json, sys
@@ -196,11 +227,31 @@ assert ys and min(abs(y) for y in ys) > 15 + 5, ys
 buildings = json.load(open(f"{d}/compare.json"))["buildings"]
 assert len(buildings["boxes"]) == 3 and len(buildings["cylinders"]) == 1, buildings
 PY
-    # ... and it is the table and the trajectory figure of docs/results.md.
-    cmp urban/trajectories.png "$SRC/docs/figures/urban_trajectories.png" ||
-      fail "trajectories.png differs from docs/figures/urban_trajectories.png (regenerate docs on purpose)"
-    same_numbers urban/compare.csv "$SRC/docs/figures/urban_compare.csv" ||
-      fail "compare differs from docs/figures/urban_compare.csv"
+    # ... and it is the table and the figures' data of docs/results.md
+    # (urban_trajectories.png is drawn from that data), to the solvers'
+    # accuracy, but for the worst-case columns: in a city the worst-case
+    # search is not a continuous function of the plan (docs/results.md,
+    # "Urban": a 1e-7 change of a plan under another BLAS moves a mission's
+    # worst-case SEE by up to 0.7 %), so no solver tolerance bounds them.
+    check_blas urban/compare.json
+    close "$SRC/docs/figures/urban_compare.csv" urban/compare.csv \
+        --skip-suffix _worst --skip-suffix worst_bit_per_hz --skip-suffix worst_bit_per_hz_per_j ||
+      fail "compare differs from docs/figures/urban_compare.csv (regenerate docs on purpose)"
+    close "$SRC/docs/figures/urban_compare_figures.json" urban/figures.json --skip-suffix see_worst_bit_per_hz_per_j ||
+      fail "the figures' data differ from docs/figures/urban_compare_figures.json (regenerate docs on purpose)"
+    # The worst-case columns, planned and flown, are checked on the committed
+    # plans instead: replayed (max_iterations=0 keeps a given plan), nothing
+    # runs a solver or calls BLAS (Eigen, and SUNDIALS' explicit ERK for the
+    # flight), so builds differ only by rounding, which at most flips an
+    # adaptive step of the flight integrator: a flown-path change within its
+    # rtol = 1e-8. So every column but the iteration count agrees to 1e-8.
+    replay=()
+    for p in proposed eve-oriented direct fixed-antenna; do
+      replay+=(--option "$p:init=$SRC/docs/figures/urban_plans/$p.csv" --option "$p:max_iterations=0")
+    done
+    run 0 "$UAVSEC" compare "$SRC/scenarios/urban.yaml" --out replay --quiet --no-plots "${replay[@]}"
+    close "$SRC/docs/figures/urban_compare.csv" replay/compare.csv --skip-suffix ao_iterations --rtol 1e-8 ||
+      fail "the committed urban plans, replayed, differ from docs/figures/urban_compare.csv"
     ;;
   compare_bad)
     run 2 "$UAVSEC" compare --out o --planners proposed,nope; has err.txt "unknown planner 'nope'"
@@ -243,6 +294,7 @@ PY
     cmp one/montecarlo.json two/montecarlo.json || fail "montecarlo.json differs between 1 and 2 threads"
     cmp one/trials.csv two/trials.csv || fail "trials.csv differs between 1 and 2 threads"
     has two/run-info.json '"threads": 2'
+    check_blas two/run-info.json
     grep -q wall_time one/montecarlo.json && fail "montecarlo.json holds a timing"
     # Bad input: exit 2, nothing written.
     run 2 "$UAVSEC" montecarlo --mode sideways --out bad; has err.txt "--mode sideways (valid: evaluate, replan)"
@@ -255,8 +307,12 @@ PY
   montecarlo_paper)
     # The acceptance run of docs/results.md: 100 000 trials, four planners.
     run 0 "$UAVSEC" montecarlo --samples 100000 --out paper --quiet
-    cmp paper/montecarlo.json "$SRC/docs/figures/paper_montecarlo.json" || fail "montecarlo.json differs from docs/figures"
-    cmp paper/see_cdf.png "$SRC/docs/figures/see_cdf.png" || fail "see_cdf.png differs from docs/figures"
+    check_blas paper/run-info.json
+    close "$SRC/docs/figures/paper_montecarlo.json" paper/montecarlo.json ||
+      fail "montecarlo.json differs from docs/figures/paper_montecarlo.json (regenerate docs on purpose)"
+    # see_cdf.png is drawn from figures.json: the CDF's vertices, means and bounds.
+    close "$SRC/docs/figures/paper_montecarlo_figures.json" paper/figures.json ||
+      fail "the CDF's data differ from docs/figures/paper_montecarlo_figures.json (regenerate docs on purpose)"
     ;;
   montecarlo_resume)
     # Replan mode with the instant straight planner: ~1 ms a trial. A run
@@ -291,6 +347,7 @@ PY
     cmp single/montecarlo.json ranks/montecarlo.json || fail "montecarlo.json differs between 1 and 2 ranks"
     cmp single/trials.csv ranks/trials.csv || fail "trials.csv differs between 1 and 2 ranks"
     has ranks/run-info.json '"mpi_ranks": 2'
+    check_blas ranks/run-info.json
     # Each rank keeps its own checkpoint file, and a rerun takes its trials from it.
     run 0 "${mpi[@]}" "$UAVSEC" "${args[@]}" --out ck --checkpoint ck.txt
     [ -s ck.txt.rank0of2 ] && [ -s ck.txt.rank1of2 ] || fail "no per-rank checkpoints"

@@ -73,9 +73,44 @@ done
 
 # --- second run into --out: byte-identical PNGs (no timestamp/version metadata) ---
 "$py" "$script" "$d" --out "$work/again"
-for f in $pngs; do
+for f in $pngs figures.json; do
   cmp "$d/$f" "$work/again/$f" || fail "$f differs between two runs"
 done
+
+# --- figures.json holds what the figures show, and redraws them byte for byte ---
+"$py" - "$d/figures.json" <<'PY' || fail "figures.json does not hold the figures' data"
+import json, math, sys
+j = json.load(open(sys.argv[1]))
+assert j["format"] == "uavsec-figures-1", j["format"]
+c = j["compare"]
+assert c["ceiling_bit_per_hz_per_j"] == 0.0503 and c["eve_radius_m"] == 50
+assert c["nodes"]["user_m"] == [100, 150], c["nodes"]
+p, f = c["planners"]
+assert (p["name"], p["colour"], f["name"], f["colour"]) == ("proposed", "C0", "fixed antennas", "C1")
+assert p["iterations"]["iteration"] == [0, 1, 2]
+assert p["iterations"]["see_bound_bit_per_hz_per_j"] == [0.030, 0.042, 0.047]
+assert p["iterations"]["see_worst_bit_per_hz_per_j"] == [0.020, 0.027, 0.030]
+assert p["iterations"]["total_energy_j"] == [906, 886, 876]
+assert f["iterations"]["see_worst_bit_per_hz_per_j"] == [None, None, None]  # empty cells
+assert p["x_m"] == [-100, -20, 60, 140, 220, 300] and f["y_m"] == [0, 30, 60, 60, 30, 0]
+PY
+"$py" "$script" "$d/figures.json" --out "$work/redrawn"
+for f in $pngs; do
+  cmp "$d/$f" "$work/redrawn/$f" || fail "$f drawn from figures.json differs from the one drawn from the folder"
+done
+[ ! -e "$work/redrawn/figures.json" ] || fail "redrawing from figures.json wrote a figures.json"
+echo '{"format": "uavsec-figures-1", "compare": {"planners": [{"name": "x"}]}}' >"$work/broken.json"
+set +e
+msg=$("$py" "$script" "$work/broken.json" --out "$work/broken_out" 2>&1 >/dev/null); rc=$?
+set -e
+[ $rc -eq 2 ] || fail "malformed figures.json: exit $rc, want 2"
+grep -q "broken.json: malformed figure data" <<<"$msg" || fail "malformed figures.json: message: $msg"
+[ -z "$(find "$work/broken_out" -type f 2>/dev/null)" ] || fail "malformed figures.json: files written"
+echo '{"format": "something-else"}' >"$work/other.json"
+set +e
+msg=$("$py" "$script" "$work/other.json" 2>&1 >/dev/null); rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "not a figures.json" <<<"$msg" || fail "foreign JSON: exit $rc, message: $msg"
 
 # --- error: missing folder -> exit 2, message names it ---
 set +e
@@ -163,6 +198,46 @@ for f in $pngs; do [ ! -e "$mc/$f" ] || fail "montecarlo: compare figure $f writ
 # --- second run: byte-identical ---
 "$py" "$script" "$mc" --out "$work/mc_again"
 cmp "$mc/see_cdf.png" "$work/mc_again/see_cdf.png" || fail "see_cdf.png differs between two runs"
+
+# --- the CDF's data: up to 1000 trials every step (k/n at the k-th smallest);
+# beyond, the order statistics at fractions j/1000 ---
+"$py" - "$mc/figures.json" "$mc/trials.csv" <<'PY' || fail "see_cdf data"
+import csv, json, sys
+j = json.load(open(sys.argv[1]))["montecarlo"]
+assert j["trials"] == 200, j["trials"]
+p = j["planners"][0]
+assert p["name"] == "proposed" and p["mean_see_bit_per_hz_per_j"] == 0.021
+see = sorted(float(r["see_bit_per_hz_per_j.proposed"]) for r in csv.DictReader(open(sys.argv[2])))
+cdf = p["cdf"]
+assert cdf["see_bit_per_hz_per_j"] == [see[0]] + see, "vertices are not the sorted SEEs"
+assert cdf["fraction"] == [k / 200 for k in range(201)]
+f = j["planners"][1]
+# 194 finite SEEs (five failed trials, one row cut short): 195 vertices.
+assert f["bound_see_bit_per_hz_per_j"] is None and len(f["cdf"]["fraction"]) == 194 + 1, len(f["cdf"]["fraction"])
+PY
+big=$work/mc_big
+mkdir -p "$big"
+"$py" - "$big" <<'PY'
+import json, os, sys
+d = sys.argv[1]
+n = 5000
+json.dump({"planners": [{"name": "a", "mean_see_bit_per_hz_per_j": 1.0}]}, open(os.path.join(d, "montecarlo.json"), "w"))
+with open(os.path.join(d, "trials.csv"), "w") as f:
+    f.write("trial,see_bit_per_hz_per_j.a\n")
+    for i in range(n):
+        f.write(f"{i},{(i * 7919) % n + 1}\n")   # a permutation of 1..n
+PY
+"$py" "$script" "$big"
+"$py" - "$big/figures.json" <<'PY' || fail "see_cdf data of 5000 trials"
+import json, math, sys
+cdf = json.load(open(sys.argv[1]))["montecarlo"]["planners"][0]["cdf"]
+x, y = cdf["see_bit_per_hz_per_j"], cdf["fraction"]
+assert len(x) == len(y) == 1001, len(x)
+# SEE values 1..5000: the smallest with F >= j/1000 is 5 j (and 1 at j = 0).
+for j in range(1001):
+    k = max(1, math.ceil(j * 5000 / 1000))
+    assert x[j] == k and y[j] == k / 5000, (j, x[j], y[j])
+PY
 
 # --- a planner without any finite SEE is left out with a note, not an error ---
 allempty=$work/mc_allempty

@@ -1,0 +1,185 @@
+#!/usr/bin/python3
+"""Compare two result files number by number, to the solvers' accuracy.
+
+Usage: numbers_close.py EXPECTED ACTUAL [--skip-suffix SUFFIX ...] [--rtol R]
+
+EXPECTED and ACTUAL are both CSV (a header row, then data rows) or both JSON.
+They must have the same shape: the same columns and row count, the same
+keys, lists of the same length.  Then, value by value:
+  - text (names, statuses), booleans, nulls and integers (iteration and
+    trial counts, trial indices) must be equal;
+  - a floating-point number x must be within RTOL of the expected e:
+    |x - e| <= RTOL * max(|x|, |e|) (so an exact zero must stay zero);
+  - in a JSON list of numbers (a figure's series, e.g. a trajectory's y
+    that passes through 0), the scale is the list's largest magnitude:
+    |x_i - e_i| <= RTOL * max_j max(|x_j|, |e_j|).
+Columns or keys ending in a SKIP suffix (wall times) are not compared.
+--rtol replaces RTOL for a comparison whose caller derives a tighter one.
+Exit 0 if everything holds, 1 naming every value that does not (path,
+expected, actual, deviation), 2 on unusable input.
+
+Why RTOL = 1e-4.  Every number these files hold is a function of plans
+that IPOPT (tol 1e-8, 1e-9 in the trajectory block) and CSDP (axtol, atytol,
+objtol 1e-8) produced; another BLAS, compiler or optimization level rounds
+differently and each solver then stops at another point inside its
+stopping region.  A solver stops within its tolerance of the optimal
+*value*, but where the objective is flat to first order (at the optimum,
+f(x) - f* ~ (x - x*)^2) the *point* is pinned only to the square root of
+that: sqrt(1e-8) = 1e-4 relative.  The numbers compared here (energies,
+rates, the worst case, Monte Carlo statistics, figure series) are smooth
+functions of that point, so they agree to the same 1e-4.  The AO loop's own
+stopping rule gives the same scale for the SEE: it stops once an iteration
+gains less than tolerance = 1e-4 of the SEE.  Measured (docs/performance.md,
+"BLAS and rounding"): reference BLAS vs OpenBLAS and Release vs Debug builds
+differ by at most a few 1e-7 relative in any compared number, so the bound
+is not tight, and any model or code change that moves a result by more than
+1e-4 of itself fails.
+"""
+import argparse
+import csv
+import json
+import math
+import re
+import sys
+
+RTOL = 1e-4
+INTEGER = re.compile(r"^[+-]?[0-9]+$")
+
+
+class Checker:
+    def __init__(self, skip, rtol=RTOL):
+        self.skip = tuple(skip)
+        self.rtol = rtol
+        self.bad = []
+        self.count = 0
+        self.worst = (0.0, None)  # largest deviation / scale seen, and where
+
+    def number(self, path, e, x, scale):
+        self.count += 1
+        d = abs(x - e)
+        rel = d / scale if scale > 0 else (0.0 if d == 0 else math.inf)
+        if rel > self.worst[0]:
+            self.worst = (rel, path)
+        if not d <= self.rtol * scale:
+            self.bad.append(f"{path}: expected {e!r}, got {x!r} (deviation {rel:.3g} of the scale "
+                            f"{scale:.6g}, allowed {self.rtol:g})")
+
+    def exact(self, path, e, x):
+        self.count += 1
+        if e != x or type(e) is not type(x):
+            self.bad.append(f"{path}: expected {e!r}, got {x!r} (must be equal)")
+
+    # --- JSON ---
+    def json(self, path, e, x):
+        if isinstance(e, dict) and isinstance(x, dict):
+            keys_e = {k for k in e if not k.endswith(self.skip)} if self.skip else set(e)
+            keys_x = {k for k in x if not k.endswith(self.skip)} if self.skip else set(x)
+            if keys_e != keys_x:
+                self.bad.append(f"{path}: keys differ: only expected {sorted(keys_e - keys_x)}, "
+                                f"only actual {sorted(keys_x - keys_e)}")
+            for k in sorted(keys_e & keys_x):
+                self.json(f"{path}.{k}", e[k], x[k])
+        elif isinstance(e, list) and isinstance(x, list):
+            if len(e) != len(x):
+                self.bad.append(f"{path}: {len(e)} entries expected, got {len(x)}")
+                return
+            if self.is_series(e) and self.is_series(x):
+                mags = [abs(v) for v in e + x if isinstance(v, float)]
+                scale = max(mags)
+                for i, (u, v) in enumerate(zip(e, x)):
+                    if isinstance(u, float) and isinstance(v, float):
+                        self.number(f"{path}[{i}]", u, v, scale)
+                    else:
+                        self.exact(f"{path}[{i}]", u, v)
+            else:
+                for i, (u, v) in enumerate(zip(e, x)):
+                    self.json(f"{path}[{i}]", u, v)
+        elif isinstance(e, float) and isinstance(x, float):
+            self.number(path, e, x, max(abs(e), abs(x)))
+        else:
+            self.exact(path, e, x)
+
+    @staticmethod
+    def is_series(values):
+        """A list of numbers (nulls allowed) with at least one float."""
+        return (any(isinstance(v, float) for v in values) and
+                all(v is None or (isinstance(v, (int, float)) and not isinstance(v, bool))
+                    for v in values))
+
+    # --- CSV ---
+    def csv(self, name, e_rows, x_rows):
+        he, hx = e_rows[0], x_rows[0]
+        if he != hx:
+            self.bad.append(f"{name}: columns differ: expected {he}, got {hx}")
+            return
+        if len(e_rows) != len(x_rows):
+            self.bad.append(f"{name}: {len(e_rows) - 1} data rows expected, got {len(x_rows) - 1}")
+            return
+        for r, (re_, rx) in enumerate(zip(e_rows[1:], x_rows[1:]), start=2):
+            if len(re_) != len(he) or len(rx) != len(he):
+                self.bad.append(f"{name}:{r}: row has {len(rx)} cells, expected {len(re_)} of {len(he)}")
+                continue
+            for col, u, v in zip(he, re_, rx):
+                if self.skip and col.endswith(self.skip):
+                    continue
+                where = f"{name}:{r}:{col}"
+                if INTEGER.match(u) and INTEGER.match(v):
+                    self.exact(where, int(u), int(v))
+                    continue
+                try:
+                    fu, fv = float(u), float(v)
+                except ValueError:
+                    self.exact(where, u, v)
+                    continue
+                if math.isfinite(fu) and math.isfinite(fv):
+                    self.number(where, fu, fv, max(abs(fu), abs(fv)))
+                else:
+                    self.exact(where, u, v)
+
+
+def load(path):
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            if path.endswith(".json"):
+                return "json", json.load(f)
+            rows = [r for r in csv.reader(f) if r]
+            if not rows:
+                raise ValueError("empty CSV")
+            return "csv", rows
+    except (OSError, ValueError) as err:
+        print(f"numbers_close: {path}: {err}", file=sys.stderr)
+        sys.exit(2)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("expected")
+    ap.add_argument("actual")
+    ap.add_argument("--skip-suffix", action="append", default=[], metavar="SUFFIX")
+    ap.add_argument("--rtol", type=float, default=RTOL, help=f"relative tolerance (default {RTOL:g})")
+    args = ap.parse_args()
+    if not args.rtol >= 0:
+        ap.error("--rtol must be >= 0")
+    (ke, de), (kx, dx) = load(args.expected), load(args.actual)
+    if ke != kx:
+        print(f"numbers_close: {args.expected} and {args.actual} are not the same kind", file=sys.stderr)
+        return 2
+    c = Checker(args.skip_suffix, args.rtol)
+    if ke == "json":
+        c.json("$", de, dx)
+    else:
+        c.csv(args.actual, de, dx)
+    if c.bad:
+        print(f"numbers_close: {args.actual} differs from {args.expected} "
+              f"in {len(c.bad)} of {c.count} values:")
+        for line in c.bad[:30]:
+            print("  " + line)
+        return 1
+    rel, where = c.worst
+    print(f"numbers_close: {c.count} values of {args.actual} within {c.rtol:g} of {args.expected}"
+          + (f" (largest deviation {rel:.3g}, at {where})" if where else " (all equal)"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
