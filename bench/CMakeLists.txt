@@ -4,3 +4,7 @@ target_link_libraries(uavsec_bench PRIVATE uavsec::core benchmark::benchmark uav
 
 add_executable(uavsec_worst_case_accuracy worst_case_accuracy.cpp)
 target_link_libraries(uavsec_worst_case_accuracy PRIVATE uavsec::core uavsec_warnings)
+add_executable(uavsec_worst_case_grid_check worst_case_grid_check.cpp)
+target_link_libraries(uavsec_worst_case_grid_check PRIVATE uavsec::core uavsec_warnings)
+add_executable(uavsec_outage_margin outage_margin.cpp)
+target_link_libraries(uavsec_outage_margin PRIVATE uavsec::core uavsec_warnings)

@@ -308,7 +308,14 @@ PY
     # The acceptance run of docs/results.md: 100 000 trials, four planners.
     run 0 "$UAVSEC" montecarlo --samples 100000 --out paper --quiet
     check_blas paper/run-info.json
-    close "$SRC/docs/figures/paper_montecarlo.json" paper/montecarlo.json ||
+    # outage_probability_slot is a count share (outage trial-slots / 4e6):
+    # a slot's outage flips only if |r_u - r_e| is within the solvers'
+    # 1e-4 of the threshold; in the committed run at most 17 of the 4e6
+    # trial-slots of any planner are (build/bench/uavsec_outage_margin on each plan: 9, 3, 17, 7),
+    # so up to 20 flips = 5e-6 may differ. worst_trial.trial stays exact: the
+    # two smallest SEEs of every planner differ by >= 2.4e-4 relative, more
+    # than twice the tolerance, so no run within it swaps them.
+    close "$SRC/docs/figures/paper_montecarlo.json" paper/montecarlo.json --atol outage_probability_slot=5e-6 ||
       fail "montecarlo.json differs from docs/figures/paper_montecarlo.json (regenerate docs on purpose)"
     # see_cdf.png is drawn from figures.json: the CDF's vertices, means and bounds.
     close "$SRC/docs/figures/paper_montecarlo_figures.json" paper/figures.json ||

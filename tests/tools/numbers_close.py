@@ -2,6 +2,7 @@
 """Compare two result files number by number, to the solvers' accuracy.
 
 Usage: numbers_close.py EXPECTED ACTUAL [--skip-suffix SUFFIX ...] [--rtol R]
+                        [--atol SUFFIX=A ...]
 
 EXPECTED and ACTUAL are both CSV (a header row, then data rows) or both JSON.
 They must have the same shape: the same columns and row count, the same
@@ -14,7 +15,10 @@ keys, lists of the same length.  Then, value by value:
     that passes through 0), the scale is the list's largest magnitude:
     |x_i - e_i| <= RTOL * max_j max(|x_j|, |e_j|).
 Columns or keys ending in a SKIP suffix (wall times) are not compared.
---rtol replaces RTOL for a comparison whose caller derives a tighter one.
+--rtol replaces RTOL for a comparison whose caller derives a tighter one;
+--atol SUFFIX=A also allows an absolute deviation A for the values whose
+key or column ends in SUFFIX (for a count share, whose caller derives how
+many counts may flip).
 Exit 0 if everything holds, 1 naming every value that does not (path,
 expected, actual, deviation), 2 on unusable input.
 
@@ -47,22 +51,27 @@ INTEGER = re.compile(r"^[+-]?[0-9]+$")
 
 
 class Checker:
-    def __init__(self, skip, rtol=RTOL):
+    def __init__(self, skip, rtol=RTOL, atol=()):
         self.skip = tuple(skip)
         self.rtol = rtol
+        self.atol = list(atol)  # (suffix, absolute tolerance)
         self.bad = []
         self.count = 0
-        self.worst = (0.0, None)  # largest deviation / scale seen, and where
+        self.worst = (0.0, None)  # largest deviation / scale seen (beyond an --atol), and where
+        self.within_atol = 0      # values that differ by no more than their --atol
 
     def number(self, path, e, x, scale):
         self.count += 1
         d = abs(x - e)
+        extra = max([a for suffix, a in self.atol if path.endswith(suffix)], default=0.0)
         rel = d / scale if scale > 0 else (0.0 if d == 0 else math.inf)
-        if rel > self.worst[0]:
+        if d > extra and rel > self.worst[0]:
             self.worst = (rel, path)
-        if not d <= self.rtol * scale:
+        if 0 < d <= extra:
+            self.within_atol += 1
+        if not (d <= self.rtol * scale or d <= extra):
             self.bad.append(f"{path}: expected {e!r}, got {x!r} (deviation {rel:.3g} of the scale "
-                            f"{scale:.6g}, allowed {self.rtol:g})")
+                            f"{scale:.6g}, allowed {self.rtol:g}" + (f" or {extra:g} absolute)" if extra else ")"))
 
     def exact(self, path, e, x):
         self.count += 1
@@ -157,14 +166,25 @@ def main():
     ap.add_argument("actual")
     ap.add_argument("--skip-suffix", action="append", default=[], metavar="SUFFIX")
     ap.add_argument("--rtol", type=float, default=RTOL, help=f"relative tolerance (default {RTOL:g})")
+    ap.add_argument("--atol", action="append", default=[], metavar="SUFFIX=A",
+                    help="absolute tolerance for the keys/columns ending in SUFFIX")
     args = ap.parse_args()
     if not args.rtol >= 0:
         ap.error("--rtol must be >= 0")
+    atol = []
+    for item in args.atol:
+        suffix, _, value = item.partition("=")
+        try:
+            atol.append((suffix, float(value)))
+        except ValueError:
+            ap.error(f"--atol {item}: expected SUFFIX=NUMBER")
+        if not suffix or not atol[-1][1] >= 0:
+            ap.error(f"--atol {item}: expected SUFFIX=NUMBER >= 0")
     (ke, de), (kx, dx) = load(args.expected), load(args.actual)
     if ke != kx:
         print(f"numbers_close: {args.expected} and {args.actual} are not the same kind", file=sys.stderr)
         return 2
-    c = Checker(args.skip_suffix, args.rtol)
+    c = Checker(args.skip_suffix, args.rtol, atol)
     if ke == "json":
         c.json("$", de, dx)
     else:
@@ -177,7 +197,9 @@ def main():
         return 1
     rel, where = c.worst
     print(f"numbers_close: {c.count} values of {args.actual} within {c.rtol:g} of {args.expected}"
-          + (f" (largest deviation {rel:.3g}, at {where})" if where else " (all equal)"))
+          + (f" (largest deviation {rel:.3g}, at {where})" if where else
+             " (all equal)" if not c.within_atol else "")
+          + (f"; {c.within_atol} within their absolute tolerance" if c.within_atol else ""))
     return 0
 
 
