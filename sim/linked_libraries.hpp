@@ -7,7 +7,9 @@
 /// system selects (reference BLAS, OpenBLAS, BLIS, MKL) or whatever comes
 /// first on LD_LIBRARY_PATH. Different libraries round differently, and the
 /// plans move with them in the last digits (docs/performance.md, "BLAS and
-/// rounding"), so every result file says which ones produced it.
+/// rounding"), so `uavsec --version` and the provenance files of each
+/// run (compare.json, summary.json, Monte Carlo's run-info.json) say which
+/// ones produced it.
 
 #include <string>
 

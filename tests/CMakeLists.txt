@@ -71,6 +71,9 @@ endif()
 if(_n_blas EQUAL 0)
   message(WARNING "neither the reference BLAS nor OpenBLAS found in ${_lib}: the solver tests run once, "
                   "under whatever libblas.so.3 the system provides")
+elseif(_n_blas EQUAL 1)
+  message(WARNING "only ${UAVSEC_BLAS_VARIANTS} of [refblas openblas] found in ${_lib}: the solver tests run under "
+                  "that BLAS alone (tools/setup.sh installs both)")
 endif()
 foreach(v IN LISTS UAVSEC_BLAS_VARIANTS)
   string(REPLACE ":" ";" _dirs "${UAVSEC_BLAS_${v}_DIRS}")
@@ -84,9 +87,12 @@ foreach(v IN LISTS UAVSEC_BLAS_VARIANTS)
     FIXTURES_SETUP ${v} LABELS ${UAVSEC_BLAS_${v}_LABEL})
 endforeach()
 
-# The suites that call IPOPT or CSDP, directly or through a planner.
+# The suites that call IPOPT or CSDP, directly or through a planner, and
+# LinkedLibrariesTest, which checks in each variant that the test process
+# really loaded that variant's BLAS (UAVSEC_EXPECT_BLAS_DIR).
 set(UAVSEC_SOLVER_SUITES
-    AoPlannerTest AoPlannerCityTest PaperAo BeamBlock CsdpSdp IpoptNlp TrajectoryBlock CompareTest MonteCarloTest)
+    AoPlannerTest AoPlannerCityTest PaperAo BeamBlock CsdpSdp IpoptNlp TrajectoryBlock CompareTest MonteCarloTest
+    LinkedLibrariesTest)
 list(TRANSFORM UAVSEC_SOLVER_SUITES APPEND ".*" OUTPUT_VARIABLE _suites)
 list(JOIN _suites ":" _solver_filter)
 if(_n_blas EQUAL 0)
@@ -94,8 +100,11 @@ if(_n_blas EQUAL 0)
 else()
   gtest_discover_tests(uavsec_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${_solver_filter}")
   foreach(v IN LISTS UAVSEC_BLAS_VARIANTS)
+    string(REPLACE ":" ";" _dirs "${UAVSEC_BLAS_${v}_DIRS}")
+    list(GET _dirs 0 _blas_dir)
     gtest_discover_tests(uavsec_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${_solver_filter}" TEST_PREFIX "${v}."
       PROPERTIES ENVIRONMENT_MODIFICATION "LD_LIBRARY_PATH=path_list_prepend:${UAVSEC_BLAS_${v}_DIRS}"
+                 ENVIRONMENT "UAVSEC_EXPECT_BLAS_DIR=${_blas_dir}"
                  FIXTURES_REQUIRED ${v} LABELS ${UAVSEC_BLAS_${v}_LABEL})
   endforeach()
 endif()

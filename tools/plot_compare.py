@@ -28,7 +28,8 @@ error.
 
 Next to the PNGs it writes figures.json: every number, name and colour the
 figures show (for see_cdf.png the CDF's step vertices, at most 1001 per
-planner: the order statistics at fractions j/1000).  The PNGs are drawn
+planner: from 0 at the smallest SEE, then the order statistics where the
+fraction first reaches j/1000, j = 1..1000).  The PNGs are drawn
 from that data alone, so two runs' figures are compared by comparing their
 figures.json numbers, and `plot_compare.py figures.json` redraws them.
 
@@ -283,6 +284,9 @@ def load_compare(dir_):
         if os.path.exists(ipath):
             it = read_columns(ipath, ["iteration", "see_bound_bit_per_hz_per_j", "total_energy_j"],
                               optional=["see_worst_bit_per_hz_per_j"])
+            for line, v in enumerate(it["iteration"], start=2):
+                if not (math.isfinite(v) and v == int(v)):
+                    raise InputError(f"{ipath}: line {line}: column 'iteration' is not a whole number")
         plan = read_columns(os.path.join(pdir, "plan.csv"), ["x", "y"])
         # The colour follows the planner's place in compare.json, so it is the
         # same in all three figures.
@@ -322,10 +326,14 @@ def cdf_vertices(see):
         x = np.concatenate(([see[0]], see))
         y = np.arange(n + 1, dtype=np.float64) / n
         return x, y
-    levels = np.arange(CDF_POINTS, dtype=np.float64) / (CDF_POINTS - 1)
-    # k-th smallest with k = ceil(level * n) (k >= 1): F(x_k) = k/n >= level.
-    k = np.maximum(np.ceil(levels * n - 1e-9).astype(np.int64), 1)
-    return see[k - 1], k / n
+    # Level j/m (j = 1..m, m = CDF_POINTS - 1): the k-th smallest SEE with
+    # k = ceil(j n / m), the first whose fraction k/n reaches it (integer
+    # arithmetic: exact for any n). The path starts at 0 like the full one.
+    m = CDF_POINTS - 1
+    k = -(-np.arange(1, m + 1, dtype=np.int64) * n // m)
+    x = np.concatenate(([see[0]], see[k - 1]))
+    y = np.concatenate(([0.0], k / n))
+    return x, y
 
 
 def figure_data(info):
@@ -543,7 +551,7 @@ def main(argv=None):
 
     temps = []
     try:
-        from_data = os.path.isfile(args.dir)
+        from_data = os.path.isfile(args.dir) or args.dir.endswith(".json")
         if from_data:
             # A figures.json: redraw its figures, next to it unless --out.
             data, notes = load_figure_data(args.dir), []
@@ -555,8 +563,8 @@ def main(argv=None):
                    (MONTECARLO_FIGURES if "montecarlo" in data else []))
         os.makedirs(out, exist_ok=True)
         # Write every figure (and figures.json) under a temporary name first
-        # and rename only once all succeeded, so a failure never leaves a
-        # partial set.
+        # and rename only once all are drawn, so bad input or a drawing
+        # error never leaves a partial set.
         for name, make in figures:
             try:
                 fig = make(data)

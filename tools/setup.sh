@@ -31,10 +31,12 @@ fi
 SUDO=()
 if [ "$(id -u)" -ne 0 ]; then SUDO=(sudo); fi
 
-# Installing OpenBLAS makes it the system's libblas.so.3 / liblapack.so.3 if
-# the alternatives are in auto mode (it has the higher priority). A machine
-# that had chosen another BLAS keeps it: uavsec's tests pick each BLAS
-# themselves, and the user's other programs should not change underfoot.
+# Installing OpenBLAS makes it the system's libblas.so.3 / liblapack.so.3
+# when the alternatives are in auto mode (it has the higher priority; a
+# manual choice apt leaves alone). uavsec's tests pick each BLAS
+# themselves, so the user's other programs need not switch underfoot: a
+# selection the install changed is set back to its previous file (with
+# update-alternatives --set, i.e. pinned in manual mode), and said so.
 declare -A before=()
 while read -r name _mode value; do
   case "$name" in libblas.so.3-* | liblapack.so.3-*) before[$name]=$value ;; esac

@@ -148,7 +148,7 @@ TEST(CsdpSdp, MalformedProblemsThrowBeforeCsdpCanExit) {
 
 TEST(CsdpSdp, NeverPrintsEvenWithParamFileInWorkingDirectory) {
   // CSDP's easy_sdp reads ./param.csdp; the adapter must ignore it.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "uavsec_csdp_param_test";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("uavsec_csdp_param_test." + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "param.csdp") << "printlevel=3\nmaxiter=1\n";
   const std::filesystem::path old = std::filesystem::current_path();

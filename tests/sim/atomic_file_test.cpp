@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <unistd.h>  // getpid: the BLAS variants of a suite run concurrently
 
 namespace uavsec {
 namespace {
@@ -17,7 +18,7 @@ std::string Read(const std::filesystem::path& p) {
 }
 
 TEST(AtomicFileTest, ReplacesWholeAndLeavesNoTemporary) {
-  const auto dir = std::filesystem::temp_directory_path() / "uavsec_atomic_file_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("uavsec_atomic_file_test." + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const auto path = dir / "out.json";
@@ -29,7 +30,7 @@ TEST(AtomicFileTest, ReplacesWholeAndLeavesNoTemporary) {
 }
 
 TEST(AtomicFileTest, FailureNamesThePathAndKeepsTheOldFile) {
-  const auto dir = std::filesystem::temp_directory_path() / "uavsec_atomic_file_test2";
+  const auto dir = std::filesystem::temp_directory_path() / ("uavsec_atomic_file_test2." + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir / "target_is_a_directory");
   // rename() over a non-empty directory fails: the error names the path.

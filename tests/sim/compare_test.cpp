@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <unistd.h>  // getpid: the BLAS variants of a suite run concurrently
 
 #include "planners/registry.hpp"
 
@@ -45,7 +46,7 @@ TEST(CompareTest, RunsEveryPlannerAndWritesTheTableFiles) {
   EXPECT_LE(c.planners[1].run.iterations.back().iteration, 2);
   EXPECT_DOUBLE_EQ(c.ceiling.see_bit_per_hz_per_j, ComputeSeeCeiling(SlotScorer(s)).see_bit_per_hz_per_j);
 
-  const auto dir = std::filesystem::temp_directory_path() / "uavsec_compare_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("uavsec_compare_test." + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   WriteComparison(dir.string(), c, s, "small", engine);
   const std::string csv = Read(dir / "compare.csv");

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -30,14 +31,27 @@ TEST(LinkedLibrariesTest, NamesTheBlasAndLapackFilesTheKernelMapped) {
   const LinearAlgebraLibraries libs = LoadedLinearAlgebraLibraries();
   ASSERT_FALSE(libs.blas.empty());
   ASSERT_FALSE(libs.lapack.empty());
-  // The mapped file may be named libblas.so.3 or, with OpenBLAS, also its
-  // libopenblasp-r*.so; the reported one is among the files mapped.
-  std::set<std::string> blas = MappedFiles("libblas.so");
-  std::set<std::string> lapack = MappedFiles("liblapack.so");
-  EXPECT_EQ(blas.count(libs.blas), 1u) << libs.blas;
-  EXPECT_EQ(lapack.count(libs.lapack), 1u) << libs.lapack;
+  // The reported files are among those mapped (with OpenBLAS, its
+  // libopenblasp-r*.so is mapped too, behind libblas.so.3).
+  EXPECT_EQ(MappedFiles("libblas.so").count(libs.blas), 1u) << libs.blas;
+  EXPECT_EQ(MappedFiles("liblapack.so").count(libs.lapack), 1u) << libs.lapack;
   EXPECT_TRUE(std::filesystem::is_regular_file(libs.blas)) << libs.blas;
   EXPECT_TRUE(std::filesystem::path(libs.blas).is_absolute()) << libs.blas;
+}
+
+TEST(LinkedLibrariesTest, ABlasVariantOfTheSuiteRunsWithThatBlasAlone) {
+  // Set by tests/CMakeLists.txt for the refblas.* / openblas.* copies of the
+  // solver tests, whose LD_LIBRARY_PATH starts with that BLAS's folder.
+  const char* expected = std::getenv("UAVSEC_EXPECT_BLAS_DIR");
+  if (expected == nullptr) GTEST_SKIP() << "not a BLAS variant of the suite";
+  const std::string dir = std::string(expected) + "/";
+  const LinearAlgebraLibraries libs = LoadedLinearAlgebraLibraries();
+  EXPECT_EQ(libs.blas.rfind(dir, 0), 0u) << libs.blas << " is not in " << dir;
+  // No second BLAS behind the selected one (e.g. OpenBLAS pulled in by
+  // another library while the reference BLAS is selected).
+  if (dir.find("openblas") == std::string::npos) {
+    EXPECT_TRUE(MappedFiles("libopenblas").empty()) << *MappedFiles("libopenblas").begin();
+  }
 }
 
 }  // namespace

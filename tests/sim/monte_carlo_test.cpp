@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <unistd.h>  // getpid: the BLAS variants of a suite run concurrently
 
 #include "models/plan.hpp"
 #include "models/see_bound.hpp"
@@ -107,7 +108,7 @@ TEST(MonteCarloTest, CheckpointRoundTripsExactlyAndRefusesAnotherRun) {
   o.samples = 20;
   const auto trials = RunTrials(s, Planners({{"straight", {{"beam", "eve"}}}}), o, {}, {}, {}, {}, nullptr);
   MonteCarloDescription d{"scenario text", "evaluate", 1, "uniform", {"straight beam=eve"}};
-  const auto path = (std::filesystem::temp_directory_path() / "uavsec_mc_checkpoint_test").string();
+  const auto path = (std::filesystem::temp_directory_path() / ("uavsec_mc_checkpoint_test." + std::to_string(::getpid()))).string();
   std::filesystem::remove(path);
   EXPECT_TRUE(ReadCheckpoint(path, d).empty());
   WriteCheckpoint(path, d, trials);
@@ -187,7 +188,7 @@ TEST(MonteCarloTest, ReplanWithAPointDiskIsTheDeterministicPlanEveryTrialOnAnyTh
 
 TEST(MonteCarloTest, DamagedCheckpointIsRefused) {
   MonteCarloDescription d{"s", "evaluate", 1, "uniform", {"straight"}};
-  const auto path = (std::filesystem::temp_directory_path() / "uavsec_mc_damaged").string();
+  const auto path = (std::filesystem::temp_directory_path() / ("uavsec_mc_damaged." + std::to_string(::getpid()))).string();
   Trial t;
   t.index = 3;
   t.scores.push_back({true, 0.5, 1.0, 2});

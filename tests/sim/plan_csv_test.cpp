@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <unistd.h>  // getpid: the BLAS variants of a suite run concurrently
 
 #include "planners/direct_path.hpp"
 #include "sim/input_error.hpp"
@@ -98,7 +99,7 @@ TEST(PlanCsvTest, MalformedFilesNameRowAndColumn) {
 TEST(PlanCsvTest, MissingFileIsAnInputError) { EXPECT_THROW(ReadPlanCsv("/nonexistent/p.csv", 1, 1), InputError); }
 
 TEST(PlanCsvTest, WriteIsAtomicAndReadable) {
-  const std::string path = (std::filesystem::temp_directory_path() / "uavsec_plan_csv_test.csv").string();
+  const std::string path = (std::filesystem::temp_directory_path() / ("uavsec_plan_csv_test.csv." + std::to_string(::getpid()))).string();
   const Plan p = DirectPathPlan(PaperScenario());
   WritePlanCsv(path, p);
   const Plan back = ReadPlanCsv(path, 16, 40);

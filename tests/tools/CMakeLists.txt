@@ -1,13 +1,13 @@
 # Command-line tests: each case of cli_test.sh is one CTest test.
 foreach(case help straight_then_eval bad_flags bad_scenario bad_plan invalid_plan odd_inputs scenario_show run
-             compare_bad montecarlo_resume map plugin)
+             montecarlo_resume map plugin)
   add_test(NAME cli.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
 endforeach()
 
 # The cases that plan with IPOPT and CSDP run once under each BLAS
 # (tests/CMakeLists.txt): <variant>.cli.<case>, e.g. openblas.cli.compare.
-set(solver_cases compare compare_urban montecarlo montecarlo_paper)
+set(solver_cases compare compare_bad compare_urban montecarlo montecarlo_paper)
 if(UAVSEC_WITH_MPI)
   list(APPEND solver_cases montecarlo_mpi)
 endif()

@@ -186,9 +186,9 @@ PY
     # every number, name and colour the three PNGs show).
     check_blas out/compare.json
     close "$SRC/docs/figures/paper_compare.csv" out/compare.csv ||
-      fail "compare differs from docs/figures/paper_compare.csv (regenerate docs on purpose)"
+      fail "compare differs from docs/figures/paper_compare.csv (regenerate on purpose: tools/regenerate_figures.sh)"
     close "$SRC/docs/figures/paper_compare_figures.json" out/figures.json ||
-      fail "the figures' data differ from docs/figures/paper_compare_figures.json (regenerate docs on purpose)"
+      fail "the figures' data differ from docs/figures/paper_compare_figures.json (regenerate on purpose: tools/regenerate_figures.sh)"
     # The proposed planner's SEE history never decreases; its SEE beats every baseline's.
     /usr/bin/python3 - out <<'PY' || fail "AO properties"
 import csv, json, sys
@@ -236,15 +236,28 @@ PY
     check_blas urban/compare.json
     close "$SRC/docs/figures/urban_compare.csv" urban/compare.csv \
         --skip-suffix _worst --skip-suffix worst_bit_per_hz --skip-suffix worst_bit_per_hz_per_j ||
-      fail "compare differs from docs/figures/urban_compare.csv (regenerate docs on purpose)"
+      fail "compare differs from docs/figures/urban_compare.csv (regenerate on purpose: tools/regenerate_figures.sh)"
     close "$SRC/docs/figures/urban_compare_figures.json" urban/figures.json --skip-suffix see_worst_bit_per_hz_per_j ||
-      fail "the figures' data differ from docs/figures/urban_compare_figures.json (regenerate docs on purpose)"
+      fail "the figures' data differ from docs/figures/urban_compare_figures.json (regenerate on purpose: tools/regenerate_figures.sh)"
     # The worst-case columns, planned and flown, are checked on the committed
-    # plans instead: replayed (max_iterations=0 keeps a given plan), nothing
-    # runs a solver or calls BLAS (Eigen, and SUNDIALS' explicit ERK for the
-    # flight), so builds differ only by rounding, which at most flips an
-    # adaptive step of the flight integrator: a flown-path change within its
-    # rtol = 1e-8. So every column but the iteration count agrees to 1e-8.
+    # plans instead. First, this run's plans are those plans to the solvers'
+    # accuracy: positions, angles and times, each column scaled by its
+    # largest value (angles pass through 0). The beam weights are left out:
+    # the beam SDP's argmax is pinned only to ~sqrt(objtol) of the beam
+    # (measured up to 2.2e-3 per component under OpenBLAS); what they do is
+    # in the rates and SEEs compared above.
+    for p in proposed eve-oriented direct fixed-antenna; do
+      close "$SRC/docs/figures/urban_plans/$p.csv" "urban/$p/plan.csv" --series --skip-suffix _re --skip-suffix _im ||
+        fail "the $p plan differs from docs/figures/urban_plans/$p.csv (regenerate on purpose: tools/regenerate_figures.sh)"
+    done
+    # Then the committed plans, replayed (max_iterations=0 keeps a given
+    # plan): nothing runs a solver or calls BLAS (Eigen, and SUNDIALS'
+    # explicit ERK for the flight), so builds differ only by rounding.
+    # Measured: identical bits between Release and Debug and between the
+    # reference BLAS and OpenBLAS. The 1e-8 allows for an adaptive step of
+    # the flight integrator that rounding flips (its rtol); since the city
+    # worst case is not continuous in the path, even that could move the
+    # flown worst case further, and this check would then fail and say so.
     replay=()
     for p in proposed eve-oriented direct fixed-antenna; do
       replay+=(--option "$p:init=$SRC/docs/figures/urban_plans/$p.csv" --option "$p:max_iterations=0")
@@ -309,17 +322,19 @@ PY
     run 0 "$UAVSEC" montecarlo --samples 100000 --out paper --quiet
     check_blas paper/run-info.json
     # outage_probability_slot is a count share (outage trial-slots / 4e6):
-    # a slot's outage flips only if |r_u - r_e| is within the solvers'
-    # 1e-4 of the threshold; in the committed run at most 17 of the 4e6
-    # trial-slots of any planner are (build/bench/uavsec_outage_margin on each plan: 9, 3, 17, 7),
-    # so up to 20 flips = 5e-6 may differ. worst_trial.trial stays exact: the
-    # two smallest SEEs of every planner differ by >= 2.4e-4 relative, more
-    # than twice the tolerance, so no run within it swaps them.
-    close "$SRC/docs/figures/paper_montecarlo.json" paper/montecarlo.json --atol outage_probability_slot=5e-6 ||
-      fail "montecarlo.json differs from docs/figures/paper_montecarlo.json (regenerate docs on purpose)"
+    # a slot's outage flips only if r_u - r_e, a difference of two rates
+    # that each move by up to the solvers' 1e-4, is within 2e-4 of the
+    # larger rate of 0; in the committed run at most 30 of the 4e6
+    # trial-slots of any planner are (build/bench/uavsec_outage_margin
+    # PLAN 2e-4 on the four plans: 13, 7, 30, 13), so up to 30 flips =
+    # 7.5e-6 may differ. worst_trial.trial stays exact: the two smallest
+    # SEEs of every planner differ by >= 2.4e-4 relative, more than twice
+    # the tolerance, so no run within it swaps them.
+    close "$SRC/docs/figures/paper_montecarlo.json" paper/montecarlo.json --atol outage_probability_slot=7.5e-6 ||
+      fail "montecarlo.json differs from docs/figures/paper_montecarlo.json (regenerate on purpose: tools/regenerate_figures.sh)"
     # see_cdf.png is drawn from figures.json: the CDF's vertices, means and bounds.
     close "$SRC/docs/figures/paper_montecarlo_figures.json" paper/figures.json ||
-      fail "the CDF's data differ from docs/figures/paper_montecarlo_figures.json (regenerate docs on purpose)"
+      fail "the CDF's data differ from docs/figures/paper_montecarlo_figures.json (regenerate on purpose: tools/regenerate_figures.sh)"
     ;;
   montecarlo_resume)
     # Replan mode with the instant straight planner: ~1 ms a trial. A run
@@ -350,6 +365,12 @@ PY
           --samples 3000 --no-plots --quiet)
     run 0 "$UAVSEC" "${args[@]}" --threads 1 --out single
     mpi=(${UAVSEC_MPIEXEC:-mpirun} --allow-run-as-root --oversubscribe -np 2)
+    # In the sanitizer build: OpenMPI never frees some of its own memory
+    # (../shared/DEPENDENCIES.md, pitfall 5), in components it dlcloses
+    # before exit, so LeakSanitizer cannot even name them to suppress. Leak
+    # checks of uavsec's own code run in every other test; here, with MPI,
+    # they are off (ASAN_OPTIONS means nothing to the Release build).
+    export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
     run 0 "${mpi[@]}" "$UAVSEC" "${args[@]}" --threads 1 --out ranks
     cmp single/montecarlo.json ranks/montecarlo.json || fail "montecarlo.json differs between 1 and 2 ranks"
     cmp single/trials.csv ranks/trials.csv || fail "trials.csv differs between 1 and 2 ranks"

@@ -2,7 +2,7 @@
 """Compare two result files number by number, to the solvers' accuracy.
 
 Usage: numbers_close.py EXPECTED ACTUAL [--skip-suffix SUFFIX ...] [--rtol R]
-                        [--atol SUFFIX=A ...]
+                        [--atol SUFFIX=A ...] [--series]
 
 EXPECTED and ACTUAL are both CSV (a header row, then data rows) or both JSON.
 They must have the same shape: the same columns and row count, the same
@@ -14,6 +14,8 @@ keys, lists of the same length.  Then, value by value:
   - in a JSON list of numbers (a figure's series, e.g. a trajectory's y
     that passes through 0), the scale is the list's largest magnitude:
     |x_i - e_i| <= RTOL * max_j max(|x_j|, |e_j|).
+  - with --series, a CSV column is a series too (a plan: positions, angles
+    that pass through 0): its scale is the column's largest magnitude.
 Columns or keys ending in a SKIP suffix (wall times) are not compared.
 --rtol replaces RTOL for a comparison whose caller derives a tighter one;
 --atol SUFFIX=A also allows an absolute deviation A for the values whose
@@ -35,9 +37,18 @@ functions of that point, so they agree to the same 1e-4.  The AO loop's own
 stopping rule gives the same scale for the SEE: it stops once an iteration
 gains less than tolerance = 1e-4 of the SEE.  Measured (docs/performance.md,
 "BLAS and rounding"): reference BLAS vs OpenBLAS and Release vs Debug builds
-differ by at most a few 1e-7 relative in any compared number, so the bound
-is not tight, and any model or code change that moves a result by more than
-1e-4 of itself fails.
+differ by at most 1e-5 relative in any compared number (the MA energy of one
+planner; most by 1e-9 - 1e-7), so the bound holds with room, and any model
+or code change that moves a result by more than 1e-4 of itself fails.
+
+What this does not cover, on purpose: a solver that stops only at its
+looser "acceptable" level (IPOPT's Solved_To_Acceptable_Level, CSDP's
+partial success within 1000x of its tolerances), a discrete branch taken
+differently (the AO's stop test, the beam block's rank-one test and
+randomization), or a different iteration count: each of those is a real
+change of the computation, and the comparison is meant to fail on it (the
+closest case measured: urban eve-oriented's last continuing AO iteration
+gained 1.08e-4 of the SEE against the stop at 1e-4).
 """
 import argparse
 import csv
@@ -51,7 +62,8 @@ INTEGER = re.compile(r"^[+-]?[0-9]+$")
 
 
 class Checker:
-    def __init__(self, skip, rtol=RTOL, atol=()):
+    def __init__(self, skip, rtol=RTOL, atol=(), series=False):
+        self.series = series
         self.skip = tuple(skip)
         self.rtol = rtol
         self.atol = list(atol)  # (suffix, absolute tolerance)
@@ -75,6 +87,8 @@ class Checker:
 
     def exact(self, path, e, x):
         self.count += 1
+        if isinstance(e, float) and isinstance(x, float) and math.isnan(e) and math.isnan(x):
+            return
         if e != x or type(e) is not type(x):
             self.bad.append(f"{path}: expected {e!r}, got {x!r} (must be equal)")
 
@@ -93,17 +107,17 @@ class Checker:
                 self.bad.append(f"{path}: {len(e)} entries expected, got {len(x)}")
                 return
             if self.is_series(e) and self.is_series(x):
-                mags = [abs(v) for v in e + x if isinstance(v, float)]
-                scale = max(mags)
+                mags = [abs(v) for v in e + x if isinstance(v, float) and math.isfinite(v)]
+                scale = max(mags, default=0.0)
                 for i, (u, v) in enumerate(zip(e, x)):
-                    if isinstance(u, float) and isinstance(v, float):
+                    if isinstance(u, float) and isinstance(v, float) and math.isfinite(u) and math.isfinite(v):
                         self.number(f"{path}[{i}]", u, v, scale)
                     else:
                         self.exact(f"{path}[{i}]", u, v)
             else:
                 for i, (u, v) in enumerate(zip(e, x)):
                     self.json(f"{path}[{i}]", u, v)
-        elif isinstance(e, float) and isinstance(x, float):
+        elif isinstance(e, float) and isinstance(x, float) and math.isfinite(e) and math.isfinite(x):
             self.number(path, e, x, max(abs(e), abs(x)))
         else:
             self.exact(path, e, x)
@@ -124,6 +138,17 @@ class Checker:
         if len(e_rows) != len(x_rows):
             self.bad.append(f"{name}: {len(e_rows) - 1} data rows expected, got {len(x_rows) - 1}")
             return
+        scale = {}
+        if self.series:
+            # Each column's largest finite magnitude, over both files.
+            for row in e_rows[1:] + x_rows[1:]:
+                for col, cell in zip(he, row):
+                    try:
+                        v = abs(float(cell))
+                    except ValueError:
+                        continue
+                    if math.isfinite(v):
+                        scale[col] = max(scale.get(col, 0.0), v)
         for r, (re_, rx) in enumerate(zip(e_rows[1:], x_rows[1:]), start=2):
             if len(re_) != len(he) or len(rx) != len(he):
                 self.bad.append(f"{name}:{r}: row has {len(rx)} cells, expected {len(re_)} of {len(he)}")
@@ -141,7 +166,7 @@ class Checker:
                     self.exact(where, u, v)
                     continue
                 if math.isfinite(fu) and math.isfinite(fv):
-                    self.number(where, fu, fv, max(abs(fu), abs(fv)))
+                    self.number(where, fu, fv, scale[col] if self.series else max(abs(fu), abs(fv)))
                 else:
                     self.exact(where, u, v)
 
@@ -166,6 +191,8 @@ def main():
     ap.add_argument("actual")
     ap.add_argument("--skip-suffix", action="append", default=[], metavar="SUFFIX")
     ap.add_argument("--rtol", type=float, default=RTOL, help=f"relative tolerance (default {RTOL:g})")
+    ap.add_argument("--series", action="store_true",
+                    help="scale each CSV column by its largest magnitude (a plan's columns)")
     ap.add_argument("--atol", action="append", default=[], metavar="SUFFIX=A",
                     help="absolute tolerance for the keys/columns ending in SUFFIX")
     args = ap.parse_args()
@@ -184,7 +211,7 @@ def main():
     if ke != kx:
         print(f"numbers_close: {args.expected} and {args.actual} are not the same kind", file=sys.stderr)
         return 2
-    c = Checker(args.skip_suffix, args.rtol, atol)
+    c = Checker(args.skip_suffix, args.rtol, atol, args.series)
     if ke == "json":
         c.json("$", de, dx)
     else:

@@ -133,6 +133,18 @@ grep -q "'y'" <<<"$msg" || fail "no column y: message does not name the column: 
 [ "$(wc -l <<<"$msg")" -eq 1 ] || fail "no column y: message is not one line: $msg"
 [ -z "$(find "$work/fresh" -type f 2>/dev/null)" ] || fail "no column y: files written into OUTDIR"
 
+# --- error: an iteration that is not a whole number -> exit 2, names the line ---
+badit=$work/badit
+cp -r "$d" "$badit"
+rm -f "$badit"/*.png "$badit/figures.json"
+sed -i '3s/^1,/,/' "$badit/proposed/iterations.csv"
+set +e
+msg=$("$py" "$script" "$badit" --out "$work/fresh_it" 2>&1 >/dev/null); rc=$?
+set -e
+[ $rc -eq 2 ] || fail "blank iteration: exit $rc, want 2"
+grep -q "proposed/iterations.csv: line 3: column 'iteration' is not a whole number" <<<"$msg" ||
+  fail "blank iteration: message: $msg"
+
 # --- a non-iterative planner (no iterations.csv) is drawn in the trajectory
 # figure only; a failed planner (status "failed", no folder) is skipped ---
 mixed=$work/mixed
@@ -233,10 +245,11 @@ import json, math, sys
 cdf = json.load(open(sys.argv[1]))["montecarlo"]["planners"][0]["cdf"]
 x, y = cdf["see_bit_per_hz_per_j"], cdf["fraction"]
 assert len(x) == len(y) == 1001, len(x)
-# SEE values 1..5000: the smallest with F >= j/1000 is 5 j (and 1 at j = 0).
-for j in range(1001):
-    k = max(1, math.ceil(j * 5000 / 1000))
-    assert x[j] == k and y[j] == k / 5000, (j, x[j], y[j])
+# SEE values 1..5000: the path starts at (1, 0); the smallest SEE whose
+# fraction reaches j/1000 is 5 j, reached at fraction 5 j / 5000.
+assert (x[0], y[0]) == (1, 0.0), (x[0], y[0])
+for j in range(1, 1001):
+    assert x[j] == 5 * j and y[j] == 5 * j / 5000, (j, x[j], y[j])
 PY
 
 # --- a planner without any finite SEE is left out with a note, not an error ---

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Regenerates every committed result under docs/figures/ together, after a
+# change that moves the numbers on purpose (the tests compare against these
+# files: tests/tools/cli_test.sh, cases compare, compare_urban and
+# montecarlo_paper). Uses the Release build (preset default) and whatever
+# BLAS LD_LIBRARY_PATH or the system selects; the committed files were made
+# with Debian's reference BLAS (docs/performance.md, "BLAS and rounding"):
+#   LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/blas:/usr/lib/x86_64-linux-gnu/lapack bash tools/regenerate_figures.sh
+# Then update the tables of docs/results.md from the new files, and commit
+# the figures, their data and the tables in one commit.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake --preset default >/dev/null
+cmake --build --preset default -j "$(nproc)" --target uavsec
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+u=./build/uavsec
+"$u" --version
+out=docs/figures
+
+"$u" compare --out "$work/paper" --quiet
+cp "$work/paper/compare.csv" "$out/paper_compare.csv"
+cp "$work/paper/figures.json" "$out/paper_compare_figures.json"
+for f in energy_per_iteration.png see_per_iteration.png trajectories.png; do cp "$work/paper/$f" "$out/$f"; done
+
+"$u" compare scenarios/urban.yaml --out "$work/urban" --quiet
+cp "$work/urban/compare.csv" "$out/urban_compare.csv"
+cp "$work/urban/figures.json" "$out/urban_compare_figures.json"
+cp "$work/urban/trajectories.png" "$out/urban_trajectories.png"
+mkdir -p "$out/urban_plans"
+for p in proposed eve-oriented direct fixed-antenna; do cp "$work/urban/$p/plan.csv" "$out/urban_plans/$p.csv"; done
+
+"$u" montecarlo --samples 100000 --out "$work/mc" --quiet
+cp "$work/mc/montecarlo.json" "$out/paper_montecarlo.json"
+cp "$work/mc/figures.json" "$out/paper_montecarlo_figures.json"
+cp "$work/mc/see_cdf.png" "$out/see_cdf.png"
+
+# The Monte Carlo test's outage allowance (cli_test.sh, montecarlo_paper)
+# is the largest of these counts: re-check it against the new plans.
+cmake --build --preset default -j "$(nproc)" --target uavsec_outage_margin >/dev/null
+for p in proposed eve-oriented direct fixed-antenna; do
+  echo -n "$p: "; ./build/bench/uavsec_outage_margin "$work/paper/$p/plan.csv" 2e-4
+done
+echo "regenerated $out; update docs/results.md's tables"
