@@ -78,6 +78,7 @@ add_library(uavsec_core
   models/see_bound.cpp
   models/slot_scorer.cpp
   models/validation.cpp
+  models/worst_case.cpp
   planners/angle_block.cpp
   planners/ao_planner.cpp
   planners/beam_block.cpp
@@ -106,7 +107,6 @@ add_library(uavsec_core
   sim/report_json.cpp
   sim/run_output.cpp
   sim/scenario_yaml.cpp
-  sim/worst_case.cpp
 )
 add_library(uavsec::core ALIAS uavsec_core)
 # Planner plugins (shared libraries) may link the core library.

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <random>
 
-#include "sim/worst_case.hpp"
+#include "models/worst_case.hpp"
 
 int main(int argc, char** argv) {
   using namespace uavsec;

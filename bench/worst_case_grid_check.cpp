@@ -13,7 +13,7 @@
 
 #include "sim/plan_csv.hpp"
 #include "sim/scenario_yaml.hpp"
-#include "sim/worst_case.hpp"
+#include "models/worst_case.hpp"
 
 int main(int argc, char** argv) {
   using namespace uavsec;

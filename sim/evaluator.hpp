@@ -13,7 +13,7 @@
 #include "models/plan.hpp"
 #include "models/scenario.hpp"
 #include "models/slot_scorer.hpp"
-#include "sim/worst_case.hpp"
+#include "models/worst_case.hpp"
 
 namespace uavsec {
 

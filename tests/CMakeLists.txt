@@ -17,6 +17,7 @@ add_executable(uavsec_tests
   models/see_bound_test.cpp
   models/slot_scorer_test.cpp
   models/validation_test.cpp
+  models/worst_case_test.cpp
   planners/angle_block_test.cpp
   planners/ao_planner_test.cpp
   planners/beam_block_test.cpp
@@ -37,7 +38,6 @@ add_executable(uavsec_tests
   sim/plan_csv_test.cpp
   sim/report_json_test.cpp
   sim/scenario_yaml_test.cpp
-  sim/worst_case_test.cpp
 )
 target_link_libraries(uavsec_tests PRIVATE uavsec::core GTest::gtest_main nlohmann_json::nlohmann_json uavsec_warnings)
 target_compile_definitions(uavsec_tests PRIVATE UAVSEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

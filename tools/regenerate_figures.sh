@@ -6,15 +6,23 @@
 # BLAS LD_LIBRARY_PATH or the system selects; the committed files were made
 # with Debian's reference BLAS (docs/performance.md, "BLAS and rounding"):
 #   LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/blas:/usr/lib/x86_64-linux-gnu/lapack bash tools/regenerate_figures.sh
-# Then update the tables of docs/results.md from the new files, and commit
+# Only the wall-time columns change when nothing else did. Then update the
+# tables of docs/results.md from the new files, and commit
 # the figures, their data and the tables in one commit.
+# UAVSEC_PRESET=ci uses the ci preset's build (build-ci) instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake --preset default >/dev/null
-cmake --build --preset default -j "$(nproc)" --target uavsec
+preset=${UAVSEC_PRESET:-default}
+case "$preset" in  # binaryDir of CMakePresets.json
+  default) bindir=build ;;
+  ci) bindir=build-ci ;;
+  *) echo "regenerate_figures.sh: UAVSEC_PRESET must be default or ci (the optimized builds)" >&2; exit 2 ;;
+esac
+cmake --preset "$preset" >/dev/null
+cmake --build --preset "$preset" -j "$(nproc)" --target uavsec uavsec_outage_margin
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-u=./build/uavsec
+u=./$bindir/uavsec
 "$u" --version
 out=docs/figures
 
@@ -37,8 +45,7 @@ cp "$work/mc/see_cdf.png" "$out/see_cdf.png"
 
 # The Monte Carlo test's outage allowance (cli_test.sh, montecarlo_paper)
 # is the largest of these counts: re-check it against the new plans.
-cmake --build --preset default -j "$(nproc)" --target uavsec_outage_margin >/dev/null
 for p in proposed eve-oriented direct fixed-antenna; do
-  echo -n "$p: "; ./build/bench/uavsec_outage_margin "$work/paper/$p/plan.csv" 2e-4
+  echo -n "$p: "; "./$bindir/bench/uavsec_outage_margin" "$work/paper/$p/plan.csv" 2e-4
 done
 echo "regenerated $out; update docs/results.md's tables"

@@ -1,4 +1,4 @@
-#include "sim/worst_case.hpp"
+#include "models/worst_case.hpp"
 
 #include <algorithm>
 #include <cmath>
