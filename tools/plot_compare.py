@@ -551,7 +551,7 @@ def main(argv=None):
 
     temps = []
     try:
-        from_data = os.path.isfile(args.dir) or args.dir.endswith(".json")
+        from_data = os.path.isfile(args.dir) or (args.dir.endswith(".json") and not os.path.isdir(args.dir))
         if from_data:
             # A figures.json: redraw its figures, next to it unless --out.
             data, notes = load_figure_data(args.dir), []

@@ -2,14 +2,14 @@
 # Regenerates every committed result under docs/figures/ together, after a
 # change that moves the numbers on purpose (the tests compare against these
 # files: tests/tools/cli_test.sh, cases compare, compare_urban and
-# montecarlo_paper). Uses the Release build (preset default) and whatever
-# BLAS LD_LIBRARY_PATH or the system selects; the committed files were made
-# with Debian's reference BLAS (docs/performance.md, "BLAS and rounding"):
-#   LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/blas:/usr/lib/x86_64-linux-gnu/lapack bash tools/regenerate_figures.sh
-# Only the wall-time columns change when nothing else did. Then update the
-# tables of docs/results.md from the new files, and commit
+# montecarlo_paper). Uses the Release build (preset default; UAVSEC_PRESET=ci
+# for build-ci) and Debian's reference BLAS/LAPACK, which the committed
+# files are documented to be made with (docs/performance.md, "BLAS and
+# rounding"), whatever the system selects; it refuses to run without them.
+# Everything is made in a temporary folder first and copied only when all
+# of it succeeded. Only the wall-time columns change when nothing else did.
+# Then update the tables of docs/results.md from the new files, and commit
 # the figures, their data and the tables in one commit.
-# UAVSEC_PRESET=ci uses the ci preset's build (build-ci) instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset=${UAVSEC_PRESET:-default}
@@ -23,8 +23,14 @@ cmake --build --preset "$preset" -j "$(nproc)" --target uavsec uavsec_outage_mar
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 u=./$bindir/uavsec
+lib=/usr/lib/$(gcc -print-multiarch)
+[ -e "$lib/blas/libblas.so.3" ] && [ -e "$lib/lapack/liblapack.so.3" ] ||
+  { echo "regenerate_figures.sh: the reference BLAS/LAPACK ($lib/blas, $lib/lapack) is not installed (tools/setup.sh)" >&2; exit 2; }
+export LD_LIBRARY_PATH="$lib/blas:$lib/lapack${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 "$u" --version
-out=docs/figures
+"$u" --version | grep -q "BLAS:   $lib/blas/" || { echo "regenerate_figures.sh: not running with the reference BLAS" >&2; exit 2; }
+out=$work/figures
+mkdir -p "$out"
 
 "$u" compare --out "$work/paper" --quiet
 cp "$work/paper/compare.csv" "$out/paper_compare.csv"
@@ -48,4 +54,5 @@ cp "$work/mc/see_cdf.png" "$out/see_cdf.png"
 for p in proposed eve-oriented direct fixed-antenna; do
   echo -n "$p: "; "./$bindir/bench/uavsec_outage_margin" "$work/paper/$p/plan.csv" 2e-4
 done
-echo "regenerated $out; update docs/results.md's tables"
+cp -r "$out"/. docs/figures/
+echo "regenerated docs/figures; update docs/results.md's tables"

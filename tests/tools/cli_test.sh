@@ -239,6 +239,14 @@ PY
       fail "compare differs from docs/figures/urban_compare.csv (regenerate on purpose: tools/regenerate_figures.sh)"
     close "$SRC/docs/figures/urban_compare_figures.json" urban/figures.json --skip-suffix see_worst_bit_per_hz_per_j ||
       fail "the figures' data differ from docs/figures/urban_compare_figures.json (regenerate on purpose: tools/regenerate_figures.sh)"
+    # The skipped per-iteration worst case ends at this run's own value.
+    /usr/bin/python3 - urban <<'PY' || fail "figures.json's last worst case is not compare.csv's"
+import csv, json, sys
+d = sys.argv[1]
+rows = {r["planner"]: r for r in csv.DictReader(open(f"{d}/compare.csv"))}
+for p in json.load(open(f"{d}/figures.json"))["compare"]["planners"]:
+    assert p["iterations"]["see_worst_bit_per_hz_per_j"][-1] == float(rows[p["name"]]["see_worst_bit_per_hz_per_j"]), p["name"]
+PY
     # The worst-case columns, planned and flown, are checked on the committed
     # plans instead. First, this run's plans are those plans to the solvers'
     # accuracy: positions, angles and times, each column scaled by its
@@ -284,6 +292,7 @@ PY
     "$UAVSEC" plan straight --out p.csv >/dev/null || fail "plan straight"
     run 0 "$UAVSEC" compare --out ok --planners direct,straight --option direct:init=p.csv \
         --option direct:max_iterations=1 --option straight:beam=eve --no-plots --bound-only
+    check_blas ok/compare.json
     [ -s ok/compare.csv ] && [ ! -e ok/trajectories.png ] || fail "--no-plots"
     # Into a folder with figures of an earlier run: those go, they no longer match.
     touch ok/see_per_iteration.png
@@ -322,9 +331,12 @@ PY
     run 0 "$UAVSEC" montecarlo --samples 100000 --out paper --quiet
     check_blas paper/run-info.json
     # outage_probability_slot is a count share (outage trial-slots / 4e6):
-    # a slot's outage flips only if r_u - r_e, a difference of two rates
-    # that each move by up to the solvers' 1e-4, is within 2e-4 of the
-    # larger rate of 0; in the committed run at most 30 of the 4e6
+    # a slot's outage flips only if r_u - r_e is within the rates' change
+    # of 0. Assumed: each rate moves by up to 1e-4 (an assumption, since
+    # r_e at a drawn eve depends on the beams, which move more; checked by
+    # measurement: the rates moved by <= 1e-7 and 0 or 1 slots flipped,
+    # docs/performance.md), so r_u - r_e by up to 2e-4 of the larger rate;
+    # in the committed run at most 30 of the 4e6
     # trial-slots of any planner are (build/bench/uavsec_outage_margin
     # PLAN 2e-4 on the four plans: 13, 7, 30, 13), so up to 30 flips =
     # 7.5e-6 may differ. worst_trial.trial stays exact: the two smallest
@@ -366,7 +378,8 @@ PY
     run 0 "$UAVSEC" "${args[@]}" --threads 1 --out single
     mpi=(${UAVSEC_MPIEXEC:-mpirun} --allow-run-as-root --oversubscribe -np 2)
     # In the sanitizer build: OpenMPI never frees some of its own memory
-    # (../shared/DEPENDENCIES.md, pitfall 5), in components it dlcloses
+    # (libmpi, libopen-pal, libopen-rte, libevent and its mca_* plugins), in
+    # components it dlcloses
     # before exit, so LeakSanitizer cannot even name them to suppress. Leak
     # checks of uavsec's own code run in every other test; here, with MPI,
     # they are off (ASAN_OPTIONS means nothing to the Release build).

@@ -39,7 +39,9 @@ gains less than tolerance = 1e-4 of the SEE.  Measured (docs/performance.md,
 "BLAS and rounding"): reference BLAS vs OpenBLAS and Release vs Debug builds
 differ by at most 1e-5 relative in any compared number (the MA energy of one
 planner; most by 1e-9 - 1e-7), so the bound holds with room, and any model
-or code change that moves a result by more than 1e-4 of itself fails.
+or code change that moves a result by more than 1e-4 of itself fails. Count
+shares (a Monte Carlo outage probability) step by one count: the caller
+allows for flips with --atol.
 
 What this does not cover, on purpose: a solver that stops only at its
 looser "acceptable" level (IPOPT's Solved_To_Acceptable_Level, CSDP's

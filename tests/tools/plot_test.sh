@@ -106,6 +106,10 @@ set -e
 [ $rc -eq 2 ] || fail "malformed figures.json: exit $rc, want 2"
 grep -q "broken.json: malformed figure data" <<<"$msg" || fail "malformed figures.json: message: $msg"
 [ -z "$(find "$work/broken_out" -type f 2>/dev/null)" ] || fail "malformed figures.json: files written"
+set +e
+msg=$("$py" "$script" "$work/no_such_figures.json" 2>&1 >/dev/null); rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "no_such_figures.json: file not found" <<<"$msg" || fail "missing figures.json: exit $rc, message: $msg"
 echo '{"format": "something-else"}' >"$work/other.json"
 set +e
 msg=$("$py" "$script" "$work/other.json" 2>&1 >/dev/null); rc=$?
@@ -251,6 +255,33 @@ assert (x[0], y[0]) == (1, 0.0), (x[0], y[0])
 for j in range(1, 1001):
     assert x[j] == 5 * j and y[j] == 5 * j / 5000, (j, x[j], y[j])
 PY
+# At the boundary: 1000 trials keep every step; 1001 (not a multiple of
+# 1000) take the first SEE whose fraction k/1001 reaches j/1000.
+for n in 1000 1001; do
+  mkdir -p "$big$n"
+  "$py" - "$big$n" "$n" <<'PY'
+import json, os, sys
+d, n = sys.argv[1], int(sys.argv[2])
+json.dump({"planners": [{"name": "a", "mean_see_bit_per_hz_per_j": 1.0}]}, open(os.path.join(d, "montecarlo.json"), "w"))
+with open(os.path.join(d, "trials.csv"), "w") as f:
+    f.write("trial,see_bit_per_hz_per_j.a\n")
+    for i in range(n):
+        f.write(f"{i},{n - i}\n")   # n..1
+PY
+  "$py" "$script" "$big$n"
+  "$py" - "$big$n/figures.json" "$n" <<'PY' || fail "see_cdf data of $n trials"
+import json, math, sys
+n = int(sys.argv[2])
+cdf = json.load(open(sys.argv[1]))["montecarlo"]["planners"][0]["cdf"]
+x, y = cdf["see_bit_per_hz_per_j"], cdf["fraction"]
+assert len(x) == len(y) == 1001, len(x)
+assert (x[0], y[0]) == (1, 0.0)
+for j in range(1, 1001):
+    k = j if n == 1000 else -(-j * n // 1000)   # ceil(j n / 1000)
+    assert x[j] == k and y[j] == k / n, (n, j, x[j], y[j], k)
+    assert k / n >= j / 1000 and (k - 1) / n < j / 1000, (n, j, k)
+PY
+done
 
 # --- a planner without any finite SEE is left out with a note, not an error ---
 allempty=$work/mc_allempty
