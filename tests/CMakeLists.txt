@@ -52,16 +52,19 @@ target_compile_definitions(uavsec_tests PRIVATE UAVSEC_SOURCE_DIR="${PROJECT_SOU
 # default is. A fixture per BLAS first checks that the loader really picks it.
 set(_lib "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}")
 set(UAVSEC_BLAS_VARIANTS "")
-if(EXISTS "${_lib}/blas/libblas.so.3" AND EXISTS "${_lib}/lapack/liblapack.so.3")
-  list(APPEND UAVSEC_BLAS_VARIANTS refblas)
-  set(UAVSEC_BLAS_refblas_DIRS "${_lib}/blas:${_lib}/lapack")
-  set(UAVSEC_BLAS_refblas_LABEL blas-reference)
-endif()
-if(EXISTS "${_lib}/openblas-pthread/libblas.so.3" AND EXISTS "${_lib}/openblas-pthread/liblapack.so.3")
-  list(APPEND UAVSEC_BLAS_VARIANTS openblas)
-  set(UAVSEC_BLAS_openblas_DIRS "${_lib}/openblas-pthread:${_lib}/openblas-pthread")
-  set(UAVSEC_BLAS_openblas_LABEL blas-openblas)
-endif()
+# A variant V found in BLAS_DIR / LAPACK_DIR: UAVSEC_BLAS_<V>_BLAS_DIR,
+# _LAPACK_DIR, _DIRS (both, for LD_LIBRARY_PATH) and _LABEL.
+macro(uavsec_blas_variant v blas_dir lapack_dir label)
+  if(EXISTS "${blas_dir}/libblas.so.3" AND EXISTS "${lapack_dir}/liblapack.so.3")
+    list(APPEND UAVSEC_BLAS_VARIANTS ${v})
+    set(UAVSEC_BLAS_${v}_BLAS_DIR "${blas_dir}")
+    set(UAVSEC_BLAS_${v}_LAPACK_DIR "${lapack_dir}")
+    set(UAVSEC_BLAS_${v}_DIRS "${blas_dir}:${lapack_dir}")
+    set(UAVSEC_BLAS_${v}_LABEL ${label})
+  endif()
+endmacro()
+uavsec_blas_variant(refblas "${_lib}/blas" "${_lib}/lapack" blas-reference)
+uavsec_blas_variant(openblas "${_lib}/openblas-pthread" "${_lib}/openblas-pthread" blas-openblas)
 list(LENGTH UAVSEC_BLAS_VARIANTS _n_blas)
 if(UAVSEC_REQUIRE_BOTH_BLAS AND NOT _n_blas EQUAL 2)
   message(FATAL_ERROR "UAVSEC_REQUIRE_BOTH_BLAS is on but found only [${UAVSEC_BLAS_VARIANTS}] of [refblas openblas] "
@@ -76,13 +79,10 @@ elseif(_n_blas EQUAL 1)
                   "that BLAS alone (tools/setup.sh installs both)")
 endif()
 foreach(v IN LISTS UAVSEC_BLAS_VARIANTS)
-  string(REPLACE ":" ";" _dirs "${UAVSEC_BLAS_${v}_DIRS}")
-  list(GET _dirs 0 _blas_dir)
-  list(GET _dirs 1 _lapack_dir)
   add_test(NAME ${v}.selected
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} blas_selected)
   set_tests_properties(${v}.selected PROPERTIES
-    ENVIRONMENT "UAVSEC_EXPECT_BLAS_DIR=${_blas_dir};UAVSEC_EXPECT_LAPACK_DIR=${_lapack_dir}"
+    ENVIRONMENT "UAVSEC_EXPECT_BLAS_DIR=${UAVSEC_BLAS_${v}_BLAS_DIR};UAVSEC_EXPECT_LAPACK_DIR=${UAVSEC_BLAS_${v}_LAPACK_DIR}"
     ENVIRONMENT_MODIFICATION "LD_LIBRARY_PATH=path_list_prepend:${UAVSEC_BLAS_${v}_DIRS}"
     FIXTURES_SETUP ${v} LABELS ${UAVSEC_BLAS_${v}_LABEL})
 endforeach()
@@ -100,11 +100,9 @@ if(_n_blas EQUAL 0)
 else()
   gtest_discover_tests(uavsec_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${_solver_filter}")
   foreach(v IN LISTS UAVSEC_BLAS_VARIANTS)
-    string(REPLACE ":" ";" _dirs "${UAVSEC_BLAS_${v}_DIRS}")
-    list(GET _dirs 0 _blas_dir)
     gtest_discover_tests(uavsec_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${_solver_filter}" TEST_PREFIX "${v}."
       PROPERTIES ENVIRONMENT_MODIFICATION "LD_LIBRARY_PATH=path_list_prepend:${UAVSEC_BLAS_${v}_DIRS}"
-                 ENVIRONMENT "UAVSEC_EXPECT_BLAS_DIR=${_blas_dir}"
+                 ENVIRONMENT "UAVSEC_EXPECT_BLAS_DIR=${UAVSEC_BLAS_${v}_BLAS_DIR}"
                  FIXTURES_REQUIRED ${v} LABELS ${UAVSEC_BLAS_${v}_LABEL})
   endforeach()
 endif()

@@ -30,9 +30,7 @@ foreach(v IN LISTS variants)
     endif()
     if(NOT v STREQUAL "none")
       # cli_test.sh checks that the run's output files name this BLAS.
-      string(REPLACE ":" ";" dirs "${UAVSEC_BLAS_${v}_DIRS}")
-      list(GET dirs 0 blas_dir)
-      list(APPEND env "UAVSEC_EXPECT_BLAS_DIR=${blas_dir}")
+      list(APPEND env "UAVSEC_EXPECT_BLAS_DIR=${UAVSEC_BLAS_${v}_BLAS_DIR}")
       set_tests_properties(${name} PROPERTIES
         ENVIRONMENT_MODIFICATION "LD_LIBRARY_PATH=path_list_prepend:${UAVSEC_BLAS_${v}_DIRS}"
         FIXTURES_REQUIRED ${v} LABELS ${UAVSEC_BLAS_${v}_LABEL})

@@ -18,23 +18,12 @@ run() {
   [ "$got" = "$want" ] || { cat out.txt err.txt; fail "'$*' exited $got, expected $want"; }
 }
 has() { grep -qF -- "$2" "$1" || { cat "$1"; fail "$1 lacks: $2"; }; }
-# Two compare.csv files hold the same planners and numbers, wall times aside.
-same_numbers() {
-  /usr/bin/python3 - "$1" "$2" <<'PY'
-import csv, sys
-a, b = (list(csv.DictReader(open(f))) for f in sys.argv[1:])
-assert len(a) == len(b)
-for ra, rb in zip(a, b):
-    for k in ra:
-        if not k.endswith("time_s"):
-            assert ra[k] == rb[k], (ra["planner"], k, ra[k], rb[k])
-PY
-}
 
 # close EXPECTED ACTUAL: the same numbers to the solvers' accuracy (the
 # tolerance and its derivation: numbers_close.py); wall times are skipped.
 # For results committed under docs/figures, made on another machine with
 # another BLAS or compiler: byte equality is a property of one build only.
+# With --rtol 0 (the same build twice) every number must be equal.
 close() {
   local e=$1 a=$2; shift 2
   /usr/bin/python3 "$SRC/tests/tools/numbers_close.py" "$e" "$a" --skip-suffix time_s "$@" >close.txt ||
@@ -175,9 +164,9 @@ PY
       [ -s "out/$f" ] || fail "compare did not write $f"
     done
     [ "$(wc -l <out/compare.csv)" = 5 ] || fail "compare.csv should have a header and 4 rows"
-    # Same seed, same numbers (every column but the wall times) and the same figures.
+    # Same seed, same numbers exactly (every column but the wall times) and the same figures.
     run 0 "$UAVSEC" compare --out again --quiet
-    same_numbers out/compare.csv again/compare.csv || fail "a second compare gave other numbers"
+    close out/compare.csv again/compare.csv --rtol 0 || fail "a second compare gave other numbers"
     for f in energy_per_iteration.png see_per_iteration.png trajectories.png figures.json; do
       cmp "out/$f" "again/$f" || fail "$f differs between two runs with the same seed"
     done

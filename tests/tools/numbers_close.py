@@ -97,8 +97,8 @@ class Checker:
     # --- JSON ---
     def json(self, path, e, x):
         if isinstance(e, dict) and isinstance(x, dict):
-            keys_e = {k for k in e if not k.endswith(self.skip)} if self.skip else set(e)
-            keys_x = {k for k in x if not k.endswith(self.skip)} if self.skip else set(x)
+            keys_e = {k for k in e if not k.endswith(self.skip)}  # endswith(()) is False
+            keys_x = {k for k in x if not k.endswith(self.skip)}
             if keys_e != keys_x:
                 self.bad.append(f"{path}: keys differ: only expected {sorted(keys_e - keys_x)}, "
                                 f"only actual {sorted(keys_x - keys_e)}")
@@ -156,7 +156,7 @@ class Checker:
                 self.bad.append(f"{name}:{r}: row has {len(rx)} cells, expected {len(re_)} of {len(he)}")
                 continue
             for col, u, v in zip(he, re_, rx):
-                if self.skip and col.endswith(self.skip):
+                if col.endswith(self.skip):
                     continue
                 where = f"{name}:{r}:{col}"
                 if INTEGER.match(u) and INTEGER.match(v):
