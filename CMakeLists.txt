@@ -79,6 +79,7 @@ add_library(uavsec_core
   models/slot_scorer.cpp
   models/validation.cpp
   models/worst_case.cpp
+  models/worst_case_certificate.cpp
   planners/angle_block.cpp
   planners/ao_planner.cpp
   planners/beam_block.cpp

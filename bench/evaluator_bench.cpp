@@ -57,6 +57,45 @@ BENCHMARK(BM_EvaluateWorstCase)->Args({40, 4})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EvaluateWorstCase)->Args({10, 4})->Args({20, 4})->Args({80, 4})->Args({160, 4})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EvaluateWorstCase)->Args({40, 2})->Args({40, 8})->Unit(benchmark::kMillisecond);
 
+// Zero-forcing beams (null at the user, the rest toward the nominal eve:
+// what the bound's beam block converges to) on the JammingPlan's path and angles.
+Plan ZeroForcingPlan(const Scenario& s) {
+  Plan p = JammingPlan(s, 1);
+  const SlotScorer scorer(s);
+  for (int n = 1; n <= s.mission.num_slots; ++n) {
+    const BoundLinkBudget b = scorer.BoundBudget(p.rows[n].q_m, p.rows[n].phi_rad);
+    const Eigen::VectorXcd w = b.g_eve - b.g_user * (b.g_user.dot(b.g_eve) / b.g_user.squaredNorm());
+    p.rows[n].w = w / w.norm();
+  }
+  return p;
+}
+
+// The certificate (uavsec eval --certify): args {slots, array side, beams:
+// 0 zero-forcing, 1 random}.
+void BM_EvaluateCertified(benchmark::State& state) {
+  const Scenario s = BenchScenario(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const Plan plan = state.range(2) == 0 ? ZeroForcingPlan(s) : JammingPlan(s, 1);
+  EvaluatorOptions o;
+  o.certify = true;
+  const Evaluator evaluator(s, o);
+  long cells = 0;
+  int uncertified = 0;
+  for (auto _ : state) {
+    const Evaluation ev = evaluator.Evaluate(plan);
+    benchmark::DoNotOptimize(ev.totals.see_certified_bit_per_hz_per_j);
+    cells = 0;
+    for (const SlotMetrics& m : ev.slots) cells += m.certificate_cells;
+    uncertified = ev.totals.uncertified_slots;
+  }
+  state.counters["cells_per_slot"] = static_cast<double>(cells) / s.mission.num_slots;
+  state.counters["uncertified_slots"] = uncertified;
+}
+BENCHMARK(BM_EvaluateCertified)
+    ->Args({40, 4, 0})->Args({40, 4, 1})
+    ->Args({10, 4, 0})->Args({20, 4, 0})->Args({80, 4, 0})->Args({160, 4, 0})
+    ->Args({40, 2, 0})->Args({40, 8, 0})
+    ->Unit(benchmark::kMillisecond);
+
 void BM_EvaluateWorstCaseNoJamming(benchmark::State& state) {
   const Scenario s = PaperScenario();
   const Plan plan = DirectPathPlan(s);

@@ -210,6 +210,9 @@ struct Environment::Columns {
   // when all_finest (as the tree is built: lazily, never pruned); else true.
   bool NearOccupied(const octomap::OcTree& tree, const Eigen::Vector3d& p, double radius_m,
                     const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi) const;
+  // False only when no column box (widened by margin) meets the hull of
+  // apex and the ground rectangle [lo, hi].
+  bool HullMayHit(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
   // Sorted disjoint t-intervals of a -> b outside which no point of the
   // segment comes within reach_m of an occupied voxel.
   std::vector<std::pair<double, double>> HotIntervals(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -384,6 +387,76 @@ bool Environment::Columns::RayMayHit(const Eigen::Vector3d& a, const Eigen::Vect
   });
 }
 
+namespace {
+
+// Whether the hull of apex (height h > 0) and the ground rectangle
+// [lx, hx] x [ly, hy] meets the box [x0, x1] x [y0, y1] x [z0, z1]. The hull's
+// section at height z = t h is the rectangle moved toward the apex,
+// [t ax + (1 - t) lx, t ax + (1 - t) hx] (and y): each overlap condition is
+// linear in t, so the test is the intersection of t-intervals.
+bool HullMeetsBox(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double x0,
+                  double x1, double y0, double y1, double z0, double z1) {
+  double t0 = std::max(0.0, z0 / apex.z()), t1 = std::min(1.0, z1 / apex.z());
+  // a + b t <= c for t in [t0, t1].
+  auto clip = [&](double a, double b, double c) {
+    if (b > 0) {
+      t1 = std::min(t1, (c - a) / b);
+    } else if (b < 0) {
+      t0 = std::max(t0, (c - a) / b);
+    } else if (a > c) {
+      t1 = -1.0;
+    }
+  };
+  for (int i = 0; i < 2; ++i) {
+    const double lo_b = i == 0 ? x0 : y0, hi_b = i == 0 ? x1 : y1;
+    // lower edge l(t) = lo + t (apex - lo) <= hi_b; upper edge u(t) = hi + t (apex - hi) >= lo_b.
+    clip(lo[i], apex[i] - lo[i], hi_b);
+    clip(-hi[i], -(apex[i] - hi[i]), -lo_b);
+  }
+  return t0 <= t1;
+}
+
+}  // namespace
+
+bool Environment::Columns::HullMayHit(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo,
+                                      const Eigen::Vector2d& hi) const {
+  if (!(apex.z() > 0.0) || !apex.allFinite() || !lo.allFinite() || !hi.allFinite()) return true;
+  // The ray walk's margin (RayMayHit): the voxels OctoMap visits lie within
+  // float rounding of the segment.
+  const double size = std::max({apex.cwiseAbs().maxCoeff(), lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()});
+  const double margin = 1e-4 * res_m + 1e-5 * size;
+  const double bx0 = std::min(apex.x(), lo.x()) - margin, bx1 = std::max(apex.x(), hi.x()) + margin;
+  const double by0 = std::min(apex.y(), lo.y()) - margin, by1 = std::max(apex.y(), hi.y()) + margin;
+  const double x0 = Edge_m(kx0), y0 = Edge_m(ky0), c = cell_m(), tc = c * kTile;
+  auto range = [](double a, double b, double origin, double width, int n) {
+    return std::pair<int, int>{std::max(0, FloorToInt((a - origin) / width)),
+                               std::min(n - 1, FloorToInt((b - origin) / width))};
+  };
+  auto meets = [&](const Span& s, double xa, double xb, double ya, double yb) {
+    return !s.empty() && HullMeetsBox(apex, lo, hi, xa - margin, xb + margin, ya - margin, yb + margin,
+                                      Edge_m(s.bottom) - margin, Edge_m(s.top + 1) + margin);
+  };
+  const auto [ti0, ti1] = range(bx0, bx1, x0, tc, tnx);
+  const auto [tj0, tj1] = range(by0, by1, y0, tc, tny);
+  for (int tj = tj0; tj <= tj1; ++tj) {
+    for (int ti = ti0; ti <= ti1; ++ti) {
+      if (!meets(tiles[static_cast<std::size_t>(tj) * tnx + ti], x0 + ti * tc, x0 + (ti + 1) * tc, y0 + tj * tc,
+                 y0 + (tj + 1) * tc)) {
+        continue;
+      }
+      for (int j = tj * kTile; j < std::min(ny, (tj + 1) * kTile); ++j) {
+        for (int i = ti * kTile; i < std::min(nx, (ti + 1) * kTile); ++i) {
+          if (meets(cells[static_cast<std::size_t>(j) * nx + i], x0 + i * c, x0 + (i + 1) * c, y0 + j * c,
+                    y0 + (j + 1) * c)) {
+            return true;
+          }
+        }
+      }
+    }
+  }
+  return false;
+}
+
 bool Environment::Columns::NearOccupied(const octomap::OcTree& tree, const Eigen::Vector3d& p, double radius_m,
                                         const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi) const {
   if (!all_finest) return true;
@@ -511,6 +584,18 @@ double Environment::LinkPowerFactor(const Eigen::Vector3d& a, const Eigen::Vecto
   if (empty()) return 1.0;
   if (params_.loss_db_per_m > 0.0) return std::pow(10.0, -params_.loss_db_per_m * OccupiedLength_m(a, b) / 10.0);
   return Blocked(a, b) ? std::pow(10.0, -params_.blocked_loss_db / 10.0) : 1.0;
+}
+
+bool Environment::HullClear(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo_xy,
+                            const Eigen::Vector2d& hi_xy) const {
+  return empty() || !columns_->HullMayHit(apex, lo_xy, hi_xy);
+}
+
+double Environment::MinLinkPowerFactor(double length_m) const {
+  if (empty()) return 1.0;
+  // OccupiedLength_m never exceeds the segment's length.
+  if (params_.loss_db_per_m > 0.0) return std::pow(10.0, -params_.loss_db_per_m * length_m / 10.0);
+  return std::min(1.0, std::pow(10.0, -params_.blocked_loss_db / 10.0));
 }
 
 bool Environment::InCollision(const Eigen::Vector3d& p, double radius_m) const {

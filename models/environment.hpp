@@ -110,6 +110,15 @@ class Environment {
   /// 10^(-loss/10) with the fixed loss, or the per-metre loss times
   /// OccupiedLength_m when loss_db_per_m > 0.
   double LinkPowerFactor(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  /// True only if no occupied voxel (widened by the ray walk's rounding
+  /// margin) meets the convex hull of `apex` (z > 0) and the ground
+  /// rectangle [lo_xy, hi_xy] x {0}: then every link from `apex` to a point
+  /// of the rectangle is in line of sight, LinkPowerFactor exactly 1. False
+  /// means "maybe blocked" (conservative). For certified bounds over a cell
+  /// of the eve's disk (models/worst_case_certificate.hpp).
+  bool HullClear(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo_xy, const Eigen::Vector2d& hi_xy) const;
+  /// The smallest LinkPowerFactor any link of length <= length_m can have.
+  double MinLinkPowerFactor(double length_m) const;
 
   /// Whether any occupied voxel comes within radius_m of p (voxels taken as
   /// their bounding spheres: conservative by at most half a voxel diagonal).

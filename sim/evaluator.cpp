@@ -12,6 +12,7 @@ namespace uavsec {
 Evaluator::Evaluator(const Scenario& scenario, EvaluatorOptions options)
     : scorer_(scenario), options_((options.Validate(), options)) {
   if (options_.worst_case) search_.emplace(scorer_, options_.worst_case_options);
+  if (options_.certify) certifier_.emplace(scorer_, options_.certificate);
 }
 
 Evaluation Evaluator::Evaluate(const Plan& plan) const {
@@ -66,9 +67,26 @@ void Evaluator::Score(const Plan& plan, const std::vector<double>* propulsion_en
     m.rate_eve_bound_bps_per_hz = bound.rate_eve_bound_bps_per_hz;
     m.secrecy_rate_bound_bps_per_hz = bound.secrecy_rate_bps_per_hz;
     if (options_.worst_case) {
-      const WorstCaseResult worst = search->Find(scorer_.PrepareSlot(row.q_m, row.phi_rad, row.w));
+      const SlotState slot = scorer_.PrepareSlot(row.q_m, row.phi_rad, row.w);
+      const WorstCaseResult worst = search->Find(slot);
       m.rate_eve_worst_bps_per_hz = worst.rate_bps_per_hz;
       m.worst_eve_position_m = worst.position_m;
+      if (certifier_) {
+        const CertifiedWorstCase c = certifier_->Certify(slot, &worst);
+        m.rate_eve_certified_bps_per_hz = c.upper_bound_bps_per_hz;
+        m.certified = c.certified;
+        m.certificate_cells = c.cells;
+        m.secrecy_rate_certified_bps_per_hz = SecrecyRate_bps_per_hz(m.rate_user_bps_per_hz, c.upper_bound_bps_per_hz);
+        tot.uncertified_slots += !c.certified;
+        // The branch and bound evaluates points too: where one beats the
+        // search's, it is the better attained worst case.
+        if (c.best_found_bps_per_hz > m.rate_eve_worst_bps_per_hz) {
+          m.rate_eve_worst_bps_per_hz = c.best_found_bps_per_hz;
+          m.worst_eve_position_m = c.best_position_m;
+        }
+      } else {
+        m.rate_eve_certified_bps_per_hz = m.secrecy_rate_certified_bps_per_hz = nan;
+      }
       m.worst_case_evaluations = worst.evaluations;
       m.jamming_zeros = worst.jamming_zeros;
       m.secrecy_rate_worst_bps_per_hz = SecrecyRate_bps_per_hz(m.rate_user_bps_per_hz, m.rate_eve_worst_bps_per_hz);
@@ -79,6 +97,7 @@ void Evaluator::Score(const Plan& plan, const std::vector<double>* propulsion_en
       }
     } else {
       m.rate_eve_worst_bps_per_hz = m.secrecy_rate_worst_bps_per_hz = nan;
+      m.rate_eve_certified_bps_per_hz = m.secrecy_rate_certified_bps_per_hz = nan;
       m.worst_eve_position_m.setConstant(nan);
     }
 
@@ -87,12 +106,14 @@ void Evaluator::Score(const Plan& plan, const std::vector<double>* propulsion_en
     tot.transmit_energy_j += m.transmit_energy_j;
     tot.secrecy_bound_bit_per_hz += m.secrecy_rate_bound_bps_per_hz * dt;
     tot.secrecy_worst_bit_per_hz += m.secrecy_rate_worst_bps_per_hz * dt;
+    tot.secrecy_certified_bit_per_hz += m.secrecy_rate_certified_bps_per_hz * dt;
     ev.slots.push_back(m);
   }
   if (!options_.worst_case) tot.max_worst_minus_bound_bps_per_hz = nan;
   tot.total_energy_j = tot.propulsion_energy_j + tot.ma_energy_j + tot.transmit_energy_j;
   tot.see_bound_bit_per_hz_per_j = tot.secrecy_bound_bit_per_hz / tot.total_energy_j;
   tot.see_worst_bit_per_hz_per_j = tot.secrecy_worst_bit_per_hz / tot.total_energy_j;
+  tot.see_certified_bit_per_hz_per_j = tot.secrecy_certified_bit_per_hz / tot.total_energy_j;
 }
 
 }  // namespace uavsec

@@ -5,6 +5,7 @@
 /// energy and secrecy into the secrecy energy efficiency (paper eq. 13).
 
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Core>
@@ -14,6 +15,7 @@
 #include "models/scenario.hpp"
 #include "models/slot_scorer.hpp"
 #include "models/worst_case.hpp"
+#include "models/worst_case_certificate.hpp"
 
 namespace uavsec {
 
@@ -35,6 +37,14 @@ struct SlotMetrics {
   double transmit_energy_j{0.0};
   int worst_case_evaluations{0};
   int jamming_zeros{0};
+  /// With EvaluatorOptions::certify: a proven upper bound of the eve rate
+  /// over the whole disk (models/worst_case_certificate.hpp), else NaN;
+  /// rate_eve_worst is then the larger of the search's point and the
+  /// certificate's best point (both attained).
+  double rate_eve_certified_bps_per_hz{0.0};
+  double secrecy_rate_certified_bps_per_hz{0.0};  ///< max(0, r_u - r_e,certified): proven
+  bool certified{false};       ///< the bound is within the gap of an attained point
+  long certificate_cells{0};   ///< the branch and bound's work
 };
 
 struct EvaluationTotals {
@@ -46,6 +56,11 @@ struct EvaluationTotals {
   double secrecy_worst_bit_per_hz{0.0};  ///< sum_n r_sec[n] dt, worst case
   double see_bound_bit_per_hz_per_j{0.0};
   double see_worst_bit_per_hz_per_j{0.0};
+  /// With certify: sum_n dt r_sec,certified[n] and its SEE, a proven lower
+  /// bound of the worst-case SEE (NaN without certify).
+  double secrecy_certified_bit_per_hz{0.0};
+  double see_certified_bit_per_hz_per_j{0.0};
+  int uncertified_slots{0};  ///< slots whose budget ran out before the gap was met
   /// max_n (r_e,worst[n] - r_e,bound[n]); positive means the bound is not an
   /// upper bound of the true eve rate in that slot.
   double max_worst_minus_bound_bps_per_hz{0.0};
@@ -65,10 +80,19 @@ struct Evaluation {
 struct EvaluatorOptions {
   bool worst_case{true};  ///< false: skip the disk search (worst = NaN)
   WorstCaseOptions worst_case_options;
+  /// Also prove an upper bound of each slot's worst case (branch and bound;
+  /// needs worst_case).
+  bool certify{false};
+  CertificateOptions certificate;
   PlanTolerances tolerances;
+  /// @throws std::invalid_argument naming the bad field.
   void Validate() const {
     worst_case_options.Validate();
+    certificate.Validate();
     tolerances.Validate();
+    if (certify && !worst_case) {
+      throw std::invalid_argument("EvaluatorOptions: certify needs worst_case (the certificate starts from the search)");
+    }
   }
 };
 
@@ -98,6 +122,7 @@ class Evaluator {
   SlotScorer scorer_;
   EvaluatorOptions options_;
   std::optional<WorstCaseSearch> search_;  // prototype (if worst_case); Evaluate() works on a copy
+  std::optional<WorstCaseCertifier> certifier_;  // if certify; const, shared
 };
 
 }  // namespace uavsec

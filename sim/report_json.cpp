@@ -1,5 +1,7 @@
 #include "sim/report_json.hpp"
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "sim/atomic_file.hpp"
@@ -72,6 +74,13 @@ nlohmann::json EvaluationToJson(const Evaluation& ev) {
         {"worst_case_evaluations", m.worst_case_evaluations},
         {"jamming_zeros", m.jamming_zeros},
     });
+    if (!std::isnan(m.rate_eve_certified_bps_per_hz)) {  // only with --certify: other files keep their keys
+      nlohmann::json& o = slots.back();
+      o["rate_eve_certified_bps_per_hz"] = m.rate_eve_certified_bps_per_hz;
+      o["secrecy_rate_certified_bps_per_hz"] = m.secrecy_rate_certified_bps_per_hz;
+      o["certified"] = m.certified;
+      o["certificate_cells"] = m.certificate_cells;
+    }
   }
   j["slots"] = std::move(slots);
   const EvaluationTotals& t = ev.totals;
@@ -87,6 +96,11 @@ nlohmann::json EvaluationToJson(const Evaluation& ev) {
       {"max_worst_minus_bound_bps_per_hz", t.max_worst_minus_bound_bps_per_hz},
       {"max_worst_minus_bound_slot", t.max_worst_minus_bound_slot},
   };
+  if (!std::isnan(t.see_certified_bit_per_hz_per_j)) {
+    j["totals"]["secrecy_certified_bit_per_hz"] = t.secrecy_certified_bit_per_hz;
+    j["totals"]["see_certified_bit_per_hz_per_j"] = t.see_certified_bit_per_hz_per_j;
+    j["totals"]["uncertified_slots"] = t.uncertified_slots;
+  }
   return j;
 }
 

@@ -18,6 +18,7 @@ add_executable(uavsec_tests
   models/slot_scorer_test.cpp
   models/validation_test.cpp
   models/worst_case_test.cpp
+  models/worst_case_certificate_test.cpp
   planners/angle_block_test.cpp
   planners/ao_planner_test.cpp
   planners/beam_block_test.cpp

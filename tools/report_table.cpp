@@ -1,5 +1,6 @@
 #include "tools/report_table.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -39,6 +40,20 @@ void PrintEvaluationTable(std::ostream& os, const Evaluation& ev, const Scenario
      << ")"
      // Above rounding only: the bound and the worst case agree to ~1e-15 at the nominal point.
      << (t.max_worst_minus_bound_bps_per_hz > 1e-9 ? ": the bound is NOT an upper bound there" : "") << "\n";
+  if (std::isnan(t.see_certified_bit_per_hz_per_j)) return;
+  os << "\ncertified   slot  r_e,worst  r_e,cert.  gap       cells  (a proven bound of r_e over the whole disk)\n";
+  for (const SlotMetrics& m : ev.slots) {
+    os << Line("           %4d %9.4f %10.4f %9.2e %9ld%s\n", m.n, m.rate_eve_worst_bps_per_hz,
+               m.rate_eve_certified_bps_per_hz, m.rate_eve_certified_bps_per_hz - m.rate_eve_worst_bps_per_hz,
+               m.certificate_cells, m.certified ? "" : "  NOT within the gap: work budget exhausted");
+  }
+  os << "SEE         certified lower bound of the worst case " << Line("%.6e", t.see_certified_bit_per_hz_per_j)
+     << " bit/Hz/J (secrecy " << Line("%.6f", t.secrecy_certified_bit_per_hz) << " bit/Hz)";
+  if (t.uncertified_slots > 0) {
+    os << "; " << t.uncertified_slots << " slot" << (t.uncertified_slots == 1 ? "" : "s")
+       << " NOT certified to the gap (the bound is valid but looser; raise --certify-budget)";
+  }
+  os << "\n";
 }
 
 void PrintComparisonTable(std::ostream& os, const Comparison& c) {

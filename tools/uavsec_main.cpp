@@ -69,7 +69,14 @@ LoadedScenario LoadScenarioOrBuiltIn(const std::string& path) {
   return {uavsec::LoadScenarioFile(path), path};
 }
 
-int RunEval(const std::vector<std::string>& files, const std::string& json_path, bool bound_only) {
+struct CertifyArgs {
+  bool on{false};
+  double gap_bps_per_hz{uavsec::CertificateOptions{}.gap_bps_per_hz};
+  long budget_cells{uavsec::CertificateOptions{}.max_cells};
+};
+
+int RunEval(const std::vector<std::string>& files, const std::string& json_path, bool bound_only,
+            const CertifyArgs& certify) {
   const std::string scenario_path = files.size() == 2 ? files[0] : "";
   const std::string plan_path = files.back();
   if (!json_path.empty()) RequireDistinct(json_path, {scenario_path, plan_path});
@@ -78,6 +85,15 @@ int RunEval(const std::vector<std::string>& files, const std::string& json_path,
   const uavsec::Plan plan = uavsec::ReadPlanCsv(plan_path, s.num_ma_elements(), s.mission.num_slots);
   uavsec::EvaluatorOptions options;
   options.worst_case = !bound_only;
+  if (certify.on && bound_only) throw uavsec::InputError("--certify and --bound-only exclude each other");
+  options.certify = certify.on;
+  options.certificate.gap_bps_per_hz = certify.gap_bps_per_hz;
+  options.certificate.max_cells = certify.budget_cells;
+  try {
+    options.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw uavsec::InputError(std::string("uavsec eval: ") + e.what());
+  }
   const uavsec::Evaluator evaluator(s, options);
   const uavsec::Evaluation ev = evaluator.Evaluate(plan);
   if (!json_path.empty()) uavsec::WriteEvaluationJson(json_path, ev, s, loaded.source, plan_path);
@@ -589,10 +605,23 @@ int main(int argc, char** argv) {
       ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("empty path") : std::string(); },
                              "FILE"));
   eval->add_flag("--bound-only", bound_only, "Skip the worst-case search over the eve disk (bound only)");
+  CertifyArgs certify_args;
+  eval->add_flag("--certify", certify_args.on,
+                 "Also prove an upper bound of each slot's eve rate over the whole disk (branch and bound) and a "
+                 "certified lower bound of the worst-case SEE");
+  eval->add_option("--certify-gap", certify_args.gap_bps_per_hz,
+                   "Certified when the bound is within this of an attained point [bit/s/Hz]")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  eval->add_option("--certify-budget", certify_args.budget_cells,
+                   "Work budget: cells bounded per slot; past it the slot is flagged")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   eval->footer(
       "Examples:\n"
       "  uavsec eval plan.csv                         # built-in paper scenario\n"
       "  uavsec eval scenarios/paper.yaml plan.csv --json report.json\n"
+      "  uavsec eval plan.csv --certify               # a proven worst case per slot\n"
       "Plan CSV: header n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,... rows n = 0..N (docs/outputs.md).\n");
 
   CLI::App* plan = app.add_subcommand("plan", "Write a plan file from a built-in planner");
@@ -700,7 +729,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*eval) return RunEval(eval_files, json_path, bound_only);
+    if (*eval) return RunEval(eval_files, json_path, bound_only, certify_args);
     if (*straight) return RunPlanStraight(plan_scenario, plan_out);
     if (*compare) return RunCompare(compare_args);
     if (*map) {
