@@ -1,5 +1,6 @@
 #include "sim/evaluator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -59,6 +60,32 @@ TEST(EvaluatorTest, BoundOnlyModeLeavesTheWorstCaseUndefined) {
   EXPECT_TRUE(std::isnan(ev.slots[0].rate_eve_worst_bps_per_hz));
   EXPECT_TRUE(std::isnan(ev.totals.see_worst_bit_per_hz_per_j));
   EXPECT_FALSE(std::isnan(ev.totals.see_bound_bit_per_hz_per_j));
+}
+
+TEST(EvaluatorTest, CertifiedSeeIsALowerBoundOfTheWorstCase) {
+  // Without jamming the eve rate is the unjammed log2(1 + S / sigma^2) in
+  // every slot: the certificate must be within the gap of the search's
+  // maximum, and the certified SEE recomputes from its slots.
+  const Scenario s = PaperScenario();
+  EvaluatorOptions o;
+  o.certify = true;
+  const Evaluator evaluator(s, o);
+  const Evaluation ev = evaluator.Evaluate(DirectPathPlan(s));
+  ASSERT_TRUE(ev.valid);
+  double secrecy = 0.0;
+  for (const SlotMetrics& m : ev.slots) {
+    EXPECT_TRUE(m.certified);
+    EXPECT_GE(m.rate_eve_certified_bps_per_hz, m.rate_eve_worst_bps_per_hz);
+    EXPECT_LE(m.rate_eve_certified_bps_per_hz - m.rate_eve_worst_bps_per_hz, o.certificate.gap_bps_per_hz);
+    secrecy += std::max(0.0, m.rate_user_bps_per_hz - m.rate_eve_certified_bps_per_hz) * s.dt_s();
+  }
+  EXPECT_DOUBLE_EQ(ev.totals.secrecy_certified_bit_per_hz, secrecy);
+  EXPECT_EQ(ev.totals.uncertified_slots, 0);
+  EXPECT_LE(ev.totals.see_certified_bit_per_hz_per_j, ev.totals.see_worst_bit_per_hz_per_j);
+  // Without certify: NaN, and certify needs the search.
+  EXPECT_TRUE(std::isnan(Evaluator(s).Evaluate(DirectPathPlan(s)).totals.see_certified_bit_per_hz_per_j));
+  o.worst_case = false;
+  EXPECT_THROW(o.Validate(), std::invalid_argument);
 }
 
 TEST(EvaluatorTest, RotationAndJammingEnergiesAddUp) {

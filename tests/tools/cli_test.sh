@@ -66,6 +66,34 @@ case "$CASE" in
     diff <(grep -v scenario_source eval.json) <(grep -v scenario_source eval_file.json) >/dev/null ||
       fail "built-in and file scenario differ"
     ;;
+  certify)
+    # The straight line with a beam at the nominal eve: jamming with zeros
+    # in the disk, so the certificate has needles to bound.
+    run 0 "$UAVSEC" run --planner straight --option beam=eve --out s --quiet --bound-only
+    run 0 "$UAVSEC" eval s/plan.csv --certify --json c.json
+    has out.txt "certified lower bound of the worst case"
+    /usr/bin/python3 - c.json <<'PY' || fail "certified values are not bounds of the worst case"
+import json, sys
+j = json.load(open(sys.argv[1]))
+for m in j["slots"]:
+    # A proven bound is at least the attained worst case, and within the gap where certified.
+    assert m["rate_eve_certified_bps_per_hz"] >= m["rate_eve_worst_bps_per_hz"], m["n"]
+    if m["certified"]:
+        assert m["rate_eve_certified_bps_per_hz"] - m["rate_eve_worst_bps_per_hz"] <= 1e-3, m["n"]
+t = j["totals"]
+assert t["see_certified_bit_per_hz_per_j"] <= t["see_worst_bit_per_hz_per_j"]
+assert t["uncertified_slots"] == sum(not m["certified"] for m in j["slots"])
+PY
+    # Without --certify the files keep their keys.
+    run 0 "$UAVSEC" eval s/plan.csv --json plain.json
+    ! grep -q certified plain.json || fail "eval without --certify wrote certificate keys"
+    # A budget too small: said per slot and in the summary, still exit 0.
+    run 0 "$UAVSEC" eval s/plan.csv --certify --certify-budget 50
+    has out.txt "NOT within the gap: work budget exhausted"; has out.txt "NOT certified to the gap"
+    run 2 "$UAVSEC" eval s/plan.csv --certify --bound-only; has err.txt "--certify and --bound-only"
+    run 2 "$UAVSEC" eval s/plan.csv --certify --certify-gap -1; has err.txt "certify-gap"
+    run 2 "$UAVSEC" eval s/plan.csv --certify --certify-budget 0; has err.txt "certify-budget"
+    ;;
   bad_flags)
     run 2 "$UAVSEC" eval --bogus plan.csv; has err.txt "bogus"
     run 2 "$UAVSEC" frobnicate
