@@ -1,5 +1,6 @@
 #include "sim/compare.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -79,7 +80,13 @@ std::string ComparisonCsv(const Comparison& c) {
       "planner,status,see_bound_bit_per_hz_per_j,see_worst_bit_per_hz_per_j,fraction_of_ceiling_bound,"
       "fraction_of_ceiling_worst,secrecy_bound_bit_per_hz,secrecy_worst_bit_per_hz,propulsion_energy_j,"
       "ma_energy_j,transmit_energy_j,total_energy_j,path_length_m,flown_see_bound_bit_per_hz_per_j,"
-      "flown_see_worst_bit_per_hz_per_j,flown_total_energy_j,ao_iterations,planning_time_s,wall_time_s\n";
+      "flown_see_worst_bit_per_hz_per_j,flown_total_energy_j,ao_iterations,planning_time_s,wall_time_s";
+  // The certificate's columns only when it ran (uavsec compare --certify), so
+  // that other files keep their layout.
+  const bool certified = std::any_of(c.planners.begin(), c.planners.end(), [](const ComparedPlanner& p) {
+    return p.run.ok && !std::isnan(p.run.planned.totals.see_certified_bit_per_hz_per_j);
+  });
+  out += certified ? ",see_certified_bit_per_hz_per_j,uncertified_slots\n" : "\n";
   const double nan = std::nan("");
   const double ceiling = c.ceiling.see_bit_per_hz_per_j;
   for (const ComparedPlanner& p : c.planners) {
@@ -97,6 +104,10 @@ std::string ComparisonCsv(const Comparison& c) {
     out += ',' + (p.run.iterations.empty() ? std::string() : std::to_string(p.run.iterations.back().iteration));
     AppendCsvCell(out, p.run.planning_time_s);
     AppendCsvCell(out, p.run.wall_time_s);
+    if (certified) {
+      AppendCsvCell(out, ok ? t.see_certified_bit_per_hz_per_j : nan);
+      out += ',' + (ok ? std::to_string(t.uncertified_slots) : std::string());
+    }
     out += '\n';
   }
   return out;
@@ -128,6 +139,10 @@ void WriteComparison(const std::string& dir, const Comparison& c, const Scenario
       j["fraction_of_ceiling_worst"] = Number(t.see_worst_bit_per_hz_per_j / c.ceiling.see_bit_per_hz_per_j);
       j["secrecy_bound_bit_per_hz"] = t.secrecy_bound_bit_per_hz;
       j["secrecy_worst_bit_per_hz"] = Number(t.secrecy_worst_bit_per_hz);
+      if (!std::isnan(t.see_certified_bit_per_hz_per_j)) {  // uavsec compare --certify
+        j["see_certified_bit_per_hz_per_j"] = t.see_certified_bit_per_hz_per_j;
+        j["uncertified_slots"] = t.uncertified_slots;
+      }
       j["energy_j"] = {{"propulsion", t.propulsion_energy_j},
                        {"ma", t.ma_energy_j},
                        {"transmit", t.transmit_energy_j},

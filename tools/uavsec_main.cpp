@@ -246,6 +246,7 @@ void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string&
 struct CompareArgs : PlannerListArgs {
   std::uint64_t seed{1};
   bool bound_only = false;
+  bool certify = false;
 };
 
 // With --no-plots, figures left in DIR by an earlier run would no longer
@@ -346,6 +347,7 @@ int RunCompare(const CompareArgs& a) {
   RequireWritableFolder("compare", a.out_dir);
   uavsec::EngineOptions engine_options;
   engine_options.evaluator.worst_case = !a.bound_only;
+  engine_options.evaluator.certify = a.certify;
   const bool show_progress = !a.quiet && ::isatty(STDERR_FILENO);
   const uavsec::Comparison c = uavsec::RunComparison(loaded.scenario, entries, engine_options, [&](const std::string& n) {
     if (show_progress) std::fprintf(stderr, "compare: running %s ...\n", n.c_str());
@@ -666,12 +668,17 @@ int main(int argc, char** argv) {
   AddPlannerListOptions(compare, compare_args, "compare");
   compare->add_option("--seed", compare_args.seed, "Seed of the beam block's Gaussian randomization (default 1)");
   compare->add_flag("--bound-only", compare_args.bound_only, "Skip the worst-case search over the eve disk");
+  compare->add_flag("--certify", compare_args.certify,
+                    "Also certify every evaluation's worst case (columns see_certified_bit_per_hz_per_j and "
+                    "uncertified_slots; seconds per plan in a city)")
+      ->excludes("--bound-only");
   compare->footer(
       "Examples:\n"
       "  uavsec compare                                  # paper scenario, four planners -> compare/\n"
       "  uavsec compare scenarios/urban.yaml --out urban      # the paper's geometry in a city (buildings)\n"
       "  uavsec compare my.yaml --out cmp --planners proposed,direct --option proposed:max_iterations=5\n"
       "  uavsec compare --plugin ./libmine.so --planners proposed,mine --out cmp\n"
+      "  uavsec compare --certify --out cmp              # with a proven worst case per planner\n"
       "  tools/plot_compare.py cmp                       # redraw the figures of an existing folder\n"
       "Writes DIR/compare.csv, DIR/compare.json, DIR/<planner>/ (run outputs + iterations.csv) and\n"
       "DIR/{energy_per_iteration,see_per_iteration,trajectories}.png with their data in DIR/figures.json\n"

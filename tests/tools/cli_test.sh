@@ -93,6 +93,19 @@ PY
     run 2 "$UAVSEC" eval s/plan.csv --certify --bound-only; has err.txt "--certify and --bound-only"
     run 2 "$UAVSEC" eval s/plan.csv --certify --certify-gap -1; has err.txt "certify-gap"
     run 2 "$UAVSEC" eval s/plan.csv --certify --certify-budget 0; has err.txt "certify-budget"
+    # compare --certify: the two columns, the same certified SEE as eval's.
+    run 0 "$UAVSEC" compare --planners straight --option straight:beam=eve --out cmp --no-plots --quiet --certify
+    head -1 cmp/compare.csv | grep -q ",see_certified_bit_per_hz_per_j,uncertified_slots$" || fail "compare.csv lacks the certified columns"
+    /usr/bin/python3 - cmp/compare.json c.json <<'PY' || fail "compare's certified SEE differs from eval's"
+import json, sys
+p = json.load(open(sys.argv[1]))["planners"][0]
+e = json.load(open(sys.argv[2]))["totals"]
+assert p["see_certified_bit_per_hz_per_j"] == e["see_certified_bit_per_hz_per_j"], (p, e)
+assert p["uncertified_slots"] == e["uncertified_slots"]
+PY
+    run 0 "$UAVSEC" compare --planners straight --out plain --no-plots --quiet
+    ! grep -q certified plain/compare.csv plain/compare.json || fail "compare without --certify wrote certificate columns"
+    run 2 "$UAVSEC" compare --planners straight --out bad --no-plots --certify --bound-only; has err.txt "excludes"
     ;;
   bad_flags)
     run 2 "$UAVSEC" eval --bogus plan.csv; has err.txt "bogus"
