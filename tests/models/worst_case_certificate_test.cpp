@@ -10,37 +10,15 @@
 #include <gtest/gtest.h>
 
 #include "models/environment.hpp"
+#include "tests/models/eve_disk_helpers.hpp"
 
 namespace uavsec {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Eigen::VectorXcd RandomBeam(int k, std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  Eigen::VectorXcd w(k);
-  for (auto& x : w) x = {g(rng), g(rng)};
-  return w / w.norm();
-}
-
-// Largest rate over a square grid of step h clipped to the disk, plus the
-// boundary circle at the same spacing.
-double GridMax(const SlotScorer& scorer, const SlotState& slot, double h) {
-  const Scenario& s = scorer.scenario();
-  const double cx = s.eve.nominal_position_m.x(), cy = s.eve.nominal_position_m.y(), r = s.eve.radius_m;
-  double best = 0.0;
-  for (double dx = -r; dx <= r; dx += h) {
-    for (double dy = -r; dy <= r; dy += h) {
-      if (dx * dx + dy * dy <= r * r) best = std::max(best, scorer.EveRate_bps_per_hz(slot, cx + dx, cy + dy));
-    }
-  }
-  const int m = static_cast<int>(2 * kPi * r / h);
-  for (int k = 0; k < m; ++k) {
-    best = std::max(best, scorer.EveRate_bps_per_hz(slot, cx + r * std::cos(2 * kPi * k / m),
-                                                     cy + r * std::sin(2 * kPi * k / m)));
-  }
-  return best;
-}
+using testing::GridMax;
+using testing::RandomBeam;
 
 // A beam kind per trial: random, zero-forcing (null at the user, the rest
 // toward the nominal eve: what the bound's beam block converges to), a

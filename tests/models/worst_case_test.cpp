@@ -8,37 +8,15 @@
 #include <gtest/gtest.h>
 
 #include "models/rotation.hpp"
+#include "tests/models/eve_disk_helpers.hpp"
 
 namespace uavsec {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Eigen::VectorXcd RandomBeam(int k, std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  Eigen::VectorXcd w(k);
-  for (auto& x : w) x = {g(rng), g(rng)};
-  return w / w.norm();
-}
-
-// Largest rate over a square grid of step h clipped to the disk, plus (if
-// `with_circle`) the boundary circle at the same spacing.
-double BruteForce(const SlotScorer& scorer, const SlotState& slot, double h, bool with_circle = true) {
-  const Scenario& s = scorer.scenario();
-  const double cx = s.eve.nominal_position_m.x(), cy = s.eve.nominal_position_m.y(), r = s.eve.radius_m;
-  double best = 0.0;
-  for (double dx = -r; dx <= r; dx += h) {
-    for (double dy = -r; dy <= r; dy += h) {
-      if (dx * dx + dy * dy <= r * r) best = std::max(best, scorer.EveRate_bps_per_hz(slot, cx + dx, cy + dy));
-    }
-  }
-  const int m = with_circle ? static_cast<int>(2 * kPi * r / h) : 0;
-  for (int k = 0; k < m; ++k) {
-    best = std::max(best, scorer.EveRate_bps_per_hz(slot, cx + r * std::cos(2 * kPi * k / m),
-                                                     cy + r * std::sin(2 * kPi * k / m)));
-  }
-  return best;
-}
+using testing::GridMax;
+using testing::RandomBeam;
 
 // Largest rate over 4000 random points of the disk: uniform (sqrt radius),
 // every tenth on the boundary.
@@ -115,7 +93,7 @@ TEST(WorstCaseTest, FindsAPlantedJammingNullThatAGridMisses) {
   EXPECT_LT((worst.position_m - q_star.head<2>()).norm(), 0.01);
   // A 0.5 m grid does not see the needle (1 cm away the rate is already 0.1
   // bit lower, 10 cm away 3 bits): this is what the zero search is for.
-  EXPECT_LT(BruteForce(scorer, slot, 0.5, /*with_circle=*/false), unjammed.rate_bps_per_hz - 1.0);
+  EXPECT_LT(GridMax(scorer, slot, 0.5, /*with_circle=*/false), unjammed.rate_bps_per_hz - 1.0);
 }
 
 TEST(WorstCaseTest, FindsBothZerosOfAClosePair) {
@@ -155,7 +133,7 @@ TEST(WorstCaseTest, MatchesADenseGridWithoutJamming) {
   for (const Eigen::Vector3d& q_J : {Eigen::Vector3d(-100, 0, 50), Eigen::Vector3d(150, 100, 50)}) {
     const SlotState slot = scorer.PrepareSlot(q_J, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(16));
     const double worst = search.Find(slot).rate_bps_per_hz;
-    const double brute = BruteForce(scorer, slot, 0.1);
+    const double brute = GridMax(scorer, slot, 0.1);
     EXPECT_GE(worst, brute - 1e-12);
     EXPECT_LT(worst - brute, 1e-4);
   }
@@ -171,7 +149,7 @@ TEST(WorstCaseTest, MatchesAVeryDenseGridOnASmallDiskWithJamming) {
     const SlotState slot = scorer.PrepareSlot({100.0 + 20 * trial, 50, 50}, {0.6, 0, 0.4 - 0.3 * trial},
                                               RandomBeam(16, rng));
     const WorstCaseResult worst = search.Find(slot);
-    const double brute = BruteForce(scorer, slot, 0.01);
+    const double brute = GridMax(scorer, slot, 0.01);
     EXPECT_GE(worst.rate_bps_per_hz, brute - 1e-12);
     // Without a null in this small disk the maximum is smooth and the grid is close.
     if (worst.jamming_zeros == 0) {
