@@ -608,17 +608,19 @@ int main(int argc, char** argv) {
                              "FILE"));
   eval->add_flag("--bound-only", bound_only, "Skip the worst-case search over the eve disk (bound only)");
   CertifyArgs certify_args;
-  eval->add_flag("--certify", certify_args.on,
+  CLI::Option* certify_flag = eval->add_flag("--certify", certify_args.on,
                  "Also prove an upper bound of each slot's eve rate over the whole disk (branch and bound) and a "
                  "certified lower bound of the worst-case SEE");
   eval->add_option("--certify-gap", certify_args.gap_bps_per_hz,
                    "Certified when the bound is within this of an attained point [bit/s/Hz]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->needs(certify_flag);
   eval->add_option("--certify-budget", certify_args.budget_cells,
                    "Work budget: cells bounded per slot; past it the slot is flagged")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->needs(certify_flag);
   eval->footer(
       "Examples:\n"
       "  uavsec eval plan.csv                         # built-in paper scenario\n"

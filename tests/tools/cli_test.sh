@@ -93,6 +93,7 @@ PY
     run 2 "$UAVSEC" eval s/plan.csv --certify --bound-only; has err.txt "--certify and --bound-only"
     run 2 "$UAVSEC" eval s/plan.csv --certify --certify-gap -1; has err.txt "certify-gap"
     run 2 "$UAVSEC" eval s/plan.csv --certify --certify-budget 0; has err.txt "certify-budget"
+    run 2 "$UAVSEC" eval s/plan.csv --certify-gap 0.01; has err.txt "requires --certify"
     # compare --certify: the two columns, the same certified SEE as eval's.
     run 0 "$UAVSEC" compare --planners straight --option straight:beam=eve --out cmp --no-plots --quiet --certify
     head -1 cmp/compare.csv | grep -q ",see_certified_bit_per_hz_per_j,uncertified_slots$" || fail "compare.csv lacks the certified columns"
