@@ -44,7 +44,10 @@ WorstCaseCertifier::WorstCaseCertifier(const SlotScorer& scorer, CertificateOpti
     : scorer_(scorer), options_((options.Validate(), options)) {
   const Eigen::VectorXcd& w_B = scorer.bs_beam();
   const double mid = 0.5 * (static_cast<double>(w_B.size()) - 1.0);
-  for (Eigen::Index n = 0; n < w_B.size(); ++n) bs_lipschitz_ += kPi * std::abs(w_B[n]) * std::abs(n - mid);
+  for (Eigen::Index n = 0; n < w_B.size(); ++n) {
+    bs_lipschitz_ += kPi * std::abs(w_B[n]) * std::abs(n - mid);
+    bs_abs_sum_ += std::abs(w_B[n]);
+  }
 }
 
 CertifiedWorstCase WorstCaseCertifier::Certify(const SlotState& slot, const WorstCaseResult* hint) const {
@@ -90,8 +93,6 @@ CertifiedWorstCase WorstCaseCertifier::Certify(const SlotState& slot, const Wors
       }
     }
   }
-  double bs_abs_sum = 0.0;
-  for (Eigen::Index n = 0; n < scorer_.bs_beam().size(); ++n) bs_abs_sum += std::abs(scorer_.bs_beam()[n]);
 
   // Upper bound of gamma over the cell (clipped in place to the disk's
   // extent), or a negative value if the cell misses the disk.
@@ -121,7 +122,7 @@ CertifiedWorstCase WorstCaseCertifier::Certify(const SlotState& slot, const Wors
       }
     }
     const double u_mid = 0.5 * (u_lo + u_hi);
-    const double af = std::min(bs_abs_sum, std::abs(bs.Gain(u_mid, 0.0, scorer_.bs_beam().data())) +
+    const double af = std::min(bs_abs_sum_, std::abs(bs.Gain(u_mid, 0.0, scorer_.bs_beam().data())) +
                                                bs_lipschitz_ * 0.5 * (u_hi - u_lo));
     const double signal = s.base_station.power_w * beta0 * std::pow(d_b, -alpha_b) * af * af;  // F_B <= 1
     // The jamming's lower bound.

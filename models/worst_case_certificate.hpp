@@ -79,6 +79,7 @@ class WorstCaseCertifier {
   const SlotScorer& scorer_;
   CertificateOptions options_;
   double bs_lipschitz_{0.0};  // L_B of the (fixed) BS beam
+  double bs_abs_sum_{0.0};    // sum_n |w_B,n|: the largest |a_B^H w_B| can be
 };
 
 }  // namespace uavsec
