@@ -88,8 +88,10 @@ add_library(uavsec_core
   planners/detour_path.cpp
   planners/direct_path.cpp
   planners/ipopt_nlp.cpp
+  planners/objective.cpp
   planners/planner.cpp
   planners/registry.cpp
+  planners/robust_block.cpp
   planners/straight_planner.cpp
   planners/trajectory_block.cpp
   sim/atomic_file.cpp

@@ -126,4 +126,63 @@ std::vector<KeepOut> FlightKeepOuts(const Scenario& scenario) {
   return FlightKeepOuts(*env, scenario.mission.altitude_m, scenario.environment.safety_radius_m);
 }
 
+namespace {
+
+/// The closest pair of points of segment a -> b and a convex shape: the
+/// distance to the shape is convex along the segment, so a golden-section
+/// search on its parameter finds it.
+std::pair<Eigen::Vector2d, Eigen::Vector2d> ClosestPair(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                                        const KeepOut& shape) {
+  const auto at = [&](double t) { return Eigen::Vector2d(a + t * (b - a)); };
+  const auto dist = [&](double t) { return (at(t) - shape.ClosestPoint(at(t))).norm(); };
+  const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
+  double lo = 0.0, hi = 1.0;
+  double t1 = hi - phi * (hi - lo), t2 = lo + phi * (hi - lo);
+  double f1 = dist(t1), f2 = dist(t2);
+  for (int i = 0; i < 60; ++i) {  // (0.618)^60 ~ 3e-13 of the segment
+    if (f1 <= f2) {
+      hi = t2, t2 = t1, f2 = f1;
+      t1 = hi - phi * (hi - lo), f1 = dist(t1);
+    } else {
+      lo = t1, t1 = t2, f1 = f2;
+      t2 = lo + phi * (hi - lo), f2 = dist(t2);
+    }
+  }
+  double t = 0.5 * (lo + hi);
+  for (const double end : {0.0, 1.0}) {
+    if (dist(end) < dist(t)) t = end;
+  }
+  return {at(t), shape.ClosestPoint(at(t))};
+}
+
+}  // namespace
+
+std::vector<KeepOutLine> SeparatingLines(const std::vector<KeepOut>& keep_outs,
+                                         const std::vector<Eigen::Vector2d>& path, double reach_m,
+                                         double margin_m) {
+  std::vector<KeepOutLine> lines;
+  for (std::size_t n = 1; n < path.size(); ++n) {
+    const Eigen::Vector2d qa = path[n - 1], qb = path[n];
+    for (const KeepOut& shape : keep_outs) {
+      const auto [on_segment, on_shape] = ClosestPair(qa, qb, shape);
+      const double d = (on_segment - on_shape).norm();
+      if (d > reach_m) continue;
+      Eigen::Vector2d a = on_segment - on_shape;
+      if (d <= 1e-12) {
+        // The segment touches the grown shape: push away from its middle.
+        const Eigen::Vector2d mid = shape.kind == KeepOut::Kind::kDisc ? shape.center_xy_m
+                                                                       : Eigen::Vector2d(0.5 * (shape.min_xy_m + shape.max_xy_m));
+        a = 0.5 * (qa + qb) - mid;
+        if (a.norm() <= 1e-12) a = Eigen::Vector2d::UnitX();
+      }
+      a.normalize();
+      const double target = a.dot(on_shape) + margin_m;
+      for (const std::size_t j : {n - 1, n}) {
+        lines.push_back({static_cast<int>(j), a, std::min(target, a.dot(path[j]))});
+      }
+    }
+  }
+  return lines;
+}
+
 }  // namespace uavsec

@@ -45,6 +45,27 @@ struct KeepOut {
 /// (see the file comment), boxes first, then cylinders, then map voxels.
 std::vector<KeepOut> FlightKeepOuts(const Environment& environment, double altitude_m, double safety_radius_m);
 
+/// A linear keep-out constraint normal . q[waypoint] >= lower (2-D).
+struct KeepOutLine {
+  int waypoint{0};
+  Eigen::Vector2d normal{Eigen::Vector2d::UnitX()};  ///< unit, pointing away from the shape
+  double lower{0.0};
+};
+
+/// Separating lines for a path (waypoints 0..N, horizontal): for segment n
+/// (path[n-1] -> path[n]) and each shape within `reach_m` of it, the closest
+/// pair (s, p) gives the line through p (pushed out by margin_m) normal to
+/// s - p, with the shape on one side and the whole segment on the other.
+/// Requiring both endpoints of the new segment on the segment's side keeps
+/// the whole new segment out of the shape (the side is convex): a linear,
+/// conservative constraint, one row per endpoint (n - 1 and n, fixed
+/// endpoints included: callers drop those). The bound is never tighter than
+/// the current point, so the current path stays feasible even where it
+/// grazes a grown shape by less than its voxel margin.
+std::vector<KeepOutLine> SeparatingLines(const std::vector<KeepOut>& keep_outs,
+                                         const std::vector<Eigen::Vector2d>& path, double reach_m,
+                                         double margin_m);
+
 /// The same for the scenario's map (Scenario::BuiltEnvironment), mission
 /// altitude and environment.safety_radius_m; empty over open ground.
 std::vector<KeepOut> FlightKeepOuts(const Scenario& scenario);

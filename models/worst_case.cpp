@@ -424,4 +424,18 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   return best;
 }
 
+std::vector<Eigen::Vector2d> WorstCaseSearch::HotSpots(int max_count) const {
+  std::vector<Eigen::Vector2d> out;
+  for (const Point& z : zeros_) {
+    if (static_cast<int>(out.size()) >= max_count) return out;
+    const Point p = ProjectToDisk(z);
+    out.emplace_back(p.x, p.y);
+  }
+  for (const Candidate& c : candidates_) {
+    if (static_cast<int>(out.size()) >= max_count) break;
+    out.emplace_back(c.p.x, c.p.y);
+  }
+  return out;
+}
+
 }  // namespace uavsec

@@ -65,6 +65,12 @@ class WorstCaseSearch {
 
   WorstCaseResult Find(const SlotState& slot);
 
+  /// Where the last Find() saw the eve rate peak, besides its answer: the
+  /// jamming zeros in the disk (projected onto it when just outside), then
+  /// the grid- and circle-local maxima, highest first; at most max_count.
+  /// What a cutting-plane planner keeps to learn several peaks per round.
+  std::vector<Eigen::Vector2d> HotSpots(int max_count) const;
+
   /// The finest grid step (UAV at H_J over the disk); a slot uses 1 to
   /// kMaxStride times it, in half steps.
   double grid_step_m() const { return step_m_; }

@@ -49,6 +49,8 @@ void Record(int k, const BoundScore& score, const Plan& plan, PlannerIteration& 
 
 void AoPlannerOptions::Check(const FieldChecker& c) const {
   c.AtLeast("max_iterations", max_iterations, 0);
+  c.AtLeast("joint_rounds", joint_rounds, 1);
+  c.AtLeast("worst_iterations", worst_iterations, 0);
   c.NonNegative("tolerance", tolerance);
   // The blocks' own rules, under their section names.
   auto nested = [&](std::string_view name, auto&& validate) {
@@ -61,6 +63,7 @@ void AoPlannerOptions::Check(const FieldChecker& c) const {
   nested("trajectory", [&] { trajectory.Validate(); });
   nested("angle", [&] { angle.Validate(); });
   nested("beam", [&] { beam.Validate(); });
+  nested("robust", [&] { robust.Validate(); });
 }
 
 void AoPlannerOptions::Validate() const { ValidateByCheck("AoPlannerOptions", *this); }
@@ -76,6 +79,7 @@ AoPlannerOptions AoPlannerOptions::FromOptions(const PlannerOptions& options, Ao
   };
   const std::vector<std::pair<std::string, Setter>> keys = {
       {"max_iterations", integer(o.max_iterations)},
+      {"objective", [&](const std::string&, const std::string& v) { o.objective = ParseObjectiveKind(v); }},
       {"tolerance", real(o.tolerance)},
       {"init_angles",
        [&](const std::string&, const std::string& v) {
@@ -110,6 +114,11 @@ AoPlannerOptions AoPlannerOptions::FromOptions(const PlannerOptions& options, Ao
       {"beam_sca_tolerance", real(o.beam.sca_tolerance)},
       {"rank_one_tolerance", real(o.beam.rank_one_tolerance)},
       {"draws", integer(o.beam.randomization_draws)},
+      {"robust_rounds", integer(o.robust.max_rounds)},
+      {"robust_joint_rounds", integer(o.joint_rounds)},
+      {"worst_iterations", integer(o.worst_iterations)},
+      {"robust_cut_tolerance", real(o.robust.cut_tolerance_bps_per_hz)},
+      {"robust_trust_region_m", real(o.robust.trust_region_m)},
       {"seed",
        [&](const std::string& k, const std::string& v) { o.beam.seed = ParseNumber<std::uint64_t>(k, v); }},
   };
@@ -152,6 +161,12 @@ std::unique_ptr<Planner> AoPlanner::MakeFixedAntenna(const PlannerOptions& optio
   return std::make_unique<AoPlanner>("fixed-antenna", AoPlannerOptions::FromOptions(options, o));
 }
 
+std::unique_ptr<Planner> AoPlanner::MakeRobust(const PlannerOptions& options) {
+  AoPlannerOptions o;
+  o.objective = ObjectiveKind::kWorst;
+  return std::make_unique<AoPlanner>("robust", AoPlannerOptions::FromOptions(options, o));
+}
+
 void AoPlanner::DoStart(const Scenario& input) {
   using Clock = std::chrono::steady_clock;
   const SlotScorer scorer(input);
@@ -187,6 +202,21 @@ void AoPlanner::DoStart(const Scenario& input) {
   if (!initial_plan_ && options_.angles == AoPlannerOptions::Angles::kOptimize &&
       options_.init_angles == AoPlannerOptions::InitAngles::kEve) {
     PointAtEve(scenario, plan);
+  }
+
+  if (options_.objective == ObjectiveKind::kWorst) {
+    if (!initial_plan_) {
+      // The worst case's landscape is flat at zero beams (no jamming: every
+      // gradient of |g^H w|^2 vanishes), so the robust loop starts from the
+      // same planner's optimum by the bound, whose beams null the user.
+      AoPlannerOptions bound = options_;
+      bound.objective = ObjectiveKind::kBound;
+      AoPlanner start(name(), bound);
+      start.DoStart(scenario);
+      plan = start.plan();
+    }
+    RunWorst(scorer, std::move(plan));
+    return;
   }
 
   BoundScore score = ScorePlanByBound(scorer, plan);
@@ -266,6 +296,73 @@ void AoPlanner::DoStart(const Scenario& input) {
     });
     it.beam_time_s = Seconds(t0);
 
+    Record(k, score, plan, it);
+    iterations_.push_back(std::move(it));
+    if (score.see_bit_per_hz_per_j - see_before <= options_.tolerance * score.see_bit_per_hz_per_j) break;
+  }
+  plan_ = std::move(plan);
+}
+
+void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
+  using Clock = std::chrono::steady_clock;
+  const Scenario& scenario = scorer.scenario();
+  WorstObjective objective(scorer);
+  RobustCuts cuts;  // the eve points learned so far, kept across blocks and iterations
+  BoundScore score = objective.Score(plan);
+  iterations_.emplace_back();
+  Record(0, score, plan, iterations_.back());
+
+  // One robust block call; `repoint`: the eve-oriented baseline's angles
+  // follow the new positions before the candidate is scored.
+  auto robust = [&](bool positions, bool angles, bool repoint, std::string& status, int& solves) {
+    try {
+      RobustBlockOptions o = options_.robust;
+      o.move_positions = positions;
+      o.move_angles = angles;
+      if (positions || angles) o.max_rounds = options_.joint_rounds;
+      RobustBlockReport rep;
+      Plan cand = OptimizeRobust(scorer, plan, o, objective, &rep, &cuts);
+      solves += rep.rounds;
+      if (repoint) PointAtEve(scenario, cand);
+      const BoundScore s = objective.Score(cand);
+      const bool gain = s.see_bit_per_hz_per_j > score.see_bit_per_hz_per_j;
+      if (gain) {
+        plan = std::move(cand);
+        score = s;
+      }
+      if (!rep.ok) {
+        status = "failed: " + rep.status + (gain ? " (its last accepted step kept)" : "");
+      } else {
+        status = gain ? "accepted" : "no gain";
+      }
+    } catch (const std::exception& e) {
+      status = std::string("failed: ") + e.what();
+    }
+  };
+  const bool optimize_angles = options_.angles == AoPlannerOptions::Angles::kOptimize;
+  const bool eve = options_.angles == AoPlannerOptions::Angles::kEve;
+  // The beams first: with the geometry fixed each round is a convex problem
+  // (cheap, and most of the gain); then the geometry with the beams.
+  for (int k = 1; k <= options_.worst_iterations; ++k) {
+    PlannerIteration it;
+    const double see_before = score.see_bit_per_hz_per_j;
+    auto t0 = Clock::now();
+    robust(false, false, false, it.beam_status, it.beam_sdp_solves);
+    it.beam_time_s = Seconds(t0);
+    t0 = Clock::now();
+    if (optimize_angles && !options_.optimize_trajectory) {
+      robust(false, true, false, it.angle_status, it.angle_steps);
+    } else {
+      it.angle_status = optimize_angles ? "in the trajectory block" : "skipped";
+    }
+    it.angle_time_s = Seconds(t0);
+    t0 = Clock::now();
+    if (options_.optimize_trajectory) {
+      robust(true, optimize_angles, eve, it.trajectory_status, it.trajectory_solves);
+    } else {
+      it.trajectory_status = "skipped";
+    }
+    it.trajectory_time_s = Seconds(t0);
     Record(k, score, plan, it);
     iterations_.push_back(std::move(it));
     if (score.see_bit_per_hz_per_j - see_before <= options_.tolerance * score.see_bit_per_hz_per_j) break;

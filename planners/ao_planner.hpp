@@ -27,7 +27,9 @@
 #include "models/validation.hpp"
 #include "planners/angle_block.hpp"
 #include "planners/beam_block.hpp"
+#include "planners/objective.hpp"
 #include "planners/planner.hpp"
+#include "planners/robust_block.hpp"
 #include "planners/trajectory_block.hpp"
 
 namespace uavsec {
@@ -53,6 +55,22 @@ struct AoPlannerOptions {
   /// repeats the block, and the first update already realizes > 99% of a
   /// block's gain (measured), at a third of the time of running it to convergence.
   BeamBlockOptions beam{.max_dinkelbach_iterations = 1};
+  /// What the loop maximizes and accepts by (planners/objective.hpp):
+  /// `bound` (the paper's eq. 8, default) or `worst` (the true worst case
+  /// over the disk). With `worst` the loop starts from the same planner's
+  /// optimum by the bound (unless an initial plan is given), and each
+  /// iteration runs the robust block (planners/robust_block.hpp) in place of
+  /// the bound's three blocks: jointly over the waypoints (when the planner
+  /// moves them) and the angles (when it optimizes them) with the beams, then
+  /// over the angles with the beams (direct), then over the beams alone.
+  ObjectiveKind objective{ObjectiveKind::kBound};
+  /// The robust blocks' options; max_rounds is the beam block's, the joint
+  /// (trajectory / angle) block gets joint_rounds: its rounds cost ~10x more.
+  RobustBlockOptions robust{.max_rounds = 40};
+  int joint_rounds{12};
+  /// AO iterations of the objective=worst loop (each block already iterates
+  /// its rounds; measured on the paper scenario, a third iteration adds < 0.1 %).
+  int worst_iterations{2};
 
   void Check(const FieldChecker& c) const;
   /// @throws std::invalid_argument naming every bad field.
@@ -70,11 +88,12 @@ class AoPlanner final : public Planner {
  public:
   AoPlanner(std::string name, AoPlannerOptions options);
 
-  /// Factories of the four registered planners.
+  /// Factories of the registered planners (robust: proposed with objective=worst).
   static std::unique_ptr<Planner> MakeProposed(const PlannerOptions& options);
   static std::unique_ptr<Planner> MakeEveOriented(const PlannerOptions& options);
   static std::unique_ptr<Planner> MakeDirect(const PlannerOptions& options);
   static std::unique_ptr<Planner> MakeFixedAntenna(const PlannerOptions& options);
+  static std::unique_ptr<Planner> MakeRobust(const PlannerOptions& options);
 
   /// Starts the AO from `plan` instead of the straight line with zero beams
   /// (checked against the scenario in Start(); baselines then overwrite
@@ -90,6 +109,8 @@ class AoPlanner final : public Planner {
 
  private:
   void DoStart(const Scenario& scenario) override;
+  // The objective=worst loop from `plan` (iteration 0 already recorded).
+  void RunWorst(const SlotScorer& scorer, Plan plan);
   SlotCommand DoCommand(const Observation& observation) override;
 
   AoPlannerOptions options_;

@@ -19,6 +19,10 @@ constexpr PlannerEntry kPlanners[] = {
      &AoPlanner::MakeFixedAntenna},
     {"proposed", "the paper's alternating optimization of trajectory, angles and beam (Algorithm 1)",
      &AoPlanner::MakeProposed},
+    {"robust",
+     "the proposed AO against the true worst case over the eve's disk (objective=worst): "
+     "cutting planes, joint trajectory, angles and beam",
+     &AoPlanner::MakeRobust},
     {"straight", "straight line q_I -> q_F at constant speed, no optimization; options: beam=zero|eve",
      &StraightPlanner::Make},
 };

@@ -393,66 +393,14 @@ class TrajectoryNlp {
   int y_hess_pos_{0};           // chi_1's diagonal entry
 };
 
-/// The closest pair of points of segment a -> b and a convex shape: the
-/// distance to the shape is convex along the segment, so a golden-section
-/// search on its parameter finds it.
-std::pair<Eigen::Vector2d, Eigen::Vector2d> ClosestPair(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                                                        const KeepOut& shape) {
-  const auto at = [&](double t) { return Eigen::Vector2d(a + t * (b - a)); };
-  const auto dist = [&](double t) { return (at(t) - shape.ClosestPoint(at(t))).norm(); };
-  const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
-  double lo = 0.0, hi = 1.0;
-  double t1 = hi - phi * (hi - lo), t2 = lo + phi * (hi - lo);
-  double f1 = dist(t1), f2 = dist(t2);
-  for (int i = 0; i < 60; ++i) {  // (0.618)^60 ~ 3e-13 of the segment
-    if (f1 <= f2) {
-      hi = t2, t2 = t1, f2 = f1;
-      t1 = hi - phi * (hi - lo), f1 = dist(t1);
-    } else {
-      lo = t1, t1 = t2, f1 = f2;
-      t2 = lo + phi * (hi - lo), f2 = dist(t2);
-    }
-  }
-  double t = 0.5 * (lo + hi);
-  for (const double end : {0.0, 1.0}) {
-    if (dist(end) < dist(t)) t = end;
-  }
-  return {at(t), shape.ClosestPoint(at(t))};
-}
-
 void TrajectoryNlp::BuildKeepOutRows(const std::vector<KeepOut>& keep_outs) {
-  // Separating lines: for slot n's segment at q_k and a shape, the closest
-  // pair (s, p) gives the line through p normal to s - p, with the shape on
-  // one side and the whole segment on the other. Requiring both (free)
-  // endpoints of the new segment on the segment's side keeps the whole new
-  // segment out of the shape (the side is convex): a linear, conservative
-  // constraint, re-linearized every round as the path slides along the
-  // shape. A shape farther from the segment than the trust region lets its
-  // endpoints move (half per coordinate, so sqrt(2) half in distance)
-  // cannot be reached and adds no row. The bound is never tighter than the
-  // current point, so q_k stays feasible even where a valid plan grazes a
-  // grown shape by less than its voxel margin.
+  // Separating lines (SeparatingLines, models/keep_out.hpp), re-linearized
+  // every round as the path slides along the shape; a shape farther from a
+  // segment than the trust region lets its endpoints move (half per
+  // coordinate, so sqrt(2) half in distance) adds no row.
   const double reach = std::sqrt(2.0) * trust_region_m_ + kKeepOutMargin_m;
-  for (int n = 1; n <= n_; ++n) {
-    const Eigen::Vector2d qa = q_k_[n - 1], qb = q_k_[n];
-    for (const KeepOut& shape : keep_outs) {
-      const auto [on_segment, on_shape] = ClosestPair(qa, qb, shape);
-      const double d = (on_segment - on_shape).norm();
-      if (d > reach) continue;
-      Eigen::Vector2d a = on_segment - on_shape;
-      if (d <= 1e-12) {
-        // The segment touches the grown shape: push away from its middle.
-        const Eigen::Vector2d mid = shape.kind == KeepOut::Kind::kDisc ? shape.center_xy_m
-                                                                       : Eigen::Vector2d(0.5 * (shape.min_xy_m + shape.max_xy_m));
-        a = 0.5 * (qa + qb) - mid;
-        if (a.norm() <= 1e-12) a = Eigen::Vector2d::UnitX();
-      }
-      a.normalize();
-      const double target = a.dot(on_shape) + kKeepOutMargin_m;
-      for (const int j : {n - 1, n}) {
-        if (Free(j)) keep_out_rows_.push_back({j, a, std::min(target, a.dot(q_k_[j]))});
-      }
-    }
+  for (const KeepOutLine& l : SeparatingLines(keep_outs, q_k_, reach, kKeepOutMargin_m)) {
+    if (Free(l.waypoint)) keep_out_rows_.push_back({l.waypoint, l.normal, l.lower});
   }
 }
 

@@ -26,7 +26,9 @@ add_executable(uavsec_tests
   planners/detour_path_test.cpp
   planners/direct_path_test.cpp
   planners/ipopt_nlp_test.cpp
+  planners/objective_test.cpp
   planners/registry_test.cpp
+  planners/robust_block_test.cpp
   planners/trajectory_block_test.cpp
   sim/atomic_file_test.cpp
   sim/compare_test.cpp
@@ -92,7 +94,7 @@ endforeach()
 # LinkedLibrariesTest, which checks in each variant that the test process
 # really loaded that variant's BLAS (UAVSEC_EXPECT_BLAS_DIR).
 set(UAVSEC_SOLVER_SUITES
-    AoPlannerTest AoPlannerCityTest PaperAo BeamBlock CsdpSdp IpoptNlp TrajectoryBlock CompareTest MonteCarloTest
+    AoPlannerTest AoPlannerCityTest PaperAo BeamBlock CsdpSdp IpoptNlp RobustBlock TrajectoryBlock CompareTest MonteCarloTest
     LinkedLibrariesTest)
 list(TRANSFORM UAVSEC_SOLVER_SUITES APPEND ".*" OUTPUT_VARIABLE _suites)
 list(JOIN _suites ":" _solver_filter)

@@ -175,9 +175,10 @@ int RunMission(const RunArgs& a) {
   if (a.out_dir.empty()) throw uavsec::InputError("run: --out DIR is required");
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
   const uavsec::PlannerOptions options = ParseOptions(a.options);
+  // The planner first: a bad name or option must not leave a folder behind.
+  const std::unique_ptr<uavsec::Planner> planner = uavsec::MakePlanner(a.planner, options, a.plugin, loaded.scenario);
   // Make sure the outputs can be written before flying the mission.
   RequireWritableFolder("run", a.out_dir);
-  const std::unique_ptr<uavsec::Planner> planner = uavsec::MakePlanner(a.planner, options, a.plugin, loaded.scenario);
   uavsec::EngineOptions engine_options;
   engine_options.start_at_first_slot_velocity = !a.from_hover;
   engine_options.evaluator.worst_case = !a.bound_only;

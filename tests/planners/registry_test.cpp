@@ -24,7 +24,7 @@ TEST(RegistryTest, UnknownNameListsTheValidOnes) {
     MakeBuiltInPlanner("nope");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown planner 'nope'; built-in planners: direct, eve-oriented, fixed-antenna, proposed, straight"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("unknown planner 'nope'; built-in planners: direct, eve-oriented, fixed-antenna, proposed, robust, straight"), std::string::npos);
   }
 }
 

@@ -187,12 +187,14 @@ for k, v in e.items():
     assert abs(s[k] - v) <= 1e-12 * max(1.0, abs(v)), (k, s[k], v)
 PY
     run 2 "$UAVSEC" run --planner straight --option beam=sideways --out out2; has err.txt "planner 'straight': option beam=sideways"
-    run 2 "$UAVSEC" run --planner nope --out out2; has err.txt "unknown planner 'nope'; built-in planners: direct, eve-oriented, fixed-antenna, proposed, straight"
+    run 2 "$UAVSEC" run --planner nope --out out2; has err.txt "unknown planner 'nope'; built-in planners: direct, eve-oriented, fixed-antenna, proposed, robust, straight"
     run 2 "$UAVSEC" run --planner straight; has err.txt "--out DIR is required"
     touch afile
     run 2 "$UAVSEC" run --planner straight --out afile; has err.txt "cannot use 'afile' as the output folder"
     run 2 "$UAVSEC" run --planner straight --option beam=eve --option beam=zero --out out3; has err.txt "given twice"
-    run 0 "$UAVSEC" run --list; has out.txt "direct"
+    run 0 "$UAVSEC" run --list; has out.txt "direct"; has out.txt "robust"
+    run 2 "$UAVSEC" run --planner proposed --option objective=mean --out out4; has err.txt "objective 'mean' (valid: bound, worst)"
+    [ ! -e out4 ] || fail "a bad objective= left an output folder"
     ;;
   compare)
     # The README's main job: no arguments but the folder (the default is ./compare).

@@ -1,0 +1,77 @@
+#include "planners/objective.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "models/see_bound.hpp"
+#include "models/worst_case.hpp"
+#include "planners/direct_path.hpp"
+#include "planners/straight_planner.hpp"
+
+namespace uavsec {
+namespace {
+
+// The straight line with the MRT beam toward the nominal eve in every slot.
+Plan EveBeamPlan(const Scenario& s) {
+  Plan plan = DirectPathPlan(s);
+  for (int n = 1; n <= plan.num_slots(); ++n) plan.rows[n].w = EveMrtBeam(s, plan.rows[n].q_m, plan.rows[n].phi_rad);
+  return plan;
+}
+
+TEST(ObjectiveTest, BoundIsThePapersBoundToTheLastDigit) {
+  const Scenario s = PaperScenario();
+  const SlotScorer scorer(s);
+  const Plan plan = EveBeamPlan(s);
+  BoundObjective bound(scorer);
+  const BoundScore a = bound.Score(plan), b = ScorePlanByBound(scorer, plan);
+  EXPECT_EQ(a.see_bit_per_hz_per_j, b.see_bit_per_hz_per_j);
+  for (std::size_t n = 0; n < a.slots.size(); ++n) EXPECT_EQ(a.slots[n].rate_eve_bound_bps_per_hz, b.slots[n].rate_eve_bound_bps_per_hz);
+  EXPECT_TRUE(bound.last_eve_positions_m().empty());
+}
+
+TEST(ObjectiveTest, WorstTakesEachSlotsEveRateFromTheSearch) {
+  const Scenario s = PaperScenario();
+  const SlotScorer scorer(s);
+  const Plan plan = EveBeamPlan(s);
+  WorstObjective worst(scorer);
+  const BoundScore w = worst.Score(plan);
+  const BoundScore b = ScorePlanByBound(scorer, plan);
+  WorstCaseSearch search(scorer);
+  double secrecy = 0.0;
+  for (int n = 1; n <= plan.num_slots(); ++n) {
+    const PlanRow& r = plan.rows[n];
+    const WorstCaseResult found = search.Find(scorer.PrepareSlot(r.q_m, r.phi_rad, r.w));
+    const SlotBoundTerms& t = w.slots[n - 1];
+    EXPECT_EQ(t.rate_eve_bound_bps_per_hz, found.rate_bps_per_hz) << "slot " << n;
+    EXPECT_EQ(worst.last_eve_positions_m()[n - 1], found.position_m);
+    EXPECT_EQ(t.rate_user_bps_per_hz, b.slots[n - 1].rate_user_bps_per_hz);
+    EXPECT_EQ(t.secrecy_rate_bps_per_hz, std::max(0.0, t.rate_user_bps_per_hz - found.rate_bps_per_hz));
+    // Every peak it reports lies in the disk and is no higher than the worst.
+    for (const Eigen::Vector2d& p : worst.last_hot_spots_m()[n - 1]) {
+      EXPECT_LE((p - s.eve.nominal_position_m.head<2>()).norm(), s.eve.radius_m * (1 + 1e-12));
+    }
+    secrecy += t.secrecy_rate_bps_per_hz * s.dt_s();
+  }
+  EXPECT_EQ(w.total_energy_j, b.total_energy_j);
+  EXPECT_NEAR(w.see_bit_per_hz_per_j, secrecy / b.total_energy_j, 1e-15);
+  // The worst case is never better than the bound says... it is worse here:
+  // the eve-pointing beam leaves nulls in the disk (docs/results.md).
+  EXPECT_LT(w.see_bit_per_hz_per_j, b.see_bit_per_hz_per_j);
+}
+
+TEST(ObjectiveTest, KindsParseAndABadOneNamesTheValidOnes) {
+  EXPECT_EQ(ParseObjectiveKind("bound"), ObjectiveKind::kBound);
+  EXPECT_EQ(ParseObjectiveKind("worst"), ObjectiveKind::kWorst);
+  EXPECT_EQ(ToString(ObjectiveKind::kWorst), "worst");
+  try {
+    ParseObjectiveKind("mean");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("valid: bound, worst"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace uavsec
