@@ -3,7 +3,9 @@
 // per block. One core (the planners are single-threaded).
 #include <benchmark/benchmark.h>
 
+#include "models/slot_scorer.hpp"
 #include "planners/ao_planner.hpp"
+#include "planners/objective.hpp"
 #include "planners/registry.hpp"
 
 namespace uavsec {
@@ -38,6 +40,26 @@ BENCHMARK_CAPTURE(BM_PaperScenario, proposed, "proposed")->Unit(benchmark::kMill
 BENCHMARK_CAPTURE(BM_PaperScenario, eve_oriented, "eve-oriented")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_PaperScenario, direct, "direct")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_PaperScenario, fixed_antenna, "fixed-antenna")->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The robust planner (proposed with objective=worst): issue 12's target is
+// <= 5 s on one core. Counters as above plus the worst-case SEE.
+void BM_Robust(benchmark::State& state, int slots, int array) {
+  Scenario s = PaperScenario();
+  s.mission.num_slots = slots;
+  s.jammer.nx = s.jammer.ny = array;
+  for (auto _ : state) {
+    auto planner = MakeBuiltInPlanner("robust");
+    planner->Start(s);
+    const auto& p = dynamic_cast<const AoPlanner&>(*planner);
+    Counters(state, p);
+    const SlotScorer scorer(s);
+    WorstObjective worst(scorer);
+    state.counters["see_worst"] = worst.Score(p.plan()).see_bit_per_hz_per_j;
+  }
+}
+BENCHMARK_CAPTURE(BM_Robust, paper, 40, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Robust, slots_20, 20, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Robust, array_2x2, 40, 2)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Proposed AO with N slots over the same 40 s mission.
 void BM_ProposedSlots(benchmark::State& state) {

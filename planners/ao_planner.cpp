@@ -310,7 +310,9 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
   RobustCuts cuts;  // the eve points learned so far, kept across blocks and iterations
   BoundScore score = objective.Score(plan);
   iterations_.emplace_back();
-  Record(0, score, plan, iterations_.back());
+  // The history keeps its meaning (SEE by the bound; iterations.csv adds the
+  // worst case of every iterate), while acceptance goes by the worst case.
+  Record(0, ScorePlanByBound(scorer, plan), plan, iterations_.back());
 
   // One robust block call; `repoint`: the eve-oriented baseline's angles
   // follow the new positions before the candidate is scored.
@@ -363,7 +365,7 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
       it.trajectory_status = "skipped";
     }
     it.trajectory_time_s = Seconds(t0);
-    Record(k, score, plan, it);
+    Record(k, ScorePlanByBound(scorer, plan), plan, it);
     iterations_.push_back(std::move(it));
     if (score.see_bit_per_hz_per_j - see_before <= options_.tolerance * score.see_bit_per_hz_per_j) break;
   }

@@ -893,7 +893,8 @@ Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBloc
   nlp_options.mu_init = 1e-4;
   rep.status = "ok";
 
-  int failures = 0;
+  int failures = 0, failed_solves = 0;
+  std::string last_failure;
   for (int round = 1; round <= options.max_rounds; ++round) {
     // The receivers of this round, with the map's factors at the current plan.
     std::vector<std::vector<Receiver>> receivers(N);
@@ -918,7 +919,8 @@ Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBloc
     ++rep.rounds;
     if (!res.converged()) {
       rep.ok = false;
-      rep.status = res.ipopt_status;
+      ++failed_solves;
+      last_failure = res.ipopt_status;
     }
     Plan candidate = nlp.PlanFrom(res.x.data());
     double gain = -1.0;
@@ -962,6 +964,10 @@ Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBloc
     // its cuts are kept. Three failures in a row end the block.
     failures = res.converged() ? 0 : failures + 1;
     if (failures == 3) break;
+  }
+  if (!rep.ok) {
+    rep.status = std::to_string(failed_solves) + " of " + std::to_string(rep.rounds) + " IPOPT solves failed (last: " +
+                 last_failure + ")";
   }
   rep.see_final_bit_per_hz_per_j = score.see_bit_per_hz_per_j;
   for (const auto& k : kept) rep.kept_points += static_cast<int>(k.size());

@@ -66,7 +66,7 @@ struct RobustBlockOptions {
 
 struct RobustBlockReport {
   bool ok{true};        ///< false if an IPOPT solve failed (the last accepted plan is kept)
-  std::string status;   ///< "ok" or IPOPT's status text
+  std::string status;   ///< "ok" or "F of R IPOPT solves failed (last: <IPOPT status>)"
   int rounds{0};        ///< IPOPT solves
   int accepted{0};      ///< rounds whose candidate raised the worst-case SEE
   int kept_points{0};   ///< eve points kept at the end, all slots

@@ -1,14 +1,17 @@
 #include "planners/robust_block.hpp"
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "models/plan.hpp"
+#include "models/see_bound.hpp"
 #include "planners/ao_planner.hpp"
 #include "planners/direct_path.hpp"
 #include "planners/objective.hpp"
+#include "planners/registry.hpp"
 #include "planners/straight_planner.hpp"
 
 namespace uavsec {
@@ -122,16 +125,81 @@ TEST(AoPlannerTest, WorstObjectiveHistoryIsMonotoneAndBeatsTheBoundsPlan) {
   const double see_bound_plan = objective.Score(bound.plan()).see_bit_per_hz_per_j;
   const auto& its = worst.iterations();
   ASSERT_GE(its.size(), 2u);
-  // Iteration 0 is the bound's optimum, scored by the worst case.
-  EXPECT_EQ(its[0].see_bound_bit_per_hz_per_j, see_bound_plan);
-  for (std::size_t k = 1; k < its.size(); ++k) {
-    EXPECT_GE(its[k].see_bound_bit_per_hz_per_j, its[k - 1].see_bound_bit_per_hz_per_j);
-    EXPECT_EQ(objective.Score(its[k].plan).see_bit_per_hz_per_j, its[k].see_bound_bit_per_hz_per_j);
+  // Iteration 0 is the bound's optimum; the history's SEE stays the bound's,
+  // and the worst case of the iterates never falls.
+  EXPECT_EQ(objective.Score(its[0].plan).see_bit_per_hz_per_j, see_bound_plan);
+  for (std::size_t k = 0; k < its.size(); ++k) {
+    EXPECT_EQ(its[k].see_bound_bit_per_hz_per_j, ScorePlanByBound(scorer, its[k].plan).see_bit_per_hz_per_j);
+    if (k > 0) {
+      EXPECT_GE(objective.Score(its[k].plan).see_bit_per_hz_per_j, objective.Score(its[k - 1].plan).see_bit_per_hz_per_j);
+    }
   }
   // Measured: 0.0224 -> 0.0340 with these few rounds.
   EXPECT_GT(objective.Score(worst.plan()).see_bit_per_hz_per_j, 1.2 * see_bound_plan);
   EXPECT_TRUE(FindPlanViolations(s, worst.plan()).empty());
 }
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+// Issue 12's acceptance: robust's worst-case SEE is at least every other
+// planner's, on scenarios away from the paper's operating point (20 slots of
+// 2 s, or 3 s for the 60 s flight, to keep the suite short; the geometry is
+// the point). Measured with the default rounds (worst-case SEE, robust vs
+// the best other): eve toward the line 0.0480 vs 0.0262 (direct), radius 20
+// 0.0478 vs 0.0472 (proposed), radius 80 0.0307 vs 0.0151 (direct), user
+// moved 0.0500 vs 0.0425 (direct), 60 s 0.0451 vs 0.0216 (direct).
+struct Variant {
+  const char* name;
+  void (*edit)(Scenario&);
+};
+
+class RobustBeatsEveryPlanner : public ::testing::TestWithParam<Variant> {};
+
+TEST_P(RobustBeatsEveryPlanner, ByTheWorstCase) {
+  Scenario s = PaperScenario();
+  s.mission.num_slots = 20;
+  GetParam().edit(s);
+  ASSERT_NO_THROW(s.Validate());
+  const SlotScorer scorer(s);
+  WorstObjective objective(scorer);
+  double best_other = 0.0;
+  std::string best_name;
+  for (const char* name : {"direct", "eve-oriented", "fixed-antenna", "proposed"}) {
+    const auto p = MakeBuiltInPlanner(name);
+    p->Start(s);
+    const double see = objective.Score(dynamic_cast<const AoPlanner&>(*p).plan()).see_bit_per_hz_per_j;
+    if (see > best_other) best_other = see, best_name = name;
+  }
+  // Fewer rounds than the defaults, to keep the suite short: the claim is
+  // about the method, and the defaults' numbers are in docs/results.md.
+  const auto robust =
+      MakeBuiltInPlanner("robust", {{"robust_rounds", "12"}, {"robust_joint_rounds", "3"}, {"worst_iterations", "1"}});
+  robust->Start(s);
+  const Plan& plan = dynamic_cast<const AoPlanner&>(*robust).plan();
+  EXPECT_TRUE(FindPlanViolations(s, plan).empty());
+  const double see = objective.Score(plan).see_bit_per_hz_per_j;
+  std::printf("%s: robust %.6f, best other %.6f (%s)\n", GetParam().name, see, best_other, best_name.c_str());
+  EXPECT_GE(see, best_other) << "best other: " << best_name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenarios, RobustBeatsEveryPlanner,
+    ::testing::Values(
+        Variant{"eve_toward_flight_line", [](Scenario& s) { s.eve.nominal_position_m = {150.0, 60.0, 0.0}; }},
+        Variant{"radius_20", [](Scenario& s) { s.eve.radius_m = 20.0; }},
+        // 80 m around the paper's centre would hold the user (70.7 m away),
+        // where no plan keeps any secrecy: the centre moves 28 m away from it.
+        Variant{"radius_80", [](Scenario& s) {
+                  s.eve.radius_m = 80.0;
+                  s.eve.nominal_position_m = {170.0, 80.0, 0.0};
+                }},
+        Variant{"user_moved", [](Scenario& s) { s.user.position_m = {40.0, 170.0, 0.0}; }},
+        Variant{"flight_60s", [](Scenario& s) { s.mission.flight_time_s = 60.0; }}),
+    [](const ::testing::TestParamInfo<Variant>& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace
 }  // namespace uavsec
