@@ -7,18 +7,12 @@
 
 #include "models/see_bound.hpp"
 #include "models/worst_case.hpp"
-#include "planners/direct_path.hpp"
-#include "planners/straight_planner.hpp"
+#include "tests/planners/test_plans.hpp"
 
 namespace uavsec {
 namespace {
 
-// The straight line with the MRT beam toward the nominal eve in every slot.
-Plan EveBeamPlan(const Scenario& s) {
-  Plan plan = DirectPathPlan(s);
-  for (int n = 1; n <= plan.num_slots(); ++n) plan.rows[n].w = EveMrtBeam(s, plan.rows[n].q_m, plan.rows[n].phi_rad);
-  return plan;
-}
+using uavsec::testing::EveBeamPlan;
 
 TEST(ObjectiveTest, BoundIsThePapersBoundToTheLastDigit) {
   const Scenario s = PaperScenario();

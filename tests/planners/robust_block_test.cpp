@@ -9,10 +9,9 @@
 #include "models/plan.hpp"
 #include "models/see_bound.hpp"
 #include "planners/ao_planner.hpp"
-#include "planners/direct_path.hpp"
 #include "planners/objective.hpp"
 #include "planners/registry.hpp"
-#include "planners/straight_planner.hpp"
+#include "tests/planners/test_plans.hpp"
 
 namespace uavsec {
 namespace {
@@ -25,12 +24,7 @@ Scenario TenSlots() {
   return s;
 }
 
-// The straight line with the MRT beam toward the nominal eve in every slot.
-Plan EveBeamPlan(const Scenario& s) {
-  Plan plan = DirectPathPlan(s);
-  for (int n = 1; n <= plan.num_slots(); ++n) plan.rows[n].w = EveMrtBeam(s, plan.rows[n].q_m, plan.rows[n].phi_rad);
-  return plan;
-}
+using uavsec::testing::EveBeamPlan;
 
 TEST(RobustBlock, DerivativesOfTheRoundsNlpMatchCentralDifferences) {
   // Gradient, Jacobian and the Hessian of the Lagrangian (analytic in the
