@@ -7,7 +7,7 @@ endforeach()
 
 # The cases that plan with IPOPT and CSDP run once under each BLAS
 # (tests/CMakeLists.txt): <variant>.cli.<case>, e.g. openblas.cli.compare.
-set(solver_cases compare compare_bad compare_urban montecarlo montecarlo_paper)
+set(solver_cases compare compare_bad compare_urban montecarlo montecarlo_paper robust)
 if(UAVSEC_WITH_MPI)
   list(APPEND solver_cases montecarlo_mpi)
 endif()

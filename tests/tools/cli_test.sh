@@ -359,6 +359,26 @@ PY
     run 2 "$UAVSEC" montecarlo --planners nope --out bad; has err.txt "unknown planner 'nope'"
     [ ! -e bad ] || fail "a rejected montecarlo created its output folder"
     ;;
+  robust)
+    # The robust planner end to end on an 8-slot paper mission, few rounds:
+    # run flies it (its worst-case SEE above proposed's, read from the
+    # summaries), montecarlo --mode replan plans it per trial.
+    "$UAVSEC" scenario show | sed 's/^  num_slots: 40$/  num_slots: 8/' >s8.yaml
+    grep -q "num_slots: 8" s8.yaml || fail "could not write the 8-slot scenario"
+    light=(--option robust_rounds=6 --option robust_joint_rounds=2 --option worst_iterations=1)
+    run 0 "$UAVSEC" run s8.yaml --planner robust "${light[@]}" --out r --quiet
+    run 0 "$UAVSEC" run s8.yaml --planner proposed --out p --quiet
+    /usr/bin/python3 - r/summary.json p/summary.json <<'PY' || fail "robust's worst-case SEE is not above proposed's"
+import json, sys
+r, p = (json.load(open(f))["planned"]["see_worst_bit_per_hz_per_j"] for f in sys.argv[1:3])
+print(f"robust {r:.6f} proposed {p:.6f}")
+sys.exit(0 if r > p else 1)
+PY
+    run 0 "$UAVSEC" montecarlo s8.yaml --mode replan --planners robust --samples 2 --threads 1 --no-plots --quiet \
+        --option robust:robust_rounds=4 --option robust:robust_joint_rounds=1 --option robust:worst_iterations=1 --out mc
+    /usr/bin/python3 -c "import json,sys; p=json.load(open('mc/montecarlo.json'))['planners'][0]; sys.exit(p['failed_trials'] != 0 or p['trials'] != 2)" ||
+      fail "replan with robust failed a trial"
+    ;;
   montecarlo_paper)
     # The acceptance run of docs/results.md: 100 000 trials, four planners.
     run 0 "$UAVSEC" montecarlo --samples 100000 --out paper --quiet
