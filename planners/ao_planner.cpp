@@ -205,16 +205,16 @@ void AoPlanner::DoStart(const Scenario& input) {
   }
 
   if (options_.objective == ObjectiveKind::kWorst) {
-    if (!initial_plan_) {
-      // The worst case's landscape is flat at zero beams (no jamming: every
-      // gradient of |g^H w|^2 vanishes), so the robust loop starts from the
-      // same planner's optimum by the bound, whose beams null the user.
-      AoPlannerOptions bound = options_;
-      bound.objective = ObjectiveKind::kBound;
-      AoPlanner start(name(), bound);
-      start.DoStart(scenario);
-      plan = start.plan();
-    }
+    // The worst case's landscape is flat at zero beams (no jamming: every
+    // gradient of |g^H w|^2 vanishes), so the robust loop starts from the
+    // same planner's optimum by the bound (from the initial plan, if given),
+    // whose beams null the user.
+    AoPlannerOptions bound = options_;
+    bound.objective = ObjectiveKind::kBound;
+    AoPlanner start(name(), bound);
+    if (initial_plan_) start.SetInitialPlan(*initial_plan_);
+    start.DoStart(scenario);
+    plan = start.plan();
     RunWorst(scorer, std::move(plan));
     return;
   }

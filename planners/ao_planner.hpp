@@ -58,11 +58,14 @@ struct AoPlannerOptions {
   /// What the loop maximizes and accepts by (planners/objective.hpp):
   /// `bound` (the paper's eq. 8, default) or `worst` (the true worst case
   /// over the disk). With `worst` the loop starts from the same planner's
-  /// optimum by the bound (unless an initial plan is given), and each
-  /// iteration runs the robust block (planners/robust_block.hpp) in place of
-  /// the bound's three blocks: jointly over the waypoints (when the planner
-  /// moves them) and the angles (when it optimizes them) with the beams, then
-  /// over the angles with the beams (direct), then over the beams alone.
+  /// optimum by the bound (from the initial plan when one is given), and
+  /// each of worst_iterations iterations runs the robust block
+  /// (planners/robust_block.hpp) in place of the bound's three: over the
+  /// beams alone, then (direct) over the angles with the beams, then jointly
+  /// over the waypoints (when the planner moves them) and the angles (when it
+  /// optimizes them) with the beams. The history's SEE stays the bound's;
+  /// the IPOPT rounds of the three calls are counted in beam_sdp_solves,
+  /// angle_steps and trajectory_solves.
   ObjectiveKind objective{ObjectiveKind::kBound};
   /// The robust blocks' options; max_rounds is the beam block's, the joint
   /// (trajectory / angle) block gets joint_rounds: its rounds cost ~10x more.

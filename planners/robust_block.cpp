@@ -1,7 +1,7 @@
 #include "planners/robust_block.hpp"
 
-// Derivatives used by the NLP (see the header for the method). For a
-// receiver at p and slot n's UAV at q with panel axes X, Y (world) and beam w:
+// Derivatives used by the NLP (the method: the header and docs/model.md).
+// For a receiver at p and slot n's UAV at q with panel axes X, Y and beam w:
 //   d = p - q, rho = |d|, e = d / rho, u_x = X.e, u_y = Y.e,
 //   a = g(u)^H w = sum_k exp(-j pi (a_k u_x + b_k u_y)) w_k   (k = a_k ny + b_k),
 //   J = c |a|^2,  c = P_J beta0 rho^-alpha F  (F: the map's factor, frozen),
@@ -11,9 +11,11 @@
 //   du_x/dq = -(X - u_x e) / rho (horizontal part), du_x/dphi_i = (dX/dphi_i).e;
 //   dc/dq = c alpha e / rho;
 //   d|a|^2/dRe w_k = 2 Re(conj(a) conj(g_k)), d|a|^2/dIm w_k = -2 Im(conj(a) conj(g_k)).
-// dX/dphi_i comes from a central difference of ArrayOrientation (3 x 3
-// rotations: exact to ~1e-10, far below what the limited-memory Hessian
-// resolves). The propulsion derivative dP/dv likewise, of PropulsionPower_w.
+// The SCA surrogates replace |a|^2 by its tangent 2 Re(conj(a0) a) - |a0|^2
+// (eve) and r_u by its tangent in J (user); their derivatives follow the
+// same chain. dX/dphi_i comes from a central difference of ArrayOrientation
+// (3 x 3 rotations: ~1e-10 absolute). The propulsion derivative dP/dv
+// likewise, of PropulsionPower_w.
 
 #include <algorithm>
 #include <cmath>
@@ -230,10 +232,22 @@ class RobustNlp {
 
   Plan PlanFrom(const double* x) const {
     Plan out = current_;
+    const double omega[2] = {s_.ma_rotation.omega_x_rad_per_s, s_.ma_rotation.omega_z_rad_per_s};
     for (int n = 1; n <= N_; ++n) {
       PlanRow& r = out.rows[n];
       r.q_m = Q(x, n);
-      if (o_.move_angles) r.phi_rad = {x[off_phi_ + 2 * (n - 1)], r.phi_rad.y(), x[off_phi_ + 2 * (n - 1) + 1]};
+      if (o_.move_angles) {
+        // IPOPT relaxes its rows by ~1e-8: clip each angle step to the rate
+        // limit (a plan's own tolerance is 1e-9 rad) and to the box.
+        const Eigen::Vector3d& prev = out.rows[n - 1].phi_rad;
+        double a[2] = {x[off_phi_ + 2 * (n - 1)], x[off_phi_ + 2 * (n - 1) + 1]};
+        const double p[2] = {prev.x(), prev.z()};
+        for (int i = 0; i < 2; ++i) {
+          const double lim = omega[i] * dt_;
+          a[i] = std::clamp(std::clamp(a[i], p[i] - lim, p[i] + lim), -kHalfPi, kHalfPi);
+        }
+        r.phi_rad = {a[0], r.phi_rad.y(), a[1]};
+      }
       r.w = Beam(Geo(x, n), n, x, nullptr);
       const double norm = r.w.norm();
       if (norm > 1.0) r.w /= norm;  // IPOPT meets its constraints only to its tolerance
@@ -416,7 +430,7 @@ class RobustNlp {
     if (dnum) dnum->assign(nvar_, 0.0), de->assign(nvar_, 0.0);
     for (int n = 1; n <= N_; ++n) {
       const ReceiverTerm& ru = terms[n - 1].first;
-      *num += dt_ * (ru.rate - x[off_t_ + n - 1]);
+      if (counted_[n - 1]) *num += dt_ * (ru.rate - x[off_t_ + n - 1]);
       *energy += s_.jammer.power_w * NormSq(x, n) * dt_;
       const Eigen::Vector3d step = Q(x, n) - Q(x, n - 1);
       const double len = step.norm();
@@ -426,15 +440,16 @@ class RobustNlp {
       const int oy = off_w_ + 2 * K_ * (n - 1);
       const double s = frames_[n - 1].s_u;
       const double* y = Y(x, n);
+      const double du = counted_[n - 1] ? dt_ : 0.0;
       for (int i = 0; i < 2 * K_; ++i) {
-        (*dnum)[oy + i] = dt_ * ru.dy[i];
+        (*dnum)[oy + i] = du * ru.dy[i];
         (*de)[oy + i] = 2.0 * s_.jammer.power_w * dt_ * y[i] * (i < 2 ? s * s : 1.0);
       }
-      (*dnum)[off_t_ + n - 1] = -dt_;
-      if (Free(n)) (*dnum)[2 * (n - 1)] += dt_ * ru.dq[0], (*dnum)[2 * (n - 1) + 1] += dt_ * ru.dq[1];
+      (*dnum)[off_t_ + n - 1] = counted_[n - 1] ? -dt_ : 0.0;
+      if (Free(n)) (*dnum)[2 * (n - 1)] += du * ru.dq[0], (*dnum)[2 * (n - 1) + 1] += du * ru.dq[1];
       if (o_.move_angles) {
-        (*dnum)[off_phi_ + 2 * (n - 1)] += dt_ * ru.dphi[0];
-        (*dnum)[off_phi_ + 2 * (n - 1) + 1] += dt_ * ru.dphi[1];
+        (*dnum)[off_phi_ + 2 * (n - 1)] += du * ru.dphi[0];
+        (*dnum)[off_phi_ + 2 * (n - 1) + 1] += du * ru.dphi[1];
       }
       if (len <= 0.0) continue;
       const double h = 1e-5;
@@ -516,11 +531,15 @@ class RobustNlp {
       u.r0 = rr.r, u.d1 = rr.d1;
     }
     // Epigraphs start at the kept points' current maximum (a feasible start).
+    counted_.assign(N_, 1);
     {
       for (int n = 1; n <= N_; ++n) {
         double t = 0.0;
         for (const Receiver& r : kept_[n - 1]) t = std::max(t, TrueRate(p_.x_start.data(), n, r));
         p_.x_start[off_t_ + n - 1] = t * (1.0 + 1e-9) + 1e-12;
+        // [r_u - t]^+: a slot that keeps no secrecy at the start counts 0
+        // (still a minorant of max(0, .), and no effort goes into it).
+        counted_[n - 1] = user_start_[n - 1].r0 > p_.x_start[off_t_ + n - 1];
         p_.x_lower[off_t_ + n - 1] = kMinEpigraph;
       }
     }
@@ -654,7 +673,7 @@ class RobustNlp {
       Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nl, nl);
       const ReceiverTerm& user = terms[n - 1].first;
       const std::vector<ReceiverTerm>& eve = terms[n - 1].second;
-      const double w_user = -sigma * scale_ * dt_;
+      const double w_user = counted_[n - 1] ? -sigma * scale_ * dt_ : 0.0;
       const double* w_eve = lambda + row;
       auto add_y = [&](const ReceiverTerm& r, double w) {
         if (w == 0.0) return;
@@ -820,6 +839,7 @@ class RobustNlp {
   };
   std::vector<UserStart> user_start_;
   std::vector<double> x_start_;
+  std::vector<char> counted_;  // slot n's secrecy enters the objective (see Build)
   std::vector<KeepOutLine> lines_;
   NlpProblem p_;
   mutable bool cache_valid_{false}, cache_grad_{false};
@@ -951,14 +971,16 @@ Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBloc
         ++rep.accepted;
       }
     }
-    if (gain <= 0.0 && added == 0) {
-      // The model was right about the points it kept and still no gain:
-      // what it holds fixed (the map's factors, the rotation energy) or the
-      // limited-memory model misled it; a smaller step is more faithful.
+    if (added == 0 && gain <= options.tolerance * score.see_bit_per_hz_per_j) {
+      // The model was right about the points it kept and gained (almost)
+      // nothing. With the geometry fixed the next round would be the same
+      // problem: done. Otherwise what the model holds fixed (the map's
+      // factors, the rotation energy) misled it: a smaller step is more
+      // faithful (the region does not grow back within a call).
+      if (!options.move_positions && !options.move_angles) break;
       delta_m *= 0.5, delta_rad *= 0.5;
       if (delta_m < 1e-3 * options.trust_region_m) break;
     }
-    if (added == 0 && gain >= 0.0 && gain <= options.tolerance * score.see_bit_per_hz_per_j) break;
     // A failed solve (IPOPT's iteration cap, a restoration failure) is
     // reported; its iterate still counts if the oracle finds it better, and
     // its cuts are kept. Three failures in a row end the block.
@@ -974,7 +996,8 @@ Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBloc
   return current;
 }
 
-double RobustNlpDerivativeError(const SlotScorer& scorer, const Plan& plan, const RobustBlockOptions& options) {
+RobustDerivativeErrors RobustNlpDerivativeErrors(const SlotScorer& scorer, const Plan& plan,
+                                                 const RobustBlockOptions& options) {
   options.Validate();
   const Scenario& s = scorer.scenario();
   WorstObjective objective(scorer);
@@ -997,7 +1020,17 @@ double RobustNlpDerivativeError(const SlotScorer& scorer, const Plan& plan, cons
   const RobustNlp nlp(scorer, plan, score, receivers, users, options, options.trust_region_m, options.trust_region_rad, {});
   const NlpProblem& P = nlp.problem();
   const int nv = P.num_variables;
-  std::vector<double> x = P.x_start, grad(nv), jac(P.jacobian_rows.size()), gp(P.num_constraints), gm(P.num_constraints);
+  RobustDerivativeErrors out;
+  // At the round's start (where the SCA's expansion terms cancel) and at a
+  // point away from it (where they do not): every variable moved by a
+  // deterministic few per cent of its scale, inside the bounds.
+  for (const double away : {0.0, 1.0}) {
+  std::vector<double> x = P.x_start;
+  for (int v = 0; v < nv; ++v) {
+    const double scale = v < 2 * (plan.num_slots() - 1) && options.move_positions ? 0.5 : 0.01;
+    x[v] = std::clamp(x[v] + away * scale * std::sin(1.0 + 0.7 * v), P.x_lower[v], P.x_upper[v]);
+  }
+  std::vector<double> grad(nv), jac(P.jacobian_rows.size()), gp(P.num_constraints), gm(P.num_constraints);
   P.gradient(x.data(), grad.data());
   P.jacobian(x.data(), jac.data());
   std::vector<double> lambda(P.num_constraints, 0.01), hess(P.hessian_rows.size());
@@ -1013,7 +1046,7 @@ double RobustNlpDerivativeError(const SlotScorer& scorer, const Plan& plan, cons
   // all round-off), the Jacobian's and Hessian's to each column's largest;
   // central differences with h = 1e-7 (1 + |x|).
   auto relative = [](double err, double scale) { return err / std::max(scale, 1e-300); };
-  double worst = 0.0, grad_err = 0.0, grad_max = 0.0;
+  double first = 0.0, worst = 0.0, grad_err = 0.0, grad_max = 0.0;
   for (const double g : grad) grad_max = std::max(grad_max, std::abs(g));
   for (int v = 0; v < nv; v += std::max(1, nv / 97)) {
     const double h = 1e-7 * (1.0 + std::abs(x[v]));
@@ -1030,7 +1063,7 @@ double RobustNlpDerivativeError(const SlotScorer& scorer, const Plan& plan, cons
       err = std::max(err, std::abs(d - jac[e]));
       scale = std::max(scale, std::abs(d));
     }
-    worst = std::max(worst, relative(err, scale));
+    first = std::max(first, relative(err, scale));
     const std::vector<double> lp = lagrangian_gradient(xp), lm = lagrangian_gradient(xm);
     std::vector<double> column(nv, 0.0);
     for (std::size_t e = 0; e < hess.size(); ++e) {
@@ -1045,7 +1078,10 @@ double RobustNlpDerivativeError(const SlotScorer& scorer, const Plan& plan, cons
     }
     worst = std::max(worst, relative(err, scale));
   }
-  return std::max(worst, relative(grad_err, grad_max));
+  out.first_order = std::max({out.first_order, first, relative(grad_err, grad_max)});
+  (away == 0.0 ? out.hessian_at_start : out.hessian_away) = worst;
+  }
+  return out;
 }
 
 }  // namespace uavsec

@@ -12,15 +12,19 @@
 /// box and rate, |w| <= 1, keep-outs). It is solved by an exchange
 /// (cutting-plane) method: each slot keeps a finite set P_n of eve points,
 /// and the max over the disk is replaced by an epigraph variable t_n with
-/// r_e[n](p) <= t_n for p in P_n. One round is one IPOPT solve of that NLP
-/// (smooth: rates and propulsion exact, analytic gradients, limited-memory
-/// Hessian; the map's blockage factors and the rotation energy held at the
+/// r_e[n](p) <= t_n for p in P_n. One round is one IPOPT solve of that NLP's
+/// SCA surrogate (Dinkelbach on the ratio; the beam in its slot's own frame;
+/// minorants of the rates tight at the round's start; eve rows in log form;
+/// exact Hessian in the beam, differences of the analytic gradient in q and
+/// phi; the map's blockage factors and the rotation energy held at the
 /// current plan's values, keep-outs as separating lines) inside a trust
-/// region around the current plan; the worst-case search (the oracle) then
-/// scores the candidate by the true worst case, and its argmax of every slot
-/// whose oracle value exceeds t_n joins P_n. A candidate is accepted only if
-/// its true worst-case SEE is higher, so the block never lowers it; rejected
-/// candidates still contribute their cuts and shrink the trust region.
+/// region around the current plan (a box per waypoint coordinate and angle);
+/// the worst-case search (the oracle) then scores the candidate by the true
+/// worst case, and its argmax and other peaks of every slot whose oracle
+/// value exceeds t_n join P_n. A candidate is accepted only if its true
+/// worst-case SEE is higher, so the block never lowers it. A round that adds
+/// no cut and gains nothing ends a beam-only call and halves the trust
+/// region of a joint one. docs/model.md derives each choice.
 ///
 /// Why an NLP in w instead of the bound's SDR: with many kept points the
 /// {user, eve} span reduction no longer holds (the beam lives in
@@ -52,8 +56,8 @@ struct RobustBlockOptions {
   /// the disk's centre and `seed_rings` rings, ring i with i * seed_points_per_ring points.
   int seed_rings{2};
   int seed_points_per_ring{6};
-  double trust_region_m{20.0};     ///< max waypoint move per round, > 0
-  double trust_region_rad{0.3};    ///< max angle change per round, > 0
+  double trust_region_m{20.0};     ///< max move per waypoint coordinate and round [m], > 0
+  double trust_region_rad{0.3};    ///< max change per angle and round [rad], > 0
   int ipopt_max_iterations{300};   ///< per solve, >= 1
   /// IPOPT tol, > 0. Loose: a round is one SCA step whose candidate the
   /// oracle judges anyway (measured: 1e-7 costs 3x the time for the same SEE).
@@ -87,11 +91,18 @@ struct RobustCuts {
 Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBlockOptions& options,
                     PlanObjective& objective, RobustBlockReport* report = nullptr, RobustCuts* cuts = nullptr);
 
-/// Test hook: the largest relative error, over a sample of the variables,
-/// between one round's analytic derivatives (objective gradient, constraint
-/// Jacobian, Hessian of the Lagrangian with every multiplier 0.01) and
-/// central differences, at `plan` with each slot's worst point and the
-/// search's other peaks kept.
-double RobustNlpDerivativeError(const SlotScorer& scorer, const Plan& plan, const RobustBlockOptions& options);
+/// Test hook: the largest relative errors, over a sample of the variables,
+/// of one round's analytic derivatives against central differences, at
+/// `plan` with each slot's worst point and the search's other peaks kept:
+/// the objective gradient and constraint Jacobian (first_order, at the
+/// round's start and at a point moved away from it), and the Hessian of the
+/// Lagrangian with every multiplier 0.01 at the start and away from it.
+struct RobustDerivativeErrors {
+  double first_order{0.0};
+  double hessian_at_start{0.0};
+  double hessian_away{0.0};
+};
+RobustDerivativeErrors RobustNlpDerivativeErrors(const SlotScorer& scorer, const Plan& plan,
+                                                 const RobustBlockOptions& options);
 
 }  // namespace uavsec

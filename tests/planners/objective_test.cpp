@@ -42,9 +42,12 @@ TEST(ObjectiveTest, WorstTakesEachSlotsEveRateFromTheSearch) {
     EXPECT_EQ(worst.last_eve_positions_m()[n - 1], found.position_m);
     EXPECT_EQ(t.rate_user_bps_per_hz, b.slots[n - 1].rate_user_bps_per_hz);
     EXPECT_EQ(t.secrecy_rate_bps_per_hz, std::max(0.0, t.rate_user_bps_per_hz - found.rate_bps_per_hz));
-    // Every peak it reports lies in the disk and is no higher than the worst.
+    // Every peak it reports lies in the disk and is no higher than the worst
+    // (the search scored each of them on its way).
+    const SlotState st = scorer.PrepareSlot(r.q_m, r.phi_rad, r.w);
     for (const Eigen::Vector2d& p : worst.last_hot_spots_m()[n - 1]) {
       EXPECT_LE((p - s.eve.nominal_position_m.head<2>()).norm(), s.eve.radius_m * (1 + 1e-12));
+      EXPECT_LE(scorer.EveRate_bps_per_hz(st, p.x(), p.y()), found.rate_bps_per_hz * (1 + 1e-12)) << "slot " << n;
     }
     secrecy += t.secrecy_rate_bps_per_hz * s.dt_s();
   }

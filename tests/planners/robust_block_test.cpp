@@ -27,19 +27,28 @@ Scenario TenSlots() {
 using uavsec::testing::EveBeamPlan;
 
 TEST(RobustBlock, DerivativesOfTheRoundsNlpMatchCentralDifferences) {
-  // Gradient, Jacobian and the Hessian of the Lagrangian (analytic in the
-  // beam, differences of the analytic gradient in q and phi) against central
-  // differences with h = 1e-7 (1 + |x|). Measured: 2.6e-7 (beams) and 2.8e-6
-  // (joint: its q and phi columns are forward differences) relative; a wrong
-  // sign, factor or index is an O(1) error, so 1e-5 cannot hide one.
+  // Against central differences with h = 1e-7 (1 + |x|). The gradient and
+  // Jacobian are analytic: measured <= 4e-7 relative, so 1e-5 cannot hide a
+  // wrong sign, factor or index (an O(1) error). The Hessian is analytic in
+  // the beam and forward differences of the gradient in q and phi: at the
+  // round's start measured 2.6e-7 (beams) and 2.8e-6 (joint); away from it,
+  // where kept points sit near jamming nulls whose features are ~1e-5 rad
+  // wide, 3.7e-7 and 6.5e-4 (central differences in the block itself still
+  // give 2.5e-4, and the check's own step changes it: the differences'
+  // truncation, not a wrong term). The Hessian only steers IPOPT's steps.
   const Scenario s = TenSlots();
   const SlotScorer scorer(s);
   const Plan plan = EveBeamPlan(s);
   RobustBlockOptions beams;
   beams.move_positions = beams.move_angles = false;
-  EXPECT_LT(RobustNlpDerivativeError(scorer, plan, beams), 1e-5);
-  RobustBlockOptions joint;
-  EXPECT_LT(RobustNlpDerivativeError(scorer, plan, joint), 1e-5);
+  const RobustDerivativeErrors b = RobustNlpDerivativeErrors(scorer, plan, beams);
+  EXPECT_LT(b.first_order, 1e-5);
+  EXPECT_LT(b.hessian_at_start, 1e-5);
+  EXPECT_LT(b.hessian_away, 1e-5);
+  const RobustDerivativeErrors j = RobustNlpDerivativeErrors(scorer, plan, RobustBlockOptions{});
+  EXPECT_LT(j.first_order, 1e-5);
+  EXPECT_LT(j.hessian_at_start, 1e-5);
+  EXPECT_LT(j.hessian_away, 3e-3);
 }
 
 TEST(RobustBlock, RaisesTheWorstCaseSeeAndKeepsThePlanValid) {
