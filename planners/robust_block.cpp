@@ -537,9 +537,11 @@ class RobustNlp {
         double t = 0.0;
         for (const Receiver& r : kept_[n - 1]) t = std::max(t, TrueRate(p_.x_start.data(), n, r));
         p_.x_start[off_t_ + n - 1] = t * (1.0 + 1e-9) + 1e-12;
-        // [r_u - t]^+: a slot that keeps no secrecy at the start counts 0
-        // (still a minorant of max(0, .), and no effort goes into it).
-        counted_[n - 1] = user_start_[n - 1].r0 > p_.x_start[off_t_ + n - 1];
+        // [r_u - t]^+ is replaced by r_u - t in every slot, also a minorant
+        // of max(0, .). Counting a slot without secrecy as 0 instead (the
+        // other minorant) abandons it: measured, the worst-case SEE of two
+        // test scenarios fell by 6 and 21 %, as those slots never recovered.
+        counted_[n - 1] = 1;
         p_.x_lower[off_t_ + n - 1] = kMinEpigraph;
       }
     }
