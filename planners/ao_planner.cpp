@@ -132,6 +132,14 @@ AoPlannerOptions AoPlannerOptions::FromOptions(const PlannerOptions& options, Ao
     }
     row->second(key, value);
   }
+  // The worst-case loop's keys do nothing by the bound: say so rather than ignore them.
+  if (o.objective == ObjectiveKind::kBound) {
+    for (const auto& [key, value] : options) {
+      if (key == "worst_iterations" || key.rfind("robust_", 0) == 0) {
+        throw std::invalid_argument("option " + key + "=" + value + " applies only with objective=worst");
+      }
+    }
+  }
   o.Validate();
   return o;
 }

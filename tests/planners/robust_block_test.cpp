@@ -107,6 +107,14 @@ TEST(AoPlannerTest, ObjectiveOptionSelectsTheWorstCaseAndNamesTheValidValues) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("valid: bound, worst"), std::string::npos) << e.what();
   }
+  try {
+    AoPlannerOptions::FromOptions({{"robust_rounds", "5"}}, {});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("robust_rounds=5 applies only with objective=worst"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(AoPlannerOptions::FromOptions({{"objective", "worst"}, {"robust_rounds", "5"}}, {}).robust.max_rounds, 5);
   const auto robust = AoPlanner::MakeRobust({});
   EXPECT_EQ(robust->name(), "robust");
   EXPECT_EQ(dynamic_cast<const AoPlanner&>(*robust).options().objective, ObjectiveKind::kWorst);
