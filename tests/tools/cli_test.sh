@@ -87,6 +87,12 @@ PY
     # Without --certify the files keep their keys.
     run 0 "$UAVSEC" eval s/plan.csv --json plain.json
     ! grep -q certified plain.json || fail "eval without --certify wrote certificate keys"
+    # The per-slot figure of the eve rates draws from the certified file and
+    # refuses the plain one, saying why.
+    run 0 /usr/bin/python3 "$SRC/tools/plot_eve_rates.py" straight=c.json --out eve.png
+    [ -s eve.png ] || fail "plot_eve_rates.py wrote no figure"
+    run 1 /usr/bin/python3 "$SRC/tools/plot_eve_rates.py" straight=plain.json --out eve2.png
+    has err.txt "made without --certify"; [ ! -e eve2.png ] || fail "a refused plot wrote a figure"
     # A budget too small: said per slot and in the summary, still exit 0.
     run 0 "$UAVSEC" eval s/plan.csv --certify --certify-budget 50
     has out.txt "NOT within the gap: work budget exhausted"; has out.txt "NOT certified to the gap"
