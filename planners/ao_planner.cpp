@@ -227,7 +227,8 @@ void AoPlanner::DoStart(const Scenario& input) {
     return;
   }
 
-  BoundScore score = ScorePlanByBound(scorer, plan);
+  BoundObjective objective(scorer);
+  BoundScore score = objective.Score(plan);
   iterations_.emplace_back();
   Record(0, score, plan, iterations_.back());
 
@@ -236,7 +237,7 @@ void AoPlanner::DoStart(const Scenario& input) {
   // trajectory while nothing jams, does not drift). `failure` is the
   // block's solver failure, if any: its last accepted result may still count.
   auto try_accept = [&](Plan candidate, const std::string& failure, std::string& status) {
-    const BoundScore s = ScorePlanByBound(scorer, candidate);
+    const BoundScore s = objective.Score(candidate);
     const bool gain = s.see_bit_per_hz_per_j > score.see_bit_per_hz_per_j;
     if (gain) {
       plan = std::move(candidate);

@@ -43,9 +43,4 @@ BoundScore WorstObjective::Score(const Plan& plan) {
   return score;
 }
 
-std::unique_ptr<PlanObjective> MakeObjective(ObjectiveKind kind, const SlotScorer& scorer) {
-  if (kind == ObjectiveKind::kBound) return std::make_unique<BoundObjective>(scorer);
-  return std::make_unique<WorstObjective>(scorer);
-}
-
 }  // namespace uavsec

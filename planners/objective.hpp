@@ -12,7 +12,6 @@
 /// objective's eve rate and whose secrecy and SEE follow from it, so the AO
 /// loop's acceptance test and history read the same fields for either.
 
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -73,8 +72,5 @@ class WorstObjective final : public PlanObjective {
   const SlotScorer& scorer_;
   WorstCaseSearch search_;
 };
-
-/// The objective of `kind` on `scorer` (which must outlive it).
-std::unique_ptr<PlanObjective> MakeObjective(ObjectiveKind kind, const SlotScorer& scorer);
 
 }  // namespace uavsec

@@ -152,21 +152,13 @@ std::complex<double> Amplitude(const Response& r, int ny, const Eigen::VectorXcd
   return a;
 }
 
-// r(J) = log2(1 + S / (J + sigma^2)) and its first two derivatives; below
-// J = 0 (a linearized jamming can go there) its tangent at 0, which keeps
-// it convex and above the true rate (the true jamming is >= 0).
+// r(J) = log2(1 + S / (J + sigma^2)) at a true jamming J >= 0, and dr/dJ.
 struct RateOfJam {
-  double r, d1, d2;
+  double r, d1;
 };
 RateOfJam Rate(double jam_w, double signal_w, double noise_w) {
-  const double J = std::max(jam_w, 0.0);
-  const double n0 = J + noise_w;
-  RateOfJam out;
-  out.r = std::log2(1.0 + signal_w / n0);
-  out.d1 = (1.0 / (n0 + signal_w) - 1.0 / n0) / std::numbers::ln2;
-  out.d2 = (1.0 / (n0 * n0) - 1.0 / ((n0 + signal_w) * (n0 + signal_w))) / std::numbers::ln2;
-  if (jam_w < 0.0) out.r += out.d1 * jam_w, out.d2 = 0.0;
-  return out;
+  const double n0 = jam_w + noise_w;
+  return {std::log2(1.0 + signal_w / n0), (1.0 / (n0 + signal_w) - 1.0 / n0) / std::numbers::ln2};
 }
 
 double Factor(const SlotScorer& scorer, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -374,21 +366,19 @@ class RobustNlp {
       const double n0 = r.c * x_lin + s_.noise_eve_w();
       out.rate = n0 > 0.0 ? std::log(n0) - std::log(rc.signal_w) : std::numeric_limits<double>::quiet_NaN();
       if (!grad) continue;
-      RateOfJam rr;
-      rr.d1 = 1.0 / n0;
-      rr.d2 = -1.0 / (n0 * n0);
+      const double d1 = 1.0 / n0, d2 = -1.0 / (n0 * n0);
       double djdt[4];
       for (int j = 0; j < 4; ++j) {
         const double dx = 2.0 * std::real(std::conj(da0[j]) * a + std::conj(a0) * da[j]) -
                           2.0 * std::real(std::conj(a0) * da0[j]);
         djdt[j] = r.dc[j] * x_lin + r.c * dx;
       }
-      fill_geo(out, djdt, rr.d1);
+      fill_geo(out, djdt, d1);
       out.b = A.adjoint() * r.g;
       layout(2.0 * r.c * a0 * out.b, out.djdy);
       out.dy.resize(2 * K_);
-      for (int k = 0; k < 2 * K_; ++k) out.dy[k] = rr.d1 * out.djdy[k];
-      out.outer = rr.d2;
+      for (int k = 0; k < 2 * K_; ++k) out.dy[k] = d1 * out.djdy[k];
+      out.outer = d2;
       out.quad = 0.0;
     }
   }
@@ -430,7 +420,11 @@ class RobustNlp {
     if (dnum) dnum->assign(nvar_, 0.0), de->assign(nvar_, 0.0);
     for (int n = 1; n <= N_; ++n) {
       const ReceiverTerm& ru = terms[n - 1].first;
-      if (counted_[n - 1]) *num += dt_ * (ru.rate - x[off_t_ + n - 1]);
+      // [r_u - t]^+ is replaced by r_u - t in every slot, also a minorant
+      // of max(0, .). Counting a slot without secrecy as 0 instead (the
+      // other minorant) abandons it: measured, the worst-case SEE of two
+      // test scenarios fell by 6 and 21 %, as those slots never recovered.
+      *num += dt_ * (ru.rate - x[off_t_ + n - 1]);
       *energy += s_.jammer.power_w * NormSq(x, n) * dt_;
       const Eigen::Vector3d step = Q(x, n) - Q(x, n - 1);
       const double len = step.norm();
@@ -440,16 +434,15 @@ class RobustNlp {
       const int oy = off_w_ + 2 * K_ * (n - 1);
       const double s = frames_[n - 1].s_u;
       const double* y = Y(x, n);
-      const double du = counted_[n - 1] ? dt_ : 0.0;
       for (int i = 0; i < 2 * K_; ++i) {
-        (*dnum)[oy + i] = du * ru.dy[i];
+        (*dnum)[oy + i] = dt_ * ru.dy[i];
         (*de)[oy + i] = 2.0 * s_.jammer.power_w * dt_ * y[i] * (i < 2 ? s * s : 1.0);
       }
-      (*dnum)[off_t_ + n - 1] = counted_[n - 1] ? -dt_ : 0.0;
-      if (Free(n)) (*dnum)[2 * (n - 1)] += du * ru.dq[0], (*dnum)[2 * (n - 1) + 1] += du * ru.dq[1];
+      (*dnum)[off_t_ + n - 1] = -dt_;
+      if (Free(n)) (*dnum)[2 * (n - 1)] += dt_ * ru.dq[0], (*dnum)[2 * (n - 1) + 1] += dt_ * ru.dq[1];
       if (o_.move_angles) {
-        (*dnum)[off_phi_ + 2 * (n - 1)] += du * ru.dphi[0];
-        (*dnum)[off_phi_ + 2 * (n - 1) + 1] += du * ru.dphi[1];
+        (*dnum)[off_phi_ + 2 * (n - 1)] += dt_ * ru.dphi[0];
+        (*dnum)[off_phi_ + 2 * (n - 1) + 1] += dt_ * ru.dphi[1];
       }
       if (len <= 0.0) continue;
       const double h = 1e-5;
@@ -531,17 +524,11 @@ class RobustNlp {
       u.r0 = rr.r, u.d1 = rr.d1;
     }
     // Epigraphs start at the kept points' current maximum (a feasible start).
-    counted_.assign(N_, 1);
     {
       for (int n = 1; n <= N_; ++n) {
         double t = 0.0;
         for (const Receiver& r : kept_[n - 1]) t = std::max(t, TrueRate(p_.x_start.data(), n, r));
         p_.x_start[off_t_ + n - 1] = t * (1.0 + 1e-9) + 1e-12;
-        // [r_u - t]^+ is replaced by r_u - t in every slot, also a minorant
-        // of max(0, .). Counting a slot without secrecy as 0 instead (the
-        // other minorant) abandons it: measured, the worst-case SEE of two
-        // test scenarios fell by 6 and 21 %, as those slots never recovered.
-        counted_[n - 1] = 1;
         p_.x_lower[off_t_ + n - 1] = kMinEpigraph;
       }
     }
@@ -675,7 +662,7 @@ class RobustNlp {
       Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nl, nl);
       const ReceiverTerm& user = terms[n - 1].first;
       const std::vector<ReceiverTerm>& eve = terms[n - 1].second;
-      const double w_user = counted_[n - 1] ? -sigma * scale_ * dt_ : 0.0;
+      const double w_user = -sigma * scale_ * dt_;
       const double* w_eve = lambda + row;
       auto add_y = [&](const ReceiverTerm& r, double w) {
         if (w == 0.0) return;
@@ -841,13 +828,31 @@ class RobustNlp {
   };
   std::vector<UserStart> user_start_;
   std::vector<double> x_start_;
-  std::vector<char> counted_;  // slot n's secrecy enters the objective (see Build)
   std::vector<KeepOutLine> lines_;
   NlpProblem p_;
   mutable bool cache_valid_{false}, cache_grad_{false};
   mutable std::vector<double> cache_x_;
   mutable std::vector<std::pair<ReceiverTerm, std::vector<ReceiverTerm>>> cache_;
 };
+
+// The round's receivers of every slot: the user and the eve points
+// points[n - 1], with the map's factors of their UAV links at `plan`.
+void BuildReceivers(const SlotScorer& scorer, const Plan& plan, const std::vector<std::vector<Eigen::Vector2d>>& points,
+                    std::vector<Receiver>* users, std::vector<std::vector<Receiver>>* receivers) {
+  const Scenario& s = scorer.scenario();
+  const int N = plan.num_slots();
+  users->assign(N, {});
+  receivers->assign(N, {});
+  for (int n = 1; n <= N; ++n) {
+    const Eigen::Vector3d& q = plan.rows[n].q_m;
+    (*users)[n - 1] = {s.user.position_m, scorer.BoundBudget(q, plan.rows[n].phi_rad).bs_signal_user_w,
+                       Factor(scorer, q, s.user.position_m)};
+    for (const Eigen::Vector2d& p : points[n - 1]) {
+      const Eigen::Vector3d p3(p.x(), p.y(), 0.0);
+      (*receivers)[n - 1].push_back({p3, scorer.EveSignal_w(p.x(), p.y()), Factor(scorer, q, p3)});
+    }
+  }
+}
 
 bool SameSpot(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return (a - b).norm() <= 1e-9; }
 
@@ -919,17 +924,9 @@ Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBloc
   std::string last_failure;
   for (int round = 1; round <= options.max_rounds; ++round) {
     // The receivers of this round, with the map's factors at the current plan.
-    std::vector<std::vector<Receiver>> receivers(N);
-    std::vector<Receiver> users(N);
-    for (int n = 1; n <= N; ++n) {
-      const Eigen::Vector3d& q = current.rows[n].q_m;
-      const BoundLinkBudget b = scorer.BoundBudget(q, current.rows[n].phi_rad);
-      users[n - 1] = {s.user.position_m, b.bs_signal_user_w, Factor(scorer, q, s.user.position_m)};
-      for (const Eigen::Vector2d& p : kept[n - 1]) {
-        const Eigen::Vector3d p3(p.x(), p.y(), 0.0);
-        receivers[n - 1].push_back({p3, scorer.EveSignal_w(p.x(), p.y()), Factor(scorer, q, p3)});
-      }
-    }
+    std::vector<std::vector<Receiver>> receivers;
+    std::vector<Receiver> users;
+    BuildReceivers(scorer, current, kept, &users, &receivers);
     std::vector<KeepOutLine> lines;
     if (!keep_outs.empty()) {
       std::vector<Eigen::Vector2d> path;
@@ -1001,24 +998,18 @@ Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBloc
 RobustDerivativeErrors RobustNlpDerivativeErrors(const SlotScorer& scorer, const Plan& plan,
                                                  const RobustBlockOptions& options) {
   options.Validate();
-  const Scenario& s = scorer.scenario();
   WorstObjective objective(scorer);
   const BoundScore score = objective.Score(plan);
   const int N = plan.num_slots();
   // Kept points: the worst point and the search's other peaks of every slot.
-  std::vector<std::vector<Receiver>> receivers(N);
-  std::vector<Receiver> users(N);
+  std::vector<std::vector<Eigen::Vector2d>> points(N);
   for (int n = 1; n <= N; ++n) {
-    const Eigen::Vector3d& q = plan.rows[n].q_m;
-    users[n - 1] = {s.user.position_m, scorer.BoundBudget(q, plan.rows[n].phi_rad).bs_signal_user_w,
-                    Factor(scorer, q, s.user.position_m)};
-    std::vector<Eigen::Vector2d> pts = objective.last_hot_spots_m()[n - 1];
-    pts.push_back(objective.last_eve_positions_m()[n - 1]);
-    for (const Eigen::Vector2d& p : pts) {
-      const Eigen::Vector3d p3(p.x(), p.y(), 0.0);
-      receivers[n - 1].push_back({p3, scorer.EveSignal_w(p.x(), p.y()), Factor(scorer, q, p3)});
-    }
+    points[n - 1] = objective.last_hot_spots_m()[n - 1];
+    points[n - 1].push_back(objective.last_eve_positions_m()[n - 1]);
   }
+  std::vector<std::vector<Receiver>> receivers;
+  std::vector<Receiver> users;
+  BuildReceivers(scorer, plan, points, &users, &receivers);
   const RobustNlp nlp(scorer, plan, score, receivers, users, options, options.trust_region_m, options.trust_region_rad, {});
   const NlpProblem& P = nlp.problem();
   const int nv = P.num_variables;
