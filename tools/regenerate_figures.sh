@@ -38,9 +38,8 @@ cp "$work/paper/figures.json" "$out/paper_compare_figures.json"
 for f in energy_per_iteration.png see_per_iteration.png trajectories.png; do cp "$work/paper/$f" "$out/$f"; done
 
 # The per-slot eve rates of proposed and robust (issue 12): bound, search, certificate.
-"$u" run --planner robust --out "$work/robust" --quiet
 "$u" eval "$work/paper/proposed/plan.csv" --certify --json "$work/eve_proposed.json" >/dev/null
-"$u" eval "$work/robust/plan.csv" --certify --json "$work/eve_robust.json" >/dev/null
+"$u" eval "$work/paper/robust/plan.csv" --certify --json "$work/eve_robust.json" >/dev/null
 /usr/bin/python3 tools/plot_eve_rates.py proposed="$work/eve_proposed.json" robust="$work/eve_robust.json" \
   --out "$out/paper_eve_rates.png"
 

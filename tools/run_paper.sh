@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The main job on the built-in paper scenario (Table I): install what is
 # missing, build, and run `uavsec compare` with no arguments but the output
-# folder: the proposed AO planner and the three baselines head to head, the
-# table on the terminal, compare.csv/json, each planner's run outputs and
-# the paper's three figures, in build/paper/compare/ (docs/results.md).
+# folder: the proposed AO planner, the three baselines and the robust
+# planner head to head, the table on the terminal, compare.csv/json, each
+# planner's run outputs and the paper's three figures, in
+# build/paper/compare/ (docs/results.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh

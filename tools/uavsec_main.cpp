@@ -224,19 +224,21 @@ int RunMission(const RunArgs& a) {
 struct PlannerListArgs {
   std::string scenario_path;
   std::string out_dir;
-  std::string planners{"proposed,eve-oriented,direct,fixed-antenna"};
+  std::string planners;  // set by AddPlannerListOptions: each command has its own default
   std::vector<std::string> options;
   std::string plugin;
   bool no_plots = false;
   bool quiet = false;
 };
 
-void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string& default_out) {
+void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string& default_out,
+                           const std::string& default_planners) {
   a.out_dir = default_out;
+  a.planners = default_planners;
   app->add_option("scenario", a.scenario_path, "SCENARIO.yaml (default: built-in paper scenario)");
   app->add_option("--out", a.out_dir, "Output folder (default: " + default_out + ")")->option_text("DIR");
   app->add_option("--planners", a.planners,
-                  "Comma-separated planners, built-in or the plugin's (default: proposed,eve-oriented,direct,fixed-antenna)")
+                  "Comma-separated planners, built-in or the plugin's (default: " + default_planners + ")")
       ->option_text("A,B,...");
   app->add_option("--option", a.options, "Option for one planner, repeatable")->option_text("PLANNER:KEY=VALUE");
   app->add_option("--plugin", a.plugin, "Shared library providing a planner named in --planners")->option_text("LIB.so");
@@ -590,7 +592,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(
       "Examples:\n"
-      "  uavsec compare                             # the four planners on the paper scenario -> compare/\n"
+      "  uavsec compare                             # the five planners on the paper scenario -> compare/\n"
       "  uavsec run --planner proposed --out runs/proposed   # one planner, flown through the dynamics\n"
       "  uavsec plan straight --out straight.csv    # straight-line plan on the paper scenario\n"
       "  uavsec eval straight.csv                   # score a plan file: secrecy, energy, SEE\n"
@@ -668,7 +670,9 @@ int main(int argc, char** argv) {
 
   CompareArgs compare_args;
   CLI::App* compare = app.add_subcommand("compare", "Run several planners head to head; table, CSV/JSON and the paper's figures");
-  AddPlannerListOptions(compare, compare_args, "compare");
+  // compare shows the robust planner beside the paper's four (it plans for
+  // about a minute); montecarlo keeps the four cheap ones by default.
+  AddPlannerListOptions(compare, compare_args, "compare", "proposed,eve-oriented,direct,fixed-antenna,robust");
   compare->add_option("--seed", compare_args.seed, "Seed of the beam block's Gaussian randomization (default 1)");
   compare->add_flag("--bound-only", compare_args.bound_only, "Skip the worst-case search over the eve disk");
   compare->add_flag("--certify", compare_args.certify,
@@ -677,7 +681,7 @@ int main(int argc, char** argv) {
       ->excludes("--bound-only");
   compare->footer(
       "Examples:\n"
-      "  uavsec compare                                  # paper scenario, four planners -> compare/\n"
+      "  uavsec compare                                  # paper scenario, five planners -> compare/ (~1.5 min)\n"
       "  uavsec compare scenarios/urban.yaml --out urban      # the paper's geometry in a city (buildings)\n"
       "  uavsec compare my.yaml --out cmp --planners proposed,direct --option proposed:max_iterations=5\n"
       "  uavsec compare --plugin ./libmine.so --planners proposed,mine --out cmp\n"
@@ -690,7 +694,7 @@ int main(int argc, char** argv) {
 
   MonteCarloArgs mc_args;
   CLI::App* mc = app.add_subcommand("montecarlo", "Monte Carlo over the eve's true position in its disk");
-  AddPlannerListOptions(mc, mc_args, "montecarlo");
+  AddPlannerListOptions(mc, mc_args, "montecarlo", "proposed,eve-oriented,direct,fixed-antenna");
   mc->add_option("--samples", mc_args.samples, "Number of trials (default 1000)");
   mc->add_option("--mode", mc_args.mode, "evaluate (plan once, score at each draw; default) or replan (plan per trial)");
   mc->add_option("--distribution", mc_args.distribution, "True eve position: uniform over the disk (default) or gaussian");

@@ -1,5 +1,5 @@
 # Command-line tests: each case of cli_test.sh is one CTest test.
-foreach(case help straight_then_eval certify bad_flags bad_scenario bad_plan invalid_plan odd_inputs scenario_show run
+foreach(case numbers_close help straight_then_eval certify bad_flags bad_scenario bad_plan invalid_plan odd_inputs scenario_show run
              montecarlo_resume map plugin)
   add_test(NAME cli.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})

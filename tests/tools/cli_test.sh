@@ -41,6 +41,21 @@ PY
 }
 
 case "$CASE" in
+  numbers_close)
+    # The comparison tool itself: --skip-name leaves out one planner's row
+    # and list entries, in both files, and only if both hold them.
+    printf 'planner,see\nproposed,0.5\nrobust,0.40\n' >e.csv
+    printf 'planner,see\nproposed,0.50001\nrobust,0.41\n' >x.csv
+    printf 'planner,see\nproposed,0.5\n' >short.csv
+    run 1 /usr/bin/python3 "$SRC/tests/tools/numbers_close.py" e.csv x.csv; has out.txt "x.csv:3:see"
+    run 0 /usr/bin/python3 "$SRC/tests/tools/numbers_close.py" e.csv x.csv --skip-name robust
+    run 1 /usr/bin/python3 "$SRC/tests/tools/numbers_close.py" e.csv short.csv --skip-name robust; has out.txt "1 entries named robust expected, got 0"
+    echo '{"planners": [{"name": "proposed", "x": [1.0, 2.0]}, {"name": "robust", "x": [1.0]}]}' >e.json
+    echo '{"planners": [{"name": "proposed", "x": [1.0, 2.00001]}, {"name": "robust", "x": [3.0, 4.0]}]}' >x.json
+    run 1 /usr/bin/python3 "$SRC/tests/tools/numbers_close.py" e.json x.json; has out.txt "1 entries expected, got 2"
+    run 0 /usr/bin/python3 "$SRC/tests/tools/numbers_close.py" e.json x.json --skip-name robust
+    run 1 /usr/bin/python3 "$SRC/tests/tools/numbers_close.py" e.json x.json --skip-name robust --rtol 1e-7; has out.txt "planners[0].x[1]"
+    ;;
   blas_selected)
     # The fixture of each BLAS variant: with its LD_LIBRARY_PATH, the loader
     # maps that folder's BLAS and LAPACK (uavsec --version names the files).
@@ -205,7 +220,7 @@ PY
   compare)
     # The README's main job: no arguments but the folder (the default is ./compare).
     run 0 "$UAVSEC" compare --out out
-    for p in proposed eve-oriented direct fixed-antenna; do
+    for p in proposed eve-oriented direct fixed-antenna robust; do
       has out.txt "$p "
       for f in plan.csv flown.csv slots.csv summary.json iterations.csv; do [ -s "out/$p/$f" ] || fail "no $p/$f"; done
     done
@@ -213,53 +228,71 @@ PY
     for f in compare.csv compare.json energy_per_iteration.png see_per_iteration.png trajectories.png; do
       [ -s "out/$f" ] || fail "compare did not write $f"
     done
-    [ "$(wc -l <out/compare.csv)" = 5 ] || fail "compare.csv should have a header and 4 rows"
-    # Same seed, same numbers exactly (every column but the wall times) and the same figures.
-    run 0 "$UAVSEC" compare --out again --quiet
-    close out/compare.csv again/compare.csv --rtol 0 || fail "a second compare gave other numbers"
+    [ "$(wc -l <out/compare.csv)" = 6 ] || fail "compare.csv should have a header and 5 rows"
+    # Same seed, same numbers exactly (every column but the wall times; the
+    # four planners that take a second, robust's twice-run check is in the
+    # robust case) and, from the same data, the same figures.
+    run 0 "$UAVSEC" compare --out again --quiet --no-plots --planners proposed,eve-oriented,direct,fixed-antenna
+    grep -v '^robust,' out/compare.csv >four.csv
+    close four.csv again/compare.csv --rtol 0 || fail "a second compare gave other numbers"
+    cp -r out redraw && rm redraw/*.png
+    run 0 /usr/bin/python3 "$SRC/tools/plot_compare.py" redraw
     for f in energy_per_iteration.png see_per_iteration.png trajectories.png figures.json; do
-      cmp "out/$f" "again/$f" || fail "$f differs between two runs with the same seed"
+      cmp "out/$f" "redraw/$f" || fail "$f differs when drawn twice from the same data"
     done
     # ... and they are the table and figures of docs/results.md: the same
     # numbers, and the figures drawn from the same data (figures.json holds
-    # every number, name and colour the three PNGs show).
+    # every number, name and colour the three PNGs show). But robust's: its
+    # cutting planes take discrete steps (which eve points are kept, which
+    # rounds the worst-case search accepts), so rounding of another BLAS or
+    # CPU leads it to another nearby local optimum (measured: 1 % apart);
+    # its properties are checked below instead.
     check_blas out/compare.json
-    close "$SRC/docs/figures/paper_compare.csv" out/compare.csv ||
+    close "$SRC/docs/figures/paper_compare.csv" out/compare.csv --skip-name robust ||
       fail "compare differs from docs/figures/paper_compare.csv (regenerate on purpose: tools/regenerate_figures.sh)"
-    close "$SRC/docs/figures/paper_compare_figures.json" out/figures.json ||
+    close "$SRC/docs/figures/paper_compare_figures.json" out/figures.json --skip-name robust ||
       fail "the figures' data differ from docs/figures/paper_compare_figures.json (regenerate on purpose: tools/regenerate_figures.sh)"
-    # The proposed planner's SEE history never decreases; its SEE beats every baseline's.
+    # The bound's planners: the SEE history never decreases and proposed's
+    # SEE beats every baseline's. robust: its history by the worst case
+    # never decreases, and its worst case beats every other planner's.
     /usr/bin/python3 - out <<'PY' || fail "AO properties"
 import csv, json, sys
 d = sys.argv[1]
 j = json.load(open(d + "/compare.json"))
-see = {p["name"]: p["see_bound_bit_per_hz_per_j"] for p in j["planners"]}
+see = {p["name"]: p["see_bound_bit_per_hz_per_j"] for p in j["planners"] if p["name"] != "robust"}
+worst = {p["name"]: p["see_worst_bit_per_hz_per_j"] for p in j["planners"]}
 assert all(see["proposed"] >= v for v in see.values()), see
-for name in see:
-    h = [float(r["see_bound_bit_per_hz_per_j"]) for r in csv.DictReader(open(f"{d}/{name}/iterations.csv"))]
-    assert all(b >= a for a, b in zip(h, h[1:])), (name, h)
+assert all(worst["robust"] >= v for v in worst.values()), worst
+assert all(p["status"] == "ok" for p in j["planners"]), [p["status"] for p in j["planners"]]
+for name in worst:
+    column = "see_worst_bit_per_hz_per_j" if name == "robust" else "see_bound_bit_per_hz_per_j"
+    h = [float(r[column]) for r in csv.DictReader(open(f"{d}/{name}/iterations.csv"))]
+    assert len(h) >= 2 and all(b >= a for a, b in zip(h, h[1:])), (name, h)
 PY
     ;;
   compare_urban)
     # The urban acceptance run (docs/results.md, "Urban"): every planner's
     # plan is collision-free (the engine rejects a colliding command, so all
-    # four completing says so; the flown paths too), the proposed planner's
-    # SEE by the bound is at least each baseline's, and the direct baseline
-    # detours around the tower that blocks the straight line.
+    # five completing says so; the flown paths too), the proposed planner's
+    # SEE by the bound is at least each baseline's, robust's worst case is
+    # at least every other planner's, and the direct baseline detours
+    # around the tower that blocks the straight line.
     run 0 "$UAVSEC" compare "$SRC/scenarios/urban.yaml" --out urban --quiet
     [ -s urban/trajectories.png ] || fail "no trajectory figure"
     /usr/bin/python3 - urban <<'PY' || fail "urban acceptance"
 import csv, json, sys
 d = sys.argv[1]
 rows = {r["planner"]: r for r in csv.DictReader(open(f"{d}/compare.csv"))}
-assert set(rows) == {"proposed", "eve-oriented", "direct", "fixed-antenna"}, rows.keys()
+assert set(rows) == {"proposed", "eve-oriented", "direct", "fixed-antenna", "robust"}, rows.keys()
 for name, r in rows.items():
     assert r["status"] == "ok", (name, r["status"])
     summary = json.load(open(f"{d}/{name}/summary.json"))
     assert summary["flown"]["violations"] == [], (name, summary["flown"]["violations"])
-see = {n: float(r["see_bound_bit_per_hz_per_j"]) for n, r in rows.items()}
+see = {n: float(r["see_bound_bit_per_hz_per_j"]) for n, r in rows.items() if n != "robust"}
 for n in see:
     assert see["proposed"] >= see[n], see
+worst = {n: float(r["see_worst_bit_per_hz_per_j"]) for n, r in rows.items()}
+assert all(worst["robust"] >= v for v in worst.values()), worst
 # The straight line would cross the 70 m tower over x in [40, 70], |y| <= 15.
 ys = [float(r["y"]) for r in csv.DictReader(open(f"{d}/direct/plan.csv")) if 30 <= float(r["x"]) <= 80]
 assert ys and min(abs(y) for y in ys) > 15 + 5, ys
@@ -273,10 +306,11 @@ PY
     # "Urban": a 1e-7 change of a plan under another BLAS moves a mission's
     # worst-case SEE by up to 0.7 %), so no solver tolerance bounds them.
     check_blas urban/compare.json
-    close "$SRC/docs/figures/urban_compare.csv" urban/compare.csv \
+    close "$SRC/docs/figures/urban_compare.csv" urban/compare.csv --skip-name robust \
         --skip-suffix _worst --skip-suffix worst_bit_per_hz --skip-suffix worst_bit_per_hz_per_j ||
       fail "compare differs from docs/figures/urban_compare.csv (regenerate on purpose: tools/regenerate_figures.sh)"
-    close "$SRC/docs/figures/urban_compare_figures.json" urban/figures.json --skip-suffix see_worst_bit_per_hz_per_j ||
+    close "$SRC/docs/figures/urban_compare_figures.json" urban/figures.json --skip-name robust \
+        --skip-suffix see_worst_bit_per_hz_per_j ||
       fail "the figures' data differ from docs/figures/urban_compare_figures.json (regenerate on purpose: tools/regenerate_figures.sh)"
     # The skipped per-iteration worst case ends at this run's own value.
     /usr/bin/python3 - urban <<'PY' || fail "figures.json's last worst case is not compare.csv's"
@@ -373,6 +407,9 @@ PY
     grep -q "num_slots: 8" s8.yaml || fail "could not write the 8-slot scenario"
     light=(--option robust_rounds=6 --option robust_joint_rounds=2 --option worst_iterations=1)
     run 0 "$UAVSEC" run s8.yaml --planner robust "${light[@]}" --out r --quiet
+    # Same build, same input: the same plan to the last digit.
+    run 0 "$UAVSEC" run s8.yaml --planner robust "${light[@]}" --out r2 --quiet
+    cmp r/plan.csv r2/plan.csv || fail "two robust runs gave different plans"
     run 0 "$UAVSEC" run s8.yaml --planner proposed --out p --quiet
     /usr/bin/python3 - r/summary.json p/summary.json <<'PY' || fail "robust's worst-case SEE is not above proposed's"
 import json, sys

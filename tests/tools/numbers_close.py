@@ -17,6 +17,11 @@ keys, lists of the same length.  Then, value by value:
   - with --series, a CSV column is a series too (a plan: positions, angles
     that pass through 0): its scale is the column's largest magnitude.
 Columns or keys ending in a SKIP suffix (wall times) are not compared.
+--skip-name NAME leaves out, in both files, the CSV rows whose first cell is
+NAME and the JSON list entries that are objects with "name" or "planner"
+NAME (a planner whose result is not a continuous function of rounding: the
+robust planner's cutting planes; its caller checks properties instead);
+both files must hold the same number of such entries.
 --rtol replaces RTOL for a comparison whose caller derives a tighter one;
 --atol SUFFIX=A also allows an absolute deviation A for the values whose
 key or column ends in SUFFIX (for a count share, whose caller derives how
@@ -173,6 +178,32 @@ class Checker:
                     self.exact(where, u, v)
 
 
+def drop_named(kind, data, names):
+    """Returns (data without the entries named in names, how many were dropped)."""
+    if not names:
+        return data, 0
+    if kind == "csv":
+        kept = [data[0]] + [r for r in data[1:] if not (r and r[0] in names)]
+        return kept, len(data) - len(kept)
+    dropped = 0
+
+    def walk(o):
+        nonlocal dropped
+        if isinstance(o, dict):
+            return {k: walk(v) for k, v in o.items()}
+        if isinstance(o, list):
+            out = []
+            for v in o:
+                if isinstance(v, dict) and (v.get("name") in names or v.get("planner") in names):
+                    dropped += 1
+                else:
+                    out.append(walk(v))
+            return out
+        return o
+
+    return walk(data), dropped
+
+
 def load(path):
     try:
         with open(path, newline="", encoding="utf-8") as f:
@@ -192,6 +223,8 @@ def main():
     ap.add_argument("expected")
     ap.add_argument("actual")
     ap.add_argument("--skip-suffix", action="append", default=[], metavar="SUFFIX")
+    ap.add_argument("--skip-name", action="append", default=[], metavar="NAME",
+                    help="leave out the rows / list entries of this planner (in both files)")
     ap.add_argument("--rtol", type=float, default=RTOL, help=f"relative tolerance (default {RTOL:g})")
     ap.add_argument("--series", action="store_true",
                     help="scale each CSV column by its largest magnitude (a plan's columns)")
@@ -213,6 +246,12 @@ def main():
     if ke != kx:
         print(f"numbers_close: {args.expected} and {args.actual} are not the same kind", file=sys.stderr)
         return 2
+    de, ne = drop_named(ke, de, set(args.skip_name))
+    dx, nx = drop_named(kx, dx, set(args.skip_name))
+    if ne != nx:
+        print(f"numbers_close: {args.actual} differs from {args.expected}: {ne} entries named "
+              f"{', '.join(args.skip_name)} expected, got {nx}")
+        return 1
     c = Checker(args.skip_suffix, args.rtol, atol, args.series)
     if ke == "json":
         c.json("$", de, dx)
