@@ -19,9 +19,9 @@ constexpr double kHalfPi = std::numbers::pi / 2.0;
 // O(1) slots: slot n (rates, rotation n-1 -> n) and slot n+1 (rotation n -> n+1).
 class AngleObjective {
  public:
-  AngleObjective(const SlotScorer& scorer, const Plan& plan, bool transport)
-      : scorer_(scorer), plan_(plan), transport_(transport) {
-    score_ = ScorePlanByBound(scorer, plan_);
+  AngleObjective(const SlotScorer& scorer, PlanObjective& objective, const Plan& plan, bool transport)
+      : scorer_(scorer), objective_(objective), plan_(plan), transport_(transport) {
+    score_ = objective_.Score(plan_);
     dt_ = scorer.scenario().dt_s();
   }
 
@@ -37,7 +37,7 @@ class AngleObjective {
     double secrecy = score_.secrecy_bit_per_hz, energy = score_.total_energy_j;
     for (int m = n; m <= std::min(n + 1, plan_.num_slots()); ++m) {
       const SlotBoundTerms& before = score_.slots[m - 1];
-      const SlotBoundTerms after = ScoreSlotByBound(scorer_, plan_.rows[m - 1], plan_.rows[m]);
+      const SlotBoundTerms after = objective_.ScoreSlot(plan_.rows[m - 1], plan_.rows[m]);
       ++evaluations_;
       secrecy += (after.secrecy_rate_bps_per_hz - before.secrecy_rate_bps_per_hz) * dt_;
       energy += after.energy_j() - before.energy_j();
@@ -53,12 +53,13 @@ class AngleObjective {
       plan_.rows[n].phi_rad = with_angles.rows[n].phi_rad;
       plan_.rows[n].w = with_angles.rows[n].w;
     }
-    score_ = ScorePlanByBound(scorer_, plan_);
+    score_ = objective_.Score(plan_);
     evaluations_ += plan_.num_slots();
   }
 
  private:
   const SlotScorer& scorer_;
+  PlanObjective& objective_;
   Plan plan_;
   bool transport_;
   BoundScore score_;
@@ -165,10 +166,16 @@ void PointAtEve(const Scenario& s, Plan& plan) {
 
 Plan OptimizeAngles(const SlotScorer& scorer, const Plan& plan, const AngleBlockOptions& options,
                     AngleBlockReport* report) {
+  BoundObjective bound(scorer);
+  return OptimizeAngles(scorer, plan, options, bound, report);
+}
+
+Plan OptimizeAngles(const SlotScorer& scorer, const Plan& plan, const AngleBlockOptions& options,
+                    PlanObjective& objective, AngleBlockReport* report) {
   options.Validate();
   const Scenario& s = scorer.scenario();
   const int n_slots = plan.num_slots();
-  AngleObjective f(scorer, plan, options.transport_beams);
+  AngleObjective f(scorer, objective, plan, options.transport_beams);
   AngleBlockReport r;
   r.status = "iteration cap";
   const double h = options.difference_step_rad;
@@ -223,7 +230,7 @@ Plan OptimizeAngles(const SlotScorer& scorer, const Plan& plan, const AngleBlock
         decrease += grad[n][0] * (trial.rows[n].phi_rad.x() - f.plan().rows[n].phi_rad.x()) +
                     grad[n][1] * (trial.rows[n].phi_rad.z() - f.plan().rows[n].phi_rad.z());
       }
-      const BoundScore trial_score = ScorePlanByBound(scorer, trial);
+      const BoundScore trial_score = objective.Score(trial);
       extra_evaluations += n_slots;
       if (trial_score.see_bit_per_hz_per_j >= see0 + options.armijo_kappa * decrease &&
           trial_score.see_bit_per_hz_per_j > see0) {

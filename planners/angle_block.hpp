@@ -18,6 +18,7 @@
 #include "models/plan.hpp"
 #include "models/slot_scorer.hpp"
 #include "models/validation.hpp"
+#include "planners/objective.hpp"
 
 namespace uavsec {
 
@@ -45,7 +46,13 @@ struct AngleBlockReport {
 };
 
 /// Returns `plan` with new angles in rows 1..N (and, with transport_beams,
-/// the beams carried to them); positions are not touched. The SEE by the bound never drops (Armijo accepts only ascent).
+/// the beams carried to them); positions are not touched. The SEE by
+/// `objective` never drops (Armijo accepts only ascent; its finite
+/// differences rescore the two slots an angle touches, by
+/// PlanObjective::ScoreSlot).
+Plan OptimizeAngles(const SlotScorer& scorer, const Plan& plan, const AngleBlockOptions& options,
+                    PlanObjective& objective, AngleBlockReport* report = nullptr);
+/// The same by the paper's bound (BoundObjective).
 Plan OptimizeAngles(const SlotScorer& scorer, const Plan& plan, const AngleBlockOptions& options,
                     AngleBlockReport* report = nullptr);
 

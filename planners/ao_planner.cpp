@@ -267,7 +267,7 @@ void AoPlanner::DoStart(const Scenario& input) {
     if (options_.optimize_trajectory) {
       guarded(it.trajectory_status, [&] {
         TrajectoryBlockReport rep;
-        Plan cand = OptimizeTrajectory(scorer, plan, options_.trajectory, &rep);
+        Plan cand = OptimizeTrajectory(scorer, plan, options_.trajectory, objective, &rep);
         it.trajectory_solves = rep.ipopt_solves;
         // Eve pointing follows the new positions before the SEE is compared
         // (the beams carried along when the block carries them).
@@ -285,7 +285,7 @@ void AoPlanner::DoStart(const Scenario& input) {
     if (options_.angles == AoPlannerOptions::Angles::kOptimize) {
       guarded(it.angle_status, [&] {
         AngleBlockReport rep;
-        Plan cand = OptimizeAngles(scorer, plan, options_.angle, &rep);
+        Plan cand = OptimizeAngles(scorer, plan, options_.angle, objective, &rep);
         it.angle_steps = rep.iterations;
         try_accept(std::move(cand), "", it.angle_status);
       });
@@ -297,7 +297,7 @@ void AoPlanner::DoStart(const Scenario& input) {
     t0 = Clock::now();
     guarded(it.beam_status, [&] {
       BeamBlockReport rep;
-      Plan cand = OptimizeBeams(scorer, plan, options_.beam, &rep);
+      Plan cand = OptimizeBeams(scorer, plan, options_.beam, objective, &rep);
       it.beam_sdp_solves = rep.sdp_solves;
       it.beam_rank_one = rep.rank_one_exact;
       it.beam_randomized = rep.randomized;

@@ -300,9 +300,15 @@ SlotBeamResult SlotBeamOptimizer::Improve(const Eigen::VectorXcd& w_start, doubl
 
 Plan OptimizeBeams(const SlotScorer& scorer, const Plan& plan, const BeamBlockOptions& options,
                    BeamBlockReport* report) {
+  BoundObjective bound(scorer);
+  return OptimizeBeams(scorer, plan, options, bound, report);
+}
+
+Plan OptimizeBeams(const SlotScorer& scorer, const Plan& plan, const BeamBlockOptions& options,
+                   PlanObjective& objective, BeamBlockReport* report) {
   options.Validate();
   const Scenario& s = scorer.scenario();
-  const BoundScore initial = ScorePlanByBound(scorer, plan);  // checks the slot count
+  const BoundScore initial = objective.Score(plan);  // checks the slot count
   const int n_slots = plan.num_slots();
   const double dt = s.dt_s();
   const double p_j = s.jammer.power_w;
@@ -313,6 +319,8 @@ Plan OptimizeBeams(const SlotScorer& scorer, const Plan& plan, const BeamBlockOp
 
   std::vector<SlotBeamOptimizer> slots;
   slots.reserve(n_slots);
+  // Each slot's SDP is the bound's model (its link budget: the user's and
+  // the pessimistic eve's gains); `objective` prices the energy and accepts.
   for (int n = 1; n <= n_slots; ++n) {
     slots.emplace_back(scorer.BoundBudget(plan.rows[n].q_m, plan.rows[n].phi_rad), dt, n, options);
   }
@@ -337,7 +345,7 @@ Plan OptimizeBeams(const SlotScorer& scorer, const Plan& plan, const BeamBlockOp
       candidate.rows[n].w = r.w;
     }
     ++rep.dinkelbach_iterations;
-    const double see_new = ScorePlanByBound(scorer, candidate).see_bit_per_hz_per_j;
+    const double see_new = objective.Score(candidate).see_bit_per_hz_per_j;
     if (!(see_new >= see)) break;  // only rounding can do this; keep the better plan
     const double gain = see_new - see;
     current = std::move(candidate);
@@ -346,7 +354,7 @@ Plan OptimizeBeams(const SlotScorer& scorer, const Plan& plan, const BeamBlockOp
     if (gain < options.dinkelbach_tolerance) break;
   }
 
-  // The promise: never below the input's SEE by the bound.
+  // The promise: never below the input's SEE by the objective.
   if (!(see >= initial.see_bit_per_hz_per_j)) {
     current = plan;
     see = initial.see_bit_per_hz_per_j;

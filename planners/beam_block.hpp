@@ -90,6 +90,7 @@
 #include "models/slot_scorer.hpp"
 #include "models/validation.hpp"
 #include "planners/csdp_sdp.hpp"
+#include "planners/objective.hpp"
 
 namespace uavsec {
 
@@ -185,8 +186,13 @@ class SlotBeamOptimizer {
 /// Returns `plan` with new beams in rows 1..N (positions and angles are not
 /// touched). Slots are solved one after another; the random draws depend
 /// only on (seed, slot, iteration, SCA step), so the result does not depend
-/// on the order slots are visited in. The result's SEE by the bound is never below the
-/// input's: a slot's new beam is kept only if it does not lower the objective.
+/// on the order slots are visited in. The result's SEE by `objective` is
+/// never below the input's: a slot's new beam is kept only if it does not
+/// lower the slot's SDP objective (the bound's model, whatever `objective`),
+/// and a Dinkelbach step only if `objective` does not fall.
+Plan OptimizeBeams(const SlotScorer& scorer, const Plan& plan, const BeamBlockOptions& options,
+                   PlanObjective& objective, BeamBlockReport* report = nullptr);
+/// The same by the paper's bound (BoundObjective).
 Plan OptimizeBeams(const SlotScorer& scorer, const Plan& plan, const BeamBlockOptions& options,
                    BeamBlockReport* report = nullptr);
 

@@ -38,6 +38,10 @@ class PlanObjective {
   /// Every slot and the totals under this objective. Not const: the worst
   /// case keeps a search workspace (one objective per thread).
   virtual BoundScore Score(const Plan& plan) = 0;
+  /// One slot's terms (slot n: rows n - 1 and n) under this objective, for
+  /// a block that rescores only the slots a change touches (the angle
+  /// block's finite differences). Does not touch last_eve_positions_m().
+  virtual SlotBoundTerms ScoreSlot(const PlanRow& previous, const PlanRow& row) = 0;
   /// Where slot n's eve rate of the last Score() was attained
   /// (positions[n - 1], ground plane); empty for the bound, which has none.
   const std::vector<Eigen::Vector2d>& last_eve_positions_m() const { return positions_; }
@@ -56,6 +60,7 @@ class BoundObjective final : public PlanObjective {
   explicit BoundObjective(const SlotScorer& scorer) : scorer_(scorer) {}
   ObjectiveKind kind() const override { return ObjectiveKind::kBound; }
   BoundScore Score(const Plan& plan) override;
+  SlotBoundTerms ScoreSlot(const PlanRow& previous, const PlanRow& row) override;
 
  private:
   const SlotScorer& scorer_;
@@ -67,8 +72,13 @@ class WorstObjective final : public PlanObjective {
   explicit WorstObjective(const SlotScorer& scorer, WorstCaseOptions options = {});
   ObjectiveKind kind() const override { return ObjectiveKind::kWorst; }
   BoundScore Score(const Plan& plan) override;
+  SlotBoundTerms ScoreSlot(const PlanRow& previous, const PlanRow& row) override;
 
  private:
+  // The slot's eve rate by the search in place of the bound's (the user
+  // rate and energies stay the bound's: the same functions the evaluator uses).
+  WorstCaseResult ReplaceEveRate(const PlanRow& row, SlotBoundTerms& terms);
+
   const SlotScorer& scorer_;
   WorstCaseSearch search_;
 };

@@ -14,7 +14,8 @@
 // UAV. Like the paper (its eq. 17 writes them as constants of the
 // subproblem), they are held at q_k's values; the trust region
 // |q[n] - q_k[n]| <= delta keeps that honest, and every round is accepted
-// only if the TRUE bound SEE (ScorePlanByBound, gains recomputed) rises.
+// only if the objective's TRUE SEE (gains recomputed; the bound's, ScorePlanByBound, for
+// objective=bound) rises.
 // Normalized by the noise:
 //   snr_u = P_B beta_Bu |g_Bu^H w_B|^2 / sigma_u^2,   K_u = P_J beta0 G_u / sigma_u^2,
 //   snr_e = P_B beta_Be(dBe~) |g_Be^H w_B|^2 / sigma_e^2, K_e = P_J beta0 G_e / sigma_e^2,
@@ -641,6 +642,12 @@ void TrajectoryBlockOptions::Validate() const {
 
 Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const TrajectoryBlockOptions& options,
                         TrajectoryBlockReport* report) {
+  BoundObjective bound(scorer);
+  return OptimizeTrajectory(scorer, plan, options, bound, report);
+}
+
+Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const TrajectoryBlockOptions& options,
+                        PlanObjective& objective, TrajectoryBlockReport* report) {
   options.Validate();
   const Scenario& s = scorer.scenario();
   if (const auto violations = FindPlanViolations(s, plan); !violations.empty()) {
@@ -651,8 +658,12 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
   rep = TrajectoryBlockReport{};
   rep.status = "ok";
 
+  // `score` is the surrogate's expansion point, the bound's model whatever
+  // the objective; `see` is the objective's verdict, which accepts.
+  const bool by_bound = objective.kind() == ObjectiveKind::kBound;
   Plan current = plan;
   BoundScore score = ScorePlanByBound(scorer, current);
+  double see = by_bound ? score.see_bit_per_hz_per_j : objective.Score(current).see_bit_per_hz_per_j;
   if (plan.num_slots() < 2) return current;  // no free waypoint
 
   NlpOptions nlp_options;
@@ -690,7 +701,7 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
     const double full_move = MaxMove_m(current, full);
 
     // Accept the first of t = 1, 1/2, ..., 2^-kBacktracks along the step
-    // that raises the TRUE bound SEE (the blends stay within the speed
+    // that raises the objective's SEE (the blends stay within the speed
     // limits by convexity). Scoring costs ~1/100 of a solve.
     bool accepted = false;
     double gain = 0.0;
@@ -705,10 +716,13 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
       }
       if (options.transport_beams) TransportBeams(scorer, current, trial);
       const BoundScore trial_score = ScorePlanByBound(scorer, trial);
-      gain = trial_score.see_bit_per_hz_per_j - score.see_bit_per_hz_per_j;
+      const double trial_see =
+          by_bound ? trial_score.see_bit_per_hz_per_j : objective.Score(trial).see_bit_per_hz_per_j;
+      gain = trial_see - see;
       if (gain > 0.0) {
         current = trial;
         score = trial_score;
+        see = trial_see;
         accepted = true;
         // A full step that reached the boundary: the model held that far,
         // so allow more (up to the configured radius). A backtracked one:

@@ -30,6 +30,7 @@
 
 #include "models/plan.hpp"
 #include "models/slot_scorer.hpp"
+#include "planners/objective.hpp"
 
 namespace uavsec {
 
@@ -86,12 +87,16 @@ struct TrajectoryBlockReport {
 /// the beams carried to them) (q[0] = q_I, q[N] = q_F, every
 /// z, the angles and the beams untouched; every step within V_max dt, or
 /// within the input's own step where that was longer by round-off). The
-/// result's SEE by the bound is never below the input's. An IPOPT failure
+/// result's SEE by `objective` is never below the input's. An IPOPT failure
 /// ends the block with report->ok = false and IPOPT's status name (e.g.
 /// "Maximum_Iterations_Exceeded") in report->status; the last accepted plan
 /// is returned.
 /// @throws std::invalid_argument for bad options or an input plan that
 ///   FindPlanViolations rejects.
+Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const TrajectoryBlockOptions& options,
+                        PlanObjective& objective, TrajectoryBlockReport* report = nullptr);
+/// The same by the paper's bound (BoundObjective). With another objective
+/// the surrogate is still the bound's model; `objective` accepts the steps.
 Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const TrajectoryBlockOptions& options,
                         TrajectoryBlockReport* report = nullptr);
 

@@ -94,7 +94,8 @@ endforeach()
 # LinkedLibrariesTest, which checks in each variant that the test process
 # really loaded that variant's BLAS (UAVSEC_EXPECT_BLAS_DIR).
 set(UAVSEC_SOLVER_SUITES
-    AoPlannerTest AoPlannerCityTest PaperAo BeamBlock CsdpSdp IpoptNlp RobustBlock TrajectoryBlock CompareTest MonteCarloTest
+    AoPlannerTest AoPlannerCityTest PaperAo BeamBlock CsdpSdp IpoptNlp ObjectiveTest RobustBlock TrajectoryBlock CompareTest
+    MonteCarloTest
     LinkedLibrariesTest)
 list(TRANSFORM UAVSEC_SOLVER_SUITES APPEND ".*" OUTPUT_VARIABLE _suites)
 list(JOIN _suites ":" _solver_filter)

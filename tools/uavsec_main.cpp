@@ -681,7 +681,7 @@ int main(int argc, char** argv) {
       ->excludes("--bound-only");
   compare->footer(
       "Examples:\n"
-      "  uavsec compare                                  # paper scenario, five planners -> compare/ (~1.5 min)\n"
+      "  uavsec compare                                  # paper scenario, five planners -> compare/ (minutes: robust)\n"
       "  uavsec compare scenarios/urban.yaml --out urban      # the paper's geometry in a city (buildings)\n"
       "  uavsec compare my.yaml --out cmp --planners proposed,direct --option proposed:max_iterations=5\n"
       "  uavsec compare --plugin ./libmine.so --planners proposed,mine --out cmp\n"

@@ -343,8 +343,12 @@ PY
     for p in proposed eve-oriented direct fixed-antenna; do
       replay+=(--option "$p:init=$SRC/docs/figures/urban_plans/$p.csv" --option "$p:max_iterations=0")
     done
-    run 0 "$UAVSEC" compare "$SRC/scenarios/urban.yaml" --out replay --quiet --no-plots "${replay[@]}"
-    close "$SRC/docs/figures/urban_compare.csv" replay/compare.csv --skip-suffix ao_iterations --rtol 1e-8 ||
+    # (robust's plan is not replayed: it is not committed, its digits vary
+    # with the BLAS, and its row was checked by its properties above.)
+    run 0 "$UAVSEC" compare "$SRC/scenarios/urban.yaml" --out replay --quiet --no-plots \
+        --planners proposed,eve-oriented,direct,fixed-antenna "${replay[@]}"
+    grep -v '^robust,' "$SRC/docs/figures/urban_compare.csv" >urban_four.csv
+    close urban_four.csv replay/compare.csv --skip-suffix ao_iterations --rtol 1e-8 ||
       fail "the committed urban plans, replayed, differ from docs/figures/urban_compare.csv"
     ;;
   compare_bad)
