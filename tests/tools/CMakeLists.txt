@@ -46,3 +46,10 @@ set_tests_properties(cli.plugin PROPERTIES ENVIRONMENT
 # Plotting tool for `uavsec compare` output (needs /usr/bin/python3 with matplotlib).
 add_test(NAME plot_compare
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${PROJECT_SOURCE_DIR}/tools/plot_compare.py)
+
+# The relaxation's upper bound of the worst-case SEE (bench/robust_relaxation.cpp).
+if(UAVSEC_BUILD_BENCHMARKS)
+  add_test(NAME tools.robust_relaxation
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robust_relaxation_test.sh
+                   $<TARGET_FILE:uavsec_robust_relaxation> $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR})
+endif()

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# bench/robust_relaxation.cpp's upper bound of every plan's worst-case SEE,
+# checked by what must hold of it (docs/results.md, "How far from the best
+# robust plan"): it lies between the best worst-case SEE any planner has
+# reached (the committed comparisons, robust's included) and the ceiling
+# r_u,max / min_v P(v), which drops the eve altogether; and the path it
+# writes is a valid plan.
+#   robust_relaxation_test.sh RELAXATION_BIN UAVSEC_BIN SOURCE_DIR
+set -euo pipefail
+relax=$1 uavsec=$2 src=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+for name in paper urban; do
+  out=$("$relax" "$src/scenarios/$name.yaml" 5 "$work/$name.csv")
+  bound=$(sed -n 's/^upper bound .*: \([0-9.e+-]*\) bit\/Hz\/J$/\1/p' <<<"$out")
+  [[ -n $bound ]] || { echo "no bound in: $out"; exit 1; }
+  # The ceiling of docs/results.md: r_u,max / min_v P_UAV(v) = 9.8462 / 195.78 W.
+  best=$(awk -F, 'NR > 1 && $4 > m { m = $4 } END { printf "%.17g", m }' "$src/docs/figures/${name}_compare.csv")
+  awk -v b="$bound" -v m="$best" -v c=0.0502927 -v n="$name" 'BEGIN {
+    if (!(b >= m)) { printf "%s: bound %s below a reached worst-case SEE %s\n", n, b, m; exit 1 }
+    if (!(b <= c)) { printf "%s: bound %s above the ceiling %s\n", n, b, c; exit 1 }
+    printf "%s: best reached %s <= bound %s <= ceiling %s\n", n, m, b, c }'
+  "$uavsec" eval "$src/scenarios/$name.yaml" "$work/$name.csv" --bound-only >/dev/null ||
+    { echo "$name: the relaxation's path is not a valid plan"; exit 1; }
+done
+# A grid on which no path reaches q_F is said, not a crash.
+if "$relax" "$src/scenarios/paper.yaml" 8 "$work/coarse.csv" 2>"$work/err"; then
+  echo "grid 8 m: expected a failure"; exit 1
+fi
+grep -q "no path on this grid reaches q_F" "$work/err"
+echo ok
