@@ -5,6 +5,8 @@
 #include <chrono>
 #include <functional>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -377,6 +379,42 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
     Record(k, ScorePlanByBound(scorer, plan), plan, it);
     iterations_.push_back(std::move(it));
     if (score.see_bit_per_hz_per_j - see_before <= options_.tolerance * score.see_bit_per_hz_per_j) break;
+  }
+  // A safety net where the loop gains little (a small disk, a solver that
+  // fails): with the trajectory and the angles free, every other AO
+  // configuration's optimum by the bound is a plan this planner may fly too,
+  // so the answer is never below theirs by the worst case. On the paper and
+  // urban scenarios they score half of the loop's result and are not used.
+  if (options_.optimize_trajectory && options_.angles == AoPlannerOptions::Angles::kOptimize) {
+    const auto t0 = Clock::now();
+    std::string used;
+    for (const char* other : {"eve-oriented", "direct", "fixed-antenna"}) {
+      AoPlannerOptions o = options_;
+      o.objective = ObjectiveKind::kBound;
+      if (std::string_view(other) == "eve-oriented") o.angles = AoPlannerOptions::Angles::kEve;
+      if (std::string_view(other) == "direct") o.optimize_trajectory = false;
+      if (std::string_view(other) == "fixed-antenna") o.angles = AoPlannerOptions::Angles::kFixed;
+      AoPlanner baseline(other, o);
+      try {
+        baseline.DoStart(scenario);
+      } catch (const std::exception&) {
+        continue;  // no plan from that configuration: nothing to compare
+      }
+      const BoundScore s = objective.Score(baseline.plan());
+      if (s.see_bit_per_hz_per_j > score.see_bit_per_hz_per_j) {
+        plan = baseline.plan();
+        score = s;
+        used = other;
+      }
+    }
+    if (!used.empty()) {
+      PlannerIteration it;
+      it.trajectory_status = it.angle_status = "skipped";
+      it.beam_status = "replaced by " + used + "'s optimum by the bound (higher worst case)";
+      it.beam_time_s = Seconds(t0);
+      Record(static_cast<int>(iterations_.size()), ScorePlanByBound(scorer, plan), plan, it);
+      iterations_.push_back(std::move(it));
+    }
   }
   plan_ = std::move(plan);
 }

@@ -150,6 +150,44 @@ TEST(AoPlannerTest, WorstObjectiveHistoryIsMonotoneAndBeatsTheBoundsPlan) {
   EXPECT_TRUE(FindPlanViolations(s, worst.plan()).empty());
 }
 
+TEST(AoPlannerTest, WorstObjectiveFallsBackOnABaselineWithTheHigherWorstCase) {
+  // Without worst-case iterations the loop returns its start, proposed's
+  // optimum by the bound; on the paper scenario direct's optimum by the
+  // bound has the higher worst case (0.022469 vs 0.021393, docs/results.md),
+  // so the safety net must return the best baseline's plan, and say so in
+  // an extra iteration.
+  const Scenario s = PaperScenario();
+  const SlotScorer scorer(s);
+  WorstObjective objective(scorer);
+  double best = 0.0;
+  std::string best_name;
+  for (const char* name : {"eve-oriented", "direct", "fixed-antenna"}) {
+    const auto p = MakeBuiltInPlanner(name);
+    p->Start(s);
+    const double see = objective.Score(dynamic_cast<const AoPlanner&>(*p).plan()).see_bit_per_hz_per_j;
+    if (see > best) best = see, best_name = name;
+  }
+  const auto proposed = MakeBuiltInPlanner("proposed");
+  proposed->Start(s);
+  const double see_proposed = objective.Score(dynamic_cast<const AoPlanner&>(*proposed).plan()).see_bit_per_hz_per_j;
+  ASSERT_GT(best, see_proposed) << "the case needs a baseline that beats proposed by the worst case";
+
+  const auto robust = MakeBuiltInPlanner("robust", {{"worst_iterations", "0"}});
+  robust->Start(s);
+  const auto& r = dynamic_cast<const AoPlanner&>(*robust);
+  EXPECT_EQ(objective.Score(r.plan()).see_bit_per_hz_per_j, best);
+  ASSERT_EQ(r.iterations().size(), 2u);
+  EXPECT_EQ(r.iterations().back().beam_status,
+            "replaced by " + best_name + "'s optimum by the bound (higher worst case)");
+  EXPECT_TRUE(FindPlanViolations(s, r.plan()).empty());
+
+  // The baselines' configurations do not hold every plan of theirs (direct
+  // may not leave the straight line): they get no safety net.
+  const auto direct = MakeBuiltInPlanner("direct", {{"objective", "worst"}, {"worst_iterations", "0"}});
+  direct->Start(s);
+  EXPECT_EQ(dynamic_cast<const AoPlanner&>(*direct).iterations().size(), 1u);
+}
+
 }  // namespace
 }  // namespace uavsec
 
