@@ -12,7 +12,7 @@ endif()
 
 include(FeatureSummary)
 option(UAVSEC_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(UAVSEC_BUILD_BENCHMARKS "Build the Google Benchmark targets (never run by the tests)" ON)
+option(UAVSEC_BUILD_BENCHMARKS "Build the Google Benchmark targets (never run by the tests) and the study tools in bench/ (tools.robust_relaxation checks one)" ON)
 option(UAVSEC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(UAVSEC_WITH_MPI "uavsec montecarlo across MPI ranks (when MPI is found)" ON)
 # CI sets this: a machine without MPI must fail the build, not skip the MPI test.

@@ -36,8 +36,10 @@
 #include <cstdlib>
 #include <exception>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
+#include "models/plan.hpp"
 #include "models/propulsion.hpp"
 #include "models/slot_scorer.hpp"
 #include "sim/plan_csv.hpp"
@@ -48,6 +50,11 @@ namespace {
 using namespace uavsec;
 
 constexpr double kMinusInf = -std::numeric_limits<double>::infinity();
+// What a valid plan may exceed its limits by (PlanTolerances' defaults):
+// the bound covers those plans too.
+const PlanTolerances kTolerances{};
+const double kStepTolerance_m = kTolerances.position_m;               // step length, and altitude
+const double kRhoMax = (1.0 + kTolerances.beam_norm) * (1.0 + kTolerances.beam_norm);  // |w|^2
 
 struct Grid {
   double x0, y0, h;
@@ -79,11 +86,11 @@ class Relaxation {
     grid_.nx = static_cast<int>(std::ceil((hi_x - grid_.x0) / h)) + 1;
     grid_.ny = static_cast<int>(std::ceil((hi_y - grid_.y0) / h)) + 1;
     start_ = Cell(m.start_m.x(), m.start_m.y());
+    // q_F's cell: its centre need not be q_F for the bound (the cell slack
+    // covers it), only for the path BestPath writes.
     end_ = Cell(m.end_m.x(), m.end_m.y());
-    if (std::abs(grid_.X(end_ / grid_.ny) - m.end_m.x()) > 1e-9 ||
-        std::abs(grid_.Y(end_ % grid_.ny) - m.end_m.y()) > 1e-9) {
-      throw std::invalid_argument("q_F - q_I must be a multiple of the grid step in x and y");
-    }
+    end_on_centre_ = std::abs(grid_.X(end_ / grid_.ny) - m.end_m.x()) <= 1e-9 &&
+                     std::abs(grid_.Y(end_ % grid_.ny) - m.end_m.y()) <= 1e-9;
     CheckUnimodal();
     BuildCells();
   }
@@ -92,6 +99,7 @@ class Relaxation {
   double UpperBound() const {
     double lo = 0.0, hi = 1.0;
     while (F(hi, true, nullptr) > 0.0) hi *= 2.0;
+    if (F(hi, true, nullptr) == kMinusInf) throw std::runtime_error("no cell path reaches q_F: the grid is too coarse");
     for (int it = 0; it < 40; ++it) {
       const double mid = 0.5 * (lo + hi);
       (F(mid, true, nullptr) > 0.0 ? lo : hi) = mid;
@@ -101,6 +109,7 @@ class Relaxation {
 
   // The best path of the relaxation with exact step lengths, at lambda.
   Plan BestPath(double lambda) const {
+    if (!end_on_centre_) throw std::invalid_argument("for the path, q_F - q_I must be a multiple of the grid step in x and y");
     std::vector<int> cells;
     F(lambda, false, &cells);
     const int N = s_.mission.num_slots;
@@ -142,12 +151,15 @@ class Relaxation {
     }
   }
   double LeastPower(double lo_m, double hi_m) const {
-    const double lo = std::max(0.0, lo_m) / dt_, hi = std::min(s_.mission.max_speed_mps, hi_m / dt_);
-    return PropulsionPower_w(s_.propulsion, std::clamp(v_min_, lo, std::max(lo, hi)));
+    const double lo = std::max(0.0, lo_m) / dt_, hi = std::min(s_.mission.max_speed_mps + kStepTolerance_m / dt_, hi_m / dt_);
+    // v_min_ is the minimizer on a 1e-4 m/s grid: P there exceeds the true
+    // minimum by far less than the 1e-6 W taken off.
+    return PropulsionPower_w(s_.propulsion, std::clamp(v_min_, lo, std::max(lo, hi))) - 1e-6;
   }
 
   void BuildCells() {
-    const double h = grid_.h, alt = s_.mission.altitude_m;
+    // The altitude may be off by the plan tolerance: the lower, the more jamming.
+    const double h = grid_.h, alt = s_.mission.altitude_m - kStepTolerance_m;
     const Eigen::Vector3d& c = s_.eve.nominal_position_m;
     const double eps = s_.eve.radius_m;
     // Disk points at 1 m (any point gives a valid bound; a denser set only a tighter one).
@@ -192,7 +204,7 @@ class Relaxation {
   double Reward(int cell, double lambda) const {
     const double S = signal_[cell], a = a_[cell], sigma = scorer_.noise_eve_w(), pj = s_.jammer.power_w;
     const double x = 0.5 * (-S + std::sqrt(S * S + 4.0 * S * a / (std::log(2.0) * lambda * pj)));
-    const double rho = std::clamp((x - sigma) / a, 0.0, 1.0);
+    const double rho = std::clamp((x - sigma) / a, 0.0, kRhoMax);
     const double f = dt_ * (ru0_ - std::log2(1.0 + S / (a * rho + sigma))) - lambda * pj * rho * dt_;
     return std::max(f, 0.0);
   }
@@ -201,9 +213,9 @@ class Relaxation {
   // step-length slack (the bound), else exact lengths (a flyable path).
   double F(double lambda, bool slack, std::vector<int>* path) const {
     const double h = grid_.h, vdt = s_.mission.max_speed_mps * dt_;
-    const double pad = slack ? h * std::sqrt(2.0) : 0.0;
+    const double pad = slack ? h * std::sqrt(2.0) + kStepTolerance_m : 0.0;
     std::vector<Step> steps;
-    const int k = static_cast<int>((vdt + pad) / h);
+    const int k = static_cast<int>(std::ceil((vdt + pad) / h));  // the distance test below decides
     for (int di = -k; di <= k; ++di) {
       for (int dj = -k; dj <= k; ++dj) {
         const double d = h * std::hypot(di, dj);
@@ -226,12 +238,11 @@ class Relaxation {
         const int i0 = std::max(0, st.di), i1 = grid_.nx + std::min(0, st.di);
         const int j0 = std::max(0, st.dj), j1 = grid_.ny + std::min(0, st.dj);
         for (int i = i0; i < i1; ++i) {
-          const double* v = &V[(i - st.di) * grid_.ny - st.dj];
-          double* w = &W[i * grid_.ny];
+          const int src = (i - st.di) * grid_.ny - st.dj;  // V[src + j] is cell (i - di, j - dj)
           for (int j = j0; j < j1; ++j) {
-            const double cand = v[j] - cost;
-            if (cand > w[j]) {
-              w[j] = cand;
+            const double cand = V[src + j] - cost;
+            if (cand > W[i * grid_.ny + j]) {
+              W[i * grid_.ny + j] = cand;
               if (path) from[n - 1][i * grid_.ny + j] = static_cast<int>(si);
             }
           }
@@ -257,6 +268,7 @@ class Relaxation {
   double dt_{1.0}, v_min_{0.0}, ru0_{0.0};
   Grid grid_{};
   int start_{0}, end_{0};
+  bool end_on_centre_{false};
   std::vector<double> signal_, a_;
 };
 
@@ -276,7 +288,9 @@ int main(int argc, char** argv) {
     }
     const Relaxation relaxation(s, h);
     const double bound = relaxation.UpperBound();
-    std::printf("upper bound of the worst-case SEE of every plan (grid %g m): %.6f bit/Hz/J\n", h, bound);
+    // Rounded up: the printed number is itself a bound.
+    std::printf("upper bound of the worst-case SEE of every plan (grid %g m): %.6f bit/Hz/J\n", h,
+                std::ceil(bound * 1e6) / 1e6);
     if (argc > 3) {
       uavsec::WritePlanCsv(argv[3], relaxation.BestPath(bound));
       std::printf("the relaxation's best path: %s\n", argv[3]);

@@ -381,16 +381,20 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
     if (score.see_bit_per_hz_per_j - see_before <= options_.tolerance * score.see_bit_per_hz_per_j) break;
   }
   // A safety net where the loop gains little (a small disk, a solver that
-  // fails): with the trajectory and the angles free, every other AO
-  // configuration's optimum by the bound is a plan this planner may fly too,
-  // so the answer is never below theirs by the worst case. On the paper and
-  // urban scenarios they score half of the loop's result and are not used.
+  // fails): with the trajectory and the angles free, every other registered
+  // AO planner's plan (by the bound, its default options, this run's seed) is
+  // a plan this planner may fly too, so the answer is never below theirs by
+  // the worst case. With init= the loop did not start from proposed's own
+  // plan, so that one is a candidate too. On the paper and urban scenarios
+  // they score half of the loop's result and are not used.
   if (options_.optimize_trajectory && options_.angles == AoPlannerOptions::Angles::kOptimize) {
     const auto t0 = Clock::now();
     std::string used;
-    for (const char* other : {"eve-oriented", "direct", "fixed-antenna"}) {
-      AoPlannerOptions o = options_;
-      o.objective = ObjectiveKind::kBound;
+    std::vector<const char*> others{"eve-oriented", "direct", "fixed-antenna"};
+    if (initial_plan_) others.insert(others.begin(), "proposed");
+    for (const char* other : others) {
+      AoPlannerOptions o;  // the registered planner's defaults (AoPlanner::Make*)
+      o.beam.seed = options_.beam.seed;
       if (std::string_view(other) == "eve-oriented") o.angles = AoPlannerOptions::Angles::kEve;
       if (std::string_view(other) == "direct") o.optimize_trajectory = false;
       if (std::string_view(other) == "fixed-antenna") o.angles = AoPlannerOptions::Angles::kFixed;
@@ -398,7 +402,9 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
       try {
         baseline.DoStart(scenario);
       } catch (const std::exception&) {
-        continue;  // no plan from that configuration: nothing to compare
+        // That planner has no plan here (it reports why when it is run
+        // itself): nothing to compare with.
+        continue;
       }
       const BoundScore s = objective.Score(baseline.plan());
       if (s.see_bit_per_hz_per_j > score.see_bit_per_hz_per_j) {
@@ -409,7 +415,7 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
     }
     if (!used.empty()) {
       PlannerIteration it;
-      it.trajectory_status = it.angle_status = "skipped";
+      it.trajectory_status = it.angle_status = "not run (safety net)";
       it.beam_status = "replaced by " + used + "'s optimum by the bound (higher worst case)";
       it.beam_time_s = Seconds(t0);
       Record(static_cast<int>(iterations_.size()), ScorePlanByBound(scorer, plan), plan, it);

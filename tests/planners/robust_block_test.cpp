@@ -177,8 +177,13 @@ TEST(AoPlannerTest, WorstObjectiveFallsBackOnABaselineWithTheHigherWorstCase) {
   const auto& r = dynamic_cast<const AoPlanner&>(*robust);
   EXPECT_EQ(objective.Score(r.plan()).see_bit_per_hz_per_j, best);
   ASSERT_EQ(r.iterations().size(), 2u);
+  EXPECT_EQ(r.iterations().back().iteration, 1);
   EXPECT_EQ(r.iterations().back().beam_status,
             "replaced by " + best_name + "'s optimum by the bound (higher worst case)");
+  // The history's worst case never falls (its SEE by the bound may: the
+  // loop accepts by the worst case).
+  EXPECT_GT(objective.Score(r.iterations().back().plan).see_bit_per_hz_per_j,
+            objective.Score(r.iterations().front().plan).see_bit_per_hz_per_j);
   EXPECT_TRUE(FindPlanViolations(s, r.plan()).empty());
 
   // The baselines' configurations do not hold every plan of theirs (direct

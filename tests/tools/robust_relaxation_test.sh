@@ -4,7 +4,7 @@
 # robust plan"): it lies between the best worst-case SEE any planner has
 # reached (the committed comparisons, robust's included) and the ceiling
 # r_u,max / min_v P(v), which drops the eve altogether; and the path it
-# writes is a valid plan.
+# writes is a valid plan on open ground.
 #   robust_relaxation_test.sh RELAXATION_BIN UAVSEC_BIN SOURCE_DIR
 set -euo pipefail
 relax=$1 uavsec=$2 src=$3
@@ -20,9 +20,10 @@ for name in paper urban; do
     if (!(b >= m)) { printf "%s: bound %s below a reached worst-case SEE %s\n", n, b, m; exit 1 }
     if (!(b <= c)) { printf "%s: bound %s above the ceiling %s\n", n, b, c; exit 1 }
     printf "%s: best reached %s <= bound %s <= ceiling %s\n", n, m, b, c }'
-  "$uavsec" eval "$src/scenarios/$name.yaml" "$work/$name.csv" --bound-only >/dev/null ||
-    { echo "$name: the relaxation's path is not a valid plan"; exit 1; }
 done
+# Its path obeys the plan's rules (it ignores buildings, so only on open ground).
+"$uavsec" eval "$src/scenarios/paper.yaml" "$work/paper.csv" --bound-only >/dev/null ||
+  { echo "paper: the relaxation's path is not a valid plan"; exit 1; }
 # A grid on which no path reaches q_F is said, not a crash.
 if "$relax" "$src/scenarios/paper.yaml" 8 "$work/coarse.csv" 2>"$work/err"; then
   echo "grid 8 m: expected a failure"; exit 1
