@@ -26,6 +26,9 @@
 // so with F(lambda) the DP's maximum of secrecy - lambda * energy,
 // F(lambda) <= 0 proves SEE <= lambda for every plan; bisection on lambda.
 //
+// With --check PLAN.csv, checks the relaxation's promise slot by slot on a
+// real plan instead (the test's evidence that the slack is right).
+//
 // With PATH_PLAN.csv, also writes the best path of the same relaxation with
 // true step lengths (no cell slack, speed limit exact) as a plan (zero
 // beams, initial angles): a start for `--option init=` that is global over
@@ -37,11 +40,13 @@
 #include <exception>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "models/plan.hpp"
 #include "models/propulsion.hpp"
 #include "models/slot_scorer.hpp"
+#include "models/worst_case.hpp"
 #include "sim/plan_csv.hpp"
 #include "sim/scenario_yaml.hpp"
 
@@ -125,6 +130,41 @@ class Relaxation {
     plan.rows.front().q_m = s_.mission.start_m;
     plan.rows.back().q_m = s_.mission.end_m;
     return plan;
+  }
+
+  // The relaxation's promise on one real plan, slot by slot, at lambda = the
+  // plan's own worst-case SEE (by the search): each slot's reward is at
+  // least the plan's dt [r_u - r_e]^+ - lambda P_J |w|^2 dt, and each step
+  // is one the DP allows, priced at most at the plan's propulsion. Then the
+  // plan's cell path has a DP value >= secrecy - lambda E >= 0, as the bound
+  // needs. Returns the failures (empty: all hold), one line each.
+  std::vector<std::string> Check(const Plan& plan) const {
+    const int N = s_.mission.num_slots;
+    WorstCaseSearch search(scorer_);
+    std::vector<double> secrecy(N + 1, 0.0), transmit(N + 1, 0.0), propulsion(N + 1, 0.0);
+    double total_secrecy = 0.0, total_energy = 0.0;
+    for (int n = 1; n <= N; ++n) {
+      const PlanRow& r = plan.rows[n];
+      const SlotState st = scorer_.PrepareSlot(r.q_m, r.phi_rad, r.w);
+      secrecy[n] = dt_ * std::max(0.0, scorer_.UserRate_bps_per_hz(st) - search.Find(st).rate_bps_per_hz);
+      transmit[n] = s_.jammer.power_w * r.w.squaredNorm() * dt_;
+      propulsion[n] = PropulsionPower_w(s_.propulsion, (r.q_m - plan.rows[n - 1].q_m).norm() / dt_) * dt_;
+      total_secrecy += secrecy[n];
+      total_energy += transmit[n] + propulsion[n];
+    }
+    const double lambda = total_secrecy / total_energy;  // >= the SEE with the rotation energy
+    std::vector<std::string> bad;
+    const double pad = grid_.h * std::sqrt(2.0) + kStepTolerance_m;
+    for (int n = 1; n <= N; ++n) {
+      const PlanRow& r = plan.rows[n];
+      const int c = Cell(r.q_m.x(), r.q_m.y()), b = Cell(plan.rows[n - 1].q_m.x(), plan.rows[n - 1].q_m.y());
+      const double reward = Reward(c, lambda), real = secrecy[n] - lambda * transmit[n];
+      if (reward < real - 1e-12) bad.push_back("slot " + std::to_string(n) + ": reward " + std::to_string(reward) + " < " + std::to_string(real));
+      const double d = grid_.h * std::hypot(c / grid_.ny - b / grid_.ny, c % grid_.ny - b % grid_.ny);
+      if (d > s_.mission.max_speed_mps * dt_ + pad + 1e-12) bad.push_back("step " + std::to_string(n) + ": not allowed");
+      if (LeastPower(d - pad, d + pad) * dt_ > propulsion[n] + 1e-9) bad.push_back("step " + std::to_string(n) + ": priced above its propulsion");
+    }
+    return bad;
   }
 
  private:
@@ -276,11 +316,25 @@ class Relaxation {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s SCENARIO.yaml [grid step m, default 4] [PATH_PLAN.csv]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s SCENARIO.yaml [grid step m, default 4] [PATH_PLAN.csv]\n"
+                         "       %s SCENARIO.yaml GRID_M --check PLAN.csv   (the relaxation's promise on a real plan)\n",
+                 argv[0], argv[0]);
     return 2;
   }
   try {
     const uavsec::Scenario s = uavsec::LoadScenarioFile(argv[1]);
+    if (argc > 4 && std::string(argv[3]) == "--check") {
+      const double h = std::atof(argv[2]);
+      if (!(h > 0)) {
+        std::fprintf(stderr, "grid step must be > 0\n");
+        return 2;
+      }
+      const uavsec::Plan plan = uavsec::ReadPlanCsv(argv[4], s.num_ma_elements(), s.mission.num_slots);
+      const std::vector<std::string> bad = Relaxation(s, h).Check(plan);
+      for (const std::string& b : bad) std::printf("%s\n", b.c_str());
+      std::printf("check %s: %s\n", argv[4], bad.empty() ? "every slot and step holds" : "FAILED");
+      return bad.empty() ? 0 : 1;
+    }
     const double h = argc > 2 ? std::atof(argv[2]) : 4.0;
     if (!(h > 0)) {
       std::fprintf(stderr, "grid step must be > 0\n");

@@ -3,8 +3,9 @@
 # checked by what must hold of it (docs/results.md, "How far from the best
 # robust plan"): it lies between the best worst-case SEE any planner has
 # reached (the committed comparisons, robust's included) and the ceiling
-# r_u,max / min_v P(v), which drops the eve altogether; and the path it
-# writes is a valid plan on open ground.
+# r_u,max / min_v P(v), which drops the eve altogether; its promise holds
+# slot by slot on real plans; and the path it writes is a valid plan on
+# open ground.
 #   robust_relaxation_test.sh RELAXATION_BIN UAVSEC_BIN SOURCE_DIR
 set -euo pipefail
 relax=$1 uavsec=$2 src=$3
@@ -24,6 +25,16 @@ done
 # Its path obeys the plan's rules (it ignores buildings, so only on open ground).
 "$uavsec" eval "$src/scenarios/paper.yaml" "$work/paper.csv" --bound-only >/dev/null ||
   { echo "paper: the relaxation's path is not a valid plan"; exit 1; }
+# The relaxation's promise, slot by slot, on real plans with beams: each
+# slot's reward covers the plan's secrecy less its transmit energy's price,
+# each step is allowed and priced at most at its propulsion (a bound
+# without the cells' slack fails here: measured, steps 36 and 39 of robust's
+# paper plan).
+"$uavsec" run --planner direct --bound-only --quiet --out "$work/direct" >/dev/null
+"$relax" "$src/scenarios/paper.yaml" 5 --check "$work/direct/plan.csv"
+for p in proposed direct; do
+  "$relax" "$src/scenarios/urban.yaml" 5 --check "$src/docs/figures/urban_plans/$p.csv"
+done
 # A grid on which no path reaches q_F is said, not a crash.
 if "$relax" "$src/scenarios/paper.yaml" 8 "$work/coarse.csv" 2>"$work/err"; then
   echo "grid 8 m: expected a failure"; exit 1
