@@ -70,7 +70,49 @@ void AoPlannerOptions::Check(const FieldChecker& c) const {
 
 void AoPlannerOptions::Validate() const { ValidateByCheck("AoPlannerOptions", *this); }
 
+namespace {
+void ParseAoOptions(const PlannerOptions& options, AoPlannerOptions& o);
+
+// The rule of a Validate() message, without the struct and field it names:
+// "... Violated constraint: must be >= 1" -> "must be >= 1" (the innermost,
+// for a nested section's message).
+std::string RuleOf(const std::string& message) {
+  const std::string tag = "Violated constraint: ";
+  const std::size_t at = message.rfind(tag);
+  return at == std::string::npos ? message : message.substr(at + tag.size());
+}
+}  // namespace
+
 AoPlannerOptions AoPlannerOptions::FromOptions(const PlannerOptions& options, AoPlannerOptions o) {
+  const AoPlannerOptions base = o;
+  ParseAoOptions(options, o);
+  try {
+    o.Validate();
+  } catch (const std::invalid_argument&) {
+    // Name the keys the user typed (robust_rounds=0), not the struct fields
+    // behind them (RobustBlockOptions::max_rounds): each key alone on the
+    // base options, the ones that fail with their rule.
+    std::string bad;
+    for (const auto& kv : options) {
+      AoPlannerOptions one = base;
+      PlannerOptions single{kv};
+      if (const auto objective = options.find("objective"); objective != options.end()) single.insert(*objective);
+      try {
+        ParseAoOptions(single, one);
+        one.Validate();
+      } catch (const std::invalid_argument& e) {
+        bad += (bad.empty() ? "" : "\n") + ("option " + kv.first + "=" + kv.second + ": " + RuleOf(e.what()));
+      }
+    }
+    if (bad.empty()) throw;  // only a combination of keys breaks a rule: the full message
+    throw std::invalid_argument(bad);
+  }
+  return o;
+}
+
+namespace {
+void ParseAoOptions(const PlannerOptions& options, AoPlannerOptions& o) {
+  using InitAngles = AoPlannerOptions::InitAngles;
   // One row per key: the documented name (docs/planners.md) and where it goes.
   using Setter = std::function<void(const std::string& key, const std::string& value)>;
   auto integer = [](int& field) -> Setter {
@@ -142,9 +184,8 @@ AoPlannerOptions AoPlannerOptions::FromOptions(const PlannerOptions& options, Ao
       }
     }
   }
-  o.Validate();
-  return o;
 }
+}  // namespace
 
 AoPlanner::AoPlanner(std::string name, AoPlannerOptions options)
     : Planner(std::move(name)), options_((options.Validate(), std::move(options))) {}

@@ -35,7 +35,15 @@ TEST(AoPlannerTest, DefaultsValidateAndCommandLineOptionsParse) {
     AoPlannerOptions::FromOptions({{"tolerance", "-1"}}, {});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("tolerance = -1"), std::string::npos) << e.what();
+    EXPECT_STREQ(e.what(), "option tolerance=-1: must be >= 0");
+  }
+  // A nested section's rule is named by the option key the user typed, not
+  // by the struct field behind it; every bad key is listed.
+  try {
+    AoPlannerOptions::FromOptions({{"trust_region_m", "-1"}, {"max_iterations", "-2"}, {"draws", "5"}}, {});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "option max_iterations=-2: must be >= 0\noption trust_region_m=-1: must be > 0");
   }
 }
 

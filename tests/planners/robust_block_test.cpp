@@ -115,6 +115,18 @@ TEST(AoPlannerTest, ObjectiveOptionSelectsTheWorstCaseAndNamesTheValidValues) {
         << e.what();
   }
   EXPECT_EQ(AoPlannerOptions::FromOptions({{"objective", "worst"}, {"robust_rounds", "5"}}, {}).robust.max_rounds, 5);
+  try {
+    MakeBuiltInPlanner("robust", {{"robust_rounds", "0"}});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "planner 'robust': option robust_rounds=0: must be >= 1");
+  }
+  try {
+    AoPlannerOptions::FromOptions({{"objective", "worst"}, {"robust_joint_rounds", "0"}}, {});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "option robust_joint_rounds=0: must be >= 1");
+  }
   const auto robust = AoPlanner::MakeRobust({});
   EXPECT_EQ(robust->name(), "robust");
   EXPECT_EQ(dynamic_cast<const AoPlanner&>(*robust).options().objective, ObjectiveKind::kWorst);

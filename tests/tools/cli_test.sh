@@ -216,6 +216,11 @@ PY
     run 0 "$UAVSEC" run --list; has out.txt "direct"; has out.txt "robust"
     run 2 "$UAVSEC" run --planner proposed --option objective=mean --out out4; has err.txt "objective 'mean' (valid: bound, worst)"
     [ ! -e out4 ] || fail "a bad objective= left an output folder"
+    # A broken rule names the option key typed, not the struct field behind it.
+    run 2 "$UAVSEC" run --planner robust --option robust_rounds=0 --option trust_region_m=-1 --out out5
+    has err.txt "planner 'robust': option robust_rounds=0: must be >= 1"
+    has err.txt "option trust_region_m=-1: must be > 0"
+    [ ! -e out5 ] || fail "a bad robust_rounds= left an output folder"
     ;;
   compare)
     # The README's main job: no arguments but the folder (the default is ./compare).
