@@ -102,9 +102,9 @@ class Relaxation {
 
   // The bound: the least lambda found with F(lambda) <= 0.
   double UpperBound() const {
-    double lo = 0.0, hi = 1.0;
-    while (F(hi, true, nullptr) > 0.0) hi *= 2.0;
-    if (F(hi, true, nullptr) == kMinusInf) throw std::runtime_error("no cell path reaches q_F: the grid is too coarse");
+    double lo = 0.0, hi = 1.0, at_hi = F(hi, true, nullptr);
+    while (at_hi > 0.0) hi *= 2.0, at_hi = F(hi, true, nullptr);
+    if (at_hi == kMinusInf) throw std::runtime_error("no cell path reaches q_F: the grid is too coarse");
     for (int it = 0; it < 40; ++it) {
       const double mid = 0.5 * (lo + hi);
       (F(mid, true, nullptr) > 0.0 ? lo : hi) = mid;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <functional>
 #include <stdexcept>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -431,15 +432,13 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
   if (options_.optimize_trajectory && options_.angles == AoPlannerOptions::Angles::kOptimize) {
     const auto t0 = Clock::now();
     std::string used;
-    std::vector<const char*> others{"eve-oriented", "direct", "fixed-antenna"};
-    if (initial_plan_) others.insert(others.begin(), "proposed");
-    for (const char* other : others) {
-      AoPlannerOptions o;  // the registered planner's defaults (AoPlanner::Make*)
-      o.beam.seed = options_.beam.seed;
-      if (std::string_view(other) == "eve-oriented") o.angles = AoPlannerOptions::Angles::kEve;
-      if (std::string_view(other) == "direct") o.optimize_trajectory = false;
-      if (std::string_view(other) == "fixed-antenna") o.angles = AoPlannerOptions::Angles::kFixed;
-      AoPlanner baseline(other, o);
+    std::vector<std::unique_ptr<Planner> (*)(const PlannerOptions&)> others{&MakeEveOriented, &MakeDirect,
+                                                                            &MakeFixedAntenna};
+    if (initial_plan_) others.insert(others.begin(), &MakeProposed);
+    for (const auto make : others) {
+      const std::unique_ptr<Planner> made = make({});  // the registered planner, its defaults
+      AoPlanner& baseline = static_cast<AoPlanner&>(*made);
+      baseline.SetSeed(options_.beam.seed);
       try {
         baseline.DoStart(scenario);
       } catch (const std::exception&) {
@@ -451,7 +450,7 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
       if (s.see_bit_per_hz_per_j > score.see_bit_per_hz_per_j) {
         plan = baseline.plan();
         score = s;
-        used = other;
+        used = baseline.name();
       }
     }
     if (!used.empty()) {
