@@ -36,6 +36,9 @@ mkdir -p "$out"
 cp "$work/paper/compare.csv" "$out/paper_compare.csv"
 cp "$work/paper/figures.json" "$out/paper_compare_figures.json"
 for f in energy_per_iteration.png see_per_iteration.png trajectories.png; do cp "$work/paper/$f" "$out/$f"; done
+# robust's plan: tools.robust_relaxation checks the relaxation's promise on it.
+mkdir -p "$out/paper_plans"
+cp "$work/paper/robust/plan.csv" "$out/paper_plans/robust.csv"
 
 # The per-slot eve rates of proposed and robust (issue 12): bound, search, certificate.
 "$u" eval "$work/paper/proposed/plan.csv" --certify --json "$work/eve_proposed.json" >/dev/null

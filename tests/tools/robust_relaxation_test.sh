@@ -30,11 +30,24 @@ done
 # each step is allowed and priced at most at its propulsion (a bound
 # without the cells' slack fails here: measured, steps 36 and 39 of robust's
 # paper plan).
+# With --two-point (the user's direction bounds the beam's gain) the same
+# promise, on the plan that pushes it hardest: robust's, whose beams spare
+# the user and jam the disk (measured: halving the correlation bound's
+# direction gap, 2 sin(theta/2) -> sin(theta/2), fails its slots 1 - 10).
 "$uavsec" run --planner direct --bound-only --quiet --out "$work/direct" >/dev/null
-"$relax" "$src/scenarios/paper.yaml" 5 --check "$work/direct/plan.csv"
+for plan in "$work/direct/plan.csv" "$src/docs/figures/paper_plans/robust.csv"; do
+  "$relax" "$src/scenarios/paper.yaml" 5 --check "$plan"
+  "$relax" "$src/scenarios/paper.yaml" 5 --check "$plan" --two-point
+done
 for p in proposed direct; do
   "$relax" "$src/scenarios/urban.yaml" 5 --check "$src/docs/figures/urban_plans/$p.csv"
 done
+# The two-point reward against 2000 beams made to push it (the two-point
+# problem's own optimal family at random positions and panel angles, best
+# share and power of each): none may exceed it. Measured: the least margin
+# is 0.005 bit/Hz, and halving the correlation bound's direction gap
+# (2 sin(theta/2) -> sin(theta/2)) fails probes 1994 and 1998.
+"$relax" "$src/scenarios/paper.yaml" 5 --probe 2000 --two-point
 # A grid on which no path reaches q_F is said, not a crash.
 if "$relax" "$src/scenarios/paper.yaml" 8 "$work/coarse.csv" 2>"$work/err"; then
   echo "grid 8 m: expected a failure"; exit 1
