@@ -46,7 +46,7 @@ find_package(PkgConfig REQUIRED)
 # before IPOPT: the sequential MUMPS inside IPOPT exports fake MPI symbols.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 # CSDP has neither CMake config nor pkg-config; its header is only ever
-# included by planners/csdp_sdp.cpp (it declares untyped BLAS prototypes).
+# included by planners/solvers/csdp_sdp.cpp (it declares untyped BLAS prototypes).
 find_path(CSDP_INCLUDE_DIR csdp/declarations.h REQUIRED)
 find_library(CSDP_LIBRARY sdp REQUIRED)
 # Random123 (counter-based RNG, header-only): the same draws on every
@@ -63,7 +63,41 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   target_compile_options(uavsec_warnings INTERFACE -Wno-restrict)
 endif()
 
-add_library(uavsec_core
+# One library per layer, linked one way only: tools -> drivers -> io -> sim
+# -> planners -> models (docs/architecture.md). Each layer sees only its own
+# headers and those of the layers below it: its include root (under
+# build/layers/) holds links to its own folder's headers alone, so a header
+# of a higher layer is not found and a reversed include fails to compile
+# (tests/layering/ proves it for every arrow).
+function(uavsec_layer_root layer)  # folders of the layer follow
+  set(root "${CMAKE_BINARY_DIR}/layers/${layer}")
+  file(REMOVE_RECURSE "${root}")
+  foreach(folder IN LISTS ARGN)
+    file(MAKE_DIRECTORY "${root}/${folder}")
+    file(GLOB headers CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/${folder}/*.hpp")
+    foreach(h IN LISTS headers)
+      get_filename_component(name "${h}" NAME)
+      file(CREATE_LINK "${h}" "${root}/${folder}/${name}" SYMBOLIC)
+    endforeach()
+  endforeach()
+  set(UAVSEC_LAYER_ROOT "${root}" PARENT_SCOPE)
+endfunction()
+
+# Common settings of a layer library `target` with include root `root`.
+function(uavsec_layer_library target root)
+  add_library(uavsec::${target} ALIAS uavsec_${target})
+  # Planner plugins (shared libraries) link the static layers.
+  set_target_properties(uavsec_${target} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${target})
+  target_include_directories(uavsec_${target} PUBLIC $<BUILD_INTERFACE:${root}> $<INSTALL_INTERFACE:include/uavsec>)
+  # Nothing reads errno after a math call; without it sqrt inlines and the
+  # worst-case search's hot path avoids a libm call per evaluation.
+  target_compile_options(uavsec_${target} PRIVATE -fno-math-errno)
+  target_link_libraries(uavsec_${target} PRIVATE $<BUILD_INTERFACE:uavsec_warnings>)
+endfunction()
+
+# models: the physics and the plan, no solver.
+uavsec_layer_root(models models)
+add_library(uavsec_models
   models/array_response.cpp
   models/channel.cpp
   models/energy.cpp
@@ -80,70 +114,113 @@ add_library(uavsec_core
   models/validation.cpp
   models/worst_case.cpp
   models/worst_case_certificate.cpp
-  planners/angle_block.cpp
-  planners/ao_planner.cpp
-  planners/beam_block.cpp
-  planners/beam_transport.cpp
-  planners/csdp_sdp.cpp
+)
+uavsec_layer_library(models "${UAVSEC_LAYER_ROOT}")
+target_compile_definitions(uavsec_models PUBLIC UAVSEC_VERSION="${PROJECT_VERSION}")
+target_link_libraries(uavsec_models PUBLIC Eigen3::Eigen octomap octomath)
+
+# planners: the planners, the AO loop and its blocks (ao/), and the one
+# adapter per solver library (solvers/).
+uavsec_layer_root(planners planners planners/ao planners/solvers)
+add_library(uavsec_planners
   planners/detour_path.cpp
   planners/direct_path.cpp
-  planners/ipopt_nlp.cpp
-  planners/objective.cpp
   planners/planner.cpp
   planners/registry.cpp
-  planners/robust_block.cpp
   planners/straight_planner.cpp
-  planners/trajectory_block.cpp
-  sim/atomic_file.cpp
-  sim/compare.cpp
+  planners/ao/angle_block.cpp
+  planners/ao/ao_planner.cpp
+  planners/ao/beam_block.cpp
+  planners/ao/beam_transport.cpp
+  planners/ao/objective.cpp
+  planners/ao/robust_block.cpp
+  planners/ao/trajectory_block.cpp
+  planners/solvers/csdp_sdp.cpp
+  planners/solvers/ipopt_nlp.cpp
+)
+uavsec_layer_library(planners "${UAVSEC_LAYER_ROOT}")
+target_link_libraries(uavsec_planners PUBLIC uavsec_models PRIVATE PkgConfig::IPOPT ${CSDP_LIBRARY})
+target_include_directories(uavsec_planners SYSTEM PRIVATE ${RANDOM123_INCLUDE_DIR})
+
+# sim: the engine (flying a plan through the dynamics), the evaluator and
+# the Monte Carlo trials.
+uavsec_layer_root(sim sim)
+add_library(uavsec_sim
   sim/engine.cpp
   sim/evaluator.cpp
   sim/eve_sampler.cpp
   sim/linked_libraries.cpp
   sim/monte_carlo.cpp
-  sim/monte_carlo_output.cpp
-  sim/map_io.cpp
   sim/ode_integrator.cpp
-  sim/plan_csv.cpp
-  sim/planner_factory.cpp
-  sim/plugin_loader.cpp
-  sim/report_json.cpp
-  sim/run_output.cpp
-  sim/scenario_yaml.cpp
 )
+uavsec_layer_library(sim "${UAVSEC_LAYER_ROOT}")
+# eve_sampler.hpp and linked_libraries.hpp expose Random123 and nlohmann_json types.
+target_link_libraries(uavsec_sim PUBLIC uavsec_planners nlohmann_json::nlohmann_json
+                      PRIVATE SUNDIALS::arkode SUNDIALS::nvecserial ${CMAKE_DL_LIBS})
+target_include_directories(uavsec_sim SYSTEM PUBLIC $<BUILD_INTERFACE:${RANDOM123_INCLUDE_DIR}>)
+
+# io: every file format (scenario YAML, plan CSV, maps, JSON reports, run
+# folders, Monte Carlo checkpoints), written atomically.
+uavsec_layer_root(io sim/io)
+add_library(uavsec_io
+  sim/io/atomic_file.cpp
+  sim/io/map_io.cpp
+  sim/io/monte_carlo_output.cpp
+  sim/io/plan_csv.cpp
+  sim/io/report_json.cpp
+  sim/io/run_output.cpp
+  sim/io/scenario_yaml.cpp
+)
+uavsec_layer_library(io "${UAVSEC_LAYER_ROOT}")
+target_link_libraries(uavsec_io PUBLIC uavsec_sim PRIVATE yaml-cpp)
+
+# drivers: what a command runs (compare, the planner factory with plugins).
+uavsec_layer_root(drivers sim/drivers)
+add_library(uavsec_drivers
+  sim/drivers/compare.cpp
+  sim/drivers/monte_carlo_driver.cpp
+  sim/drivers/planner_factory.cpp
+  sim/drivers/plugin_loader.cpp
+)
+uavsec_layer_library(drivers "${UAVSEC_LAYER_ROOT}")
+target_link_libraries(uavsec_drivers PUBLIC uavsec_io PRIVATE ${CMAKE_DL_LIBS})
+
+# Everything below the CLI, for plugins, tests and benchmarks.
+add_library(uavsec_core INTERFACE)
 add_library(uavsec::core ALIAS uavsec_core)
-# Planner plugins (shared libraries) may link the core library.
-set_target_properties(uavsec_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(uavsec_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include/uavsec>)
-target_compile_definitions(uavsec_core PUBLIC UAVSEC_VERSION="${PROJECT_VERSION}")
-# Nothing reads errno after a math call; without it sqrt inlines and the
-# worst-case search's hot path avoids a libm call per evaluation.
-target_compile_options(uavsec_core PRIVATE -fno-math-errno)
-target_link_libraries(uavsec_core
-  PUBLIC Eigen3::Eigen octomap octomath
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json SUNDIALS::arkode SUNDIALS::nvecserial
-          PkgConfig::IPOPT ${CSDP_LIBRARY} ${CMAKE_DL_LIBS}
-          $<BUILD_INTERFACE:uavsec_warnings>)
-target_include_directories(uavsec_core SYSTEM PRIVATE ${RANDOM123_INCLUDE_DIR})
+set_target_properties(uavsec_core PROPERTIES EXPORT_NAME core)
+target_link_libraries(uavsec_core INTERFACE uavsec_drivers)
 
 # The MPI adapter lives outside the core so that only the CLI links MPI; MPI
 # must come before IPOPT on the link line (IPOPT's sequential MUMPS exports
 # fake MPI symbols), hence MPI::MPI_CXX ahead of uavsec::core below.
-add_library(uavsec_mpi STATIC sim/mpi_world.cpp)
-target_link_libraries(uavsec_mpi PUBLIC uavsec::core PRIVATE uavsec_warnings)
+add_library(uavsec_mpi STATIC sim/drivers/mpi_world.cpp)
+target_link_libraries(uavsec_mpi PUBLIC uavsec_drivers PRIVATE uavsec_warnings)
 if(UAVSEC_WITH_MPI)
   target_compile_definitions(uavsec_mpi PRIVATE UAVSEC_WITH_MPI)
   target_link_libraries(uavsec_mpi PRIVATE MPI::MPI_CXX)
 endif()
-add_executable(uavsec tools/uavsec_main.cpp tools/report_table.cpp)
+# The CLI: main parses and dispatches, one file per command.
+add_executable(uavsec
+  tools/uavsec_main.cpp
+  tools/cli_common.cpp
+  tools/cmd_compare.cpp
+  tools/cmd_eval.cpp
+  tools/cmd_map.cpp
+  tools/cmd_montecarlo.cpp
+  tools/cmd_plan.cpp
+  tools/cmd_run.cpp
+  tools/cmd_scenario.cpp
+  tools/report_table.cpp)
+uavsec_layer_root(tools tools)
+target_include_directories(uavsec PRIVATE "${UAVSEC_LAYER_ROOT}")
 # compare draws its figures with the plotting tool of the source tree.
 target_compile_definitions(uavsec PRIVATE UAVSEC_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_compare.py")
 target_link_libraries(uavsec PRIVATE $<$<BOOL:${UAVSEC_WITH_MPI}>:MPI::MPI_CXX> uavsec_mpi uavsec::core CLI11::CLI11
                       nlohmann_json::nlohmann_json uavsec_warnings)
 
-install(TARGETS uavsec_core EXPORT uavsecTargets ARCHIVE DESTINATION lib)
+install(TARGETS uavsec_models uavsec_planners uavsec_sim uavsec_io uavsec_drivers uavsec_core
+        EXPORT uavsecTargets ARCHIVE DESTINATION lib)
 install(TARGETS uavsec RUNTIME DESTINATION bin)
 install(DIRECTORY models sim planners DESTINATION include/uavsec FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT uavsecTargets NAMESPACE uavsec:: DESTINATION lib/cmake/uavsec)

@@ -4,8 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include "models/slot_scorer.hpp"
-#include "planners/ao_planner.hpp"
-#include "planners/objective.hpp"
+#include "planners/ao/ao_planner.hpp"
+#include "planners/ao/objective.hpp"
 #include "planners/registry.hpp"
 
 namespace uavsec {

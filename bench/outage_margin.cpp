@@ -15,8 +15,8 @@
 #include "models/rates.hpp"
 #include "models/slot_scorer.hpp"
 #include "sim/eve_sampler.hpp"
-#include "sim/plan_csv.hpp"
-#include "sim/scenario_yaml.hpp"
+#include "sim/io/plan_csv.hpp"
+#include "sim/io/scenario_yaml.hpp"
 
 int main(int argc, char** argv) {
   using namespace uavsec;

@@ -74,8 +74,8 @@
 #include "models/rotation.hpp"
 #include "models/slot_scorer.hpp"
 #include "models/worst_case.hpp"
-#include "sim/plan_csv.hpp"
-#include "sim/scenario_yaml.hpp"
+#include "sim/io/plan_csv.hpp"
+#include "sim/io/scenario_yaml.hpp"
 
 namespace {
 

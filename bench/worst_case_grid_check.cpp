@@ -11,9 +11,9 @@
 #include <cstdlib>
 #include <exception>
 
-#include "sim/plan_csv.hpp"
-#include "sim/scenario_yaml.hpp"
 #include "models/worst_case.hpp"
+#include "sim/io/plan_csv.hpp"
+#include "sim/io/scenario_yaml.hpp"
 
 int main(int argc, char** argv) {
   using namespace uavsec;

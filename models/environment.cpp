@@ -1,3 +1,6 @@
+// Over 500 lines: one implementation of the map, whose octree, 2.5-D column
+// index (Environment::Columns) and ray, hull and collision queries share the
+// index's private layout; split, that layout would have to move into a header.
 #include "models/environment.hpp"
 
 #include <algorithm>

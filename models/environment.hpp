@@ -7,7 +7,7 @@
 /// of sight, by walking the octree's voxels along the ray), and is a point
 /// within a safety radius of an obstacle (collision).
 ///
-/// Loading and writing map files is I/O and lives in sim/map_io.hpp; this
+/// Loading and writing map files is I/O and lives in sim/io/map_io.hpp; this
 /// model takes an already loaded tree.
 ///
 /// Speed: the worst-case search and Monte Carlo cast millions of rays, most
@@ -64,7 +64,7 @@ struct EnvironmentParams {
   double resolution_m{1.0};  ///< voxel edge of the built map
   std::vector<BoxObstacle> boxes;
   std::vector<CylinderObstacle> cylinders;
-  std::string map_file;  ///< an OctoMap (.bt or .ot) merged in; read by sim/map_io.hpp
+  std::string map_file;  ///< an OctoMap (.bt or .ot) merged in; read by sim/io/map_io.hpp
   /// Extra path loss of a blocked link [dB] (the default model), ...
   double blocked_loss_db{20.0};
   /// ... or, when > 0, a loss per metre of occupied space the ray crosses [dB/m].

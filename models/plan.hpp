@@ -2,7 +2,7 @@
 /// @file
 /// A mission plan: the UAV state at the slot boundaries n = 0..N, and the
 /// plan's feasibility rules (paper eqs. 13a-13d plus the conventions'
-/// tolerances). Plan-file I/O lives in sim/plan_csv.hpp.
+/// tolerances). Plan-file I/O lives in sim/io/plan_csv.hpp.
 
 #include <optional>
 #include <string>

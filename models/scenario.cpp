@@ -135,7 +135,7 @@ std::shared_ptr<const Environment> Scenario::BuiltEnvironment() const {
     if (!environment.map_file.empty()) {
       throw std::invalid_argument("Scenario '" + name + "': environment.map_file '" + environment.map_file +
                                   "' is not loaded (load the scenario with LoadScenarioFile, or set environment_map "
-                                  "with BuildEnvironment from sim/map_io.hpp)");
+                                  "with BuildEnvironment from sim/io/map_io.hpp)");
     }
     map = std::make_shared<const Environment>(environment);
   }

@@ -2,7 +2,7 @@
 /// @file
 /// The mission scenario: every parameter of the paper's Table I plus the
 /// project conventions. A plain value type; loading and writing YAML lives in
-/// sim/scenario_yaml.hpp. Field groups and names mirror the YAML keys
+/// sim/io/scenario_yaml.hpp. Field groups and names mirror the YAML keys
 /// (docs/scenario.md) so that a FieldIssue's dotted key is also the YAML path.
 
 #include <memory>
@@ -85,7 +85,7 @@ struct Scenario {
   RotorDynamicsParams dynamics;  ///< the engine's flight model (YAML `dynamics:`, optional)
   EnvironmentParams environment;  ///< buildings and map (YAML `environment:`, optional; none by default)
   /// The map built from `environment`, shared by copies of the scenario.
-  /// LoadScenarioFile (sim/scenario_yaml.hpp) sets it, with the map file merged
+  /// LoadScenarioFile (sim/io/scenario_yaml.hpp) sets it, with the map file merged
   /// in; when null, BuiltEnvironment() builds one from the boxes and
   /// cylinders. Not a parameter: never read from or written to YAML. A
   /// caller that edits `environment` after loading (a sweep over cities)
@@ -96,7 +96,7 @@ struct Scenario {
   /// built now from the boxes and cylinders; null when there are none (open
   /// ground: every link line of sight, nothing to collide with).
   /// @throws std::invalid_argument if environment.map_file is set but no map
-  ///   was loaded (reading files is sim's job: sim/map_io.hpp).
+  ///   was loaded (reading files is sim's job: sim/io/map_io.hpp).
   std::shared_ptr<const Environment> BuiltEnvironment() const;
 
   /// Every broken rule, keyed by YAML path (e.g. "eve.radius_m").

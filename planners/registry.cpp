@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "planners/ao_planner.hpp"
+#include "planners/ao/ao_planner.hpp"
 #include "planners/straight_planner.hpp"
 
 namespace uavsec {

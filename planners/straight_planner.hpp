@@ -5,7 +5,7 @@
 /// is either zero (option beam=zero, the default) or, with beam=eve, the MRT
 /// beam toward the nominal eve at full power (|w| = 1). No optimization at
 /// all: the floor of the comparison (the `direct` baseline optimizes angles
-/// and beam on the same line, planners/ao_planner.hpp).
+/// and beam on the same line, planners/ao/ao_planner.hpp).
 
 #include <memory>
 

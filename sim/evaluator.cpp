@@ -27,7 +27,8 @@ Evaluation Evaluator::Evaluate(const Plan& plan) const {
 Evaluation Evaluator::EvaluateFlown(const Plan& flown, const std::vector<double>& propulsion_energy_j) const {
   const Scenario& s = scorer_.scenario();
   if (flown.num_slots() != s.mission.num_slots || static_cast<int>(propulsion_energy_j.size()) != s.mission.num_slots) {
-    throw std::invalid_argument("Evaluator::EvaluateFlown: need N + 1 states and N slot energies");
+    // The engine's bug, not the user's input: a logic_error (exit 1, not 2).
+    throw std::logic_error("Evaluator::EvaluateFlown: need N + 1 states and N slot energies");
   }
   Evaluation ev;
   ev.valid = true;

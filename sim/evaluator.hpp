@@ -113,7 +113,7 @@ class Evaluator {
   /// Scores the states a UAV actually reached (the engine's flown path),
   /// with the propulsion energy of each slot integrated along it instead of
   /// the slot model. No plan rules are checked: a flown path may miss q_F by
-  /// its tracking error. @throws std::invalid_argument on a shape mismatch.
+  /// its tracking error. @throws std::logic_error (a bug: never std::invalid_argument) on a shape mismatch.
   Evaluation EvaluateFlown(const Plan& flown, const std::vector<double>& propulsion_energy_j) const;
 
  private:

@@ -19,30 +19,35 @@ add_executable(uavsec_tests
   models/validation_test.cpp
   models/worst_case_test.cpp
   models/worst_case_certificate_test.cpp
-  planners/angle_block_test.cpp
-  planners/ao_planner_test.cpp
-  planners/beam_block_test.cpp
-  planners/csdp_sdp_test.cpp
+  planners/ao/angle_block_test.cpp
+  planners/ao/ao_planner_test.cpp
+  planners/ao/beam_block_test.cpp
+  planners/ao/block_guard_test.cpp
+  planners/solvers/csdp_sdp_test.cpp
   planners/detour_path_test.cpp
   planners/direct_path_test.cpp
-  planners/ipopt_nlp_test.cpp
-  planners/objective_test.cpp
+  planners/solvers/ipopt_nlp_test.cpp
+  planners/ao/objective_test.cpp
   planners/registry_test.cpp
-  planners/robust_block_test.cpp
-  planners/trajectory_block_test.cpp
-  sim/atomic_file_test.cpp
-  sim/compare_test.cpp
+  planners/ao/robust_block_test.cpp
+  planners/ao/trajectory_block_test.cpp
+  sim/io/atomic_file_test.cpp
+  sim/drivers/compare_test.cpp
+  sim/drivers/monte_carlo_driver_test.cpp
   sim/engine_test.cpp
   sim/evaluator_test.cpp
   sim/eve_sampler_test.cpp
   sim/linked_libraries_test.cpp
   sim/monte_carlo_test.cpp
   sim/ode_integrator_test.cpp
-  sim/plan_csv_test.cpp
-  sim/report_json_test.cpp
-  sim/scenario_yaml_test.cpp
+  sim/io/plan_csv_test.cpp
+  sim/io/report_json_test.cpp
+  sim/io/scenario_yaml_test.cpp
 )
 target_link_libraries(uavsec_tests PRIVATE uavsec::core GTest::gtest_main nlohmann_json::nlohmann_json uavsec_warnings)
+# The tests' shared helpers (tests/models/eve_disk_helpers.hpp, ...).
+uavsec_layer_root(tests tests/models tests/planners)
+target_include_directories(uavsec_tests PRIVATE "${UAVSEC_LAYER_ROOT}")
 target_compile_definitions(uavsec_tests PRIVATE UAVSEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # --- BLAS variants -----------------------------------------------------------
@@ -126,3 +131,22 @@ add_test(NAME reference.eval_matches_independent_implementation
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/check_eval.sh $<TARGET_FILE:uavsec>
                  ${PROJECT_SOURCE_DIR}/scenarios/paper.yaml ${CMAKE_CURRENT_BINARY_DIR}/reference_work)
 set_tests_properties(reference.eval_matches_independent_implementation PROPERTIES TIMEOUT 600)
+
+# The layers: the includes point one way (a lint over the sources), and the
+# build enforces it: a higher layer's header is not found from a lower
+# layer, for every arrow (docs/architecture.md).
+add_test(NAME layering.includes_point_down
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/layers_test.sh ${PROJECT_SOURCE_DIR})
+foreach(arrow "models;models/scenario.hpp;planners/planner.hpp"
+              "planners;planners/ao/ao_planner.hpp;sim/engine.hpp"
+              "sim;sim/engine.hpp;sim/io/plan_csv.hpp"
+              "io;sim/io/plan_csv.hpp;sim/drivers/compare.hpp"
+              "drivers;sim/drivers/compare.hpp;tools/report_table.hpp")
+  list(GET arrow 0 layer)
+  list(GET arrow 1 allowed)
+  list(GET arrow 2 forbidden)
+  add_test(NAME layering.${layer}_cannot_include_a_higher_layer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/reversed_include_test.sh ${CMAKE_CXX_COMPILER}
+                   ${allowed} ${forbidden} "-I$<JOIN:$<TARGET_PROPERTY:uavsec_${layer},INCLUDE_DIRECTORIES>,;-I>"
+           COMMAND_EXPAND_LISTS)
+endforeach()

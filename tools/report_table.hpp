@@ -5,7 +5,7 @@
 #include <ostream>
 
 #include "models/scenario.hpp"
-#include "sim/compare.hpp"
+#include "sim/drivers/compare.hpp"
 #include "sim/evaluator.hpp"
 
 namespace uavsec {

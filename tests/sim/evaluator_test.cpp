@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -103,6 +106,28 @@ TEST(EvaluatorTest, RotationAndJammingEnergiesAddUp) {
   EXPECT_NEAR(ev.totals.ma_energy_j, 40 * 2.025 * 0.5 / std::numbers::pi, 1e-12);
   EXPECT_NEAR(ev.totals.total_energy_j,
               ev.totals.propulsion_energy_j + ev.totals.ma_energy_j + ev.totals.transmit_energy_j, 1e-9);
+}
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+// A flown path of the wrong length is the engine's bug, not the user's
+// input: std::logic_error (exit 1), never std::invalid_argument (exit 2).
+TEST(EvaluatorTest, FlownShapeMismatchIsABugNotBadInput) {
+  const Scenario s = PaperScenario();
+  const Evaluator evaluator(s);
+  const Plan flown = DirectPathPlan(s);
+  try {
+    evaluator.EvaluateFlown(flown, std::vector<double>(3, 1.0));
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    FAIL() << "read as bad input (exit 2): " << e.what();
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("EvaluateFlown"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

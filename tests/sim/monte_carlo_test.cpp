@@ -14,8 +14,8 @@
 #include "planners/direct_path.hpp"
 #include "planners/registry.hpp"
 #include "sim/eve_sampler.hpp"
-#include "sim/input_error.hpp"
-#include "sim/monte_carlo_output.hpp"
+#include "sim/io/input_error.hpp"
+#include "sim/io/monte_carlo_output.hpp"
 
 namespace uavsec {
 namespace {

@@ -1,0 +1,41 @@
+#include "sim/drivers/planner_factory.hpp"
+
+#include <stdexcept>
+
+#include "planners/ao/ao_planner.hpp"
+#include "planners/registry.hpp"
+#include "sim/drivers/plugin_loader.hpp"
+#include "sim/io/input_error.hpp"
+#include "sim/io/plan_csv.hpp"
+
+namespace uavsec {
+
+std::unique_ptr<Planner> MakePlanner(const std::string& name, PlannerOptions options, const std::string& plugin_path,
+                                     const Scenario& scenario) {
+  std::string init_path;
+  if (auto it = options.find("init"); it != options.end()) {
+    init_path = it->second;
+    options.erase(it);
+    if (init_path.empty()) throw InputError("planner '" + name + "': option init= needs a plan file (init=PLAN.csv)");
+  }
+  std::unique_ptr<Planner> planner;
+  try {
+    planner = plugin_path.empty() ? MakeBuiltInPlanner(name, options) : LoadPluginPlanner(plugin_path, name, options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  if (!init_path.empty()) {
+    auto* ao = dynamic_cast<AoPlanner*>(planner.get());
+    if (!ao) throw InputError("planner '" + name + "' has no option 'init' (only the AO planners start from a plan)");
+    Plan plan = ReadPlanCsv(init_path, scenario.num_ma_elements(), scenario.mission.num_slots);
+    const std::vector<PlanViolation> bad = FindPlanViolations(scenario, plan);
+    if (!bad.empty()) {
+      throw InputError("planner '" + name + "': init plan " + init_path + " violates the scenario's constraints:\n" +
+                       FormatViolations(bad));
+    }
+    ao->SetInitialPlan(std::move(plan));
+  }
+  return planner;
+}
+
+}  // namespace uavsec

@@ -1,0 +1,63 @@
+#include "sim/io/map_io.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <octomap/AbstractOcTree.h>
+#include <octomap/OcTree.h>
+
+#include "sim/io/atomic_file.hpp"
+#include "sim/io/input_error.hpp"
+
+namespace uavsec {
+namespace {
+
+std::unique_ptr<octomap::OcTree> ReadMap(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError("map file " + path + ": no such file");
+  if (std::filesystem::is_directory(path)) throw InputError("map file " + path + ": is a directory");
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".bt") {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError("map file " + path + ": cannot be read");
+    auto tree = std::make_unique<octomap::OcTree>(0.1);
+    // readBinary checks the "# Octomap OcTree binary file" header and the
+    // data size; it returns false (and logs) on anything else.
+    if (!tree->readBinary(in)) throw InputError("map file " + path + ": not a valid OctoMap binary tree (.bt)");
+    return tree;
+  }
+  if (ext == ".ot") {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError("map file " + path + ": cannot be read");
+    std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(in));
+    if (!any) throw InputError("map file " + path + ": not a valid OctoMap tree (.ot)");
+    auto* tree = dynamic_cast<octomap::OcTree*>(any.get());
+    if (!tree) {
+      throw InputError("map file " + path + ": holds a " + any->getTreeType() +
+                       ", not an occupancy OcTree (write it as an OcTree)");
+    }
+    any.release();
+    return std::unique_ptr<octomap::OcTree>(tree);
+  }
+  throw InputError("map file " + path + ": unknown extension '" + ext + "' (an OctoMap .bt or .ot file)");
+}
+
+}  // namespace
+
+std::unique_ptr<Environment> BuildEnvironment(const Scenario& scenario) {
+  const EnvironmentParams& e = scenario.environment;
+  if (e.map_file.empty()) return std::make_unique<Environment>(e);
+  const std::unique_ptr<octomap::OcTree> loaded = ReadMap(e.map_file);
+  return std::make_unique<Environment>(e, loaded.get());
+}
+
+void WriteMapFile(const std::string& path, const Environment& environment) {
+  std::ostringstream out(std::ios::binary);
+  // writeBinaryConst: the tree is not pruned first (writeBinary would modify it).
+  if (!environment.tree().writeBinaryConst(out)) {
+    throw std::runtime_error("cannot serialize the map for " + path);
+  }
+  WriteFileAtomically(path, out.str());
+}
+
+}  // namespace uavsec

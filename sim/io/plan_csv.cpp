@@ -1,0 +1,179 @@
+#include "sim/io/plan_csv.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "sim/io/atomic_file.hpp"
+#include "sim/io/input_error.hpp"
+
+namespace uavsec {
+namespace {
+
+constexpr int kFixedColumns = 8;  // n, t, x, y, z, phi_x, phi_y, phi_z
+
+std::vector<std::string> SplitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream is(line);
+  while (std::getline(is, cell, ',')) {
+    const auto b = cell.find_first_not_of(" \t");
+    const auto e = cell.find_last_not_of(" \t");
+    cells.push_back(b == std::string::npos ? std::string() : cell.substr(b, e - b + 1));
+  }
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+void AppendNumber(std::string& out, double v) {
+  char buf[32];
+  // %.17g round-trips every finite double.
+  const int len = std::snprintf(buf, sizeof buf, "%.17g", v);
+  out.append(buf, len);
+}
+
+}  // namespace
+
+void AppendCsvCell(std::string& out, double v) {
+  out += ',';
+  if (!std::isnan(v)) AppendNumber(out, v);
+}
+
+std::vector<std::string> PlanCsvColumns(int num_elements) {
+  std::vector<std::string> cols = {"n", "t", "x", "y", "z", "phi_x", "phi_y", "phi_z"};
+  for (int k = 0; k < num_elements; ++k) {
+    cols.push_back("w" + std::to_string(k) + "_re");
+    cols.push_back("w" + std::to_string(k) + "_im");
+  }
+  return cols;
+}
+
+Plan ParsePlanCsv(std::istream& in, const std::string& source, int num_elements, int num_slots) {
+  const std::vector<std::string> expected = PlanCsvColumns(num_elements);
+  std::string line;
+  int line_no = 0;
+  auto error = [&](int at_line, const std::string& what) {
+    return InputError(source + ":" + std::to_string(at_line) + ": " + what);
+  };
+  auto next_line = [&]() -> bool {
+    if (!std::getline(in, line)) return false;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+  };
+
+  if (!next_line()) throw InputError(source + ": the plan file is empty (expected a header line)");
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
+  const std::vector<std::string> header = SplitCells(line);
+  // Column position of each canonical column, found by name.
+  std::map<std::string, int> position;
+  for (int c = 0; c < static_cast<int>(header.size()); ++c) {
+    if (!position.emplace(header[c], c).second) {
+      throw error(1, "duplicate column '" + header[c] + "' (columns " + std::to_string(position[header[c]] + 1) +
+                         " and " + std::to_string(c + 1) + ")");
+    }
+  }
+  std::vector<int> column_of(expected.size());
+  for (size_t e = 0; e < expected.size(); ++e) {
+    const auto it = position.find(expected[e]);
+    if (it == position.end()) {
+      throw error(1, "missing column '" + expected[e] + "' (a plan for this scenario's " +
+                         std::to_string(num_elements) + "-element array needs the " + std::to_string(expected.size()) +
+                         " columns n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,...,w" +
+                         std::to_string(num_elements - 1) + "_im)");
+    }
+    column_of[e] = it->second;
+    position.erase(it);
+  }
+  if (!position.empty()) {
+    const auto& [name, col] = *position.begin();
+    throw error(1, "unknown column '" + name + "' (column " + std::to_string(col + 1) + "); a plan for this scenario's " +
+                       std::to_string(num_elements) + "-element array has only w0..w" +
+                       std::to_string(num_elements - 1));
+  }
+
+  Plan plan;
+  std::vector<double> values(expected.size());
+  while (next_line()) {
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank lines are ignored
+    const int row = static_cast<int>(plan.rows.size());
+    const std::vector<std::string> cells = SplitCells(line);
+    if (cells.size() != header.size()) {
+      throw error(line_no, "row " + std::to_string(row) + " has " + std::to_string(cells.size()) +
+                               " cells, the header has " + std::to_string(header.size()));
+    }
+    for (size_t e = 0; e < expected.size(); ++e) {
+      const std::string& cell = cells[column_of[e]];
+      const char* begin = cell.c_str();
+      char* end = nullptr;
+      errno = 0;
+      const double v = std::strtod(begin, &end);
+      const std::string where = "row " + std::to_string(row) + ", column '" + expected[e] + "'";
+      // strtod also reads hex ("0x1p3"); a plan file holds decimal numbers.
+      if (cell.empty() || end != begin + cell.size() || cell.find_first_of("xX") != std::string::npos) {
+        throw error(line_no, where + ": '" + cell + "' is not a number");
+      }
+      if (!std::isfinite(v)) {  // nan, inf, or overflow to inf
+        throw error(line_no, where + ": '" + cell + "' is not a finite number");
+      }
+      values[e] = v;
+    }
+    if (values[0] != row) {
+      throw error(line_no, "row " + std::to_string(row) + ", column 'n': expected n = " + std::to_string(row) +
+                               ", found " + cells[column_of[0]] + " (rows must be n = 0, 1, ..., N in order)");
+    }
+    PlanRow r;
+    r.t_s = values[1];
+    r.q_m = {values[2], values[3], values[4]};
+    r.phi_rad = {values[5], values[6], values[7]};
+    r.w.resize(num_elements);
+    for (int k = 0; k < num_elements; ++k) r.w[k] = {values[kFixedColumns + 2 * k], values[kFixedColumns + 2 * k + 1]};
+    plan.rows.push_back(std::move(r));
+  }
+  if (static_cast<int>(plan.rows.size()) != num_slots + 1) {
+    throw InputError(source + ": " + std::to_string(plan.rows.size()) + " data rows, the scenario needs N + 1 = " +
+                     std::to_string(num_slots + 1) + " (n = 0.." + std::to_string(num_slots) + ")");
+  }
+  return plan;
+}
+
+Plan ReadPlanCsv(const std::string& path, int num_elements, int num_slots) {
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": is a directory, not a plan file");
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open plan file: " + std::strerror(errno));
+  return ParsePlanCsv(in, path, num_elements, num_slots);
+}
+
+std::string FormatPlanCsv(const Plan& plan) {
+  const int k = plan.rows.empty() ? 0 : static_cast<int>(plan.rows.front().w.size());
+  std::string out;
+  const std::vector<std::string> cols = PlanCsvColumns(k);
+  for (size_t c = 0; c < cols.size(); ++c) out += (c ? "," : "") + cols[c];
+  out += '\n';
+  for (size_t n = 0; n < plan.rows.size(); ++n) {
+    const PlanRow& r = plan.rows[n];
+    out += std::to_string(n);
+    for (double v : {r.t_s, r.q_m.x(), r.q_m.y(), r.q_m.z(), r.phi_rad.x(), r.phi_rad.y(), r.phi_rad.z()}) {
+      out += ',';
+      AppendNumber(out, v);
+    }
+    for (int i = 0; i < k; ++i) {
+      out += ',';
+      AppendNumber(out, r.w[i].real());
+      out += ',';
+      AppendNumber(out, r.w[i].imag());
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void WritePlanCsv(const std::string& path, const Plan& plan) { WriteFileAtomically(path, FormatPlanCsv(plan)); }
+
+}  // namespace uavsec

@@ -1,0 +1,194 @@
+#include "planners/solvers/ipopt_nlp.hpp"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace uavsec {
+namespace {
+
+// Hock-Schittkowski problem 71 (IPOPT's own example):
+//   min x0 x3 (x0 + x1 + x2) + x2
+//   s.t. x0 x1 x2 x3 >= 25,  x0^2 + x1^2 + x2^2 + x3^2 = 40,  1 <= x <= 5,
+// start (1, 5, 5, 1); optimum f* = 17.0140173 at
+// (1, 4.74299963, 3.82114998, 1.37940829) (Hock & Schittkowski 1981).
+NlpProblem Hs071() {
+  NlpProblem p;
+  p.num_variables = 4;
+  p.num_constraints = 2;
+  p.x_lower = {1, 1, 1, 1};
+  p.x_upper = {5, 5, 5, 5};
+  p.g_lower = {25, 40};
+  p.g_upper = {kNlpInfinity, 40};
+  p.x_start = {1, 5, 5, 1};
+  for (int r = 0; r < 2; ++r) {
+    for (int c = 0; c < 4; ++c) p.jacobian_rows.push_back(r), p.jacobian_cols.push_back(c);
+  }
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c <= r; ++c) p.hessian_rows.push_back(r), p.hessian_cols.push_back(c);
+  }
+  p.objective = [](const double* x) { return x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2]; };
+  p.gradient = [](const double* x, double* g) {
+    g[0] = x[0] * x[3] + x[3] * (x[0] + x[1] + x[2]);
+    g[1] = x[0] * x[3];
+    g[2] = x[0] * x[3] + 1;
+    g[3] = x[0] * (x[0] + x[1] + x[2]);
+  };
+  p.constraints = [](const double* x, double* g) {
+    g[0] = x[0] * x[1] * x[2] * x[3];
+    g[1] = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3];
+  };
+  p.jacobian = [](const double* x, double* v) {
+    v[0] = x[1] * x[2] * x[3], v[1] = x[0] * x[2] * x[3], v[2] = x[0] * x[1] * x[3], v[3] = x[0] * x[1] * x[2];
+    v[4] = 2 * x[0], v[5] = 2 * x[1], v[6] = 2 * x[2], v[7] = 2 * x[3];
+  };
+  // Lower triangle row by row: (0,0) (1,0) (1,1) (2,0) (2,1) (2,2) (3,0) (3,1) (3,2) (3,3).
+  p.hessian = [](const double* x, double s, const double* l, double* v) {
+    v[0] = s * 2 * x[3] + l[1] * 2;
+    v[1] = s * x[3] + l[0] * x[2] * x[3];
+    v[2] = l[1] * 2;
+    v[3] = s * x[3] + l[0] * x[1] * x[3];
+    v[4] = l[0] * x[0] * x[3];
+    v[5] = l[1] * 2;
+    v[6] = s * (2 * x[0] + x[1] + x[2]) + l[0] * x[1] * x[2];
+    v[7] = s * x[0] + l[0] * x[0] * x[2];
+    v[8] = s * x[0] + l[0] * x[0] * x[1];
+    v[9] = l[1] * 2;
+  };
+  return p;
+}
+
+// min (x0 - 2)^2 + (x1 + 1)^2  s.t.  x0 + x1 <= 0.5,  0 <= x0 <= 1,  x1 >= 0.
+// The unconstrained minimum (2, -1) is cut off by the bound x1 >= 0 and the
+// constraint, both active at the optimum (0.5, 0): f* = 1.5^2 + 1^2 = 3.25.
+NlpProblem BoundedQp() {
+  NlpProblem p;
+  p.num_variables = 2;
+  p.num_constraints = 1;
+  p.x_lower = {0, 0};
+  p.x_upper = {1, kNlpInfinity};
+  p.g_lower = {-kNlpInfinity};
+  p.g_upper = {0.5};
+  p.x_start = {0.2, 0.2};
+  p.jacobian_rows = {0, 0};
+  p.jacobian_cols = {0, 1};
+  p.hessian_rows = {0, 1};
+  p.hessian_cols = {0, 1};
+  p.objective = [](const double* x) { return (x[0] - 2) * (x[0] - 2) + (x[1] + 1) * (x[1] + 1); };
+  p.gradient = [](const double* x, double* g) { g[0] = 2 * (x[0] - 2), g[1] = 2 * (x[1] + 1); };
+  p.constraints = [](const double* x, double* g) { g[0] = x[0] + x[1]; };
+  p.jacobian = [](const double*, double* v) { v[0] = 1, v[1] = 1; };
+  p.hessian = [](const double*, double s, const double*, double* v) { v[0] = 2 * s, v[1] = 2 * s; };
+  return p;
+}
+
+TEST(IpoptNlp, Hs071ExactHessianReachesKnownOptimum) {
+  const NlpResult r = SolveNlp(Hs071());
+  EXPECT_EQ(r.status, NlpStatus::kSolved);
+  EXPECT_EQ(r.ipopt_status, "Solve_Succeeded");
+  EXPECT_NEAR(r.objective, 17.0140173, 1e-6);
+  ASSERT_EQ(r.x.size(), 4u);
+  EXPECT_NEAR(r.x[0], 1.0, 1e-7);
+  EXPECT_NEAR(r.x[1], 4.74299963, 1e-6);
+  EXPECT_NEAR(r.x[2], 3.82114998, 1e-6);
+  EXPECT_NEAR(r.x[3], 1.37940829, 1e-6);
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_TRUE(r.converged());
+}
+
+TEST(IpoptNlp, Hs071LimitedMemoryAgrees) {
+  NlpProblem p = Hs071();
+  p.hessian = nullptr;  // not needed without the exact Hessian
+  NlpOptions o;
+  o.exact_hessian = false;
+  const NlpResult r = SolveNlp(p, o);
+  ASSERT_TRUE(r.converged()) << r.ipopt_status;
+  EXPECT_NEAR(r.objective, 17.0140173, 1e-6);
+}
+
+TEST(IpoptNlp, ConvexQpWithActiveBoundAndConstraint) {
+  const NlpResult r = SolveNlp(BoundedQp());
+  ASSERT_EQ(r.status, NlpStatus::kSolved) << r.ipopt_status;
+  EXPECT_NEAR(r.x[0], 0.5, 1e-7);
+  EXPECT_NEAR(r.x[1], 0.0, 1e-7);
+  EXPECT_NEAR(r.objective, 3.25, 1e-7);
+}
+
+TEST(IpoptNlp, InfeasibleProblemIsReportedNotHidden) {
+  // x0^2 + x1^2 <= -1 has no solution.
+  NlpProblem p;
+  p.num_variables = 2;
+  p.num_constraints = 1;
+  p.x_lower = {-kNlpInfinity, -kNlpInfinity};
+  p.x_upper = {kNlpInfinity, kNlpInfinity};
+  p.g_lower = {-kNlpInfinity};
+  p.g_upper = {-1.0};
+  p.x_start = {1.0, 1.0};
+  p.jacobian_rows = {0, 0};
+  p.jacobian_cols = {0, 1};
+  p.hessian_rows = {0, 1};
+  p.hessian_cols = {0, 1};
+  p.objective = [](const double* x) { return x[0] + x[1]; };
+  p.gradient = [](const double*, double* g) { g[0] = 1, g[1] = 1; };
+  p.constraints = [](const double* x, double* g) { g[0] = x[0] * x[0] + x[1] * x[1]; };
+  p.jacobian = [](const double* x, double* v) { v[0] = 2 * x[0], v[1] = 2 * x[1]; };
+  p.hessian = [](const double*, double, const double* l, double* v) { v[0] = 2 * l[0], v[1] = 2 * l[0]; };
+  const NlpResult r = SolveNlp(p);
+  EXPECT_EQ(r.status, NlpStatus::kFailed);
+  EXPECT_FALSE(r.converged());
+  EXPECT_EQ(r.ipopt_status, "Infeasible_Problem_Detected");
+  EXPECT_EQ(ToString(r.status), "failed");
+}
+
+TEST(IpoptNlp, IterationLimitIsAFailureWithItsName) {
+  NlpOptions o;
+  o.max_iterations = 1;
+  const NlpResult r = SolveNlp(Hs071(), o);
+  EXPECT_EQ(r.status, NlpStatus::kFailed);
+  EXPECT_EQ(r.ipopt_status, "Maximum_Iterations_Exceeded");
+  EXPECT_EQ(r.iterations, 1);
+  EXPECT_EQ(r.x.size(), 4u);  // the last iterate is still returned
+}
+
+TEST(IpoptNlp, CallbackExceptionIsPassedOn) {
+  NlpProblem p = BoundedQp();
+  p.constraints = [](const double*, double*) { throw std::domain_error("constraint blew up"); };
+  EXPECT_THROW(SolveNlp(p), std::domain_error);
+}
+
+TEST(IpoptNlp, MalformedProblemThrowsInvalidArgument) {
+  NlpProblem p = BoundedQp();
+  p.x_start.pop_back();
+  EXPECT_THROW(SolveNlp(p), std::invalid_argument);
+  p = BoundedQp();
+  p.hessian_rows = {0, 0};
+  p.hessian_cols = {0, 1};  // (0, 1) is above the diagonal
+  try {
+    SolveNlp(p);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("above the diagonal"), std::string::npos) << e.what();
+  }
+  p = BoundedQp();
+  p.hessian = nullptr;
+  EXPECT_THROW(SolveNlp(p), std::invalid_argument);
+}
+
+TEST(IpoptNlp, OptionsValidate) {
+  EXPECT_NO_THROW(NlpOptions{}.Validate());
+  NlpOptions o;
+  o.tolerance = -1.0;
+  o.print_level = 13;
+  try {
+    o.Validate();
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("NlpOptions::tolerance = -1"), std::string::npos) << what;
+    EXPECT_NE(what.find("print_level = 13"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace uavsec

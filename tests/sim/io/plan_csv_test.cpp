@@ -1,0 +1,112 @@
+#include "sim/io/plan_csv.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <unistd.h>  // getpid: the BLAS variants of a suite run concurrently
+
+#include "planners/direct_path.hpp"
+#include "sim/io/input_error.hpp"
+
+namespace uavsec {
+namespace {
+
+Plan RandomPlan(int n_slots, int k, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Plan p;
+  for (int n = 0; n <= n_slots; ++n) {
+    PlanRow r;
+    r.t_s = n * 0.1 + g(rng) * 1e-3;
+    r.q_m = {g(rng) * 100, g(rng) * 1e-7, 50 + g(rng)};
+    r.phi_rad = {g(rng), 0.0, -g(rng) * 1e-300};
+    r.w.resize(k);
+    for (auto& w : r.w) w = {g(rng) / 3.0, g(rng) * 1e10};
+    p.rows.push_back(r);
+  }
+  return p;
+}
+
+std::string ErrorOf(const std::string& csv, int k, int n_slots) {
+  std::istringstream in(csv);
+  try {
+    ParsePlanCsv(in, "p.csv", k, n_slots);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an InputError";
+  return "";
+}
+
+TEST(PlanCsvTest, HeaderFollowsTheConvention) {
+  const Plan p = DirectPathPlan(PaperScenario());
+  const std::string csv = FormatPlanCsv(p);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,w1_re,w1_im,w2_re,w2_im,w3_re,w3_im,w4_re,w4_im,w5_re,w5_im,"
+            "w6_re,w6_im,w7_re,w7_im,w8_re,w8_im,w9_re,w9_im,w10_re,w10_im,w11_re,w11_im,w12_re,w12_im,w13_re,"
+            "w13_im,w14_re,w14_im,w15_re,w15_im");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 42);  // header + rows 0..40
+}
+
+TEST(PlanCsvTest, RoundTripIsBitExact) {
+  const Plan p = RandomPlan(7, 4, 3);
+  std::istringstream in(FormatPlanCsv(p));
+  const Plan back = ParsePlanCsv(in, "rt", 4, 7);
+  ASSERT_EQ(back.rows.size(), p.rows.size());
+  for (size_t n = 0; n < p.rows.size(); ++n) {
+    EXPECT_EQ(back.rows[n].t_s, p.rows[n].t_s);
+    EXPECT_EQ(back.rows[n].q_m, p.rows[n].q_m);
+    EXPECT_EQ(back.rows[n].phi_rad, p.rows[n].phi_rad);
+    EXPECT_EQ(back.rows[n].w, p.rows[n].w);
+  }
+}
+
+TEST(PlanCsvTest, ColumnsAreMatchedByNameWithWhitespaceAndCrLf) {
+  const std::string csv =
+      "t, n ,x,y,z,phi_x,phi_y,phi_z,w0_im,w0_re\r\n"
+      "0,0,1,2,3,0,0,0,0,0\r\n"
+      "1.5,1,4,5,6,0.1,0,0.2,-0.5,0.25\r\n\r\n";
+  std::istringstream in(csv);
+  const Plan p = ParsePlanCsv(in, "p.csv", 1, 1);
+  EXPECT_EQ(p.rows[1].t_s, 1.5);
+  EXPECT_EQ(p.rows[1].w[0], std::complex<double>(0.25, -0.5));
+}
+
+TEST(PlanCsvTest, MalformedFilesNameRowAndColumn) {
+  const std::string header = "n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im\n";
+  const std::string row0 = "0,0,1,2,3,0,0,0,0,0\n";
+  EXPECT_EQ(ErrorOf("", 1, 1), "p.csv: the plan file is empty (expected a header line)");
+  EXPECT_EQ(ErrorOf("n,t,x,y,z,phi_x,phi_y,phi_z,w0_re\n" + row0, 1, 1).substr(0, 36),
+            "p.csv:1: missing column 'w0_im' (a p");
+  EXPECT_EQ(ErrorOf("n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,w1_re\n", 1, 1).substr(0, 40),
+            "p.csv:1: unknown column 'w1_re' (column ");
+  EXPECT_EQ(ErrorOf("n,t,x,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im\n", 1, 1),
+            "p.csv:1: duplicate column 'x' (columns 3 and 4)");
+  EXPECT_EQ(ErrorOf(header + row0 + "1,1,abc,2,3,0,0,0,0,0\n", 1, 1), "p.csv:3: row 1, column 'x': 'abc' is not a number");
+  EXPECT_EQ(ErrorOf(header + row0 + "1,1,,2,3,0,0,0,0,0\n", 1, 1), "p.csv:3: row 1, column 'x': '' is not a number");
+  EXPECT_EQ(ErrorOf(header + row0 + "1,1,1,2,3,0,nan,0,0,0\n", 1, 1),
+            "p.csv:3: row 1, column 'phi_y': 'nan' is not a finite number");
+  EXPECT_EQ(ErrorOf(header + row0 + "1,1,1,2,3,0,0,0,0\n", 1, 1), "p.csv:3: row 1 has 9 cells, the header has 10");
+  EXPECT_EQ(ErrorOf(header + row0, 1, 1), "p.csv: 1 data rows, the scenario needs N + 1 = 2 (n = 0..1)");
+  EXPECT_EQ(ErrorOf(header + row0 + "2,1,1,2,3,0,0,0,0,0\n", 1, 1).substr(0, 46),
+            "p.csv:3: row 1, column 'n': expected n = 1, fo");
+}
+
+TEST(PlanCsvTest, MissingFileIsAnInputError) { EXPECT_THROW(ReadPlanCsv("/nonexistent/p.csv", 1, 1), InputError); }
+
+TEST(PlanCsvTest, WriteIsAtomicAndReadable) {
+  const std::string path = (std::filesystem::temp_directory_path() / ("uavsec_plan_csv_test.csv." + std::to_string(::getpid()))).string();
+  const Plan p = DirectPathPlan(PaperScenario());
+  WritePlanCsv(path, p);
+  const Plan back = ReadPlanCsv(path, 16, 40);
+  EXPECT_EQ(back.rows[40].q_m, p.rows[40].q_m);
+  std::filesystem::remove(path);
+  EXPECT_THROW(WritePlanCsv("/nonexistent/dir/p.csv", p), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace uavsec

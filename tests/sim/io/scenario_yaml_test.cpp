@@ -1,0 +1,166 @@
+#include "sim/io/scenario_yaml.hpp"
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "sim/io/input_error.hpp"
+
+namespace uavsec {
+namespace {
+
+std::string PaperText() {
+  std::ifstream in(std::string(UAVSEC_SOURCE_DIR) + "/scenarios/paper.yaml");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// Loads `text` and returns the error message (fails the test if it loads).
+std::string ErrorOf(const std::string& text) {
+  try {
+    LoadScenarioYaml(text, "s.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an InputError";
+  return "";
+}
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return text.replace(pos, from.size(), to);
+}
+
+// 1-based line of the first occurrence of `needle` in the paper file.
+int LineOf(const std::string& needle) {
+  const std::string text = PaperText();
+  const auto pos = text.find(needle);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
+}
+
+TEST(ScenarioYamlTest, PaperFileEqualsBuiltInScenario) {
+  const Scenario file = LoadScenarioFile(std::string(UAVSEC_SOURCE_DIR) + "/scenarios/paper.yaml");
+  EXPECT_EQ(ScenarioToYaml(file), ScenarioToYaml(PaperScenario()));
+}
+
+TEST(ScenarioYamlTest, RoundTripIsExact) {
+  Scenario s = PaperScenario();
+  s.name = "odd numbers";
+  s.radio.frequency_hz = 27.999999999999996e9;
+  s.eve.radius_m = 0.1 + 0.2;  // not representable in short decimal form
+  s.initial_angles_rad = {0.123456789012345678, 0.0, -1.0 / 3.0};
+  const std::string yaml = ScenarioToYaml(s);
+  EXPECT_EQ(ScenarioToYaml(LoadScenarioYaml(yaml, "rt")), yaml);
+  const Scenario back = LoadScenarioYaml(yaml, "rt");
+  EXPECT_EQ(back.eve.radius_m, s.eve.radius_m);
+  EXPECT_EQ(back.initial_angles_rad, s.initial_angles_rad);
+  EXPECT_EQ(back.radio.frequency_hz, s.radio.frequency_hz);
+}
+
+TEST(ScenarioYamlTest, UnknownKeyIsNamedWithLineColumnAndSuggestion) {
+  const std::string msg = ErrorOf(Replace(PaperText(), "  frequency_hz:", "  frequncy_hz:"));
+  EXPECT_EQ(msg.substr(0, msg.find('\n')),
+            "s.yaml:" + std::to_string(LineOf("  frequency_hz:")) +
+                ":3: error: unknown key 'radio.frequncy_hz'; did you mean 'radio.frequency_hz'?");
+  // The misspelt key also leaves the real one missing.
+  EXPECT_NE(msg.find("missing required key 'radio.frequency_hz'"), std::string::npos) << msg;
+}
+
+TEST(ScenarioYamlTest, UnknownSectionListsTheValidOnes) {
+  const std::string msg = ErrorOf(PaperText() + "weather:\n  wind_mps: 3\n");
+  EXPECT_NE(msg.find("unknown key 'weather'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("valid keys here: name, radio, base_station"), std::string::npos) << msg;
+}
+
+TEST(ScenarioYamlTest, MissingKeyIsNamed) {
+  const std::string msg = ErrorOf(Replace(PaperText(), "  radius_m: 50.0", ""));
+  EXPECT_NE(msg.find("error: missing required key 'eve.radius_m'"), std::string::npos) << msg;
+  const std::string sec = ErrorOf(Replace(PaperText(), "user:\n", "userx:\n"));
+  EXPECT_NE(sec.find("missing section 'user'"), std::string::npos) << sec;
+}
+
+TEST(ScenarioYamlTest, OptionalKeysTakeDocumentedDefaults) {
+  std::string text = Replace(PaperText(), "  omega_x_rad_per_s: 3.141592653589793", "");
+  text = Replace(text, "  initial_angles_rad: [0.0, 0.0, 0.0]", "");
+  const Scenario s = LoadScenarioYaml(text, "s.yaml");
+  EXPECT_DOUBLE_EQ(s.ma_rotation.omega_x_rad_per_s, 3.141592653589793);
+  EXPECT_TRUE(s.initial_angles_rad.isZero(0));
+}
+
+TEST(ScenarioYamlTest, WrongTypeIsNamedWithItsPosition) {
+  const std::string msg = ErrorOf(Replace(PaperText(), "num_slots: 40 ", "num_slots: forty "));
+  EXPECT_NE(msg.find("s.yaml:" + std::to_string(LineOf("num_slots: 40")) +
+                     ":14: error: 'mission.num_slots' must be an integer, found 'forty'"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(ErrorOf(Replace(PaperText(), "num_slots: 40 ", "num_slots: 4.5 ")).find("must be an integer"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Replace(PaperText(), "power_w: 10.0", "power_w: ten")).find("'jammer.power_w' must be a number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Replace(PaperText(), "[100.0, 150.0, 0.0]", "[100.0, 150.0]"))
+                .find("'user.position_m' must be a list of 3 numbers"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Replace(PaperText(), "radio:\n", "radio: 3\nxradio:\n")).find("'radio' must be a mapping"),
+            std::string::npos);
+}
+
+TEST(ScenarioYamlTest, NanAndInfinityAreRejected) {
+  EXPECT_NE(ErrorOf(Replace(PaperText(), "radius_m: 50.0", "radius_m: .nan"))
+                .find("'eve.radius_m' = .nan: must be a finite number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(Replace(PaperText(), "power_w: 100.0", "power_w: .inf")).find("must be a finite number"),
+            std::string::npos);
+}
+
+TEST(ScenarioYamlTest, OutOfRangeValuesAreNamedWithPosition) {
+  struct Case {
+    const char* from;
+    const char* to;
+    const char* expected;
+    const char* at = nullptr;  // the line the message must point to, if not `from`'s
+  };
+  const Case cases[] = {
+      {"power_w: 100.0", "power_w: -5", "base_station.power_w = -5: must be >= 0"},
+      {"radius_m: 50.0", "radius_m: -1", "eve.radius_m = -1: must be >= 0"},
+      {"nx: 4 ", "nx: 0 ", "jammer.nx = 0: must be >= 1"},
+      {"num_slots: 40 ", "num_slots: 0 ", "mission.num_slots = 0: must be >= 1"},
+      {"flight_time_s: 40.0", "flight_time_s: 0", "mission.flight_time_s = 0: must be > 0 (the slot length dt"},
+      {"max_speed_mps: 15.0", "max_speed_mps: 5.0",
+       "mission.end_m = |end_m - start_m| = 400 m: impossible mission: must be <= max_speed_mps * flight_time_s = 200 m",
+       "end_m:"},
+      {"initial_angles_rad: [0.0, 0.0, 0.0]", "initial_angles_rad: [2.0, 0.0, 0.0]", "must lie in [-pi/2, pi/2]"},
+  };
+  for (const Case& c : cases) {
+    const std::string msg = ErrorOf(Replace(PaperText(), c.from, c.to));
+    EXPECT_NE(msg.find(c.expected), std::string::npos) << msg;
+    const int line = LineOf(c.at ? c.at : c.from);
+    EXPECT_EQ(msg.rfind("s.yaml:" + std::to_string(line) + ":", 0), 0u) << msg;
+  }
+}
+
+TEST(ScenarioYamlTest, DuplicateKeyAndSyntaxErrorsArePositioned) {
+  const std::string dup = ErrorOf(Replace(PaperText(), "  radius_m: 50.0", "  radius_m: 50.0\n  radius_m: 20.0"));
+  EXPECT_NE(dup.find("duplicate key 'eve.radius_m'"), std::string::npos) << dup;
+  const std::string syntax = ErrorOf("radio: [1, 2\n");
+  EXPECT_TRUE(std::regex_search(syntax, std::regex("^s\\.yaml:\\d+:\\d+: error: YAML syntax error"))) << syntax;
+  EXPECT_NE(ErrorOf("- 1\n- 2\n").find("must be a YAML mapping"), std::string::npos);
+}
+
+TEST(ScenarioYamlTest, EveryProblemIsListed) {
+  std::string text = Replace(PaperText(), "radius_m: 50.0", "radius_m: -1");
+  text = Replace(text, "power_w: 100.0", "power_w: -2");
+  const std::string msg = ErrorOf(text);
+  EXPECT_NE(msg.find("eve.radius_m"), std::string::npos);
+  EXPECT_NE(msg.find("base_station.power_w"), std::string::npos);
+}
+
+TEST(ScenarioYamlTest, MissingFileIsAnInputError) {
+  EXPECT_THROW(LoadScenarioFile("/nonexistent/s.yaml"), InputError);
+}
+
+}  // namespace
+}  // namespace uavsec

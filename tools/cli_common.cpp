@@ -1,0 +1,162 @@
+#include "tools/cli_common.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "planners/ao/ao_planner.hpp"
+#include "planners/registry.hpp"
+#include "sim/drivers/planner_factory.hpp"
+#include "sim/drivers/plugin_loader.hpp"
+#include "sim/io/atomic_file.hpp"
+#include "sim/io/input_error.hpp"
+#include "sim/io/scenario_yaml.hpp"
+
+namespace uavsec::cli {
+
+LoadedScenario LoadScenarioOrBuiltIn(const std::string& path) {
+  if (path.empty()) return {PaperScenario(), kBuiltInScenarioName};
+  return {LoadScenarioFile(path), path};
+}
+
+void RequireDistinct(const std::string& output, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  for (const std::string& in : inputs) {
+    if (!in.empty() && std::filesystem::equivalent(output, in, ec)) {
+      throw InputError("output '" + output + "' is the input file '" + in + "'; choose another name");
+    }
+  }
+}
+
+void RequireWritableFolder(const std::string& command, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw InputError(command + ": cannot use '" + dir + "' as the output folder" +
+                     (ec ? ": " + ec.message() : ": it is not a folder"));
+  }
+  WriteFileAtomically((std::filesystem::path(dir) / ".uavsec_write_test").string(), "");
+  std::filesystem::remove(std::filesystem::path(dir) / ".uavsec_write_test", ec);
+}
+
+CLI::Validator NonEmptyPath() {
+  return CLI::Validator([](std::string& v) { return v.empty() ? std::string("empty path") : std::string(); }, "FILE");
+}
+
+PlannerOptions ParseOptions(const std::vector<std::string>& items) {
+  PlannerOptions out;
+  for (const std::string& item : items) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--option '" + item + "': expected KEY=VALUE");
+    if (!out.emplace(item.substr(0, eq), item.substr(eq + 1)).second) {
+      throw InputError("--option '" + item.substr(0, eq) + "' given twice");
+    }
+  }
+  return out;
+}
+
+int ListPlanners(const std::string& plugin) {
+  std::cout << "built-in planners:\n";
+  for (const PlannerEntry& e : BuiltInPlanners()) {
+    std::printf("  %-16s %s\n", std::string(e.name).c_str(), std::string(e.description).c_str());
+  }
+  if (!plugin.empty()) {
+    const PluginInfo info = InspectPlugin(plugin);
+    std::cout << "from " << plugin << ":\n";
+    std::printf("  %-16s %s\n", info.name.c_str(), info.description.c_str());
+  }
+  return kExitOk;
+}
+
+void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string& default_out,
+                           const std::string& default_planners) {
+  a.out_dir = default_out;
+  a.planners = default_planners;
+  app->add_option("scenario", a.scenario_path, "SCENARIO.yaml (default: built-in paper scenario)");
+  app->add_option("--out", a.out_dir, "Output folder (default: " + default_out + ")")->option_text("DIR");
+  app->add_option("--planners", a.planners,
+                  "Comma-separated planners, built-in or the plugin's (default: " + default_planners + ")")
+      ->option_text("A,B,...");
+  app->add_option("--option", a.options, "Option for one planner, repeatable")->option_text("PLANNER:KEY=VALUE");
+  app->add_option("--plugin", a.plugin, "Shared library providing a planner named in --planners")->option_text("LIB.so");
+  app->add_flag("--no-plots", a.no_plots, "Do not draw the PNG figures (no Python needed)");
+  app->add_flag("--quiet", a.quiet, "No progress and no table on the terminal");
+}
+
+std::vector<PlannerRequest> ParsePlannerRequests(const std::string& command, const std::string& list,
+                                                 const std::vector<std::string>& option_items,
+                                                 const std::string& plugin) {
+  std::vector<PlannerRequest> out;
+  auto find = [&](const std::string& name) {
+    return std::find_if(out.begin(), out.end(), [&](const PlannerRequest& r) { return r.name == name; });
+  };
+  for (std::size_t start = 0; start <= list.size();) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    const std::string name = list.substr(start, comma - start);
+    if (name.empty()) throw InputError(command + ": --planners '" + list + "' has an empty name");
+    if (find(name) != out.end()) throw InputError(command + ": planner '" + name + "' listed twice in --planners");
+    // The name becomes a folder or a column suffix: keep it plain.
+    if (name.find('/') != std::string::npos || name.find(',') != std::string::npos || name.front() == '.') {
+      throw InputError(command + ": planner name '" + name + "' cannot be a folder name under --out");
+    }
+    const bool built_in = std::any_of(BuiltInPlanners().begin(), BuiltInPlanners().end(),
+                                      [&](const PlannerEntry& e) { return e.name == name; });
+    out.push_back({name, {}, built_in ? std::string() : plugin});
+    start = comma + 1;
+  }
+  std::map<std::string, std::vector<std::string>> per_planner;
+  for (const std::string& item : option_items) {
+    const auto colon = item.find(':');
+    if (colon == std::string::npos || colon == 0) {
+      throw InputError(command + ": --option '" + item + "': expected PLANNER:KEY=VALUE");
+    }
+    const std::string name = item.substr(0, colon);
+    if (find(name) == out.end()) {
+      throw InputError(command + ": --option '" + item + "' names planner '" + name + "', which is not listed");
+    }
+    per_planner[name].push_back(item.substr(colon + 1));
+  }
+  for (PlannerRequest& r : out) r.options = ParseOptions(per_planner[r.name]);
+  return out;
+}
+
+std::unique_ptr<Planner> MakeRequestedPlanner(const PlannerRequest& r, const Scenario& scenario, std::uint64_t seed) {
+  std::unique_ptr<Planner> p = MakePlanner(r.name, r.options, r.plugin, scenario);
+  if (auto* ao = dynamic_cast<AoPlanner*>(p.get()); ao && !r.options.count("seed")) ao->SetSeed(seed);
+  return p;
+}
+
+void RemoveStaleFigures(const std::string& dir, std::initializer_list<const char*> names) {
+  std::error_code ec;
+  for (const char* n : names) std::filesystem::remove(std::filesystem::path(dir) / n, ec);
+}
+
+int RunPlotTool(const std::string& command, const std::string& dir) {
+  const std::string script = UAVSEC_PLOT_SCRIPT;
+  if (!std::filesystem::exists(script)) {
+    std::cerr << "uavsec " << command << ": the plotting tool " << script << " is missing; rerun with --no-plots\n";
+    return kExitFailed;
+  }
+  std::string python = "/usr/bin/python3", mpl = "MPLBACKEND=Agg";
+  std::vector<char*> argv{python.data(), const_cast<char*>(script.c_str()), const_cast<char*>(dir.c_str()), nullptr};
+  std::vector<char*> envp;
+  for (char** e = environ; *e; ++e) envp.push_back(*e);
+  envp.push_back(mpl.data());
+  envp.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), envp.data()) != 0) {
+    std::cerr << "uavsec " << command << ": cannot start " << python << " for the figures\n";
+    return kExitFailed;
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) return kExitFailed;
+  return WEXITSTATUS(status);
+}
+
+}  // namespace uavsec::cli

@@ -1,0 +1,105 @@
+#pragma once
+/// @file
+/// What the uavsec commands share (tools/cmd_*.cpp): the exit codes, the
+/// scenario argument, the output-folder checks, the planner lists of
+/// compare and montecarlo, and the plotting tool.
+
+#include <cstdint>
+#include <functional>
+#include <initializer_list>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "models/scenario.hpp"
+#include "planners/planner.hpp"
+
+namespace uavsec::cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;      ///< a planner, solver, integrator or internal error
+constexpr int kExitBadInput = 2;    ///< a scenario, plan file, flag or option is wrong
+constexpr int kExitInvalidPlan = 3;  ///< the plan violates constraints (reported, not scored)
+
+/// One command: its CLI11 subcommand, and what runs when it was given.
+struct Command {
+  CLI::App* app{nullptr};
+  std::function<int()> run;
+};
+
+/// The commands, each in its own file (tools/cmd_<name>.cpp).
+Command AddEvalCommand(CLI::App& app);
+Command AddPlanCommand(CLI::App& app);
+Command AddRunCommand(CLI::App& app);
+Command AddCompareCommand(CLI::App& app);
+Command AddMonteCarloCommand(CLI::App& app);
+Command AddMapCommand(CLI::App& app);
+Command AddScenarioCommand(CLI::App& app);
+
+struct LoadedScenario {
+  Scenario scenario;
+  std::string source;  ///< the file, or the built-in scenario's name
+};
+
+/// The file at `path`, or the built-in paper scenario when `path` is empty.
+LoadedScenario LoadScenarioOrBuiltIn(const std::string& path);
+
+/// An output that is also an input would destroy the input: InputError.
+void RequireDistinct(const std::string& output, const std::vector<std::string>& inputs);
+
+/// Creates `dir` if needed and proves it writable, before hours of work go into it.
+void RequireWritableFolder(const std::string& command, const std::string& dir);
+
+/// A CLI11 check that a path is not empty.
+CLI::Validator NonEmptyPath();
+
+/// --option KEY=VALUE items (each key once).
+PlannerOptions ParseOptions(const std::vector<std::string>& items);
+
+/// The built-in planners, and the plugin's with `plugin`.
+int ListPlanners(const std::string& plugin);
+
+/// What compare and montecarlo share: a scenario, an output folder and a
+/// list of planners with their options.
+struct PlannerListArgs {
+  std::string scenario_path;
+  std::string out_dir;
+  std::string planners;  // set by AddPlannerListOptions: each command has its own default
+  std::vector<std::string> options;
+  std::string plugin;
+  bool no_plots = false;
+  bool quiet = false;
+};
+void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string& default_out,
+                           const std::string& default_planners);
+
+/// One planner of a --planners list, with its --option PLANNER:KEY=VALUE items.
+struct PlannerRequest {
+  std::string name;
+  PlannerOptions options;
+  std::string plugin;  ///< empty for a built-in planner
+};
+
+/// --planners A,B,... and --option PLANNER:KEY=VALUE of `command` (compare,
+/// montecarlo): names unique, non-empty and usable as folder names, every
+/// option for a listed planner; names that are not built-in come from `plugin`.
+std::vector<PlannerRequest> ParsePlannerRequests(const std::string& command, const std::string& list,
+                                                 const std::vector<std::string>& option_items,
+                                                 const std::string& plugin);
+
+/// The planner a request names; the command's --seed goes to an AO planner's
+/// Gaussian randomization unless the request gives its own seed option.
+std::unique_ptr<Planner> MakeRequestedPlanner(const PlannerRequest& r, const Scenario& scenario, std::uint64_t seed);
+
+/// With --no-plots, figures left in DIR by an earlier run would no longer
+/// match its data files: remove them.
+void RemoveStaleFigures(const std::string& dir, std::initializer_list<const char*> names);
+
+/// Runs tools/plot_compare.py on the folder (no shell: the folder name is
+/// passed as one argument whatever it contains). Returns its exit status;
+/// `command` names the caller in messages.
+int RunPlotTool(const std::string& command, const std::string& dir);
+
+}  // namespace uavsec::cli

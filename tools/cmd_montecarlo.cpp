@@ -1,0 +1,196 @@
+// uavsec montecarlo: the planners' plans scored (or replanned) over the
+// eve's true position; the run itself is sim/drivers/monte_carlo_driver.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "models/validation.hpp"
+#include "sim/drivers/monte_carlo_driver.hpp"
+#include "sim/drivers/mpi_world.hpp"
+#include "sim/drivers/planner_factory.hpp"
+#include "sim/io/input_error.hpp"
+#include "sim/io/scenario_yaml.hpp"
+#include "tools/cli_common.hpp"
+
+namespace uavsec::cli {
+namespace {
+
+struct MonteCarloArgs : PlannerListArgs {
+  std::int64_t samples{1000};
+  std::uint64_t seed{1};
+  std::string mode{"evaluate"};
+  std::string distribution{"uniform"};
+  double sigma_m{25.0};
+  int threads{0};
+  std::string checkpoint;
+  CLI::Option* sigma_option{nullptr};  ///< --sigma-m: given on the command line?
+};
+
+void PrintMonteCarloTable(const std::vector<PlannerStatistics>& stats) {
+  std::printf("%-14s %12s %25s %11s %11s %11s %8s %8s %8s %7s %7s %11s %11s\n", "planner", "mean SEE", "95% CI",
+              "p5 SEE", "p50 SEE", "p95 SEE", "p5 sec", "p50 sec", "p95 sec", "out/slt", "out/msn", "worst SEE",
+              "bound SEE");
+  for (const PlannerStatistics& s : stats) {
+    std::printf("%-14s %12.5e [%11.5e,%11.5e] %11.5e %11.5e %11.5e %8.2f %8.2f %8.2f %7.4f %7.4f %11.5e %11.5e\n",
+                s.name.c_str(), s.mean_see, s.ci95_low_see, s.ci95_high_see, s.p5_see, s.p50_see, s.p95_see,
+                s.p5_secrecy, s.p50_secrecy, s.p95_secrecy, s.outage_slot_probability, s.outage_mission_probability,
+                s.worst_see, s.bound_see);
+    if (s.failed_trials > 0) std::printf("  %s failed in %lld trials\n", s.name.c_str(), static_cast<long long>(s.failed_trials));
+  }
+  std::printf("SEE in bit/Hz/J, secrecy (sec) in bit/Hz; out/slt, out/msn: secrecy outage probability per slot and "
+              "over the mission; bound SEE: the plan's SEE by the paper's bound\n");
+}
+
+int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
+  using namespace std::chrono;
+  const bool root = world.rank() == 0;
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
+  MonteCarloJob job;
+  job.scenario = &loaded.scenario;
+  job.scenario_source = loaded.source;
+  job.checkpoint = a.checkpoint;
+  job.out_dir = a.out_dir;
+  MonteCarloOptions& o = job.options;
+  if (a.mode == "evaluate") {
+    o.mode = MonteCarloOptions::Mode::kEvaluate;
+  } else if (a.mode == "replan") {
+    o.mode = MonteCarloOptions::Mode::kReplan;
+  } else {
+    throw InputError("montecarlo: --mode " + a.mode + " (valid: evaluate, replan)");
+  }
+  if (a.distribution == "uniform") {
+    o.distribution.kind = EveDistribution::Kind::kUniform;
+  } else if (a.distribution == "gaussian") {
+    o.distribution.kind = EveDistribution::Kind::kGaussian;
+  } else {
+    throw InputError("montecarlo: --distribution " + a.distribution + " (valid: uniform, gaussian)");
+  }
+  if (a.sigma_option->count() > 0 && o.distribution.kind != EveDistribution::Kind::kGaussian) {
+    throw InputError("montecarlo: --sigma-m applies to --distribution gaussian only");
+  }
+  o.distribution.sigma_m = a.sigma_m;
+  o.samples = a.samples;
+  o.seed = a.seed;
+  o.threads = a.threads;
+  try {
+    o.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("montecarlo: ") + e.what());
+  }
+
+  MonteCarloDescription& d = job.description;
+  d.scenario_yaml = ScenarioToYaml(loaded.scenario);
+  d.mode = a.mode;
+  d.seed = a.seed;
+  d.distribution = a.distribution == "uniform" ? "uniform" : "gaussian sigma_m=" + FieldChecker::Format(a.sigma_m);
+  for (const PlannerRequest& r : ParsePlannerRequests("montecarlo", a.planners, a.options, a.plugin)) {
+    // Built once here so that bad options are bad input before any work.
+    (void)MakePlanner(r.name, r.options, r.plugin, loaded.scenario);
+    std::string id = r.name;
+    for (const auto& [k, v] : r.options) id += " " + k + "=" + v;
+    if (!r.plugin.empty()) id += " plugin=" + r.plugin;
+    d.planners.push_back(id);
+    const Scenario* scenario = &loaded.scenario;
+    const std::uint64_t seed = a.seed;
+    job.planners.push_back({r.name, [r, scenario, seed] { return MakeRequestedPlanner(r, *scenario, seed); }});
+  }
+  MonteCarloRanks ranks{world.rank(), world.size(),
+                        [&world](const std::vector<Trial>& mine, int n) { return world.GatherTrials(mine, n); }};
+  const bool show = !a.quiet && root && ::isatty(STDERR_FILENO);
+  auto run_start = steady_clock::now();
+  const MonteCarloOutcome out = RunMonteCarloJob(
+      job, ranks,
+      [&] {
+        RequireWritableFolder("montecarlo", a.out_dir);
+        run_start = steady_clock::now();
+      },
+      [&](std::int64_t done, std::int64_t total) {
+        if (!show) return;
+        const double elapsed = duration<double>(steady_clock::now() - run_start).count();
+        const double left = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
+        const int width = 30, filled = total > 0 ? static_cast<int>(width * done / total) : width;
+        std::fprintf(stderr, "\rmontecarlo [%s%s] %lld/%lld trials, %.0f s left   ", std::string(filled, '#').c_str(),
+                     std::string(width - filled, '.').c_str(), static_cast<long long>(done),
+                     static_cast<long long>(total), left);
+      });
+  if (show) std::fprintf(stderr, "\n");
+  if (!root) return kExitOk;
+  if (!a.quiet) {
+    std::cout << "montecarlo on " << loaded.source << ": " << a.samples << " trials, mode " << a.mode << ", seed "
+              << a.seed
+              << (out.resumed_trials ? ", " + std::to_string(out.resumed_trials) + " resumed from the checkpoint" : "")
+              << "\n";
+    PrintMonteCarloTable(out.stats);
+    std::cout << "wrote " << a.out_dir << "/montecarlo.json, trials.csv, run-info.json\n";
+  }
+  int status = kExitOk;
+  for (const PlannerStatistics& s : out.stats) {
+    if (s.trials == 0) {
+      std::cerr << "uavsec montecarlo: planner '" << s.name << "' failed in every trial (its statistics are null)\n";
+      status = kExitFailed;
+    }
+  }
+  if (a.no_plots) {
+    RemoveStaleFigures(a.out_dir, {"see_cdf.png", "figures.json"});
+    return status;
+  }
+  const int plot = RunPlotTool("montecarlo", a.out_dir);
+  if (plot != 0) {
+    std::cerr << "uavsec montecarlo: the CDF figure failed (plot_compare.py exit " << plot << "); the data files in "
+              << a.out_dir << " are complete\n";
+    return kExitFailed;
+  }
+  if (!a.quiet) std::cout << "wrote " << a.out_dir << "/see_cdf.png and figures.json (its data)\n";
+  return status;
+}
+
+// Under mpirun: trial i runs on rank i mod R; rank 0 gathers and writes. An
+// error on one rank ends every rank (the others would wait in the gather).
+int RunMonteCarlo(const MonteCarloArgs& a) {
+  const MpiWorld world;
+  if (world.size() == 1) return RunMonteCarloOn(world, a);
+  int code = kExitFailed;
+  try {
+    return RunMonteCarloOn(world, a);
+  } catch (const InputError& e) {
+    std::cerr << "uavsec: rank " << world.rank() << ": " << e.what() << "\n";
+    code = kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "uavsec: rank " << world.rank() << ": error: " << e.what() << "\n";
+  }
+  world.Abort(code);
+}
+
+}  // namespace
+
+Command AddMonteCarloCommand(CLI::App& app) {
+  auto a = std::make_shared<MonteCarloArgs>();
+  CLI::App* mc = app.add_subcommand("montecarlo", "Monte Carlo over the eve's true position in its disk");
+  AddPlannerListOptions(mc, *a, "montecarlo", "proposed,eve-oriented,direct,fixed-antenna");
+  mc->add_option("--samples", a->samples, "Number of trials (default 1000)");
+  mc->add_option("--mode", a->mode, "evaluate (plan once, score at each draw; default) or replan (plan per trial)");
+  mc->add_option("--distribution", a->distribution, "True eve position: uniform over the disk (default) or gaussian");
+  a->sigma_option = mc->add_option("--sigma-m", a->sigma_m,
+                                   "Standard deviation per axis of the gaussian, truncated to the disk (default 25)");
+  mc->add_option("--seed", a->seed, "Seed of every draw (default 1)");
+  mc->add_option("--threads", a->threads, "Worker threads (default 0: every core)");
+  mc->add_option("--checkpoint", a->checkpoint, "Resume from / keep finished trials in FILE")->option_text("FILE");
+  mc->footer(
+      "Examples:\n"
+      "  uavsec montecarlo --samples 100000                      # four planners, paper scenario -> montecarlo/\n"
+      "  uavsec montecarlo --planners proposed,direct --distribution gaussian --sigma-m 20 --out mc\n"
+      "  uavsec montecarlo --mode replan --planners direct --samples 50 --checkpoint mc.ckpt --out mc_replan\n"
+      "Writes DIR/montecarlo.json and DIR/trials.csv (results only: two runs compare byte for byte),\n"
+      "DIR/run-info.json (timings, host, BLAS), DIR/see_cdf.png and its data DIR/figures.json (docs/outputs.md).\n"
+      "Exit status: 0 ok, 1 a planner or the figure failed, 2 bad input.\n");
+  return {mc, [a] { return RunMonteCarlo(*a); }};
+}
+
+}  // namespace uavsec::cli

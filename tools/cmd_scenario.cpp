@@ -1,0 +1,43 @@
+// uavsec scenario show | check.
+
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "sim/io/scenario_yaml.hpp"
+#include "tools/cli_common.hpp"
+
+namespace uavsec::cli {
+namespace {
+
+struct ScenarioArgs {
+  std::string show_path, check_path;
+  CLI::App* show{nullptr};
+};
+
+int RunScenario(const ScenarioArgs& a) {
+  if (a.show->parsed()) {
+    std::cout << ScenarioToYaml(LoadScenarioOrBuiltIn(a.show_path).scenario);
+    return kExitOk;
+  }
+  const Scenario s = LoadScenarioFile(a.check_path);
+  std::cout << a.check_path << ": ok (scenario '" << s.name << "')\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+Command AddScenarioCommand(CLI::App& app) {
+  auto a = std::make_shared<ScenarioArgs>();
+  CLI::App* scen = app.add_subcommand("scenario", "Check or print a scenario");
+  scen->require_subcommand(1);
+  a->show = scen->add_subcommand("show", "Print the scenario as resolved (every key, defaults filled in)");
+  a->show->add_option("scenario", a->show_path, "SCENARIO.yaml (default: built-in paper scenario)");
+  a->show->footer("Example:\n  uavsec scenario show > my.yaml    # a complete file to edit\n");
+  CLI::App* check = scen->add_subcommand("check", "Validate a scenario file; exit 2 with every problem listed");
+  check->add_option("scenario", a->check_path, "SCENARIO.yaml")->required();
+  check->footer("Example:\n  uavsec scenario check scenarios/paper.yaml\n");
+  return {scen, [a] { return RunScenario(*a); }};
+}
+
+}  // namespace uavsec::cli
