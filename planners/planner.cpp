@@ -3,6 +3,20 @@
 #include <string>
 
 namespace uavsec {
+
+std::string BlockStatus::ToString() const {
+  switch (outcome) {
+    case BlockOutcome::kNone: return "";
+    case BlockOutcome::kAccepted: return "accepted";
+    case BlockOutcome::kNoGain: return "no gain";
+    case BlockOutcome::kSkipped: return "skipped";
+    case BlockOutcome::kFailed: return "failed: " + detail;
+    case BlockOutcome::kInTrajectoryBlock: return "in the trajectory block";
+    case BlockOutcome::kNotRun: return "not run (" + detail + ")";
+    case BlockOutcome::kReplaced: return "replaced by " + detail + "'s optimum by the bound (higher worst case)";
+  }
+  return "";
+}
 namespace {
 
 class Timer {

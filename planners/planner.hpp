@@ -45,6 +45,29 @@ class PlannerError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// What one block of an AO iteration did. The text (BlockStatus::ToString)
+/// is what iterations.csv and the JSON outputs show, unchanged for users.
+enum class BlockOutcome {
+  kNone,              ///< "" (iteration 0, the initial plan: no block ran)
+  kAccepted,          ///< "accepted": the block raised the objective
+  kNoGain,            ///< "no gain": it did not; the iterate before it is kept
+  kSkipped,           ///< "skipped": the planner's options leave the block out
+  kFailed,            ///< "failed: <detail>": its solver failed (detail: the solver's message)
+  kInTrajectoryBlock,  ///< "in the trajectory block": optimized jointly there
+  kNotRun,            ///< "not run (<detail>)": e.g. "safety net"
+  kReplaced,          ///< "replaced by <detail>'s optimum by the bound (higher worst case)"
+};
+
+struct BlockStatus {
+  BlockOutcome outcome{BlockOutcome::kNone};
+  std::string detail;  ///< kFailed, kNotRun, kReplaced: the message; else empty
+
+  static BlockStatus Failed(std::string why) { return {BlockOutcome::kFailed, std::move(why)}; }
+  bool failed() const { return outcome == BlockOutcome::kFailed; }
+  std::string ToString() const;
+  bool operator==(const BlockStatus&) const = default;
+};
+
 /// One iteration of an iterative planner (iteration 0 is its initial plan):
 /// what the compare tool's per-iteration figures plot. SEE and energies are
 /// by the bound (the planners' objective); the caller may score `plan` by
@@ -68,12 +91,12 @@ struct PlannerIteration {
   int beam_sdp_solves{0};
   int beam_rank_one{0};
   int beam_randomized{0};
-  /// Per block: "accepted", "no gain", "skipped", or "failed: <solver
-  /// status>" (the iterate before the block is kept, unless the block's
-  /// last accepted step raised the SEE: "... (its last accepted step kept)").
-  std::string trajectory_status;
-  std::string angle_status;
-  std::string beam_status;
+  /// Per block (BlockOutcome); a failed block keeps the iterate before it,
+  /// unless its last accepted step raised the SEE: the detail then ends in
+  /// " (its last accepted step kept)".
+  BlockStatus trajectory_status;
+  BlockStatus angle_status;
+  BlockStatus beam_status;
   Plan plan;  ///< the accepted iterate after this iteration
 };
 

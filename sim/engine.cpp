@@ -13,6 +13,17 @@
 
 namespace uavsec {
 
+const char* ToString(RunStatus status) {
+  switch (status) {
+    case RunStatus::kNotRun: return "not run";
+    case RunStatus::kOk: return "ok";
+    case RunStatus::kPlannerFailed: return "planner failed";
+    case RunStatus::kInfeasibleCommand: return "infeasible command";
+    case RunStatus::kIntegratorFailed: return "integrator failed";
+  }
+  return "?";
+}
+
 void EngineOptions::Validate() const {
   if (deviation_samples_per_slot < 1) {
     throw std::invalid_argument("Invalid configuration. EngineOptions::deviation_samples_per_slot = " +
@@ -71,8 +82,8 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
     dy[7] = PropulsionPower_w(s.propulsion, v.norm());  // the same flight at kappa = 1
   }, dyn.rtol, dyn.atol);
 
-  auto fail = [&](int slot, const std::string& why) {
-    result.ok = false;
+  auto fail = [&](RunStatus status, int slot, const std::string& why) {
+    result.status = status;
     result.failed_slot = slot;
     result.error = why;
   };
@@ -80,7 +91,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
   try {
     planner.Start(s);
   } catch (const std::exception& e) {
-    fail(0, e.what());
+    fail(RunStatus::kPlannerFailed, 0, e.what());
   }
   Eigen::VectorXd y = Eigen::VectorXd::Zero(8);
   y.head<3>() = s.mission.start_m;
@@ -95,7 +106,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
     try {
       cmd = planner.Command(obs);
     } catch (const std::exception& e) {
-      fail(n, e.what());
+      fail(RunStatus::kPlannerFailed, n, e.what());
       break;
     }
     PlanRow row;
@@ -108,7 +119,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
     if (!violations.empty()) {
       std::string detail = FormatViolations(violations);
       if (!detail.empty() && detail.back() == '\n') detail.pop_back();
-      fail(n, "planner '" + planner.name() + "', slot " + std::to_string(n) + ": infeasible command: " + detail);
+      fail(RunStatus::kInfeasibleCommand, n, "planner '" + planner.name() + "', slot " + std::to_string(n) + ": infeasible command: " + detail);
       break;
     }
     const PlanRow& prev_cmd = result.commanded.rows.back();
@@ -132,7 +143,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
         flown.max_thrust_to_weight = std::max(flown.max_thrust_to_weight, ThrustToWeight(dyn, a));
       }
     } catch (const std::exception& e) {
-      fail(n, std::string("integrator failed in slot ") + std::to_string(n) + ": " + e.what());
+      fail(RunStatus::kIntegratorFailed, n, std::string("integrator failed in slot ") + std::to_string(n) + ": " + e.what());
       break;
     }
     flown.propulsion_energy_j = y[6] - e0;
@@ -158,7 +169,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
   result.reached_end = result.completed_slots == n_slots &&
                        (result.flown.rows.back().q_m - s.mission.end_m).norm() <= kEndToleranceM;
   if (result.error.empty()) {
-    result.ok = true;
+    result.status = RunStatus::kOk;
     result.planned = evaluator_.Evaluate(result.commanded);
     std::vector<double> energies;
     for (const FlownSlot& f : result.slots) energies.push_back(f.propulsion_energy_j);

@@ -43,8 +43,20 @@ struct FlownSlot {
   double propulsion_energy_level_j{0.0};
 };
 
+/// How a run ended; RunResult::error carries the message beside it.
+enum class RunStatus {
+  kNotRun,             ///< the default of a RunResult no engine filled in
+  kOk,                 ///< every slot flown and scored
+  kPlannerFailed,      ///< the planner threw in Start or in a slot's Command
+  kInfeasibleCommand,  ///< a command broke the scenario's rules (speed, keep-outs, ...)
+  kIntegratorFailed,   ///< the rotor dynamics' integrator failed
+};
+/// "ok", "not run", "planner failed", "infeasible command", "integrator failed".
+const char* ToString(RunStatus status);
+
 struct RunResult {
-  bool ok{false};
+  RunStatus status{RunStatus::kNotRun};
+  bool ok() const { return status == RunStatus::kOk; }
   std::string error;      ///< why the run stopped, naming planner and slot
   int failed_slot{0};     ///< 0 if ok
   int completed_slots{0};

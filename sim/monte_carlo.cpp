@@ -84,7 +84,7 @@ Plan PlanWith(const MonteCarloPlanner& p, const Scenario& scenario, double* boun
   const Engine engine(scenario, o);
   std::unique_ptr<Planner> planner = p.make();
   const RunResult r = engine.Run(*planner);
-  if (!r.ok) throw PlanFailure(r.error);
+  if (!r.ok()) throw PlanFailure(r.error);
   if (bound_see) *bound_see = r.planned.totals.see_bound_bit_per_hz_per_j;
   return r.commanded;
 }

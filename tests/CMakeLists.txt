@@ -26,6 +26,7 @@ add_executable(uavsec_tests
   planners/solvers/csdp_sdp_test.cpp
   planners/detour_path_test.cpp
   planners/direct_path_test.cpp
+  planners/planner_test.cpp
   planners/solvers/ipopt_nlp_test.cpp
   planners/ao/objective_test.cpp
   planners/registry_test.cpp

@@ -50,7 +50,7 @@ int RunMission(const RunArgs& a) {
   if (show_progress) std::fprintf(stderr, "\n");
   RunDescription d{loaded.source, a.planner, options, a.plugin, engine_options};
   WriteRunOutputs(a.out_dir, result, loaded.scenario, d);
-  if (!result.ok) {
+  if (!result.ok()) {
     std::cerr << "uavsec run: " << result.error << "\n"
               << "uavsec run: kept the " << result.completed_slots << " completed slots in " << a.out_dir << "/\n";
     return kExitFailed;

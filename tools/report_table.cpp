@@ -64,7 +64,7 @@ void PrintComparisonTable(std::ostream& os, const Comparison& c) {
   os << line;
   const double ceiling = c.ceiling.see_bit_per_hz_per_j;
   for (const ComparedPlanner& p : c.planners) {
-    if (!p.run.ok) {
+    if (!p.run.ok()) {
       os << p.name << ": FAILED: " << p.run.error << "\n";
       continue;
     }

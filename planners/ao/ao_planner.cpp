@@ -281,7 +281,7 @@ void AoPlanner::DoStart(const Scenario& input) {
   // the old iterate, so a block that cannot see the objective, such as the
   // trajectory while nothing jams, does not drift). `failure` is the
   // block's solver failure, if any: its last accepted result may still count.
-  auto try_accept = [&](Plan candidate, const std::string& failure, std::string& status) {
+  auto try_accept = [&](Plan candidate, const std::string& failure, BlockStatus& status) {
     const BoundScore s = objective.Score(candidate);
     const bool gain = s.see_bit_per_hz_per_j > score.see_bit_per_hz_per_j;
     if (gain) {
@@ -289,14 +289,14 @@ void AoPlanner::DoStart(const Scenario& input) {
       score = s;
     }
     if (!failure.empty()) {
-      status = "failed: " + failure + (gain ? " (its last accepted step kept)" : "");
+      status = BlockStatus::Failed(failure + (gain ? " (its last accepted step kept)" : ""));
     } else {
-      status = gain ? "accepted" : "no gain";
+      status.outcome = gain ? BlockOutcome::kAccepted : BlockOutcome::kNoGain;
     }
   };
   // A block that throws a solver's error fails like a solver: reported, and
   // the last accepted iterate is kept; a bug propagates (block_guard.hpp).
-  auto guarded = [&](std::string& status, auto&& block) { RunBlockGuarded(status, block); };
+  auto guarded = [&](BlockStatus& status, auto&& block) { RunBlockGuarded(status, block); };
 
   for (int k = 1; k <= options_.max_iterations; ++k) {
     PlannerIteration it;
@@ -316,7 +316,7 @@ void AoPlanner::DoStart(const Scenario& input) {
         try_accept(std::move(cand), rep.ok ? "" : rep.status, it.trajectory_status);
       });
     } else {
-      it.trajectory_status = "skipped";
+      it.trajectory_status.outcome = BlockOutcome::kSkipped;
     }
     it.trajectory_time_s = Seconds(t0);
 
@@ -329,7 +329,7 @@ void AoPlanner::DoStart(const Scenario& input) {
         try_accept(std::move(cand), "", it.angle_status);
       });
     } else {
-      it.angle_status = "skipped";
+      it.angle_status.outcome = BlockOutcome::kSkipped;
     }
     it.angle_time_s = Seconds(t0);
 
@@ -364,7 +364,7 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
 
   // One robust block call; `repoint`: the eve-oriented baseline's angles
   // follow the new positions before the candidate is scored.
-  auto robust = [&](bool positions, bool angles, bool repoint, std::string& status, int& solves) {
+  auto robust = [&](bool positions, bool angles, bool repoint, BlockStatus& status, int& solves) {
     RunBlockGuarded(status, [&] {
       RobustBlockOptions o = options_.robust;
       o.move_positions = positions;
@@ -381,9 +381,9 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
         score = s;
       }
       if (!rep.ok) {
-        status = "failed: " + rep.status + (gain ? " (its last accepted step kept)" : "");
+        status = BlockStatus::Failed(rep.status + (gain ? " (its last accepted step kept)" : ""));
       } else {
-        status = gain ? "accepted" : "no gain";
+        status.outcome = gain ? BlockOutcome::kAccepted : BlockOutcome::kNoGain;
       }
     });
   };
@@ -401,14 +401,14 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
     if (optimize_angles && !options_.optimize_trajectory) {
       robust(false, true, false, it.angle_status, it.angle_steps);
     } else {
-      it.angle_status = optimize_angles ? "in the trajectory block" : "skipped";
+      it.angle_status.outcome = optimize_angles ? BlockOutcome::kInTrajectoryBlock : BlockOutcome::kSkipped;
     }
     it.angle_time_s = Seconds(t0);
     t0 = Clock::now();
     if (options_.optimize_trajectory) {
       robust(true, optimize_angles, eve, it.trajectory_status, it.trajectory_solves);
     } else {
-      it.trajectory_status = "skipped";
+      it.trajectory_status.outcome = BlockOutcome::kSkipped;
     }
     it.trajectory_time_s = Seconds(t0);
     Record(k, ScorePlanByBound(scorer, plan), plan, it);
@@ -448,8 +448,8 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
     }
     if (!used.empty()) {
       PlannerIteration it;
-      it.trajectory_status = it.angle_status = "not run (safety net)";
-      it.beam_status = "replaced by " + used + "'s optimum by the bound (higher worst case)";
+      it.trajectory_status = it.angle_status = {BlockOutcome::kNotRun, "safety net"};
+      it.beam_status = {BlockOutcome::kReplaced, used};
       it.beam_time_s = Seconds(t0);
       Record(static_cast<int>(iterations_.size()), ScorePlanByBound(scorer, plan), plan, it);
       iterations_.push_back(std::move(it));

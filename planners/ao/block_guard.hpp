@@ -10,21 +10,23 @@
 #include <stdexcept>
 #include <string>
 
+#include "planners/planner.hpp"
+
 namespace uavsec {
 
-/// Runs `block()`; on a failure of the first kind sets `status` to
-/// "failed: <what>" and returns false. Rethrows a bug.
+/// Runs `block()`; on a failure of the first kind sets `status` to a
+/// failure with the exception's message and returns false. Rethrows a bug.
 template <class Block>
-bool RunBlockGuarded(std::string& status, Block&& block) {
+bool RunBlockGuarded(BlockStatus& status, Block&& block) {
   try {
     block();
     return true;
   } catch (const std::invalid_argument& e) {
-    status = std::string("failed: ") + e.what();
+    status = BlockStatus::Failed(e.what());
   } catch (const std::logic_error&) {
     throw;
   } catch (const std::exception& e) {
-    status = std::string("failed: ") + e.what();
+    status = BlockStatus::Failed(e.what());
   }
   return false;
 }

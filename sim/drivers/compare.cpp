@@ -52,7 +52,7 @@ std::array<double, 3> Vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z
 
 bool Comparison::all_ok() const {
   for (const ComparedPlanner& p : planners) {
-    if (!p.run.ok) return false;
+    if (!p.run.ok()) return false;
   }
   return true;
 }
@@ -84,13 +84,13 @@ std::string ComparisonCsv(const Comparison& c) {
   // The certificate's columns only when it ran (uavsec compare --certify), so
   // that other files keep their layout.
   const bool certified = std::any_of(c.planners.begin(), c.planners.end(), [](const ComparedPlanner& p) {
-    return p.run.ok && !std::isnan(p.run.planned.totals.see_certified_bit_per_hz_per_j);
+    return p.run.ok() && !std::isnan(p.run.planned.totals.see_certified_bit_per_hz_per_j);
   });
   out += certified ? ",see_certified_bit_per_hz_per_j,uncertified_slots\n" : "\n";
   const double nan = std::nan("");
   const double ceiling = c.ceiling.see_bit_per_hz_per_j;
   for (const ComparedPlanner& p : c.planners) {
-    const bool ok = p.run.ok;
+    const bool ok = p.run.ok();
     const EvaluationTotals& t = p.run.planned.totals;
     const EvaluationTotals& f = p.run.flown_eval.totals;
     out += p.name + (ok ? ",ok" : ",failed");
@@ -123,14 +123,15 @@ void WriteComparison(const std::string& dir, const Comparison& c, const Scenario
     const EvaluationTotals& t = p.run.planned.totals;
     nlohmann::json j = {{"name", p.name},
                         {"dir", p.name},
-                        {"status", p.run.ok ? "ok" : "failed"},
+                        {"status", p.run.ok() ? "ok" : "failed"},
                         {"path_length_m", p.path_length_m},
                         {"planning_time_s", p.run.planning_time_s},
                         {"wall_time_s", p.run.wall_time_s},
                         // null for a planner that does not iterate (an empty cell in compare.csv)
                         {"ao_iterations", p.run.iterations.empty() ? nlohmann::json(nullptr)
                                                                    : nlohmann::json(p.run.iterations.back().iteration)}};
-    if (!p.run.ok) {
+    if (!p.run.ok()) {
+      j["failure"] = ToString(p.run.status);
       j["error"] = p.run.error;
     } else {
       j["see_bound_bit_per_hz_per_j"] = t.see_bound_bit_per_hz_per_j;

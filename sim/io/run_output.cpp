@@ -24,7 +24,7 @@ std::string SlotsCsv(const RunResult& r, double dt) {
   const double nan = std::nan("");
   for (int n = 1; n <= r.completed_slots; ++n) {
     const FlownSlot& f = r.slots[n - 1];
-    const bool scored = r.ok;
+    const bool scored = r.ok();
     const SlotMetrics* p = scored ? &r.planned.slots[n - 1] : nullptr;
     const SlotMetrics* q = scored ? &r.flown_eval.slots[n - 1] : nullptr;
     out += std::to_string(n);
@@ -71,7 +71,8 @@ std::string IterationsCsv(const RunResult& r) {
     for (int v : {it.trajectory_solves, it.angle_steps, it.beam_sdp_solves, it.beam_rank_one, it.beam_randomized}) {
       out += "," + std::to_string(v);
     }
-    out += "," + text(it.trajectory_status) + "," + text(it.angle_status) + "," + text(it.beam_status) + "\n";
+    out += "," + text(it.trajectory_status.ToString()) + "," + text(it.angle_status.ToString()) + "," +
+           text(it.beam_status.ToString()) + "\n";
   }
   return out;
 }
@@ -94,8 +95,9 @@ void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario&
   nlohmann::json j;
   j["uavsec_version"] = UAVSEC_VERSION;
   j["linear_algebra"] = LinearAlgebraJson();
-  j["status"] = r.ok ? "ok" : "failed";
-  if (!r.ok) {
+  j["status"] = r.ok() ? "ok" : "failed";
+  if (!r.ok()) {
+    j["failure"] = ToString(r.status);  // what kind (RunStatus); "error" says what happened
     j["error"] = r.error;
     j["failed_slot"] = r.failed_slot;
   }
@@ -117,7 +119,7 @@ void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario&
     j["iterations"] = {{"count", last.iteration}, {"file", "iterations.csv"}};
   }
   j["max_thrust_n"] = r.max_thrust_n;
-  if (r.ok) {
+  if (r.ok()) {
     j["planned"] = Totals(r.planned);
     j["flown"] = Totals(r.flown_eval);
     j["flown"]["end_error_m"] = (r.flown.rows.back().q_m - scenario.mission.end_m).norm();

@@ -64,7 +64,7 @@ TEST(EngineTest, ConstantVelocityFlightCostsExactlyTheSlotModel) {
   const Engine engine(s, o);
   StraightPlanner planner;
   const RunResult r = engine.Run(planner);
-  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.ok()) << r.error;
   // Straight line at one speed, entered at that speed: no acceleration, so
   // kappa = 1 and the integrated power is P(10 m/s) = 195.788 W all along
   // (derived by hand in tests/models/propulsion_test.cpp).
@@ -81,7 +81,7 @@ TEST(EngineTest, StartingFromHoverCostsMoreThanTheSlotModel) {
   const Scenario s = PaperScenario();
   StraightPlanner planner;
   const RunResult r = Fly(s, planner, /*from_hover=*/true);
-  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_GT(r.max_deviation_m, 0.1);  // it lags the reference while speeding up
   EXPECT_GT(r.slots[0].propulsion_energy_j, r.planned.slots[0].propulsion_energy_j);
 }
@@ -90,7 +90,7 @@ TEST(EngineTest, SharpTurnCostsMoreFlownEnergyThanPlanned) {
   const Scenario s = PaperScenario();
   ReplayPlanner planner(TurnPlan(s));
   const RunResult r = Fly(s, planner);
-  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.ok()) << r.error;
   ASSERT_TRUE(r.planned.valid);
   // Slots away from the corner cost what the model says; around it the
   // UAV brakes and accelerates with more thrust than its weight.
@@ -113,7 +113,7 @@ TEST(EngineTest, SmallerAccelerationLimitMeansLargerDeviationAndLessThrustEnergy
     s.dynamics.max_accel_mps2 = a_max;
     ReplayPlanner planner(TurnPlan(s));
     const RunResult r = Fly(s, planner);
-    ASSERT_TRUE(r.ok) << r.error;
+    ASSERT_TRUE(r.ok()) << r.error;
     EXPECT_TRUE(r.reached_end);
     EXPECT_LT((r.flown.rows.back().q_m - s.mission.end_m).norm(), 0.1) << "a_max " << a_max;
     double thrust_share = 0.0;
@@ -131,7 +131,7 @@ TEST(EngineTest, AUavThatCannotFollowIsFlagged) {
   s.dynamics.max_accel_mps2 = 0.5;
   ReplayPlanner planner(TurnPlan(s));
   const RunResult r = Fly(s, planner);
-  ASSERT_TRUE(r.ok);
+  ASSERT_TRUE(r.ok());
   EXPECT_FALSE(r.reached_end);
 }
 
@@ -144,7 +144,7 @@ TEST(EngineTest, ClosedFormVelocityResponseFromHover) {
   s.dynamics.max_accel_mps2 = 100.0;
   StraightPlanner planner;
   const RunResult r = Fly(s, planner, /*from_hover=*/true);
-  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.ok()) << r.error;
   for (int n : {1, 2, 5, 10}) {
     const double t = n * 1.0;
     // x(t) = x0 + v_ref (t - (1 - exp(-k t)) / k), v_ref = 10 m/s, k = 0.5 /s.
@@ -172,13 +172,17 @@ TEST(EngineTest, PlannerFaultsNameThePlannerAndSlotAndKeepEarlierSlots) {
   struct Case {
     ReplayPlanner::Fault fault;
     const char* expected;
+    RunStatus status;
   };
-  for (const Case& c : {Case{ReplayPlanner::Fault::kThrow, "planner 'replay', slot 7: boom"},
-                        Case{ReplayPlanner::Fault::kNan, "planner 'replay', slot 7: command has a NaN"},
-                        Case{ReplayPlanner::Fault::kTooFast, "planner 'replay', slot 7: infeasible command: row 7: speed"}}) {
+  for (const Case& c :
+       {Case{ReplayPlanner::Fault::kThrow, "planner 'replay', slot 7: boom", RunStatus::kPlannerFailed},
+        Case{ReplayPlanner::Fault::kNan, "planner 'replay', slot 7: command has a NaN", RunStatus::kPlannerFailed},
+        Case{ReplayPlanner::Fault::kTooFast, "planner 'replay', slot 7: infeasible command: row 7: speed",
+             RunStatus::kInfeasibleCommand}}) {
     ReplayPlanner planner(DirectPathPlan(s), c.fault, 7);
     const RunResult r = engine.Run(planner);
-    EXPECT_FALSE(r.ok);
+    EXPECT_FALSE(r.ok());
+    EXPECT_EQ(r.status, c.status) << ToString(r.status);
     EXPECT_EQ(r.failed_slot, 7);
     EXPECT_EQ(r.completed_slots, 6);
     EXPECT_EQ(r.flown.rows.size(), 7u);  // rows 0..6 kept

@@ -558,6 +558,7 @@ YAML
     run 1 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --option fail_at=5 --out bad --quiet
     has err.txt "planner 'example', slot 5: example failure"
     has bad/summary.json '"status": "failed"'
+    has bad/summary.json '"failure": "planner failed"'
     [ "$(wc -l <bad/plan.csv)" = 6 ] || fail "plan.csv should keep rows 0..4"
     run 2 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner other --out x; has err.txt "provides planner 'example', not 'other'"
     run 2 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --option bogus=1 --out x

@@ -61,7 +61,9 @@ TEST(AoPlannerTest, SolverFailuresAreReportedAndTheHistoryStaysMonotone) {
   ASSERT_GE(traj_fails.iterations().size(), 2u);
   for (std::size_t k = 1; k < traj_fails.iterations().size(); ++k) {
     const PlannerIteration& it = traj_fails.iterations()[k];
-    EXPECT_EQ(it.trajectory_status.rfind("failed: Maximum_Iterations_Exceeded", 0), 0u) << it.trajectory_status;
+    EXPECT_EQ(it.trajectory_status.outcome, BlockOutcome::kFailed) << it.trajectory_status.ToString();
+    EXPECT_EQ(it.trajectory_status.ToString().rfind("failed: Maximum_Iterations_Exceeded", 0), 0u)
+        << it.trajectory_status.ToString();
     EXPECT_GE(it.see_bound_bit_per_hz_per_j, traj_fails.iterations()[k - 1].see_bound_bit_per_hz_per_j);
   }
   EXPECT_TRUE(FindPlanViolations(s, traj_fails.plan()).empty());
@@ -72,8 +74,8 @@ TEST(AoPlannerTest, SolverFailuresAreReportedAndTheHistoryStaysMonotone) {
   AoPlanner beam_fails("proposed", b);
   beam_fails.Start(s);
   const PlannerIteration& first = beam_fails.iterations().at(1);
-  EXPECT_EQ(first.beam_status.rfind("failed: ", 0), 0u) << first.beam_status;
-  EXPECT_NE(first.beam_status.find("slot"), std::string::npos) << first.beam_status;
+  EXPECT_TRUE(first.beam_status.failed()) << first.beam_status.ToString();
+  EXPECT_NE(first.beam_status.detail.find("slot"), std::string::npos) << first.beam_status.ToString();
   EXPECT_GT(first.beam_sdp_solves, 0);
   EXPECT_TRUE(FindPlanViolations(s, beam_fails.plan()).empty());
   for (std::size_t k = 1; k < beam_fails.iterations().size(); ++k) {

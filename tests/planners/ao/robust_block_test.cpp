@@ -190,7 +190,8 @@ TEST(AoPlannerTest, WorstObjectiveFallsBackOnABaselineWithTheHigherWorstCase) {
   EXPECT_EQ(objective.Score(r.plan()).see_bit_per_hz_per_j, best);
   ASSERT_EQ(r.iterations().size(), 2u);
   EXPECT_EQ(r.iterations().back().iteration, 1);
-  EXPECT_EQ(r.iterations().back().beam_status,
+  EXPECT_EQ(r.iterations().back().beam_status, (BlockStatus{BlockOutcome::kReplaced, best_name}));
+  EXPECT_EQ(r.iterations().back().beam_status.ToString(),
             "replaced by " + best_name + "'s optimum by the bound (higher worst case)");
   // The history's worst case never falls (its SEE by the bound may: the
   // loop accepts by the worst case).
