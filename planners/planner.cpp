@@ -1,8 +1,26 @@
 #include "planners/planner.hpp"
 
+#include <stdexcept>
 #include <string>
 
 namespace uavsec {
+
+void RecordIteration(int k, const BoundScore& score, const Plan& plan, PlannerIteration& it) {
+  it.iteration = k;
+  it.see_bound_bit_per_hz_per_j = score.see_bit_per_hz_per_j;
+  it.secrecy_bound_bit_per_hz = score.secrecy_bit_per_hz;
+  it.propulsion_energy_j = score.propulsion_energy_j;
+  it.ma_energy_j = score.ma_energy_j;
+  it.transmit_energy_j = score.transmit_energy_j;
+  it.total_energy_j = score.total_energy_j;
+  it.plan = plan;
+}
+
+void Planner::SetSeed(std::uint64_t) {}
+
+void Planner::SetInitialPlan(Plan) {
+  throw std::logic_error("planner '" + name_ + "' takes no initial plan (TakesInitialPlan() is false)");
+}
 
 std::string BlockStatus::ToString() const {
   switch (outcome) {

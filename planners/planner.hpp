@@ -6,6 +6,7 @@
 /// reacts to each Observation. The engine never knows a planner by name.
 
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "models/plan.hpp"
+#include "models/see_bound.hpp"
 #include "models/scenario.hpp"
 
 namespace uavsec {
@@ -100,6 +102,11 @@ struct PlannerIteration {
   Plan plan;  ///< the accepted iterate after this iteration
 };
 
+/// Fills iteration k's number, iterate and score by the bound into `it`
+/// (block times, counts and statuses are the caller's): how a planner,
+/// built in or a plugin, records its history.
+void RecordIteration(int k, const BoundScore& score, const Plan& plan, PlannerIteration& it);
+
 class Planner {
  public:
   virtual ~Planner() = default;
@@ -119,6 +126,16 @@ class Planner {
 
   /// The iterations of an iterative planner's last Start(); empty for others.
   virtual const std::vector<PlannerIteration>& iterations() const;
+
+  /// The command's --seed (compare, montecarlo), for a planner that draws
+  /// random numbers; called before Start. The default ignores it.
+  virtual void SetSeed(std::uint64_t seed);
+
+  /// Whether the planner can start from a given plan (option init=PLAN.csv).
+  virtual bool TakesInitialPlan() const { return false; }
+  /// The plan to start from, already checked against the scenario; called
+  /// before Start, and only if TakesInitialPlan().
+  virtual void SetInitialPlan(Plan plan);
 
   /// Wall time spent in Start and Command so far.
   double planning_time_s() const { return planning_time_s_; }

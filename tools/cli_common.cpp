@@ -10,7 +10,6 @@
 #include <iostream>
 #include <map>
 
-#include "planners/ao/ao_planner.hpp"
 #include "planners/registry.hpp"
 #include "sim/drivers/planner_factory.hpp"
 #include "sim/drivers/plugin_loader.hpp"
@@ -128,7 +127,7 @@ std::vector<PlannerRequest> ParsePlannerRequests(const std::string& command, con
 
 std::unique_ptr<Planner> MakeRequestedPlanner(const PlannerRequest& r, const Scenario& scenario, std::uint64_t seed) {
   std::unique_ptr<Planner> p = MakePlanner(r.name, r.options, r.plugin, scenario);
-  if (auto* ao = dynamic_cast<AoPlanner*>(p.get()); ao && !r.options.count("seed")) ao->SetSeed(seed);
+  if (!r.options.count("seed")) p->SetSeed(seed);
   return p;
 }
 

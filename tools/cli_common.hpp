@@ -89,8 +89,9 @@ std::vector<PlannerRequest> ParsePlannerRequests(const std::string& command, con
                                                  const std::vector<std::string>& option_items,
                                                  const std::string& plugin);
 
-/// The planner a request names; the command's --seed goes to an AO planner's
-/// Gaussian randomization unless the request gives its own seed option.
+/// The planner a request names; the command's --seed goes to it
+/// (Planner::SetSeed, a plugin's too) unless the request gives its own
+/// seed option.
 std::unique_ptr<Planner> MakeRequestedPlanner(const PlannerRequest& r, const Scenario& scenario, std::uint64_t seed);
 
 /// With --no-plots, figures left in DIR by an earlier run would no longer

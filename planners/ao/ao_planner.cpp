@@ -36,19 +36,6 @@ T ParseNumber(const std::string& key, const std::string& value) {
   return out;
 }
 
-// Fills iteration k's score and iterate into `it` (block times and statuses
-// are the caller's).
-void Record(int k, const BoundScore& score, const Plan& plan, PlannerIteration& it) {
-  it.iteration = k;
-  it.see_bound_bit_per_hz_per_j = score.see_bit_per_hz_per_j;
-  it.secrecy_bound_bit_per_hz = score.secrecy_bit_per_hz;
-  it.propulsion_energy_j = score.propulsion_energy_j;
-  it.ma_energy_j = score.ma_energy_j;
-  it.transmit_energy_j = score.transmit_energy_j;
-  it.total_energy_j = score.total_energy_j;
-  it.plan = plan;
-}
-
 }  // namespace
 
 void AoPlannerOptions::Check(const FieldChecker& c) const {
@@ -275,7 +262,7 @@ void AoPlanner::DoStart(const Scenario& input) {
   BoundObjective objective(scorer);
   BoundScore score = objective.Score(plan);
   iterations_.emplace_back();
-  Record(0, score, plan, iterations_.back());
+  RecordIteration(0, score, plan, iterations_.back());
 
   // Accepts `candidate` if it raises the SEE (strictly: an equal SEE keeps
   // the old iterate, so a block that cannot see the objective, such as the
@@ -344,7 +331,7 @@ void AoPlanner::DoStart(const Scenario& input) {
     });
     it.beam_time_s = Seconds(t0);
 
-    Record(k, score, plan, it);
+    RecordIteration(k, score, plan, it);
     iterations_.push_back(std::move(it));
     if (score.see_bit_per_hz_per_j - see_before <= options_.tolerance * score.see_bit_per_hz_per_j) break;
   }
@@ -360,7 +347,7 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
   iterations_.emplace_back();
   // The history keeps its meaning (SEE by the bound; iterations.csv adds the
   // worst case of every iterate), while acceptance goes by the worst case.
-  Record(0, ScorePlanByBound(scorer, plan), plan, iterations_.back());
+  RecordIteration(0, ScorePlanByBound(scorer, plan), plan, iterations_.back());
 
   // One robust block call; `repoint`: the eve-oriented baseline's angles
   // follow the new positions before the candidate is scored.
@@ -411,7 +398,7 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
       it.trajectory_status.outcome = BlockOutcome::kSkipped;
     }
     it.trajectory_time_s = Seconds(t0);
-    Record(k, ScorePlanByBound(scorer, plan), plan, it);
+    RecordIteration(k, ScorePlanByBound(scorer, plan), plan, it);
     iterations_.push_back(std::move(it));
     if (score.see_bit_per_hz_per_j - see_before <= options_.tolerance * score.see_bit_per_hz_per_j) break;
   }
@@ -451,7 +438,7 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
       it.trajectory_status = it.angle_status = {BlockOutcome::kNotRun, "safety net"};
       it.beam_status = {BlockOutcome::kReplaced, used};
       it.beam_time_s = Seconds(t0);
-      Record(static_cast<int>(iterations_.size()), ScorePlanByBound(scorer, plan), plan, it);
+      RecordIteration(static_cast<int>(iterations_.size()), ScorePlanByBound(scorer, plan), plan, it);
       iterations_.push_back(std::move(it));
     }
   }

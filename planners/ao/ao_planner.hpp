@@ -101,10 +101,11 @@ class AoPlanner final : public Planner {
   /// Starts the AO from `plan` instead of the straight line with zero beams
   /// (checked against the scenario in Start(); baselines then overwrite
   /// what they do not optimize: eve-oriented its angles, fixed-antenna too).
-  void SetInitialPlan(Plan plan) { initial_plan_ = std::move(plan); }
+  bool TakesInitialPlan() const override { return true; }
+  void SetInitialPlan(Plan plan) override { initial_plan_ = std::move(plan); }
 
   /// The Gaussian randomization's seed (compare's --seed sets it for all).
-  void SetSeed(std::uint64_t seed) { options_.beam.seed = seed; }
+  void SetSeed(std::uint64_t seed) override { options_.beam.seed = seed; }
 
   const AoPlannerOptions& options() const { return options_; }
   const std::vector<PlannerIteration>& iterations() const override { return iterations_; }

@@ -2,7 +2,6 @@
 
 #include <stdexcept>
 
-#include "planners/ao/ao_planner.hpp"
 #include "planners/registry.hpp"
 #include "sim/drivers/plugin_loader.hpp"
 #include "sim/io/input_error.hpp"
@@ -25,15 +24,16 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, PlannerOptions opt
     throw InputError(e.what());
   }
   if (!init_path.empty()) {
-    auto* ao = dynamic_cast<AoPlanner*>(planner.get());
-    if (!ao) throw InputError("planner '" + name + "' has no option 'init' (only the AO planners start from a plan)");
+    if (!planner->TakesInitialPlan()) {
+      throw InputError("planner '" + name + "' has no option 'init' (it does not start from a plan)");
+    }
     Plan plan = ReadPlanCsv(init_path, scenario.num_ma_elements(), scenario.mission.num_slots);
     const std::vector<PlanViolation> bad = FindPlanViolations(scenario, plan);
     if (!bad.empty()) {
       throw InputError("planner '" + name + "': init plan " + init_path + " violates the scenario's constraints:\n" +
                        FormatViolations(bad));
     }
-    ao->SetInitialPlan(std::move(plan));
+    planner->SetInitialPlan(std::move(plan));
   }
   return planner;
 }

@@ -54,6 +54,13 @@ class PluginPlanner final : public Planner {
       : Planner(inner->name()), lib_(std::move(lib)), inner_(inner) {}
   ~PluginPlanner() override { lib_->entry->destroy(inner_); }
 
+  // What built-in planners get, plugins get: the seed, a start plan, and
+  // their iteration history in compare.
+  const std::vector<PlannerIteration>& iterations() const override { return inner_->iterations(); }
+  void SetSeed(std::uint64_t seed) override { inner_->SetSeed(seed); }
+  bool TakesInitialPlan() const override { return inner_->TakesInitialPlan(); }
+  void SetInitialPlan(Plan plan) override { inner_->SetInitialPlan(std::move(plan)); }
+
  private:
   void DoStart(const Scenario& scenario) override { inner_->Start(scenario); }
   SlotCommand DoCommand(const Observation& observation) override { return inner_->Command(observation); }

@@ -1,9 +1,20 @@
-// An example planner plugin (docs/planners.md): flies the direct path and
-// jams with the MRT beam toward the nominal eve at half power. Built by the
-// tests and loaded with `uavsec run --plugin`.
+// An example planner plugin (docs/planners.md): flies the direct path (or
+// the positions of a start plan, option init=PLAN.csv) and jams with the
+// MRT beam toward the nominal eve at half power, its global phase set by
+// the command's --seed (a phase changes no rate: it shows that the seed
+// arrives). It records two iterations, without and with the beam, that
+// compare shows like a built-in planner's. Built by the tests and loaded
+// with `uavsec run --plugin`.
+#include <cmath>
+#include <complex>
+#include <optional>
+#include <stdexcept>
+
+#include "models/see_bound.hpp"
+#include "models/slot_scorer.hpp"
 #include "planners/direct_path.hpp"
-#include "planners/straight_planner.hpp"
 #include "planners/plugin_api.hpp"
+#include "planners/straight_planner.hpp"
 
 namespace {
 
@@ -11,12 +22,26 @@ class ExamplePlanner final : public uavsec::Planner {
  public:
   explicit ExamplePlanner(double beam_norm) : Planner("example"), beam_norm_(beam_norm) {}
 
+  int fail_at_ = 0;
+
+  void SetSeed(std::uint64_t seed) override { seed_ = seed; }
+  bool TakesInitialPlan() const override { return true; }
+  void SetInitialPlan(uavsec::Plan plan) override { init_ = std::move(plan); }
+  const std::vector<uavsec::PlannerIteration>& iterations() const override { return iterations_; }
+
  private:
   void DoStart(const uavsec::Scenario& scenario) override {
-    plan_ = uavsec::DirectPathPlan(scenario);
+    plan_ = init_ ? *init_ : uavsec::DirectPathPlan(scenario);
+    for (int n = 1; n <= plan_.num_slots(); ++n) plan_.rows[n].w.setZero();
+    const uavsec::SlotScorer scorer(scenario);
+    iterations_.assign(2, {});
+    uavsec::RecordIteration(0, uavsec::ScorePlanByBound(scorer, plan_), plan_, iterations_[0]);
+    const std::complex<double> phase = std::polar(1.0, 0.1 * static_cast<double>(seed_));
     for (int n = 1; n <= plan_.num_slots(); ++n) {
-      plan_.rows[n].w = beam_norm_ * uavsec::EveMrtBeam(scenario, plan_.rows[n].q_m, plan_.rows[n].phi_rad);
+      plan_.rows[n].w = beam_norm_ * phase * uavsec::EveMrtBeam(scenario, plan_.rows[n].q_m, plan_.rows[n].phi_rad);
     }
+    uavsec::RecordIteration(1, uavsec::ScorePlanByBound(scorer, plan_), plan_, iterations_[1]);
+    iterations_[1].beam_status.outcome = uavsec::BlockOutcome::kAccepted;
   }
   uavsec::SlotCommand DoCommand(const uavsec::Observation& obs) override {
     if (fail_at_ == obs.slot) throw std::runtime_error("example failure");
@@ -24,12 +49,11 @@ class ExamplePlanner final : public uavsec::Planner {
     return {row.q_m, row.phi_rad, row.w};
   }
 
- public:
-  int fail_at_ = 0;
-
- private:
   double beam_norm_;
+  std::uint64_t seed_ = 1;
+  std::optional<uavsec::Plan> init_;
   uavsec::Plan plan_;
+  std::vector<uavsec::PlannerIteration> iterations_;
 };
 
 uavsec::Planner* Create(const uavsec::PlannerOptions* options) {
@@ -52,8 +76,9 @@ uavsec::Planner* Create(const uavsec::PlannerOptions* options) {
 void Destroy(uavsec::Planner* planner) { delete planner; }
 
 const UavsecPluginV1 kPlugin = {UAVSEC_PLUGIN_ABI_VERSION, "example",
-                                "direct path, MRT beam toward the nominal eve; options beam_norm, fail_at", &Create,
-                                &Destroy};
+                                "direct path (or init=PLAN.csv's), MRT beam toward the nominal eve, its phase by "
+                                "--seed; options beam_norm, fail_at",
+                                &Create, &Destroy};
 
 }  // namespace
 

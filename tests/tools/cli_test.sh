@@ -568,6 +568,21 @@ YAML
     # compare takes the plugin's planner alongside built-in ones.
     run 0 "$UAVSEC" compare --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planners straight,example --out cmp --no-plots --bound-only
     has out.txt "example "; [ -s cmp/example/plan.csv ] || fail "compare with a plugin"
+    # A plugin gets what a built-in planner gets: compare's --seed (the
+    # example turns its beam's phase by it), a start plan (init=), and its
+    # iteration history in compare's outputs.
+    for o in s1:1 s1b:1 s2:2; do
+      run 0 "$UAVSEC" compare --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planners example --out "${o%%:*}" --no-plots \
+        --bound-only --seed "${o##*:}" --quiet
+    done
+    cmp s1/example/plan.csv s1b/example/plan.csv || fail "the same seed gave the plugin another plan"
+    if cmp -s s1/example/plan.csv s2/example/plan.csv; then fail "compare's --seed does not reach the plugin"; fi
+    [ "$(wc -l <s1/example/iterations.csv)" = 3 ] || fail "the plugin's two iterations are not in compare's outputs"
+    has s1/example/iterations.csv ',"accepted"'
+    run 0 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example \
+      --option init="$SRC/docs/figures/paper_plans/robust.csv" --out ini --quiet --bound-only
+    [ "$(cut -d, -f3,4 ini/plan.csv)" = "$(cut -d, -f3,4 "$SRC/docs/figures/paper_plans/robust.csv")" ] ||
+      fail "the plugin did not fly its init plan's path"
     echo "not a library" >fake.so
     run 2 "$UAVSEC" run --plugin ./fake.so --planner example --out x; has err.txt "cannot load plugin './fake.so'"
     run 2 "$UAVSEC" run --plugin ./missing.so --planner example --out x; has err.txt "cannot load plugin './missing.so'"
