@@ -41,4 +41,22 @@ MaRotationStep RotateArray(const MaRotationParams& params, const Eigen::Vector3d
 /// E_com[n] = P_J |w[n]|^2 dt, in joules.
 double TransmitEnergy_j(double jammer_power_w, double beam_norm_sq, double dt_s);
 
+/// A mission's energy in its three parts and their sum [J]: the one
+/// struct behind the bound's score (BoundScore), the evaluator's totals
+/// (EvaluationTotals) and a planner's iterations (PlannerIteration).
+struct EnergyTotals {
+  double propulsion_energy_j{0.0};
+  double ma_energy_j{0.0};
+  double transmit_energy_j{0.0};
+  double total_energy_j{0.0};  ///< the three parts' sum, kept by Add
+
+  /// Adds one slot's parts.
+  void Add(double propulsion_j, double ma_j, double transmit_j) {
+    propulsion_energy_j += propulsion_j;
+    ma_energy_j += ma_j;
+    transmit_energy_j += transmit_j;
+    total_energy_j = propulsion_energy_j + ma_energy_j + transmit_energy_j;
+  }
+};
+
 }  // namespace uavsec

@@ -12,14 +12,12 @@
 namespace uavsec {
 
 void BoundScore::Sum(double dt_s) {
-  propulsion_energy_j = ma_energy_j = transmit_energy_j = secrecy_bit_per_hz = 0.0;
+  static_cast<EnergyTotals&>(*this) = {};
+  secrecy_bit_per_hz = 0.0;
   for (const SlotBoundTerms& s : slots) {
-    propulsion_energy_j += s.propulsion_energy_j;
-    ma_energy_j += s.ma_energy_j;
-    transmit_energy_j += s.transmit_energy_j;
+    Add(s.propulsion_energy_j, s.ma_energy_j, s.transmit_energy_j);
     secrecy_bit_per_hz += s.secrecy_rate_bps_per_hz * dt_s;
   }
-  total_energy_j = propulsion_energy_j + ma_energy_j + transmit_energy_j;
   see_bit_per_hz_per_j = secrecy_bit_per_hz / total_energy_j;
 }
 

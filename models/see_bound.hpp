@@ -8,6 +8,7 @@
 
 #include <vector>
 
+#include "models/energy.hpp"
 #include "models/plan.hpp"
 #include "models/slot_scorer.hpp"
 
@@ -26,12 +27,8 @@ struct SlotBoundTerms {
 };
 
 /// Totals over slots 1..N.
-struct BoundScore {
+struct BoundScore : EnergyTotals {
   std::vector<SlotBoundTerms> slots;  ///< slots[n - 1] is slot n
-  double propulsion_energy_j{0.0};
-  double ma_energy_j{0.0};
-  double transmit_energy_j{0.0};
-  double total_energy_j{0.0};
   double secrecy_bit_per_hz{0.0};  ///< sum_n r_sec[n] dt
   double see_bit_per_hz_per_j{0.0};
 

@@ -9,10 +9,7 @@ void RecordIteration(int k, const BoundScore& score, const Plan& plan, PlannerIt
   it.iteration = k;
   it.see_bound_bit_per_hz_per_j = score.see_bit_per_hz_per_j;
   it.secrecy_bound_bit_per_hz = score.secrecy_bit_per_hz;
-  it.propulsion_energy_j = score.propulsion_energy_j;
-  it.ma_energy_j = score.ma_energy_j;
-  it.transmit_energy_j = score.transmit_energy_j;
-  it.total_energy_j = score.total_energy_j;
+  static_cast<EnergyTotals&>(it) = score;
   it.plan = plan;
 }
 

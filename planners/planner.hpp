@@ -74,14 +74,10 @@ struct BlockStatus {
 /// what the compare tool's per-iteration figures plot. SEE and energies are
 /// by the bound (the planners' objective); the caller may score `plan` by
 /// the worst case.
-struct PlannerIteration {
+struct PlannerIteration : EnergyTotals {
   int iteration{0};
   double see_bound_bit_per_hz_per_j{0.0};
   double secrecy_bound_bit_per_hz{0.0};
-  double propulsion_energy_j{0.0};
-  double ma_energy_j{0.0};
-  double transmit_energy_j{0.0};
-  double total_energy_j{0.0};
   double trajectory_time_s{0.0};  ///< wall time of each block in this iteration
   double angle_time_s{0.0};
   double beam_time_s{0.0};

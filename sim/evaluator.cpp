@@ -102,16 +102,13 @@ void Evaluator::Score(const Plan& plan, const std::vector<double>* propulsion_en
       m.worst_eve_position_m.setConstant(nan);
     }
 
-    tot.propulsion_energy_j += m.propulsion_energy_j;
-    tot.ma_energy_j += m.rotation.energy_j;
-    tot.transmit_energy_j += m.transmit_energy_j;
+    tot.Add(m.propulsion_energy_j, m.rotation.energy_j, m.transmit_energy_j);
     tot.secrecy_bound_bit_per_hz += m.secrecy_rate_bound_bps_per_hz * dt;
     tot.secrecy_worst_bit_per_hz += m.secrecy_rate_worst_bps_per_hz * dt;
     tot.secrecy_certified_bit_per_hz += m.secrecy_rate_certified_bps_per_hz * dt;
     ev.slots.push_back(m);
   }
   if (!options_.worst_case) tot.max_worst_minus_bound_bps_per_hz = nan;
-  tot.total_energy_j = tot.propulsion_energy_j + tot.ma_energy_j + tot.transmit_energy_j;
   tot.see_bound_bit_per_hz_per_j = tot.secrecy_bound_bit_per_hz / tot.total_energy_j;
   tot.see_worst_bit_per_hz_per_j = tot.secrecy_worst_bit_per_hz / tot.total_energy_j;
   tot.see_certified_bit_per_hz_per_j = tot.secrecy_certified_bit_per_hz / tot.total_energy_j;

@@ -47,11 +47,7 @@ struct SlotMetrics {
   long certificate_cells{0};   ///< the branch and bound's work
 };
 
-struct EvaluationTotals {
-  double propulsion_energy_j{0.0};
-  double ma_energy_j{0.0};
-  double transmit_energy_j{0.0};
-  double total_energy_j{0.0};
+struct EvaluationTotals : EnergyTotals {
   double secrecy_bound_bit_per_hz{0.0};  ///< sum_n r_sec[n] dt, bound
   double secrecy_worst_bit_per_hz{0.0};  ///< sum_n r_sec[n] dt, worst case
   double see_bound_bit_per_hz_per_j{0.0};
