@@ -14,16 +14,15 @@ std::string Vec(const Eigen::Vector3d& v) { return "(" + Num(v.x()) + ", " + Num
 
 }  // namespace
 
-void PlanTolerances::Validate() const {
-  std::vector<FieldIssue> issues;
-  const FieldChecker c(&issues, "");
+void PlanTolerances::Check(const FieldChecker& c) const {
   c.NonNegative("position_m", position_m);
   c.NonNegative("time_s", time_s);
   c.NonNegative("angle_box_rad", angle_box_rad);
   c.NonNegative("angle_step_rad", angle_step_rad);
   c.NonNegative("beam_norm", beam_norm);
-  ThrowIfIssues("PlanTolerances", issues);
 }
+
+void PlanTolerances::Validate() const { ValidateByCheck("PlanTolerances", *this); }
 
 std::vector<PlanViolation> FindPlanViolations(const Scenario& s, const Plan& plan, const PlanTolerances& tol) {
   std::vector<PlanViolation> out;

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "models/validation.hpp"
 #include "models/scenario.hpp"
 
 namespace uavsec {
@@ -38,6 +39,8 @@ struct PlanTolerances {
 
   /// @throws std::invalid_argument unless every tolerance is finite and >= 0
   /// (a NaN tolerance would make every plan valid).
+  /// The rules, for Validate() and for a struct that nests this one.
+  void Check(const FieldChecker& c) const;
   void Validate() const;
 };
 

@@ -33,9 +33,7 @@ int QuarterTurns(std::complex<double> a, int qa, std::complex<double> b, int qb)
 
 }  // namespace
 
-void WorstCaseOptions::Validate() const {
-  std::vector<FieldIssue> issues;
-  const FieldChecker c(&issues, "");
+void WorstCaseOptions::Check(const FieldChecker& c) const {
   c.Positive("phase_step_rad", phase_step_rad);
   c.AtLeast("min_points_per_radius", min_points_per_radius, 1);
   c.AtLeast("max_points_per_radius", max_points_per_radius, min_points_per_radius);
@@ -43,8 +41,9 @@ void WorstCaseOptions::Validate() const {
   c.Finite("signal_margin", signal_margin) &&
       c.Require(signal_margin >= 1.0, "signal_margin", FieldChecker::Format(signal_margin), "must be >= 1");
   c.Positive("tolerance_m", tolerance_m);
-  ThrowIfIssues("WorstCaseOptions", issues);
 }
+
+void WorstCaseOptions::Validate() const { ValidateByCheck("WorstCaseOptions", *this); }
 
 WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions options)
     : scorer_(scorer),

@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 
+#include "models/validation.hpp"
 #include "models/slot_scorer.hpp"
 
 namespace uavsec {
@@ -43,6 +44,8 @@ struct WorstCaseOptions {
   double tolerance_m{1e-6};       ///< local refinement stops below this step
 
   /// @throws std::invalid_argument naming the field.
+  /// The rules, for Validate() and for a struct that nests this one.
+  void Check(const FieldChecker& c) const;
   void Validate() const;
 };
 

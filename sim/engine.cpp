@@ -24,13 +24,12 @@ const char* ToString(RunStatus status) {
   return "?";
 }
 
-void EngineOptions::Validate() const {
-  if (deviation_samples_per_slot < 1) {
-    throw std::invalid_argument("Invalid configuration. EngineOptions::deviation_samples_per_slot = " +
-                                std::to_string(deviation_samples_per_slot) + ". Violated constraint: must be >= 1");
-  }
-  evaluator.Validate();
+void EngineOptions::Check(const FieldChecker& c) const {
+  c.AtLeast("deviation_samples_per_slot", deviation_samples_per_slot, 1);
+  evaluator.Check(c.Nested("evaluator"));
 }
+
+void EngineOptions::Validate() const { ValidateByCheck("EngineOptions", *this); }
 
 namespace {
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "models/validation.hpp"
 #include "models/plan.hpp"
 #include "models/scenario.hpp"
 #include "planners/planner.hpp"
@@ -29,6 +30,8 @@ struct EngineOptions {
   bool start_at_first_slot_velocity{true};
   int deviation_samples_per_slot{4};  ///< where the path deviation is measured
   EvaluatorOptions evaluator;
+  /// The rules, for Validate() and for a struct that nests this one.
+  void Check(const FieldChecker& c) const;
   void Validate() const;
 };
 

@@ -24,6 +24,15 @@ Evaluation Evaluator::Evaluate(const Plan& plan) const {
   return ev;
 }
 
+void EvaluatorOptions::Check(const FieldChecker& c) const {
+  worst_case_options.Check(c.Nested("worst_case_options"));
+  certificate.Check(c.Nested("certificate"));
+  tolerances.Check(c.Nested("tolerances"));
+  c.Require(!certify || worst_case, "certify", "true", "needs worst_case (the certificate starts from the search)");
+}
+
+void EvaluatorOptions::Validate() const { ValidateByCheck("EvaluatorOptions", *this); }
+
 Evaluation Evaluator::EvaluateFlown(const Plan& flown, const std::vector<double>& propulsion_energy_j) const {
   const Scenario& s = scorer_.scenario();
   if (flown.num_slots() != s.mission.num_slots || static_cast<int>(propulsion_energy_j.size()) != s.mission.num_slots) {

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "models/energy.hpp"
+#include "models/validation.hpp"
 #include "models/plan.hpp"
 #include "models/scenario.hpp"
 #include "models/slot_scorer.hpp"
@@ -81,15 +82,10 @@ struct EvaluatorOptions {
   bool certify{false};
   CertificateOptions certificate;
   PlanTolerances tolerances;
-  /// @throws std::invalid_argument naming the bad field.
-  void Validate() const {
-    worst_case_options.Validate();
-    certificate.Validate();
-    tolerances.Validate();
-    if (certify && !worst_case) {
-      throw std::invalid_argument("EvaluatorOptions: certify needs worst_case (the certificate starts from the search)");
-    }
-  }
+  /// The rules, for Validate() and for a struct that nests this one.
+  void Check(const FieldChecker& c) const;
+  /// @throws std::invalid_argument naming every bad field.
+  void Validate() const;
 };
 
 /// Thread safety: Evaluate() is const and may run concurrently on different

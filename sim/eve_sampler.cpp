@@ -17,11 +17,9 @@ double Uniform(std::uint64_t bits) { return r123::u01<double>(bits); }
 
 }  // namespace
 
-void EveDistribution::Validate() const {
-  std::vector<FieldIssue> issues;
-  FieldChecker(&issues, "").Positive("sigma_m", sigma_m);
-  ThrowIfIssues("EveDistribution", issues);
-}
+void EveDistribution::Check(const FieldChecker& c) const { c.Positive("sigma_m", sigma_m); }
+
+void EveDistribution::Validate() const { ValidateByCheck("EveDistribution", *this); }
 
 EveSampler::EveSampler(const Scenario& s, EveDistribution distribution, std::uint64_t seed)
     : nominal_xy_(s.eve.nominal_position_m.head<2>()),

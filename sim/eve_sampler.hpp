@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "models/validation.hpp"
 #include "models/scenario.hpp"
 
 namespace uavsec {
@@ -19,6 +20,8 @@ struct EveDistribution {
   /// kGaussian: standard deviation of each horizontal coordinate around the
   /// nominal eve [m], truncated to the disk (redrawn until inside).
   double sigma_m{25.0};
+  /// The rules, for Validate() and for a struct that nests this one.
+  void Check(const FieldChecker& c) const;
   void Validate() const;
 };
 

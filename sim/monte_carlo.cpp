@@ -58,14 +58,13 @@ TrialScore PointScorer::Score(const Eigen::Vector2d& eve) const {
   return t;
 }
 
-void MonteCarloOptions::Validate() const {
-  std::vector<FieldIssue> issues;
-  FieldChecker c(&issues, "");
+void MonteCarloOptions::Check(const FieldChecker& c) const {
   c.Require(samples >= 1, "samples", std::to_string(samples), "must be >= 1");
   c.Require(threads >= 0, "threads", std::to_string(threads), "must be >= 0 (0: every core)");
-  ThrowIfIssues("MonteCarloOptions", issues);
-  distribution.Validate();
+  distribution.Check(c.Nested("distribution"));
 }
+
+void MonteCarloOptions::Validate() const { ValidateByCheck("MonteCarloOptions", *this); }
 
 namespace {
 

@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 
+#include "models/validation.hpp"
 #include "models/scenario.hpp"
 #include "planners/planner.hpp"
 #include "sim/eve_sampler.hpp"
@@ -43,6 +44,8 @@ struct MonteCarloOptions {
   std::uint64_t seed{1};
   EveDistribution distribution;
   int threads{0};  ///< 0: every core (std::thread::hardware_concurrency)
+  /// The rules, for Validate() and for a struct that nests this one.
+  void Check(const FieldChecker& c) const;
   void Validate() const;
 };
 

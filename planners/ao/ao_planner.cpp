@@ -43,18 +43,11 @@ void AoPlannerOptions::Check(const FieldChecker& c) const {
   c.AtLeast("joint_rounds", joint_rounds, 1);
   c.AtLeast("worst_iterations", worst_iterations, 0);
   c.NonNegative("tolerance", tolerance);
-  // The blocks' own rules, under their section names.
-  auto nested = [&](std::string_view name, auto&& validate) {
-    try {
-      validate();
-    } catch (const std::invalid_argument& e) {
-      c.Require(false, name, "", e.what());
-    }
-  };
-  nested("trajectory", [&] { trajectory.Validate(); });
-  nested("angle", [&] { angle.Validate(); });
-  nested("beam", [&] { beam.Validate(); });
-  nested("robust", [&] { robust.Validate(); });
+  // The blocks' own rules, under their section names (trajectory.trust_region_m).
+  trajectory.Check(c.Nested("trajectory"));
+  angle.Check(c.Nested("angle"));
+  beam.Check(c.Nested("beam"));
+  robust.Check(c.Nested("robust"));
 }
 
 void AoPlannerOptions::Validate() const { ValidateByCheck("AoPlannerOptions", *this); }

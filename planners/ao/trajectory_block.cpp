@@ -629,9 +629,7 @@ std::string ToString(PropulsionSurrogate surrogate) {
   return "unknown";
 }
 
-void TrajectoryBlockOptions::Validate() const {
-  std::vector<FieldIssue> issues;
-  const FieldChecker c(&issues, "");
+void TrajectoryBlockOptions::Check(const FieldChecker& c) const {
   c.AtLeast("max_sca_iterations", max_sca_iterations, 1);
   c.NonNegative("tolerance", tolerance);
   c.Positive("trust_region_m", trust_region_m);
@@ -639,8 +637,9 @@ void TrajectoryBlockOptions::Validate() const {
   c.Positive("ipopt_tolerance", ipopt_tolerance);
   c.Require(propulsion == PropulsionSurrogate::kExact || propulsion == PropulsionSurrogate::kInducedSca, "propulsion",
             std::to_string(static_cast<int>(propulsion)), "must be kExact or kInducedSca");
-  ThrowIfIssues("TrajectoryBlockOptions", issues);
 }
+
+void TrajectoryBlockOptions::Validate() const { ValidateByCheck("TrajectoryBlockOptions", *this); }
 
 Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const TrajectoryBlockOptions& options,
                         TrajectoryBlockReport* report) {

@@ -28,6 +28,7 @@
 
 #include <string>
 
+#include "models/validation.hpp"
 #include "models/plan.hpp"
 #include "models/slot_scorer.hpp"
 #include "planners/ao/objective.hpp"
@@ -73,6 +74,8 @@ struct TrajectoryBlockOptions {
   bool transport_beams{false};
 
   /// @throws std::invalid_argument naming every bad field.
+  /// The rules, for Validate() and for a struct that nests this one.
+  void Check(const FieldChecker& c) const;
   void Validate() const;
 };
 

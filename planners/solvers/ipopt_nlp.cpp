@@ -218,16 +218,15 @@ void CheckProblem(const NlpProblem& p, bool exact_hessian) {
 
 }  // namespace
 
-void NlpOptions::Validate() const {
-  std::vector<FieldIssue> issues;
-  const FieldChecker c(&issues, "");
+void NlpOptions::Check(const FieldChecker& c) const {
   c.AtLeast("max_iterations", max_iterations, 0);
   c.Positive("tolerance", tolerance);
   c.Positive("mu_init", mu_init);
   c.Require(print_level >= 0 && print_level <= 12, "print_level", std::to_string(print_level), "must be in [0, 12]");
   c.AtLeast("mumps_mem_percent", mumps_mem_percent, 0);
-  ThrowIfIssues("NlpOptions", issues);
 }
+
+void NlpOptions::Validate() const { ValidateByCheck("NlpOptions", *this); }
 
 std::string ToString(NlpStatus status) {
   switch (status) {

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "models/validation.hpp"
+
 namespace uavsec {
 
 /// A bound at or beyond this magnitude means "no bound" (IPOPT's default
@@ -73,6 +75,8 @@ struct NlpOptions {
   double mu_init{0.1};
 
   /// @throws std::invalid_argument naming every bad field.
+  /// The rules, for Validate() and for a struct that nests this one.
+  void Check(const FieldChecker& c) const;
   void Validate() const;
 };
 

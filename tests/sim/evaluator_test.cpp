@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "planners/direct_path.hpp"
+#include "sim/engine.hpp"
 
 namespace uavsec {
 namespace {
@@ -127,6 +128,40 @@ TEST(EvaluatorTest, FlownShapeMismatchIsABugNotBadInput) {
     FAIL() << "read as bad input (exit 2): " << e.what();
   } catch (const std::logic_error& e) {
     EXPECT_NE(std::string(e.what()).find("EvaluateFlown"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+TEST(EvaluatorTest, OptionsNameNestedFieldsAndTheCertifyRule) {
+  EvaluatorOptions o;
+  o.worst_case = false;
+  o.certify = true;
+  o.tolerances.position_m = -1;
+  try {
+    o.Validate();
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "Invalid configuration. EvaluatorOptions::tolerances.position_m = -1. Violated constraint: must be >= 0\n"
+                 "Invalid configuration. EvaluatorOptions::certify = true. Violated constraint: needs worst_case (the "
+                 "certificate starts from the search)");
+  }
+  EngineOptions engine;
+  engine.deviation_samples_per_slot = 0;
+  engine.evaluator.worst_case_options.tolerance_m = 0;
+  try {
+    engine.Validate();
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "Invalid configuration. EngineOptions::deviation_samples_per_slot = 0. Violated constraint: must be >= 1\n"
+                 "Invalid configuration. EngineOptions::evaluator.worst_case_options.tolerance_m = 0. Violated "
+                 "constraint: must be > 0");
   }
 }
 

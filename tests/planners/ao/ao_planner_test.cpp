@@ -233,3 +233,25 @@ TEST(AoPlannerCityTest, NoCollisionFreePathIsSaidClearly) {
 
 }  // namespace
 }  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+// A nested block's rule is named by its path under the planner's options,
+// once (it used to be repeated inside "AoPlannerOptions::trajectory = .").
+TEST(AoPlannerTest, NestedOptionsAreNamedByTheirPathOnce) {
+  AoPlannerOptions o;
+  o.trajectory.trust_region_m = -1;
+  o.beam.sdp.max_iterations = 0;
+  try {
+    o.Validate();
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "Invalid configuration. AoPlannerOptions::trajectory.trust_region_m = -1. Violated constraint: must be > 0\n"
+                 "Invalid configuration. AoPlannerOptions::beam.sdp.max_iterations = 0. Violated constraint: must be >= 1");
+  }
+}
+
+}  // namespace
+}  // namespace uavsec
