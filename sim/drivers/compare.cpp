@@ -10,6 +10,7 @@
 
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/plan_csv.hpp"
+#include "sim/io/report_json.hpp"
 #include "sim/io/run_output.hpp"
 #include "sim/linked_libraries.hpp"
 
@@ -22,20 +23,16 @@ nlohmann::json BuildingsJson(const Scenario& scenario) {
   // in_flight_level: the UAV must fly around it (models/keep_out.hpp's rule).
   const EnvironmentParams& e = scenario.environment;
   const double floor_m = scenario.mission.altitude_m - e.safety_radius_m - e.resolution_m * std::sqrt(3.0) / 2.0;
-  nlohmann::json boxes = nlohmann::json::array(), cylinders = nlohmann::json::array();
-  for (const BoxObstacle& b : e.boxes) {
-    boxes.push_back({{"min_xy_m", {b.min_xy_m.x(), b.min_xy_m.y()}},
-                     {"max_xy_m", {b.max_xy_m.x(), b.max_xy_m.y()}},
-                     {"height_m", b.height_m},
-                     {"in_flight_level", b.height_m > floor_m}});
-  }
-  for (const CylinderObstacle& c : e.cylinders) {
-    cylinders.push_back({{"center_xy_m", {c.center_xy_m.x(), c.center_xy_m.y()}},
-                         {"radius_m", c.radius_m},
-                         {"height_m", c.height_m},
-                         {"in_flight_level", c.height_m > floor_m}});
-  }
-  return {{"boxes", boxes}, {"cylinders", cylinders}};
+  nlohmann::json out = nlohmann::json::object();
+  ForEachObstacleList(scenario, [&](const char* list, const std::vector<ObstacleFields>& obstacles) {
+    nlohmann::json& items = out[list] = nlohmann::json::array();
+    for (const ObstacleFields& fields : obstacles) {
+      nlohmann::json o = ObstacleJson(fields);
+      o["in_flight_level"] = o.at("height_m").get<double>() > floor_m;
+      items.push_back(std::move(o));
+    }
+  });
+  return out;
 }
 
 double PathLength_m(const Plan& plan) {

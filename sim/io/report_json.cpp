@@ -28,19 +28,24 @@ nlohmann::json ScenarioToJson(const Scenario& scenario) {
         },
         value);
   });
-  nlohmann::json boxes = nlohmann::json::array(), cylinders = nlohmann::json::array();
-  for (const BoxObstacle& b : scenario.environment.boxes) {
-    boxes.push_back({{"min_xy_m", {b.min_xy_m.x(), b.min_xy_m.y()}},
-                     {"max_xy_m", {b.max_xy_m.x(), b.max_xy_m.y()}},
-                     {"height_m", b.height_m}});
-  }
-  for (const CylinderObstacle& c : scenario.environment.cylinders) {
-    cylinders.push_back(
-        {{"center_xy_m", {c.center_xy_m.x(), c.center_xy_m.y()}}, {"radius_m", c.radius_m}, {"height_m", c.height_m}});
-  }
-  j["environment"]["boxes"] = boxes;
-  j["environment"]["cylinders"] = cylinders;
+  ForEachObstacleList(scenario, [&j](const char* list, const std::vector<ObstacleFields>& obstacles) {
+    nlohmann::json& out = j["environment"][list] = nlohmann::json::array();
+    for (const ObstacleFields& fields : obstacles) out.push_back(ObstacleJson(fields));
+  });
   return j;
+}
+
+nlohmann::json ObstacleJson(const ObstacleFields& fields) {
+  nlohmann::json o = nlohmann::json::object();
+  for (const auto& [key, value] : fields) {
+    if (const double* v = std::get_if<double>(&value)) {
+      o[key] = *v;
+    } else {
+      const Eigen::Vector2d& p = std::get<Eigen::Vector2d>(value);
+      o[key] = {p.x(), p.y()};
+    }
+  }
+  return o;
 }
 
 nlohmann::json EvaluationToJson(const Evaluation& ev) {

@@ -8,11 +8,15 @@
 
 #include "models/scenario.hpp"
 #include "sim/evaluator.hpp"
+#include "sim/io/scenario_yaml.hpp"
 
 namespace uavsec {
 
 /// The scenario as JSON, same layout and key names as the YAML schema.
 nlohmann::json ScenarioToJson(const Scenario& scenario);
+
+/// One obstacle (ForEachObstacleList) as a JSON object, {"height_m": h, ...}.
+nlohmann::json ObstacleJson(const ObstacleFields& fields);
 
 /// Per-slot metrics, totals, validity and violations. NaN (worst case
 /// skipped) is written as null.

@@ -127,8 +127,36 @@ const std::vector<Section>& Schema() {
   return schema;
 }
 
-// environment's lists of obstacles, read and written apart from the flat keys.
+// environment's lists of obstacles: each a list of mappings whose keys are
+// numbers or [x, y] pairs, every key required. One table for the loader and
+// every writer (ForEachObstacleList).
+template <typename T>
+struct ObstacleKey {
+  const char* name;
+  double T::*number;            // a number, or
+  Eigen::Vector2d T::*pair;     // an [x, y] pair
+};
+const std::vector<ObstacleKey<BoxObstacle>> kBoxKeys = {{"min_xy_m", nullptr, &BoxObstacle::min_xy_m},
+                                                        {"max_xy_m", nullptr, &BoxObstacle::max_xy_m},
+                                                        {"height_m", &BoxObstacle::height_m, nullptr}};
+const std::vector<ObstacleKey<CylinderObstacle>> kCylinderKeys = {
+    {"center_xy_m", nullptr, &CylinderObstacle::center_xy_m},
+    {"radius_m", &CylinderObstacle::radius_m, nullptr},
+    {"height_m", &CylinderObstacle::height_m, nullptr}};
 constexpr const char* kObstacleLists[] = {"boxes", "cylinders"};
+
+template <typename T>
+ObstacleFields FieldsOf(const T& obstacle, const std::vector<ObstacleKey<T>>& keys) {
+  ObstacleFields out;
+  for (const ObstacleKey<T>& k : keys) {
+    if (k.number) {
+      out.emplace_back(k.name, obstacle.*k.number);
+    } else {
+      out.emplace_back(k.name, obstacle.*k.pair);
+    }
+  }
+  return out;
+}
 
 // Defaults of the optional keys (documented in docs/scenario.md).
 Scenario OptionalDefaults() {
@@ -289,52 +317,47 @@ class Loader {
   }
 
   // environment.boxes: [{min_xy_m: [x, y], max_xy_m: [x, y], height_m: h}, ...]
-  // and environment.cylinders: [{center_xy_m: [x, y], radius_m: r, height_m: h}, ...].
+  // and environment.cylinders: [{center_xy_m: [x, y], radius_m: r, height_m: h}, ...]
+  // (kBoxKeys, kCylinderKeys).
   void ReadObstacles(const YAML::Node& env, EnvironmentParams& e) {
-    for (const char* list : kObstacleLists) {
-      const YAML::Node items = env[list];
-      if (!items) continue;
-      const std::string base = std::string("environment.") + list;
-      if (!items.IsSequence()) {
-        Error(items.Mark(), "'" + base + "' must be a list of obstacles");
+    ReadObstacleList(env, "boxes", kBoxKeys, e.boxes);
+    ReadObstacleList(env, "cylinders", kCylinderKeys, e.cylinders);
+  }
+
+  template <typename T>
+  void ReadObstacleList(const YAML::Node& env, const char* list, const std::vector<ObstacleKey<T>>& keys,
+                        std::vector<T>& out) {
+    const YAML::Node items = env[list];
+    if (!items) return;
+    const std::string base = std::string("environment.") + list;
+    if (!items.IsSequence()) {
+      Error(items.Mark(), "'" + base + "' must be a list of obstacles");
+      return;
+    }
+    std::vector<std::string> names;
+    for (const ObstacleKey<T>& k : keys) names.push_back(k.name);
+    std::string listed;
+    for (const std::string& n : names) listed += (listed.empty() ? "" : ", ") + n;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const YAML::Node item = items[i];
+      const std::string path = base + "[" + std::to_string(i) + "]";
+      if (!item.IsMap()) {
+        Error(item.Mark(), "'" + path + "' must be a mapping with keys " + listed);
         continue;
       }
-      const bool boxes = std::string(list) == "boxes";
-      const std::vector<std::string> keys = boxes ? std::vector<std::string>{"min_xy_m", "max_xy_m", "height_m"}
-                                                  : std::vector<std::string>{"center_xy_m", "radius_m", "height_m"};
-      for (std::size_t i = 0; i < items.size(); ++i) {
-        const YAML::Node item = items[i];
-        const std::string path = base + "[" + std::to_string(i) + "]";
-        if (!item.IsMap()) {
-          Error(item.Mark(), "'" + path + "' must be a mapping with keys " + keys[0] + ", " + keys[1] + ", " + keys[2]);
+      CheckKeys(item, path + ".", names);
+      T obstacle{};
+      for (const ObstacleKey<T>& k : keys) {
+        const std::string key_path = path + "." + k.name;
+        const YAML::Node node = item[k.name];
+        if (!node) {
+          Error(item.Mark(), "missing required key '" + key_path + "'");
           continue;
         }
-        CheckKeys(item, path + ".", keys);
-        for (const std::string& k : keys) {
-          if (!item[k]) Error(item.Mark(), "missing required key '" + path + "." + k + "'");
-        }
-        double h = 0.0;
-        if (item["height_m"] && Number(item["height_m"], path + ".height_m", h)) marks_[path + ".height_m"] = item["height_m"].Mark();
-        if (boxes) {
-          BoxObstacle b;
-          b.height_m = h;
-          if (item["min_xy_m"] && Pair(item["min_xy_m"], path + ".min_xy_m", b.min_xy_m)) {
-            marks_[path + ".min_xy_m"] = item["min_xy_m"].Mark();
-          }
-          if (item["max_xy_m"]) Pair(item["max_xy_m"], path + ".max_xy_m", b.max_xy_m);
-          e.boxes.push_back(b);
-        } else {
-          CylinderObstacle c;
-          c.height_m = h;
-          if (item["center_xy_m"]) Pair(item["center_xy_m"], path + ".center_xy_m", c.center_xy_m);
-          double r = 0.0;
-          if (item["radius_m"] && Number(item["radius_m"], path + ".radius_m", r)) {
-            marks_[path + ".radius_m"] = item["radius_m"].Mark();
-          }
-          c.radius_m = r;
-          e.cylinders.push_back(c);
-        }
+        const bool ok = k.number ? Number(node, key_path, obstacle.*k.number) : Pair(node, key_path, obstacle.*k.pair);
+        if (ok) marks_[key_path] = node.Mark();
       }
+      out.push_back(obstacle);
     }
   }
 
@@ -458,27 +481,35 @@ std::string ScenarioToYaml(const Scenario& scenario) {
     }
   });
   // The environment's obstacle lists close its section (it is the schema's last).
-  const EnvironmentParams& e = scenario.environment;
-  auto pair = [&](const Eigen::Vector2d& v) { out << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << YAML::EndSeq; };
-  out << YAML::Key << "boxes" << YAML::Value << YAML::BeginSeq;
-  for (const BoxObstacle& b : e.boxes) {
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "min_xy_m" << YAML::Value;
-    pair(b.min_xy_m);
-    out << YAML::Key << "max_xy_m" << YAML::Value;
-    pair(b.max_xy_m);
-    out << YAML::Key << "height_m" << YAML::Value << b.height_m << YAML::EndMap;
-  }
-  out << YAML::EndSeq << YAML::Key << "cylinders" << YAML::Value << YAML::BeginSeq;
-  for (const CylinderObstacle& c : e.cylinders) {
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "center_xy_m" << YAML::Value;
-    pair(c.center_xy_m);
-    out << YAML::Key << "radius_m" << YAML::Value << c.radius_m << YAML::Key << "height_m" << YAML::Value << c.height_m
-        << YAML::EndMap;
-  }
-  out << YAML::EndSeq;
+  ForEachObstacleList(scenario, [&out](const char* list, const std::vector<ObstacleFields>& obstacles) {
+    out << YAML::Key << list << YAML::Value << YAML::BeginSeq;
+    for (const ObstacleFields& fields : obstacles) {
+      out << YAML::Flow << YAML::BeginMap;
+      for (const auto& [key, value] : fields) {
+        out << YAML::Key << key << YAML::Value;
+        if (const double* v = std::get_if<double>(&value)) {
+          out << *v;
+        } else {
+          const Eigen::Vector2d& p = std::get<Eigen::Vector2d>(value);
+          out << YAML::Flow << YAML::BeginSeq << p.x() << p.y() << YAML::EndSeq;
+        }
+      }
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  });
   if (!open_section.empty()) out << YAML::EndMap;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
+}
+
+void ForEachObstacleList(const Scenario& scenario,
+                         const std::function<void(const char* list, const std::vector<ObstacleFields>& obstacles)>& visit) {
+  std::vector<ObstacleFields> boxes, cylinders;
+  for (const BoxObstacle& b : scenario.environment.boxes) boxes.push_back(FieldsOf(b, kBoxKeys));
+  for (const CylinderObstacle& c : scenario.environment.cylinders) cylinders.push_back(FieldsOf(c, kCylinderKeys));
+  visit(kObstacleLists[0], boxes);
+  visit(kObstacleLists[1], cylinders);
 }
 
 }  // namespace uavsec

@@ -7,7 +7,9 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <variant>
+#include <vector>
 
 #include "models/scenario.hpp"
 
@@ -32,6 +34,17 @@ using ScenarioValue = std::variant<double, int, std::string, Eigen::Vector3d>;
 /// they cannot drift from the loader.
 void ForEachScenarioKey(const Scenario& scenario,
                         const std::function<void(const char* section, const char* key, const ScenarioValue& value)>& visit);
+
+/// One obstacle of environment.boxes or environment.cylinders, as the
+/// schema lists its keys: (key, value) in schema order.
+using ObstacleValue = std::variant<double, Eigen::Vector2d>;
+using ObstacleFields = std::vector<std::pair<const char*, ObstacleValue>>;
+
+/// Calls `visit(list, obstacles)` for each obstacle list of the schema
+/// ("boxes", then "cylinders"), empty ones too: the writers (YAML, JSON)
+/// share it with the loader's key table, as ForEachScenarioKey does.
+void ForEachObstacleList(const Scenario& scenario,
+                         const std::function<void(const char* list, const std::vector<ObstacleFields>& obstacles)>& visit);
 
 /// Name shown for the built-in scenario in messages and outputs.
 inline constexpr const char* kBuiltInScenarioName = "<built-in paper scenario>";
