@@ -13,6 +13,10 @@ void RecordIteration(int k, const BoundScore& score, const Plan& plan, PlannerIt
   it.plan = plan;
 }
 
+bool IsBug(const std::exception& e) {
+  return dynamic_cast<const std::logic_error*>(&e) != nullptr && dynamic_cast<const std::invalid_argument*>(&e) == nullptr;
+}
+
 void Planner::SetSeed(std::uint64_t) {}
 
 void Planner::SetInitialPlan(Plan) {
@@ -59,6 +63,7 @@ void Planner::Start(const Scenario& scenario) {
   } catch (const PlannerError&) {
     throw;  // already names the planner (a forwarding planner)
   } catch (const std::exception& e) {
+    if (IsBug(e)) throw;  // not the planner's failure: it ends the command (exit 1)
     throw PlannerError("planner '" + name_ + "' failed to start: " + e.what());
   } catch (...) {  // a plugin may throw anything
     throw PlannerError("planner '" + name_ + "' failed to start: unknown exception");
@@ -74,6 +79,7 @@ SlotCommand Planner::Command(const Observation& observation) {
   } catch (const PlannerError&) {
     throw;
   } catch (const std::exception& e) {
+    if (IsBug(e)) throw;
     throw PlannerError(where + ": " + e.what());
   } catch (...) {
     throw PlannerError(where + ": unknown exception");

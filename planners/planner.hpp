@@ -7,7 +7,9 @@
 
 #include <chrono>
 #include <cstdint>
+#include <exception>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -69,6 +71,13 @@ struct BlockStatus {
   std::string ToString() const;
   bool operator==(const BlockStatus&) const = default;
 };
+
+/// A violated invariant: a std::logic_error other than std::invalid_argument
+/// (which reports a configuration that cannot be served). The AO loop, the
+/// planner wrapper and the engine report everything else as a failure of
+/// the block, planner or run, and let a bug through: it ends the command
+/// with exit 1 (docs/architecture.md, "Exit codes").
+bool IsBug(const std::exception& e);
 
 /// One iteration of an iterative planner (iteration 0 is its initial plan):
 /// what the compare tool's per-iteration figures plot. SEE and energies are

@@ -90,6 +90,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
   try {
     planner.Start(s);
   } catch (const std::exception& e) {
+    if (IsBug(e)) throw;  // a bug ends the command (exit 1), not just this run
     fail(RunStatus::kPlannerFailed, 0, e.what());
   }
   Eigen::VectorXd y = Eigen::VectorXd::Zero(8);
@@ -105,6 +106,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
     try {
       cmd = planner.Command(obs);
     } catch (const std::exception& e) {
+      if (IsBug(e)) throw;
       fail(RunStatus::kPlannerFailed, n, e.what());
       break;
     }
@@ -142,6 +144,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
         flown.max_thrust_to_weight = std::max(flown.max_thrust_to_weight, ThrustToWeight(dyn, a));
       }
     } catch (const std::exception& e) {
+      if (IsBug(e)) throw;
       fail(RunStatus::kIntegratorFailed, n, std::string("integrator failed in slot ") + std::to_string(n) + ": " + e.what());
       break;
     }

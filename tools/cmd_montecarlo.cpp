@@ -50,9 +50,11 @@ void PrintMonteCarloTable(const std::vector<PlannerStatistics>& stats) {
 
 int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
   using namespace std::chrono;
+  const auto started = steady_clock::now();
   const bool root = world.rank() == 0;
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
   MonteCarloJob job;
+  job.started = started;
   job.scenario = &loaded.scenario;
   job.scenario_source = loaded.source;
   job.checkpoint = a.checkpoint;

@@ -412,13 +412,16 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
       const std::unique_ptr<Planner> made = make({});  // the registered planner, its defaults
       AoPlanner& baseline = static_cast<AoPlanner&>(*made);
       baseline.SetSeed(options_.beam.seed);
-      try {
+      // That planner has no plan here (it reports why when it is run
+      // itself): nothing to compare with. A bug is not swallowed
+      // (block_guard.hpp).
+      bool planned = false;
+      BlockStatus ignored;
+      RunBlockGuarded(ignored, [&] {
         baseline.DoStart(scenario);
-      } catch (const std::exception&) {
-        // That planner has no plan here (it reports why when it is run
-        // itself): nothing to compare with.
-        continue;
-      }
+        planned = true;
+      });
+      if (!planned) continue;
       const BoundScore s = objective.Score(baseline.plan());
       if (s.see_bit_per_hz_per_j > score.see_bit_per_hz_per_j) {
         plan = baseline.plan();

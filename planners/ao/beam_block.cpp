@@ -131,11 +131,12 @@ double SlotBeamOptimizer::Objective(const Eigen::VectorXcd& w, double mu) const 
 
 void SlotBeamOptimizer::CheckStep(const Eigen::VectorXcd& w_start, double mu) const {
   if (w_start.size() != g_u_.size()) {
-    throw std::invalid_argument("SlotBeamOptimizer::Improve: beam has " + std::to_string(w_start.size()) +
+    // The caller's bug (a logic_error, exit 1), never the user's input.
+    throw std::logic_error("SlotBeamOptimizer::Improve: beam has " + std::to_string(w_start.size()) +
                                 " entries, the array " + std::to_string(g_u_.size()));
   }
   if (!(mu >= 0.0) || !std::isfinite(mu)) {
-    throw std::invalid_argument("SlotBeamOptimizer::Improve: power_price = " + FieldChecker::Format(mu) +
+    throw std::logic_error("SlotBeamOptimizer::Improve: power_price = " + FieldChecker::Format(mu) +
                                 " must be finite and >= 0");
   }
 }

@@ -34,7 +34,7 @@ Eigen::VectorXcd TransportBeam(const SlotScorer& scorer, const PlanRow& from, co
 }
 
 void TransportBeams(const SlotScorer& scorer, const Plan& from, Plan& to) {
-  if (from.rows.size() != to.rows.size()) throw std::invalid_argument("TransportBeams: plans differ in length");
+  if (from.rows.size() != to.rows.size()) throw std::logic_error("TransportBeams: plans differ in length");  // a bug, not input
   for (std::size_t n = 1; n < to.rows.size(); ++n) {
     to.rows[n].w = TransportBeam(scorer, from.rows[n], to.rows[n].q_m, to.rows[n].phi_rad);
   }

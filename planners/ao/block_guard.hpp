@@ -21,11 +21,8 @@ bool RunBlockGuarded(BlockStatus& status, Block&& block) {
   try {
     block();
     return true;
-  } catch (const std::invalid_argument& e) {
-    status = BlockStatus::Failed(e.what());
-  } catch (const std::logic_error&) {
-    throw;
   } catch (const std::exception& e) {
+    if (IsBug(e)) throw;
     status = BlockStatus::Failed(e.what());
   }
   return false;

@@ -182,7 +182,8 @@ class ProblemTnlp final : public Ipopt::TNLP {
 };
 
 void CheckProblem(const NlpProblem& p, bool exact_hessian) {
-  const auto fail = [](const std::string& what) { throw std::invalid_argument("SolveNlp: " + what); };
+  // A malformed problem is the caller's bug: logic_error (exit 1), not invalid_argument (bad input, exit 2).
+  const auto fail = [](const std::string& what) { throw std::logic_error("SolveNlp: " + what); };
   const auto n = static_cast<std::size_t>(p.num_variables);
   const auto m = static_cast<std::size_t>(p.num_constraints);
   if (p.num_variables < 1) fail("num_variables = " + std::to_string(p.num_variables) + ", must be >= 1");

@@ -21,7 +21,7 @@ MonteCarloOutcome RunMonteCarloJob(const MonteCarloJob& job, const MonteCarloRan
   using namespace std::chrono;
   if (job.scenario == nullptr) throw std::logic_error("RunMonteCarloJob: no scenario");
   if (ranks.size > 1 && !ranks.gather) throw std::logic_error("RunMonteCarloJob: several ranks and no gather");
-  const auto wall_start = steady_clock::now();
+  const auto wall_start = job.started.value_or(steady_clock::now());
   const bool root = ranks.rank == 0;
   const MonteCarloOptions& o = job.options;
   // Each rank keeps its own checkpoint (its own share of the trials).

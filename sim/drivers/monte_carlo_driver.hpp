@@ -6,7 +6,9 @@
 /// summarize, and write trials.csv, montecarlo.json and run-info.json
 /// (docs/outputs.md). The CLI only parses its flags and prints.
 
+#include <chrono>
 #include <cstdint>
+#include <optional>
 #include <functional>
 #include <string>
 #include <vector>
@@ -35,6 +37,10 @@ struct MonteCarloJob {
   MonteCarloOptions options;
   std::string checkpoint;  ///< empty: none; under several ranks each keeps "<path>.rank<r>of<R>"
   std::string out_dir;     ///< written by rank 0
+  /// When the command started, for run-info.json's wall_time_s (so that it
+  /// counts the scenario's loading and the planners' checks too); default:
+  /// when RunMonteCarloJob is called.
+  std::optional<std::chrono::steady_clock::time_point> started;
 };
 
 struct MonteCarloOutcome {

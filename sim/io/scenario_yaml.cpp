@@ -1,3 +1,6 @@
+// Over 500 lines: the schema tables (flat keys and obstacle lists), the strict
+// reader that reports by file and line, and the writers that must match it
+// share the tables' private types; split, those would move into a header.
 #include "sim/io/scenario_yaml.hpp"
 
 #include <algorithm>

@@ -37,6 +37,10 @@ for f in $(find models planners sim tools -name '*.[ch]pp' | sort); do
     fi
     [[ $tname == "$name" ]] || edges["$name -> $tname"]=$(( ${edges["$name -> $tname"]:-0} + 1 ))
   done < <(grep -E '^#include "' "$f" || true)
+  # A project header in <...> or an indented include would pass the loop above unseen.
+  if grep -nE '^[[:space:]]*#[[:space:]]*include[[:space:]]*<(models|planners|sim|tools)/|^[[:space:]]+#[[:space:]]*include[[:space:]]*"' "$f"; then
+    echo "$f: a project header included as <...> or with an indented #include"; fail=1
+  fi
   lines=$(wc -l <"$f")
   if (( lines > 500 )) && ! head -n 20 "$f" | grep -q "Over 500 lines:"; then
     echo "$f: $lines lines and no 'Over 500 lines: <reason>' in its first 20 lines"; fail=1

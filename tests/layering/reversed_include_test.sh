@@ -16,6 +16,7 @@ printf '#include "%s"\n' "$forbidden" >"$work/forbidden.cpp"
 if out=$("$cxx" -std=c++20 -fsyntax-only "$@" "$work/forbidden.cpp" 2>&1); then
   echo "#include \"$forbidden\" compiled: the layer can see a higher layer's headers"; exit 1
 fi
-grep -q "$forbidden: No such file or directory" <<<"$out" ||
+# GCC: "x.hpp: No such file or directory"; Clang: "'x.hpp' file not found".
+grep -qE "$forbidden: No such file or directory|'$forbidden' file not found" <<<"$out" ||
   { echo "#include \"$forbidden\" failed, but not as a missing header:"; echo "$out"; exit 1; }
 echo "ok: \"$allowed\" found, \"$forbidden\" not found"

@@ -15,7 +15,7 @@ namespace {
 // Replays a given plan; optionally misbehaves at one slot.
 class ReplayPlanner final : public Planner {
  public:
-  enum class Fault { kNone, kThrow, kNan, kTooFast };
+  enum class Fault { kNone, kThrow, kNan, kTooFast, kBug };
   explicit ReplayPlanner(Plan plan, Fault fault = Fault::kNone, int at = 0)
       : Planner("replay"), plan_(std::move(plan)), fault_(fault), at_(at) {}
   std::vector<Observation> seen;
@@ -27,6 +27,7 @@ class ReplayPlanner final : public Planner {
     SlotCommand c{plan_.rows[obs.slot].q_m, plan_.rows[obs.slot].phi_rad, plan_.rows[obs.slot].w};
     if (obs.slot == at_) {
       if (fault_ == Fault::kThrow) throw std::runtime_error("boom");
+      if (fault_ == Fault::kBug) throw std::logic_error("an invariant broke");
       if (fault_ == Fault::kNan) c.q_m.x() = std::numeric_limits<double>::quiet_NaN();
       if (fault_ == Fault::kTooFast) c.q_m.y() += 40.0;
     }
@@ -188,6 +189,28 @@ TEST(EngineTest, PlannerFaultsNameThePlannerAndSlotAndKeepEarlierSlots) {
     EXPECT_EQ(r.flown.rows.size(), 7u);  // rows 0..6 kept
     EXPECT_EQ(r.error.rfind(c.expected, 0), 0u) << r.error;
   }
+}
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+// A planner's bug (a logic_error other than invalid_argument) is not the
+// run's failure: it leaves the engine, and the command exits 1, instead of
+// becoming a "planner failed" status that a Monte Carlo trial would count
+// and move past.
+TEST(EngineTest, APlannersBugLeavesTheEngine) {
+  const Scenario s = PaperScenario();
+  EngineOptions o;
+  o.evaluator.worst_case = false;
+  const Engine engine(s, o);
+  ReplayPlanner planner(DirectPathPlan(s), ReplayPlanner::Fault::kBug, 3);
+  EXPECT_THROW(engine.Run(planner), std::logic_error);
+  EXPECT_TRUE(IsBug(std::out_of_range("x")));
+  EXPECT_FALSE(IsBug(std::invalid_argument("x")));
+  EXPECT_FALSE(IsBug(std::runtime_error("x")));
 }
 
 }  // namespace

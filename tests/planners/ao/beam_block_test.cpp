@@ -8,6 +8,9 @@
 #include <stdexcept>
 #include <string>
 
+#include <functional>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "models/plan.hpp"
@@ -264,8 +267,17 @@ TEST(BeamBlock, RejectsWrongShapes) {
   EXPECT_THROW(OptimizeBeams(scorer, plan, BeamBlockOptions{}), std::invalid_argument);
   const BoundLinkBudget b = HandBudget(DftColumn(0), DftColumn(1), 1, 1, 1, 1);
   SlotBeamOptimizer opt(b, 1.0, 1, BeamBlockOptions{});
-  EXPECT_THROW(opt.Improve(Eigen::VectorXcd::Zero(3), 0.0, 1), std::invalid_argument);
-  EXPECT_THROW(opt.Improve(Eigen::VectorXcd::Zero(kK), -1.0, 1), std::invalid_argument);
+  // The caller's bugs: logic_error (exit 1), not invalid_argument (bad input, exit 2).
+  for (const auto& bad : std::vector<std::function<void()>>{[&] { opt.Improve(Eigen::VectorXcd::Zero(3), 0.0, 1); },
+                                                            [&] { opt.Improve(Eigen::VectorXcd::Zero(kK), -1.0, 1); }}) {
+    try {
+      bad();
+      ADD_FAILURE() << "no throw";
+    } catch (const std::invalid_argument& e) {
+      ADD_FAILURE() << "read as bad input: " << e.what();
+    } catch (const std::logic_error&) {
+    }
+  }
   EXPECT_THROW(SlotBeamOptimizer(b, 0.0, 1, BeamBlockOptions{}), std::invalid_argument);
 }
 

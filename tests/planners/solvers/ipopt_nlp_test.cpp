@@ -157,22 +157,32 @@ TEST(IpoptNlp, CallbackExceptionIsPassedOn) {
   EXPECT_THROW(SolveNlp(p), std::domain_error);
 }
 
-TEST(IpoptNlp, MalformedProblemThrowsInvalidArgument) {
+// A malformed problem is the caller's bug: std::logic_error (exit 1), never
+// std::invalid_argument, which the CLI reports as bad input (exit 2).
+std::string BugMessage(const NlpProblem& p) {
+  try {
+    SolveNlp(p);
+  } catch (const std::invalid_argument& e) {
+    ADD_FAILURE() << "read as bad input: " << e.what();
+  } catch (const std::logic_error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no throw";
+  return "";
+}
+
+TEST(IpoptNlp, MalformedProblemIsABugNotBadInput) {
   NlpProblem p = BoundedQp();
   p.x_start.pop_back();
-  EXPECT_THROW(SolveNlp(p), std::invalid_argument);
+  EXPECT_NE(BugMessage(p).find("SolveNlp: "), std::string::npos);
   p = BoundedQp();
   p.hessian_rows = {0, 0};
   p.hessian_cols = {0, 1};  // (0, 1) is above the diagonal
-  try {
-    SolveNlp(p);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("above the diagonal"), std::string::npos) << e.what();
-  }
+  const std::string m = BugMessage(p);
+  EXPECT_NE(m.find("above the diagonal"), std::string::npos) << m;
   p = BoundedQp();
   p.hessian = nullptr;
-  EXPECT_THROW(SolveNlp(p), std::invalid_argument);
+  EXPECT_NE(BugMessage(p).find("SolveNlp: "), std::string::npos);
 }
 
 TEST(IpoptNlp, OptionsValidate) {

@@ -5,8 +5,10 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "sim/io/input_error.hpp"
+#include "sim/io/report_json.hpp"
 
 namespace uavsec {
 namespace {
@@ -160,6 +162,35 @@ TEST(ScenarioYamlTest, EveryProblemIsListed) {
 
 TEST(ScenarioYamlTest, MissingFileIsAnInputError) {
   EXPECT_THROW(LoadScenarioFile("/nonexistent/s.yaml"), InputError);
+}
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+// The obstacle lists go through one key table for the loader and both
+// writers: the YAML and the JSON show the urban file's buildings as written
+// there, and a round trip keeps them exactly.
+TEST(ScenarioYamlTest, ObstaclesRoundTripThroughTheOneTable) {
+  const Scenario city = LoadScenarioFile(std::string(UAVSEC_SOURCE_DIR) + "/scenarios/urban.yaml");
+  const std::string yaml = ScenarioToYaml(city);
+  EXPECT_NE(yaml.find("  boxes:\n"
+                      "    - {min_xy_m: [40, -15], max_xy_m: [70, 15], height_m: 70}\n"
+                      "    - {min_xy_m: [130, 35], max_xy_m: [190, 48], height_m: 30}\n"
+                      "    - {min_xy_m: [105, 135], max_xy_m: [120, 160], height_m: 25}\n"
+                      "  cylinders:\n"
+                      "    - {center_xy_m: [230, -8], radius_m: 6, height_m: 60}\n"),
+            std::string::npos)
+      << yaml;
+  EXPECT_EQ(ScenarioToYaml(LoadScenarioYaml(yaml, "shown.yaml")), yaml);
+  const nlohmann::json j = ScenarioToJson(city);
+  EXPECT_EQ(j["environment"]["boxes"][0],
+            nlohmann::json({{"min_xy_m", {40.0, -15.0}}, {"max_xy_m", {70.0, 15.0}}, {"height_m", 70.0}}));
+  EXPECT_EQ(j["environment"]["cylinders"][0],
+            nlohmann::json({{"center_xy_m", {230.0, -8.0}}, {"radius_m", 6.0}, {"height_m", 60.0}}));
+  EXPECT_EQ(j["environment"]["boxes"].size(), 3u);
 }
 
 }  // namespace
