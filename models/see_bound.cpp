@@ -38,7 +38,8 @@ SlotBoundTerms ScoreSlotByBound(const SlotScorer& scorer, const PlanRow& previou
 BoundScore ScorePlanByBound(const SlotScorer& scorer, const Plan& plan) {
   const Scenario& s = scorer.scenario();
   if (plan.num_slots() != s.mission.num_slots) {
-    throw std::invalid_argument("ScorePlanByBound: plan has " + std::to_string(plan.num_slots()) +
+    // The caller's bug (plans are checked before scoring): logic_error, exit 1.
+    throw std::logic_error("ScorePlanByBound: plan has " + std::to_string(plan.num_slots()) +
                                 " slots, scenario " + std::to_string(s.mission.num_slots));
   }
   BoundScore score;

@@ -146,15 +146,17 @@ std::vector<Eigen::Vector2d> ShortestDetourPolyline(const Eigen::Vector2d& q_i_x
 std::vector<int> SplitSlotsAmongLegs(const std::vector<double>& leg_lengths_m, int num_slots, double max_step_m) {
   const std::vector<double>& len = leg_lengths_m;
   const int n_legs = static_cast<int>(len.size());
-  if (n_legs == 0) throw std::invalid_argument("SplitSlotsAmongLegs: no legs");
+  // Preconditions of the caller (lengths from the geometry, the step from a
+  // validated scenario): bugs, not input.
+  if (n_legs == 0) throw std::logic_error("SplitSlotsAmongLegs: no legs");
   for (int i = 0; i < n_legs; ++i) {
     if (!std::isfinite(len[i]) || len[i] < 0.0) {
-      throw std::invalid_argument("SplitSlotsAmongLegs: leg " + std::to_string(i) + " length = " + Num(len[i]) +
+      throw std::logic_error("SplitSlotsAmongLegs: leg " + std::to_string(i) + " length = " + Num(len[i]) +
                                   " m, must be finite and >= 0");
     }
   }
   if (!std::isfinite(max_step_m) || !(max_step_m > 0.0)) {
-    throw std::invalid_argument("SplitSlotsAmongLegs: max_step_m = " + Num(max_step_m) + ", must be finite and > 0");
+    throw std::logic_error("SplitSlotsAmongLegs: max_step_m = " + Num(max_step_m) + ", must be finite and > 0");
   }
   if (n_legs > num_slots) {
     throw std::runtime_error(std::to_string(n_legs) + " legs need at least as many slots (one per leg, so that "

@@ -53,8 +53,10 @@ struct OdeIntegrator::Impl {
 };
 
 OdeIntegrator::OdeIntegrator(int size, Rhs rhs, double rtol, double atol) : impl_(std::make_unique<Impl>()) {
-  if (size < 1) throw std::invalid_argument("OdeIntegrator: size must be >= 1");
-  if (!(rtol > 0) || !(atol > 0)) throw std::invalid_argument("OdeIntegrator: rtol and atol must be > 0");
+  // Preconditions of the caller (the engine; the tolerances are validated
+  // RotorDynamicsParams): bugs, not input.
+  if (size < 1) throw std::logic_error("OdeIntegrator: size must be >= 1");
+  if (!(rtol > 0) || !(atol > 0)) throw std::logic_error("OdeIntegrator: rtol and atol must be > 0");
   impl_->size = size;
   impl_->rhs = std::move(rhs);
   impl_->rtol = rtol;
@@ -74,7 +76,7 @@ OdeIntegrator::OdeIntegrator(int size, Rhs rhs, double rtol, double atol) : impl
 OdeIntegrator::~OdeIntegrator() = default;
 
 void OdeIntegrator::Reset(double t0, const Eigen::VectorXd& y0) {
-  if (y0.size() != impl_->size) throw std::invalid_argument("OdeIntegrator::Reset: state has the wrong size");
+  if (y0.size() != impl_->size) throw std::logic_error("OdeIntegrator::Reset: state has the wrong size");
   const Stats s = stats();
   impl_->steps_before_reset = s.steps;
   impl_->rhs_before_reset = s.rhs_evals;

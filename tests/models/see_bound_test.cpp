@@ -6,6 +6,7 @@
 
 #include "models/propulsion.hpp"
 #include "planners/direct_path.hpp"
+#include "tests/models/expect_bug.hpp"
 
 namespace uavsec {
 namespace {
@@ -43,7 +44,7 @@ TEST(SeeBoundTest, SumAgreesWithTheSlots) {
   // |w|^2 = 16 * 0.05 = 0.8: E_com = P_J 0.8 dt per slot.
   EXPECT_NEAR(b.transmit_energy_j, 40 * 10.0 * 0.8, 1e-9);
   plan.rows.pop_back();
-  EXPECT_THROW(ScorePlanByBound(scorer, plan), std::invalid_argument);
+  test_support::ExpectBug([&] { ScorePlanByBound(scorer, plan); });
 }
 
 TEST(SeeBoundTest, CeilingOfThePaperScenario) {

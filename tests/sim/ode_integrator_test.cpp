@@ -1,4 +1,5 @@
 #include "sim/ode_integrator.hpp"
+#include "tests/models/expect_bug.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -46,12 +47,12 @@ TEST(OdeIntegratorTest, RhsExceptionReachesTheCaller) {
   EXPECT_THROW(ode.AdvanceTo(1.0), std::domain_error);
 }
 
-TEST(OdeIntegratorTest, BadArgumentsAreRejected) {
+TEST(OdeIntegratorTest, BadArgumentsAreTheCallersBug) {
   auto rhs = [](double, const double*, double* dy) { dy[0] = 0; };
-  EXPECT_THROW(OdeIntegrator(0, rhs, 1e-8, 1e-8), std::invalid_argument);
-  EXPECT_THROW(OdeIntegrator(1, rhs, 0.0, 1e-8), std::invalid_argument);
+  test_support::ExpectBug([&] { OdeIntegrator(0, rhs, 1e-8, 1e-8); });
+  test_support::ExpectBug([&] { OdeIntegrator(1, rhs, 0.0, 1e-8); });
   OdeIntegrator ode(1, rhs, 1e-8, 1e-8);
-  EXPECT_THROW(ode.Reset(0.0, Eigen::VectorXd::Zero(2)), std::invalid_argument);
+  test_support::ExpectBug([&] { ode.Reset(0.0, Eigen::VectorXd::Zero(2)); });
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "planners/solvers/csdp_sdp.hpp"
+#include "tests/models/expect_bug.hpp"
 
 #include <unistd.h>
 
@@ -22,19 +23,7 @@ SdpProblem MaxEigenvalueProblem(const Eigen::MatrixXd& c) {
   return p;
 }
 
-// A malformed problem is the caller's bug: std::logic_error, which the CLI
-// reports as an internal error (exit 1), and never std::invalid_argument,
-// which it reports as bad input (exit 2).
-template <class F>
-void ExpectBug(F f) {
-  try {
-    f();
-    ADD_FAILURE() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    ADD_FAILURE() << "a malformed problem read as bad input (exit 2): " << e.what();
-  } catch (const std::logic_error&) {
-  }
-}
+using test_support::ExpectBug;
 
 TEST(CsdpSdp, TraceOneGivesLargestEigenvalue) {
   Eigen::MatrixXd c(3, 3);
