@@ -17,6 +17,7 @@
 #include "models/scenario.hpp"
 #include "models/see_bound.hpp"
 #include "planners/direct_path.hpp"
+#include "tests/models/expect_bug.hpp"
 
 namespace uavsec {
 namespace {
@@ -264,7 +265,7 @@ TEST(BeamBlock, RejectsWrongShapes) {
   const SlotScorer scorer(s);
   Plan plan = DirectPathPlan(s);
   plan.rows.pop_back();
-  EXPECT_THROW(OptimizeBeams(scorer, plan, BeamBlockOptions{}), std::invalid_argument);
+  test_support::ExpectBug([&] { OptimizeBeams(scorer, plan, BeamBlockOptions{}); });  // a plan of N slots is the caller's duty
   const BoundLinkBudget b = HandBudget(DftColumn(0), DftColumn(1), 1, 1, 1, 1);
   SlotBeamOptimizer opt(b, 1.0, 1, BeamBlockOptions{});
   // The caller's bugs: logic_error (exit 1), not invalid_argument (bad input, exit 2).
