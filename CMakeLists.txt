@@ -114,6 +114,7 @@ add_library(uavsec_models
   models/validation.cpp
   models/worst_case.cpp
   models/worst_case_certificate.cpp
+  models/world.cpp
 )
 uavsec_layer_library(models "${UAVSEC_LAYER_ROOT}")
 target_compile_definitions(uavsec_models PUBLIC UAVSEC_VERSION="${PROJECT_VERSION}")

@@ -29,7 +29,7 @@ void Counters(benchmark::State& state, const AoPlanner& p) {
 void RunAo(benchmark::State& state, const char* name, const Scenario& s) {
   for (auto _ : state) {
     auto planner = MakeBuiltInPlanner(name);
-    planner->Start(s);
+    planner->Start(MakeWorld(s));
     Counters(state, dynamic_cast<const AoPlanner&>(*planner));
   }
 }
@@ -49,10 +49,10 @@ void BM_Robust(benchmark::State& state, int slots, int array) {
   s.jammer.nx = s.jammer.ny = array;
   for (auto _ : state) {
     auto planner = MakeBuiltInPlanner("robust");
-    planner->Start(s);
+    planner->Start(MakeWorld(s));
     const auto& p = dynamic_cast<const AoPlanner&>(*planner);
     Counters(state, p);
-    const SlotScorer scorer(s);
+    const SlotScorer scorer(MakeWorld(s));
     WorstObjective worst(scorer);
     state.counters["see_worst"] = worst.Score(p.plan()).see_bit_per_hz_per_j;
   }

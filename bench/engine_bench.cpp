@@ -14,7 +14,8 @@ class TurnPlanner final : public Planner {
   TurnPlanner() : Planner("turn") {}
 
  private:
-  void DoStart(const Scenario& s) override {
+  void DoStart(const World& world) override {
+    const Scenario& s = world.scenario();
     plan_ = DirectPathPlan(s);
     const int n_slots = s.mission.num_slots, half = n_slots / 2;
     const Eigen::Vector3d corner(100, 120, s.mission.altitude_m);
@@ -37,7 +38,7 @@ void BM_FlyMission(benchmark::State& state) {
   s.mission.num_slots = static_cast<int>(state.range(0));
   EngineOptions o;
   o.evaluator.worst_case = false;
-  const Engine engine(s, o);
+  const Engine engine(MakeWorld(s), o);
   long steps = 0;
   for (auto _ : state) {
     P planner;

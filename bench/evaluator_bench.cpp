@@ -39,7 +39,7 @@ Plan JammingPlan(const Scenario& s, unsigned seed) {
 void BM_EvaluateWorstCase(benchmark::State& state) {
   const Scenario s = BenchScenario(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   const Plan plan = JammingPlan(s, 1);
-  const Evaluator evaluator(s);
+  const Evaluator evaluator(MakeWorld(s));
   long evaluations = 0;
   for (auto _ : state) {
     const Evaluation ev = evaluator.Evaluate(plan);
@@ -61,7 +61,7 @@ BENCHMARK(BM_EvaluateWorstCase)->Args({40, 2})->Args({40, 8})->Unit(benchmark::k
 // what the bound's beam block converges to) on the JammingPlan's path and angles.
 Plan ZeroForcingPlan(const Scenario& s) {
   Plan p = JammingPlan(s, 1);
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   for (int n = 1; n <= s.mission.num_slots; ++n) {
     const BoundLinkBudget b = scorer.BoundBudget(p.rows[n].q_m, p.rows[n].phi_rad);
     const Eigen::VectorXcd w = b.g_eve - b.g_user * (b.g_user.dot(b.g_eve) / b.g_user.squaredNorm());
@@ -77,7 +77,7 @@ void BM_EvaluateCertified(benchmark::State& state) {
   const Plan plan = state.range(2) == 0 ? ZeroForcingPlan(s) : JammingPlan(s, 1);
   EvaluatorOptions o;
   o.certify = true;
-  const Evaluator evaluator(s, o);
+  const Evaluator evaluator(MakeWorld(s), o);
   long cells = 0;
   int uncertified = 0;
   for (auto _ : state) {
@@ -99,7 +99,7 @@ BENCHMARK(BM_EvaluateCertified)
 void BM_EvaluateWorstCaseNoJamming(benchmark::State& state) {
   const Scenario s = PaperScenario();
   const Plan plan = DirectPathPlan(s);
-  const Evaluator evaluator(s);
+  const Evaluator evaluator(MakeWorld(s));
   for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate(plan).totals.see_worst_bit_per_hz_per_j);
 }
 BENCHMARK(BM_EvaluateWorstCaseNoJamming)->Unit(benchmark::kMillisecond);
@@ -109,7 +109,7 @@ void BM_EvaluateBoundOnly(benchmark::State& state) {
   const Plan plan = JammingPlan(s, 1);
   EvaluatorOptions o;
   o.worst_case = false;
-  const Evaluator evaluator(s, o);
+  const Evaluator evaluator(MakeWorld(s), o);
   for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate(plan).totals.see_bound_bit_per_hz_per_j);
 }
 BENCHMARK(BM_EvaluateBoundOnly)->Unit(benchmark::kMicrosecond);
@@ -118,7 +118,7 @@ BENCHMARK(BM_EvaluateBoundOnly)->Unit(benchmark::kMicrosecond);
 void BM_EveRateOnePoint(benchmark::State& state) {
   const Scenario s = BenchScenario(40, static_cast<int>(state.range(0)));
   const Plan plan = JammingPlan(s, 2);
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const SlotState slot = scorer.PrepareSlot(plan.rows[20].q_m, plan.rows[20].phi_rad, plan.rows[20].w);
   double x = 150.0;
   for (auto _ : state) {

@@ -16,7 +16,7 @@ namespace {
 // so every evaluation computes the full array response.
 Plan JammingPlan(const Scenario& s) {
   auto p = MakeBuiltInPlanner("straight", {{"beam", "eve"}});
-  p->Start(s);
+  p->Start(MakeWorld(s));
   Plan plan;
   plan.rows.push_back({});
   plan.rows[0].q_m = s.mission.start_m;
@@ -33,7 +33,7 @@ Plan JammingPlan(const Scenario& s) {
 void BM_EveSlotEvaluations(benchmark::State& state) {
   Scenario s = PaperScenario();
   s.jammer.nx = s.jammer.ny = static_cast<int>(state.range(0));
-  const PointScorer scorer(s, JammingPlan(s));
+  const PointScorer scorer(MakeWorld(s), JammingPlan(s));
   const EveSampler sampler(s, {}, 1);
   std::uint64_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(scorer.Score(sampler.TruePosition(i++)));
@@ -50,7 +50,6 @@ Scenario UrbanScenario() {
                          {{130.0, 35.0}, {190.0, 48.0}, 30.0},
                          {{105.0, 135.0}, {120.0, 160.0}, 25.0}};
   s.environment.cylinders = {{{230.0, -8.0}, 6.0, 60.0}};
-  s.environment_map = s.BuiltEnvironment();
   return s;
 }
 
@@ -61,9 +60,9 @@ Scenario UrbanScenario() {
 void BM_EveSlotEvaluationsUrban(benchmark::State& state) {
   const Scenario s = UrbanScenario();
   Plan plan = JammingPlan(s);
-  const Plan detour = DetourPathPlan(s, FlightKeepOuts(s));
+  const Plan detour = DetourPathPlan(s, FlightKeepOuts(MakeWorld(s)));
   for (int n = 0; n <= s.mission.num_slots; ++n) plan.rows[n].q_m = detour.rows[n].q_m;
-  const PointScorer scorer(s, plan);
+  const PointScorer scorer(MakeWorld(s), plan);
   const EveSampler sampler(s, {}, 1);
   std::uint64_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(scorer.Score(sampler.TruePosition(i++)));
@@ -79,7 +78,7 @@ void BM_EvaluateTrials(benchmark::State& state) {
   MonteCarloOptions o;
   o.samples = 200000;
   o.threads = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(RunTrials(s, planners, o, {}, {}, {}, {}, nullptr).size());
+  for (auto _ : state) benchmark::DoNotOptimize(RunTrials(MakeWorld(s), planners, o, {}, {}, {}, {}, nullptr).size());
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * o.samples * s.mission.num_slots);
 }
 BENCHMARK(BM_EvaluateTrials)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -15,6 +15,7 @@
 #include "models/rates.hpp"
 #include "models/slot_scorer.hpp"
 #include "sim/eve_sampler.hpp"
+#include "sim/io/map_io.hpp"
 #include "sim/io/plan_csv.hpp"
 #include "sim/io/scenario_yaml.hpp"
 
@@ -28,9 +29,10 @@ int main(int argc, char** argv) {
     const double delta = argc > 2 ? std::atof(argv[2]) : 1e-4;
     const long samples = argc > 3 ? std::atol(argv[3]) : 100000;
     const unsigned long seed = argc > 4 ? std::strtoul(argv[4], nullptr, 10) : 1;
-    const Scenario s = argc > 5 ? LoadScenarioFile(argv[5]) : PaperScenario();
+    const World world = LoadWorld(argc > 5 ? LoadScenarioFile(argv[5]) : PaperScenario());
+    const Scenario& s = world.scenario();
     const Plan plan = ReadPlanCsv(argv[1], s.num_ma_elements(), s.mission.num_slots);
-    const SlotScorer scorer(s);
+    const SlotScorer scorer(world);
     std::vector<SlotState> slots;
     std::vector<double> rate_user;
     for (int n = 1; n <= s.mission.num_slots; ++n) {

@@ -74,6 +74,7 @@
 #include "models/rotation.hpp"
 #include "models/slot_scorer.hpp"
 #include "models/worst_case.hpp"
+#include "sim/io/map_io.hpp"
 #include "sim/io/plan_csv.hpp"
 #include "sim/io/scenario_yaml.hpp"
 
@@ -104,7 +105,9 @@ class Relaxation {
  public:
   // two_point: the user's direction enters the beam's gain (header); else
   // the full array gain toward the eve's point, the user unjammed.
-  Relaxation(const Scenario& s, double h, bool two_point) : s_(s), scorer_(s), two_point_(two_point) {
+  Relaxation(const World& world, double h, bool two_point)
+      : scorer_(world), s_(scorer_.scenario()), two_point_(two_point) {
+    const Scenario& s = s_;
     const MissionParams& m = s.mission;
     dt_ = s.dt_s();
     const double reach = m.max_speed_mps * m.flight_time_s;
@@ -533,8 +536,8 @@ class Relaxation {
     return V[end_];
   }
 
-  const Scenario& s_;
   SlotScorer scorer_;
+  const Scenario& s_;  // scorer_'s
   double dt_{1.0}, v_min_{0.0}, ru0_{0.0};
   Grid grid_{};
   int start_{0}, end_{0};
@@ -578,7 +581,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const uavsec::Scenario s = uavsec::LoadScenarioFile(pos[0]);
+    const uavsec::World world = uavsec::LoadWorld(uavsec::LoadScenarioFile(pos[0]));
+    const uavsec::Scenario& s = world.scenario();
     const double h = pos.size() > 1 ? std::atof(pos[1].c_str()) : 4.0;
     if (!(h > 0)) {
       std::fprintf(stderr, "grid step must be > 0\n");
@@ -586,20 +590,20 @@ int main(int argc, char** argv) {
     }
     if (!check.empty()) {
       const uavsec::Plan plan = uavsec::ReadPlanCsv(check, s.num_ma_elements(), s.mission.num_slots);
-      const std::vector<std::string> bad = Relaxation(s, h, two_point).Check(plan);
+      const std::vector<std::string> bad = Relaxation(world, h, two_point).Check(plan);
       for (const std::string& b : bad) std::printf("%s\n", b.c_str());
       std::printf("check %s: %s\n", check.c_str(), bad.empty() ? "every slot and step holds" : "FAILED");
       return bad.empty() ? 0 : 1;
     }
     if (probe > 0) {
-      const std::vector<std::string> bad = Relaxation(s, h, two_point).Probe(probe, 0.044);
+      const std::vector<std::string> bad = Relaxation(world, h, two_point).Probe(probe, 0.044);
       for (const std::string& b : bad) std::printf("%s\n", b.c_str());
       std::printf("probe (%d beams): %s\n", probe, bad.empty() ? "every reward holds" : "FAILED");
       return bad.empty() ? 0 : 1;
     }
-    const Relaxation relaxation(s, h, two_point);
+    const Relaxation relaxation(world, h, two_point);
     // The full-gain bound is cheap and an upper bound of the two-point one: the bracket's top.
-    const double bound = two_point ? relaxation.UpperBound(Relaxation(s, h, false).UpperBound()) : relaxation.UpperBound();
+    const double bound = two_point ? relaxation.UpperBound(Relaxation(world, h, false).UpperBound()) : relaxation.UpperBound();
     // Rounded up: the printed number is itself a bound.
     std::printf("upper bound of the worst-case SEE of every plan (grid %g m%s): %.6f bit/Hz/J\n", h,
                 two_point ? ", two-point" : "", std::ceil(bound * 1e6) / 1e6);

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
       Scenario s = PaperScenario();
       s.jammer.nx = s.jammer.ny = side;
       s.jammer.power_w = power_w;
-      const SlotScorer scorer(s);
+      const SlotScorer scorer(MakeWorld(s));
       WorstCaseSearch reference(scorer, exhaustive), search(scorer, tested);
       std::mt19937 rng(42);
       std::normal_distribution<double> g;

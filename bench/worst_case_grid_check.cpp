@@ -12,6 +12,7 @@
 #include <exception>
 
 #include "models/worst_case.hpp"
+#include "sim/io/map_io.hpp"
 #include "sim/io/plan_csv.hpp"
 #include "sim/io/scenario_yaml.hpp"
 
@@ -22,14 +23,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const Scenario s = LoadScenarioFile(argv[1]);
+    const World world = LoadWorld(LoadScenarioFile(argv[1]));
+    const Scenario& s = world.scenario();
     const Plan plan = ReadPlanCsv(argv[2], s.num_ma_elements(), s.mission.num_slots);
     const double step_m = argc > 3 ? std::atof(argv[3]) : 0.1;
     if (!(step_m > 0)) {
       std::fprintf(stderr, "grid step must be > 0\n");
       return 2;
     }
-    const SlotScorer scorer(s);
+    const SlotScorer scorer(world);
     WorstCaseSearch search(scorer);
     const Eigen::Vector3d& c = s.eve.nominal_position_m;
     const double eps = s.eve.radius_m;

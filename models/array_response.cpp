@@ -20,7 +20,7 @@ std::complex<double> UnitPhasor(double angle) {
 
 UniformPlanarArray::UniformPlanarArray(int nx, int ny) : nx_(nx), ny_(ny) {
   if (nx < 1 || ny < 1) {
-    throw std::invalid_argument("UniformPlanarArray: nx = " + std::to_string(nx) +
+    throw std::logic_error("UniformPlanarArray: nx = " + std::to_string(nx) +
                                 ", ny = " + std::to_string(ny) + ". Violated constraint: nx >= 1 and ny >= 1");
   }
 }
@@ -71,7 +71,7 @@ std::complex<double> UniformPlanarArray::Gain(double u_x, double u_y,
 
 Eigen::VectorXcd MrtBeam(const Eigen::VectorXcd& g) {
   const double norm = g.norm();
-  if (!(norm > 0.0)) throw std::invalid_argument("MrtBeam: response has zero norm");
+  if (!(norm > 0.0)) throw std::logic_error("MrtBeam: response has zero norm");
   return g / norm;
 }
 

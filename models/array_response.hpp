@@ -21,7 +21,7 @@ namespace uavsec {
 /// safe to call concurrently.
 class UniformPlanarArray {
  public:
-  /// @throws std::invalid_argument unless nx >= 1 and ny >= 1.
+  /// @throws std::logic_error (a caller's bug: scenarios are validated) unless nx >= 1 and ny >= 1.
   UniformPlanarArray(int nx, int ny);
 
   int nx() const { return nx_; }

@@ -246,6 +246,19 @@ void EnvironmentParams::Check(const FieldChecker& c) const {
 
 void EnvironmentParams::Validate() const { ValidateByCheck("EnvironmentParams", *this); }
 
+bool EnvironmentParams::operator==(const EnvironmentParams& o) const {
+  auto same_box = [](const BoxObstacle& a, const BoxObstacle& b) {
+    return a.min_xy_m == b.min_xy_m && a.max_xy_m == b.max_xy_m && a.height_m == b.height_m;
+  };
+  auto same_cylinder = [](const CylinderObstacle& a, const CylinderObstacle& b) {
+    return a.center_xy_m == b.center_xy_m && a.radius_m == b.radius_m && a.height_m == b.height_m;
+  };
+  return resolution_m == o.resolution_m && map_file == o.map_file && blocked_loss_db == o.blocked_loss_db &&
+         loss_db_per_m == o.loss_db_per_m && safety_radius_m == o.safety_radius_m &&
+         std::equal(boxes.begin(), boxes.end(), o.boxes.begin(), o.boxes.end(), same_box) &&
+         std::equal(cylinders.begin(), cylinders.end(), o.cylinders.begin(), o.cylinders.end(), same_cylinder);
+}
+
 Environment::Environment(const EnvironmentParams& params, const octomap::OcTree* loaded)
     : params_((params.Validate(), params)), tree_(std::make_unique<octomap::OcTree>(params.resolution_m)) {
   const double res = params_.resolution_m;

@@ -79,6 +79,8 @@ struct EnvironmentParams {
   /// and height > 0, cylinders with radius and height > 0, losses >= 0.
   void Check(const FieldChecker& c) const;
   void Validate() const;
+  /// Every field equal (the obstacles exactly): the same map is built.
+  bool operator==(const EnvironmentParams& other) const;
 };
 
 class Environment {

@@ -120,9 +120,10 @@ std::vector<KeepOut> FlightKeepOuts(const Environment& environment, double altit
   return out;
 }
 
-std::vector<KeepOut> FlightKeepOuts(const Scenario& scenario) {
-  const std::shared_ptr<const Environment> env = scenario.BuiltEnvironment();
+std::vector<KeepOut> FlightKeepOuts(const World& world) {
+  const Environment* env = world.environment();
   if (!env) return {};
+  const Scenario& scenario = world.scenario();
   return FlightKeepOuts(*env, scenario.mission.altitude_m, scenario.environment.safety_radius_m);
 }
 

@@ -21,6 +21,7 @@
 
 #include "models/environment.hpp"
 #include "models/scenario.hpp"
+#include "models/world.hpp"
 
 namespace uavsec {
 
@@ -66,8 +67,8 @@ std::vector<KeepOutLine> SeparatingLines(const std::vector<KeepOut>& keep_outs,
                                          const std::vector<Eigen::Vector2d>& path, double reach_m,
                                          double margin_m);
 
-/// The same for the scenario's map (Scenario::BuiltEnvironment), mission
-/// altitude and environment.safety_radius_m; empty over open ground.
-std::vector<KeepOut> FlightKeepOuts(const Scenario& scenario);
+/// The same for the world's map, its scenario's mission altitude and
+/// environment.safety_radius_m; empty over open ground.
+std::vector<KeepOut> FlightKeepOuts(const World& world);
 
 }  // namespace uavsec

@@ -24,7 +24,8 @@ void PlanTolerances::Check(const FieldChecker& c) const {
 
 void PlanTolerances::Validate() const { ValidateByCheck("PlanTolerances", *this); }
 
-std::vector<PlanViolation> FindPlanViolations(const Scenario& s, const Plan& plan, const PlanTolerances& tol) {
+std::vector<PlanViolation> FindPlanViolations(const World& world, const Plan& plan, const PlanTolerances& tol) {
+  const Scenario& s = world.scenario();
   std::vector<PlanViolation> out;
   const int n_slots = s.mission.num_slots;
   const int k = s.num_ma_elements();
@@ -43,23 +44,15 @@ std::vector<PlanViolation> FindPlanViolations(const Scenario& s, const Plan& pla
   }
   if (!out.empty()) return out;
 
-  // A scenario made in code may carry boxes but no built map: build it once
-  // here rather than once per row's collision check.
-  Scenario with_map;
-  const Scenario* checked = &s;
-  if (!s.environment_map && !s.environment.empty()) {
-    with_map = s;
-    with_map.environment_map = s.BuiltEnvironment();
-    checked = &with_map;
-  }
   for (int n = 0; n <= n_slots; ++n) {
-    AppendRowViolations(*checked, n == 0 ? nullptr : &plan.rows[n - 1], plan.rows[n], n, tol, out);
+    AppendRowViolations(world, n == 0 ? nullptr : &plan.rows[n - 1], plan.rows[n], n, tol, out);
   }
   return out;
 }
 
-void AppendRowViolations(const Scenario& s, const PlanRow* prev, const PlanRow& r, int n, const PlanTolerances& tol,
+void AppendRowViolations(const World& world, const PlanRow* prev, const PlanRow& r, int n, const PlanTolerances& tol,
                          std::vector<PlanViolation>& out) {
+  const Scenario& s = world.scenario();
   const int n_slots = s.mission.num_slots;
   const double dt = s.dt_s();
   const double step_limit = s.mission.max_speed_mps * dt;
@@ -117,16 +110,17 @@ void AppendRowViolations(const Scenario& s, const PlanRow* prev, const PlanRow& 
   if (n == n_slots && (r.q_m - s.mission.end_m).norm() > tol.position_m) {
     out.push_back({"endpoint", n, "q[N] = " + Vec(r.q_m) + " m, expected q_F = " + Vec(s.mission.end_m) + " m"});
   }
-  if (const std::optional<PathCollision> c = FirstPathCollision(s, {prev->q_m, r.q_m})) {
+  if (const std::optional<PathCollision> c = FirstPathCollision(world, {prev->q_m, r.q_m})) {
     out.push_back({"collision", n,
                    "q[" + std::to_string(n - 1) + "] -> q[" + std::to_string(n) + "] comes within safety_radius_m = " +
                        Num(s.environment.safety_radius_m) + " m of an obstacle at " + Vec(c->point_m) + " m"});
   }
 }
 
-std::optional<PathCollision> FirstPathCollision(const Scenario& s, const std::vector<Eigen::Vector3d>& path_m) {
-  const std::shared_ptr<const Environment> env = s.BuiltEnvironment();
+std::optional<PathCollision> FirstPathCollision(const World& world, const std::vector<Eigen::Vector3d>& path_m) {
+  const Environment* env = world.environment();
   if (!env) return std::nullopt;
+  const Scenario& s = world.scenario();
   for (std::size_t i = 0; i + 1 < path_m.size(); ++i) {
     Eigen::Vector3d first;
     if (env->SegmentCollision(path_m[i], path_m[i + 1], s.environment.safety_radius_m, &first)) {

@@ -12,6 +12,7 @@
 
 #include "models/validation.hpp"
 #include "models/scenario.hpp"
+#include "models/world.hpp"
 
 namespace uavsec {
 
@@ -51,16 +52,17 @@ struct PlanViolation {
   std::string detail;      ///< value and limit, human readable
 };
 
-/// Every violated constraint of `plan` under `scenario`, in row order; empty
-/// when the plan is valid. A plan of the wrong shape (row count, beam size)
-/// yields "shape" violations only, since nothing else can be checked.
-std::vector<PlanViolation> FindPlanViolations(const Scenario& scenario, const Plan& plan,
+/// Every violated constraint of `plan` in `world` (its scenario's rules, its
+/// map's obstacles), in row order; empty when the plan is valid. A plan of
+/// the wrong shape (row count, beam size) yields "shape" violations only,
+/// since nothing else can be checked.
+std::vector<PlanViolation> FindPlanViolations(const World& world, const Plan& plan,
                                               const PlanTolerances& tol = {});
 
 /// The violations of row n alone given the row before it (nullptr for row
 /// 0), appended to `out`: what FindPlanViolations checks per row, for
 /// callers that build a plan slot by slot (the engine).
-void AppendRowViolations(const Scenario& scenario, const PlanRow* previous, const PlanRow& row, int n,
+void AppendRowViolations(const World& world, const PlanRow* previous, const PlanRow& row, int n,
                          const PlanTolerances& tol, std::vector<PlanViolation>& out);
 
 /// "row 3: speed: |q[3] - q[2]| = 15.2 m > V_max dt = 15 m" lines.
@@ -72,11 +74,11 @@ struct PathCollision {
   Eigen::Vector3d point_m{Eigen::Vector3d::Zero()};  ///< the first colliding point along it
 };
 
-/// Checks the polyline `path_m` segment by segment against the scenario's
-/// map (Scenario::BuiltEnvironment, Environment::SegmentCollision with
+/// Checks the polyline `path_m` segment by segment against the world's map
+/// (Environment::SegmentCollision with the scenario's
 /// environment.safety_radius_m); nullopt over open ground or when clear.
 /// Plan rows are checked this way between consecutive waypoints
 /// ("collision" violations), the engine's flown path between its samples.
-std::optional<PathCollision> FirstPathCollision(const Scenario& scenario, const std::vector<Eigen::Vector3d>& path_m);
+std::optional<PathCollision> FirstPathCollision(const World& world, const std::vector<Eigen::Vector3d>& path_m);
 
 }  // namespace uavsec

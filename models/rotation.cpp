@@ -38,7 +38,7 @@ Eigen::Vector3d BoresightAngles(const Eigen::Vector3d& d_W) {
     std::ostringstream msg;
     msg << "BoresightAngles: direction (" << d_W.transpose()
         << ") must be a unit vector in the lower hemisphere (z <= 0)";
-    throw std::invalid_argument(msg.str());
+    throw std::logic_error(msg.str());
   }
   const double s = d_W.y() >= 0.0 ? 1.0 : -1.0;
   const double rho = std::hypot(d_W.x(), d_W.y());

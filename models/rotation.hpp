@@ -29,7 +29,7 @@ Eigen::Matrix3d ArrayOrientation(const Eigen::Vector3d& phi_rad);
 /// (d_z <= 0). With s = sign(d_y) (+1 when d_y = 0):
 /// phi_x = atan2(s |d_xy|, -d_z), phi_z = atan2(-s d_x, s d_y);
 /// both results lie in [-pi/2, pi/2]. Used by the eve-oriented baseline.
-/// @throws std::invalid_argument if d_W is not a unit vector or points up.
+/// @throws std::logic_error (a caller's bug) if d_W is not a unit vector or points up.
 Eigen::Vector3d BoresightAngles(const Eigen::Vector3d& d_W);
 
 }  // namespace uavsec

@@ -40,8 +40,10 @@ std::vector<FieldIssue> Scenario::Check() const {
 
   const FieldChecker radio_c = root.Nested("radio");
   radio_c.Positive("frequency_hz", radio.frequency_hz);
-  radio_c.Finite("noise_user_dbm", radio.noise_user_dbm);
-  radio_c.Finite("noise_eve_dbm", radio.noise_eve_dbm);
+  // A noise power that underflows to 0 W (or overflows) would divide by zero
+  // in every SINR: the range keeps it a positive, finite power.
+  radio_c.InRange("noise_user_dbm", radio.noise_user_dbm, kMinNoiseDbm, kMaxNoiseDbm);
+  radio_c.InRange("noise_eve_dbm", radio.noise_eve_dbm, kMinNoiseDbm, kMaxNoiseDbm);
 
   const FieldChecker bs = root.Nested("base_station");
   if (FiniteVector(bs, "position_m", base_station.position_m)) {
@@ -127,20 +129,6 @@ double Scenario::wavelength_m() const { return Wavelength_m(radio.frequency_hz);
 double Scenario::beta0() const { return Beta0(wavelength_m()); }
 double Scenario::noise_user_w() const { return DbmToWatts(radio.noise_user_dbm); }
 double Scenario::noise_eve_w() const { return DbmToWatts(radio.noise_eve_dbm); }
-
-std::shared_ptr<const Environment> Scenario::BuiltEnvironment() const {
-  std::shared_ptr<const Environment> map = environment_map;
-  if (!map) {
-    if (environment.empty()) return nullptr;
-    if (!environment.map_file.empty()) {
-      throw std::invalid_argument("Scenario '" + name + "': environment.map_file '" + environment.map_file +
-                                  "' is not loaded (load the scenario with LoadScenarioFile, or set environment_map "
-                                  "with BuildEnvironment from sim/io/map_io.hpp)");
-    }
-    map = std::make_shared<const Environment>(environment);
-  }
-  return map->empty() ? nullptr : map;
-}
 
 Scenario PaperScenario() { return Scenario{}; }
 

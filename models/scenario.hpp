@@ -67,6 +67,9 @@ struct MissionParams {
 /// span) and each evaluation (nx ny terms) too costly to be useful.
 inline constexpr int kMaxArraySide = 32;
 inline constexpr int kMaxSlots = 1000000;
+/// Noise powers [dBm]: far beyond any receiver, and within a double's range in W.
+inline constexpr double kMinNoiseDbm = -300.0;
+inline constexpr double kMaxNoiseDbm = 100.0;
 
 /// A complete scenario. Defaults are the paper's Table I (conventions file),
 /// but the YAML loader never falls back on them silently: see docs/scenario.md.
@@ -83,22 +86,9 @@ struct Scenario {
   MaRotationParams ma_rotation;
   Eigen::Vector3d initial_angles_rad{0.0, 0.0, 0.0};  ///< phi[0]; YAML ma_rotation.initial_angles_rad
   RotorDynamicsParams dynamics;  ///< the engine's flight model (YAML `dynamics:`, optional)
-  EnvironmentParams environment;  ///< buildings and map (YAML `environment:`, optional; none by default)
-  /// The map built from `environment`, shared by copies of the scenario.
-  /// LoadScenarioFile (sim/io/scenario_yaml.hpp) sets it, with the map file merged
-  /// in; when null, BuiltEnvironment() builds one from the boxes and
-  /// cylinders. Not a parameter: never read from or written to YAML. A
-  /// caller that edits `environment` after loading (a sweep over cities)
-  /// must reset it (= nullptr) so that the new obstacles are built.
-  std::shared_ptr<const Environment> environment_map;
-
-  /// The obstacles models and planners use: environment_map, else a map
-  /// built now from the boxes and cylinders; null when there are none (open
-  /// ground: every link line of sight, nothing to collide with).
-  /// @throws std::invalid_argument if environment.map_file is set but no map
-  ///   was loaded (reading files is sim's job: sim/io/map_io.hpp).
-  std::shared_ptr<const Environment> BuiltEnvironment() const;
-
+  /// Buildings and map (YAML `environment:`, optional; none by default).
+  /// Only parameters: the map itself is built once by MakeWorld (models/world.hpp).
+  EnvironmentParams environment;
   /// Every broken rule, keyed by YAML path (e.g. "eve.radius_m").
   std::vector<FieldIssue> Check() const;
   /// @throws std::invalid_argument listing every broken rule.

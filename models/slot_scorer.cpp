@@ -10,27 +10,26 @@
 
 namespace uavsec {
 
-SlotScorer::SlotScorer(const Scenario& scenario)
-    : scenario_((scenario.Validate(), scenario)),
-      ma_(scenario.jammer.nx, scenario.jammer.ny),
-      bs_(scenario.base_station.num_antennas, 1),
-      beta0_(scenario.beta0()),
-      noise_user_w_(scenario.noise_user_w()),
-      noise_eve_w_(scenario.noise_eve_w()) {
+SlotScorer::SlotScorer(const World& world)
+    : world_(world),
+      scenario_(&world_.scenario()),
+      env_(world_.environment()),
+      ma_(scenario_->jammer.nx, scenario_->jammer.ny),
+      bs_(scenario_->base_station.num_antennas, 1),
+      beta0_(scenario_->beta0()),
+      noise_user_w_(scenario_->noise_user_w()),
+      noise_eve_w_(scenario_->noise_eve_w()) {
+  const Scenario& scenario = *scenario_;
   const Eigen::Vector3d u = (scenario.user.position_m - scenario.base_station.position_m).normalized();
   w_B_ = MrtBeam(bs_.Response(u.x(), u.y()));
-  // Built once and kept in the scenario copy, so that everything that reads
-  // scorer.scenario() (plan checks, planner blocks) shares this map.
-  if (!scenario_.environment_map && !scenario_.environment.empty()) scenario_.environment_map = scenario_.BuiltEnvironment();
-  env_ = scenario_.BuiltEnvironment();
-  bs_user_factor_ = Factor(scenario_.base_station.position_m, scenario_.user.position_m);
-  bs_eve_nominal_factor_ = Factor(scenario_.base_station.position_m, scenario_.eve.nominal_position_m);
+  bs_user_factor_ = Factor(scenario.base_station.position_m, scenario.user.position_m);
+  bs_eve_nominal_factor_ = Factor(scenario.base_station.position_m, scenario.eve.nominal_position_m);
 }
 
 SlotState SlotScorer::PrepareSlot(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad,
                                   const Eigen::VectorXcd& w_J) const {
   if (w_J.size() != ma_.size()) {
-    throw std::invalid_argument("SlotScorer::PrepareSlot: beam has " + std::to_string(w_J.size()) +
+    throw std::logic_error("SlotScorer::PrepareSlot: beam has " + std::to_string(w_J.size()) +
                                 " entries, the array has " + std::to_string(ma_.size()));
   }
   const Eigen::Matrix3d R_WA = ArrayOrientation(phi_rad);
@@ -42,15 +41,15 @@ SlotState SlotScorer::PrepareSlot(const Eigen::Vector3d& q_J_m, const Eigen::Vec
   s.y_axis_W = R_WA.col(1);
   s.w_J = w_J;
   s.beam_norm_sq = w_J.squaredNorm();
-  s.user_link_factor = Factor(q_J_m, scenario_.user.position_m);
-  s.eve_nominal_link_factor = Factor(q_J_m, scenario_.eve.nominal_position_m);
+  s.user_link_factor = Factor(q_J_m, scenario_->user.position_m);
+  s.eve_nominal_link_factor = Factor(q_J_m, scenario_->eve.nominal_position_m);
   return s;
 }
 
 EveLink SlotScorer::Link(const SlotState& slot, const Eigen::Vector3d& p_WR, double d_bs_m, double d_jammer_m,
                          double alpha_bs, double alpha_jammer, double noise_w, double bs_factor,
                          double jam_factor) const {
-  const Eigen::Vector3d from_bs = p_WR - scenario_.base_station.position_m;
+  const Eigen::Vector3d from_bs = p_WR - scenario_->base_station.position_m;
   const Eigen::Vector3d from_uav = p_WR - slot.q_J_m;
   const double bs_dir = from_bs.x() / from_bs.norm();  // ULA along world x: only u_x matters
   const double inv_uav = 1.0 / from_uav.norm();
@@ -61,29 +60,29 @@ EveLink SlotScorer::Link(const SlotState& slot, const Eigen::Vector3d& p_WR, dou
   // Without a map both factors are exactly 1: the products are bit-identical to open ground.
   const double bs_gain = PathGain(beta0_, d_bs_m, alpha_bs) * std::norm(bs_af) * bs_factor;
   const double jam_gain = PathGain(beta0_, d_jammer_m, alpha_jammer) * std::norm(link.jammer_array_gain) * jam_factor;
-  link.sinr = Sinr(scenario_.base_station.power_w, bs_gain, scenario_.jammer.power_w, jam_gain, noise_w);
+  link.sinr = Sinr(scenario_->base_station.power_w, bs_gain, scenario_->jammer.power_w, jam_gain, noise_w);
   return link;
 }
 
 double SlotScorer::UserRate_bps_per_hz(const SlotState& slot) const {
-  const Eigen::Vector3d& q_u = scenario_.user.position_m;
-  const double d_bs = (q_u - scenario_.base_station.position_m).norm();
+  const Eigen::Vector3d& q_u = scenario_->user.position_m;
+  const double d_bs = (q_u - scenario_->base_station.position_m).norm();
   const double d_uav = (q_u - slot.q_J_m).norm();
-  const PathLossParams& a = scenario_.path_loss;
+  const PathLossParams& a = scenario_->path_loss;
   return Rate_bps_per_hz(
       Link(slot, q_u, d_bs, d_uav, a.bs_user, a.jammer_user, noise_user_w_, bs_user_factor_, slot.user_link_factor)
           .sinr);
 }
 
 double SlotScorer::EveRateBound_bps_per_hz(const SlotState& slot) const {
-  const Eigen::Vector3d& q_e = scenario_.eve.nominal_position_m;
-  const double eps = scenario_.eve.radius_m;
-  const double rho_bs = (q_e - scenario_.base_station.position_m).head<2>().norm();
+  const Eigen::Vector3d& q_e = scenario_->eve.nominal_position_m;
+  const double eps = scenario_->eve.radius_m;
+  const double rho_bs = (q_e - scenario_->base_station.position_m).head<2>().norm();
   const double rho_uav = (q_e - slot.q_J_m).head<2>().norm();
   // The bound's d_Je uses the scenario's H_J, not the plan's z (conventions).
-  const double d_bs = BoundBsEveDistance_m(scenario_.bs_height_m(), rho_bs, eps);
-  const double d_uav = BoundJammerEveDistance_m(scenario_.mission.altitude_m, rho_uav, eps);
-  const PathLossParams& a = scenario_.path_loss;
+  const double d_bs = BoundBsEveDistance_m(scenario_->bs_height_m(), rho_bs, eps);
+  const double d_uav = BoundJammerEveDistance_m(scenario_->mission.altitude_m, rho_uav, eps);
+  const PathLossParams& a = scenario_->path_loss;
   return Rate_bps_per_hz(Link(slot, q_e, d_bs, d_uav, a.bs_eve, a.jammer_eve, noise_eve_w_, bs_eve_nominal_factor_,
                               slot.eve_nominal_link_factor)
                              .sinr);
@@ -91,7 +90,7 @@ double SlotScorer::EveRateBound_bps_per_hz(const SlotState& slot) const {
 
 BoundLinkBudget SlotScorer::BoundBudget(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad) const {
   const Eigen::Matrix3d R_WA = ArrayOrientation(phi_rad);
-  const Scenario& s = scenario_;
+  const Scenario& s = *scenario_;
   const PathLossParams& a = s.path_loss;
   auto response = [&](const Eigen::Vector3d& p_WR) {
     const Eigen::Vector3d u = (p_WR - q_J_m).normalized();
@@ -124,13 +123,13 @@ BoundLinkBudget SlotScorer::BoundBudget(const Eigen::Vector3d& q_J_m, const Eige
 }
 
 double SlotScorer::EveSignal_w(double x_m, double y_m) const {
-  const Eigen::Vector3d& q_B = scenario_.base_station.position_m;
+  const Eigen::Vector3d& q_B = scenario_->base_station.position_m;
   const double dx = x_m - q_B.x(), dy = y_m - q_B.y(), dz = -q_B.z();
   const double d2 = dx * dx + dy * dy + dz * dz;
   const std::complex<double> af = bs_.Gain(dx / std::sqrt(d2), 0.0, w_B_.data());
   // beta0 d^-alpha as (d^2)^(-alpha/2): one pow, no extra sqrt.
   const double p =
-      scenario_.base_station.power_w * beta0_ * std::pow(d2, -0.5 * scenario_.path_loss.bs_eve) * std::norm(af);
+      scenario_->base_station.power_w * beta0_ * std::pow(d2, -0.5 * scenario_->path_loss.bs_eve) * std::norm(af);
   return env_ ? p * env_->LinkPowerFactor(q_B, Eigen::Vector3d(x_m, y_m, 0.0)) : p;
 }
 
@@ -147,7 +146,7 @@ Jamming SlotScorer::JammingAt(const SlotState& slot, double x_m, double y_m) con
   const double d2 = dx * dx + dy * dy + dz * dz;
   Jamming j;
   j.array_gain = JammingArrayGain(slot, x_m, y_m);
-  j.power_w = scenario_.jammer.power_w * beta0_ * std::pow(d2, -0.5 * scenario_.path_loss.jammer_eve) *
+  j.power_w = scenario_->jammer.power_w * beta0_ * std::pow(d2, -0.5 * scenario_->path_loss.jammer_eve) *
               std::norm(j.array_gain);
   if (env_) j.power_w *= env_->LinkPowerFactor(slot.q_J_m, Eigen::Vector3d(x_m, y_m, 0.0));
   return j;

@@ -12,6 +12,7 @@
 
 #include "models/array_response.hpp"
 #include "models/scenario.hpp"
+#include "models/world.hpp"
 
 namespace uavsec {
 
@@ -63,12 +64,13 @@ struct BoundLinkBudget {
 /// threads at once.
 class SlotScorer {
  public:
-  /// @throws std::invalid_argument if `scenario` is invalid.
-  explicit SlotScorer(const Scenario& scenario);
+  /// Shares the world's scenario and map (a world is valid by construction).
+  explicit SlotScorer(const World& world);
 
-  const Scenario& scenario() const { return scenario_; }
+  const World& world() const { return world_; }
+  const Scenario& scenario() const { return *scenario_; }
   /// The map every link is checked against; null over open ground.
-  const Environment* environment() const { return env_.get(); }
+  const Environment* environment() const { return env_; }
   const UniformPlanarArray& ma_array() const { return ma_; }
   const UniformPlanarArray& bs_array() const { return bs_; }
   /// The BS's MRT beam toward the user; the same in every slot (fixed BS and user).
@@ -118,8 +120,11 @@ class SlotScorer {
     return env_ ? env_->LinkPowerFactor(a, b) : 1.0;
   }
 
-  Scenario scenario_;
-  std::shared_ptr<const Environment> env_;  // null over open ground: no factor is ever applied
+  World world_;
+  // world_'s scenario and map, read on every call. Both live on the heap that
+  // world_ shares, so copies of the scorer stay valid.
+  const Scenario* scenario_;
+  const Environment* env_;  // null over open ground: no factor is ever applied
   double bs_user_factor_{1.0};              // BS -> user, fixed nodes: computed once
   double bs_eve_nominal_factor_{1.0};       // BS -> qe~
   UniformPlanarArray ma_;

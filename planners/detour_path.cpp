@@ -38,7 +38,7 @@ void CheckShape(const KeepOut& k, std::size_t index) {
                       ? k.center_xy_m.allFinite() && std::isfinite(k.radius_m) && k.radius_m >= 0.0
                       : k.min_xy_m.allFinite() && k.max_xy_m.allFinite() && (k.min_xy_m.array() <= k.max_xy_m.array()).all();
   if (!ok) {
-    throw std::invalid_argument("DetourPathPlan: " + Describe(k, index) +
+    throw std::logic_error("DetourPathPlan: " + Describe(k, index) +
                                 " is malformed: values must be finite, a rectangle's min <= max, a radius >= 0");
   }
 }

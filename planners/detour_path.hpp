@@ -47,8 +47,9 @@ inline constexpr int kDetourDiscSides = 16;
 /// The shortest polyline from q_i_xy to q_f_xy entering none of `keep_outs`
 /// (see the file comment), both ends included, no zero-length legs. With a
 /// clear straight segment it is {q_i_xy, q_f_xy}.
-/// @throws std::invalid_argument if a shape is malformed (non-finite, a
-///   rectangle with min > max, a negative radius), naming its index.
+/// @throws std::logic_error (a caller's bug: FlightKeepOuts makes valid
+///   shapes) if a shape is malformed (non-finite, a rectangle with min >
+///   max, a negative radius), naming its index.
 /// @throws std::runtime_error if q_i_xy or q_f_xy lies inside a shape
 ///   (naming it and its extent) or if no path exists (one end enclosed).
 std::vector<Eigen::Vector2d> ShortestDetourPolyline(const Eigen::Vector2d& q_i_xy, const Eigen::Vector2d& q_f_xy,
@@ -60,8 +61,8 @@ std::vector<Eigen::Vector2d> ShortestDetourPolyline(const Eigen::Vector2d& q_i_x
 /// step len_i / k_i exceeds max_step_m (slots move from the legs that can
 /// spare one at the smallest step). Proportional alone can overshoot:
 /// rounding a short leg down raises its speed.
-/// @throws std::invalid_argument if leg_lengths_m is empty or holds a
-///   negative or non-finite length, or max_step_m <= 0.
+/// @throws std::logic_error (a caller's bug) if leg_lengths_m is empty or
+///   holds a negative or non-finite length, or max_step_m <= 0.
 /// @throws std::runtime_error if there are more legs than slots, or if no
 ///   split keeps every step within max_step_m (giving the slots needed).
 std::vector<int> SplitSlotsAmongLegs(const std::vector<double>& leg_lengths_m, int num_slots, double max_step_m);
@@ -74,7 +75,8 @@ std::vector<int> SplitSlotsAmongLegs(const std::vector<double>& leg_lengths_m, i
 /// z = q_I's z, row N equal to q_F; angles and beams as DirectPathPlan.
 /// `keep_outs` are the shapes at the mission's altitude, already grown by
 /// the safety radius (FlightKeepOuts).
-/// @throws std::invalid_argument if `scenario` is invalid or a shape is malformed.
+/// @throws std::invalid_argument if `scenario` is invalid; std::logic_error
+///   if a shape is malformed.
 /// @throws std::runtime_error if q_I or q_F lies inside a shape, no path
 ///   exists, the detour has more legs than the mission has slots, it is
 ///   longer than V_max T, or its legs cannot be split into slots within V_max.

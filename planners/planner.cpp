@@ -55,11 +55,11 @@ const std::vector<PlannerIteration>& Planner::iterations() const {
   return kNone;
 }
 
-void Planner::Start(const Scenario& scenario) {
+void Planner::Start(const World& world) {
   Timer timer(planning_time_s_);
-  num_elements_ = scenario.num_ma_elements();
+  num_elements_ = world.scenario().num_ma_elements();
   try {
-    DoStart(scenario);
+    DoStart(world);
   } catch (const PlannerError&) {
     throw;  // already names the planner (a forwarding planner)
   } catch (const std::exception& e) {

@@ -17,6 +17,7 @@
 
 #include "models/plan.hpp"
 #include "models/see_bound.hpp"
+#include "models/world.hpp"
 #include "models/scenario.hpp"
 
 namespace uavsec {
@@ -120,9 +121,9 @@ class Planner {
 
   const std::string& name() const { return name_; }
 
-  /// Prepares for a mission. Wraps any exception of DoStart in a
-  /// PlannerError naming the planner; times the call.
-  void Start(const Scenario& scenario);
+  /// Prepares for a mission in `world` (its scenario and map). Wraps any
+  /// exception of DoStart in a PlannerError naming the planner; times the call.
+  void Start(const World& world);
 
   /// The command for observation.slot. Wraps exceptions as Start does and
   /// adds the slot; rejects a beam of the wrong size or non-finite values.
@@ -149,7 +150,7 @@ class Planner {
   explicit Planner(std::string name) : name_(std::move(name)) {}
 
  private:
-  virtual void DoStart(const Scenario& scenario) = 0;
+  virtual void DoStart(const World& world) = 0;
   virtual SlotCommand DoCommand(const Observation& observation) = 0;
 
   std::string name_;

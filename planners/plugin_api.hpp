@@ -12,7 +12,7 @@
 
 #include "planners/planner.hpp"
 
-#define UAVSEC_PLUGIN_ABI_VERSION 2  // 2: PlannerIteration's block statuses are BlockStatus
+#define UAVSEC_PLUGIN_ABI_VERSION 3  // 2: PlannerIteration's block statuses are BlockStatus; 3: Start takes a World
 #define UAVSEC_PLUGIN_ENTRY_SYMBOL "uavsec_plugin_v1"
 
 extern "C" {

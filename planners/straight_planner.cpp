@@ -33,7 +33,8 @@ Eigen::VectorXcd EveMrtBeam(const Scenario& s, const Eigen::Vector3d& q_J_m, con
   return MrtBeam(UniformPlanarArray(s.jammer.nx, s.jammer.ny).Response(u.x(), u.y()));
 }
 
-void StraightPlanner::DoStart(const Scenario& scenario) {
+void StraightPlanner::DoStart(const World& world) {
+  const Scenario& scenario = world.scenario();
   plan_ = DirectPathPlan(scenario);
   if (options_.beam == StraightPlannerOptions::Beam::kEve) {
     for (int n = 1; n <= plan_.num_slots(); ++n) {

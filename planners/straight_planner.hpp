@@ -29,7 +29,7 @@ class StraightPlanner final : public Planner {
   static std::unique_ptr<Planner> Make(const PlannerOptions& options);
 
  private:
-  void DoStart(const Scenario& scenario) override;
+  void DoStart(const World& world) override;
   SlotCommand DoCommand(const Observation& observation) override;
 
   StraightPlannerOptions options_;

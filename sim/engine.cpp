@@ -31,27 +31,12 @@ void EngineOptions::Check(const FieldChecker& c) const {
 
 void EngineOptions::Validate() const { ValidateByCheck("EngineOptions", *this); }
 
-namespace {
-
-// The scenario with its map built once (if it has one and none is built),
-// shared by the evaluator, the planner and the engine's own checks.
-Scenario WithMap(const Scenario& scenario) {
-  scenario.Validate();
-  Scenario s = scenario;
-  if (!s.environment_map && !s.environment.empty()) s.environment_map = s.BuiltEnvironment();
-  return s;
-}
-
-}  // namespace
-
-Engine::Engine(const Scenario& scenario, EngineOptions options)
-    : scenario_(WithMap(scenario)),
-      options_((options.Validate(), options)),
-      evaluator_(scenario_, options_.evaluator) {}
+Engine::Engine(const World& world, EngineOptions options)
+    : world_(world), options_((options.Validate(), options)), evaluator_(world_, options_.evaluator) {}
 
 RunResult Engine::Run(Planner& planner, const Progress& progress) const {
   const auto wall_start = std::chrono::steady_clock::now();
-  const Scenario& s = scenario_;
+  const Scenario& s = world_.scenario();
   const RotorDynamicsParams& dyn = s.dynamics;
   const int n_slots = s.mission.num_slots;
   const double dt = s.dt_s();
@@ -88,7 +73,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
   };
 
   try {
-    planner.Start(s);
+    planner.Start(world_);
   } catch (const std::exception& e) {
     if (IsBug(e)) throw;  // a bug ends the command (exit 1), not just this run
     fail(RunStatus::kPlannerFailed, 0, e.what());
@@ -116,7 +101,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
     row.phi_rad = cmd.phi_rad;
     row.w = cmd.w;
     std::vector<PlanViolation> violations;
-    AppendRowViolations(s, &result.commanded.rows.back(), row, n, options_.evaluator.tolerances, violations);
+    AppendRowViolations(world_, &result.commanded.rows.back(), row, n, options_.evaluator.tolerances, violations);
     if (!violations.empty()) {
       std::string detail = FormatViolations(violations);
       if (!detail.empty() && detail.back() == '\n') detail.pop_back();
@@ -179,7 +164,7 @@ RunResult Engine::Run(Planner& planner, const Progress& progress) const {
     // Between its samples (not only at slot ends) the flown path must keep
     // the safety radius: the commanded one does by the row checks above,
     // but the UAV lags and overshoots its reference.
-    if (const std::optional<PathCollision> c = FirstPathCollision(s, flown_path)) {
+    if (const std::optional<PathCollision> c = FirstPathCollision(world_, flown_path)) {
       const int slot = c->segment / options_.deviation_samples_per_slot + 1;
       result.flown_eval.valid = false;
       result.flown_eval.violations.push_back(

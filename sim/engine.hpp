@@ -84,8 +84,8 @@ struct RunResult {
 
 class Engine {
  public:
-  /// @throws std::invalid_argument if the scenario or options are invalid.
-  Engine(const Scenario& scenario, EngineOptions options = {});
+  /// @throws std::invalid_argument if the options are invalid.
+  explicit Engine(const World& world, EngineOptions options = {});
 
   /// Called after each slot with (n, N).
   using Progress = std::function<void(int slot, int num_slots)>;
@@ -95,10 +95,11 @@ class Engine {
   /// keeps everything up to the last completed slot.
   RunResult Run(Planner& planner, const Progress& progress = {}) const;
 
-  const Scenario& scenario() const { return scenario_; }
+  const World& world() const { return world_; }
+  const Scenario& scenario() const { return world_.scenario(); }
 
  private:
-  Scenario scenario_;
+  World world_;
   EngineOptions options_;
   Evaluator evaluator_;
 };

@@ -9,15 +9,15 @@
 
 namespace uavsec {
 
-Evaluator::Evaluator(const Scenario& scenario, EvaluatorOptions options)
-    : scorer_(scenario), options_((options.Validate(), options)) {
+Evaluator::Evaluator(const World& world, EvaluatorOptions options)
+    : scorer_(world), options_((options.Validate(), options)) {
   if (options_.worst_case) search_.emplace(scorer_, options_.worst_case_options);
   if (options_.certify) certifier_.emplace(scorer_, options_.certificate);
 }
 
 Evaluation Evaluator::Evaluate(const Plan& plan) const {
   Evaluation ev;
-  ev.violations = FindPlanViolations(scorer_.scenario(), plan, options_.tolerances);
+  ev.violations = FindPlanViolations(scorer_.world(), plan, options_.tolerances);
   ev.valid = ev.violations.empty();
   if (!ev.valid) return ev;
   Score(plan, nullptr, ev);

@@ -92,7 +92,7 @@ struct EvaluatorOptions {
 /// plans; each call copies the search prototype for its own workspace.
 class Evaluator {
  public:
-  explicit Evaluator(const Scenario& scenario, EvaluatorOptions options = {});
+  explicit Evaluator(const World& world, EvaluatorOptions options = {});
   Evaluator(const Evaluator&) = delete;  // search_ refers to scorer_
   Evaluator& operator=(const Evaluator&) = delete;
 

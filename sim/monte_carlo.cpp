@@ -17,7 +17,7 @@
 namespace uavsec {
 
 struct PointScorer::Prepared {
-  explicit Prepared(const Scenario& s) : scorer(s) {}
+  explicit Prepared(const World& w) : scorer(w) {}
   SlotScorer scorer;
   std::vector<SlotState> slots;
   std::vector<double> rate_user;
@@ -25,11 +25,11 @@ struct PointScorer::Prepared {
   double dt_s{1.0};
 };
 
-PointScorer::PointScorer(const Scenario& scenario, const Plan& plan) {
-  auto p = std::make_shared<Prepared>(scenario);
+PointScorer::PointScorer(const World& world, const Plan& plan) {
+  auto p = std::make_shared<Prepared>(world);
   const BoundScore bound = ScorePlanByBound(p->scorer, plan);  // also checks the plan's shape
   p->total_energy_j = bound.total_energy_j;
-  p->dt_s = scenario.dt_s();
+  p->dt_s = world.scenario().dt_s();
   for (int n = 1; n <= plan.num_slots(); ++n) {
     const PlanRow& r = plan.rows[n];
     p->slots.push_back(p->scorer.PrepareSlot(r.q_m, r.phi_rad, r.w));
@@ -75,12 +75,12 @@ class PlanFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The commanded plan of one planner flown against `scenario` (the engine
-// checks every command; the worst-case search is not needed here).
-Plan PlanWith(const MonteCarloPlanner& p, const Scenario& scenario, double* bound_see) {
+// The commanded plan of one planner flown in `world` (the engine checks
+// every command; the worst-case search is not needed here).
+Plan PlanWith(const MonteCarloPlanner& p, const World& world, double* bound_see) {
   EngineOptions o;
   o.evaluator.worst_case = false;
-  const Engine engine(scenario, o);
+  const Engine engine(world, o);
   std::unique_ptr<Planner> planner = p.make();
   const RunResult r = engine.Run(*planner);
   if (!r.ok()) throw PlanFailure(r.error);
@@ -90,12 +90,13 @@ Plan PlanWith(const MonteCarloPlanner& p, const Scenario& scenario, double* boun
 
 }  // namespace
 
-std::vector<Trial> RunTrials(const Scenario& scenario, const std::vector<MonteCarloPlanner>& planners,
+std::vector<Trial> RunTrials(const World& world, const std::vector<MonteCarloPlanner>& planners,
                              const MonteCarloOptions& options, const std::vector<std::int64_t>& skip,
                              const std::function<bool(std::int64_t)>& owns,
                              const std::function<void(const std::vector<Trial>&)>& on_batch,
                              const MonteCarloProgress& progress, std::vector<double>* bound_see) {
   options.Validate();
+  const Scenario& scenario = world.scenario();
   const EveSampler sampler(scenario, options.distribution, options.seed);
   const bool replan = options.mode == MonteCarloOptions::Mode::kReplan;
 
@@ -106,7 +107,7 @@ std::vector<Trial> RunTrials(const Scenario& scenario, const std::vector<MonteCa
     for (std::size_t k = 0; k < planners.size(); ++k) {
       double see = 0.0;
       try {
-        fixed.emplace_back(scenario, PlanWith(planners[k], scenario, &see));
+        fixed.emplace_back(world, PlanWith(planners[k], world, &see));
       } catch (const std::exception& e) {
         throw std::runtime_error("planner '" + planners[k].name + "' failed to plan: " + e.what());
       }
@@ -129,11 +130,12 @@ std::vector<Trial> RunTrials(const Scenario& scenario, const std::vector<MonteCa
       return t;
     }
     t.estimate_m = sampler.Estimate(static_cast<std::uint64_t>(index), t.eve_m);
-    Scenario believed = scenario;
-    believed.eve.nominal_position_m = {t.estimate_m.x(), t.estimate_m.y(), 0.0};
+    Scenario moved = scenario;
+    moved.eve.nominal_position_m = {t.estimate_m.x(), t.estimate_m.y(), 0.0};
+    const World believed = world.WithScenario(std::move(moved));  // the same map, not rebuilt
     for (const MonteCarloPlanner& p : planners) {
       try {
-        t.scores.push_back(PointScorer(scenario, PlanWith(p, believed, nullptr)).Score(t.eve_m));
+        t.scores.push_back(PointScorer(world, PlanWith(p, believed, nullptr)).Score(t.eve_m));
       } catch (const PlanFailure&) {
         t.scores.push_back(TrialScore{});  // ok = false: recorded, not fatal
       }

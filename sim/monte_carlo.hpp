@@ -24,6 +24,7 @@
 
 #include "models/validation.hpp"
 #include "models/scenario.hpp"
+#include "models/world.hpp"
 #include "planners/planner.hpp"
 #include "sim/eve_sampler.hpp"
 
@@ -87,7 +88,7 @@ struct PlannerStatistics {
 /// hot path): everything that does not depend on the eve is prepared once.
 class PointScorer {
  public:
-  PointScorer(const Scenario& scenario, const Plan& plan);
+  PointScorer(const World& world, const Plan& plan);
   /// SEE, secrecy and outage slots with the eve standing at (x, y, 0).
   TrialScore Score(const Eigen::Vector2d& eve_xy_m) const;
   /// Eve-slot evaluations per Score() call (the throughput unit).
@@ -107,7 +108,7 @@ using MonteCarloProgress = std::function<void(std::int64_t done, std::int64_t to
 /// Returns the new trials, sorted by index. `on_batch` is called from the
 /// calling thread with each batch of finished trials (for checkpoints).
 /// @throws std::invalid_argument on bad options.
-std::vector<Trial> RunTrials(const Scenario& scenario, const std::vector<MonteCarloPlanner>& planners,
+std::vector<Trial> RunTrials(const World& world, const std::vector<MonteCarloPlanner>& planners,
                              const MonteCarloOptions& options, const std::vector<std::int64_t>& skip,
                              const std::function<bool(std::int64_t)>& owns,
                              const std::function<void(const std::vector<Trial>&)>& on_batch,

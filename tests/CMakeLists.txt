@@ -19,6 +19,7 @@ add_executable(uavsec_tests
   models/validation_test.cpp
   models/worst_case_test.cpp
   models/worst_case_certificate_test.cpp
+  models/world_test.cpp
   planners/ao/angle_block_test.cpp
   planners/ao/ao_planner_test.cpp
   planners/ao/beam_block_test.cpp

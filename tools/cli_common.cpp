@@ -12,6 +12,7 @@
 
 #include "planners/registry.hpp"
 #include "sim/drivers/planner_factory.hpp"
+#include "sim/io/map_io.hpp"
 #include "sim/drivers/plugin_loader.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/input_error.hpp"
@@ -20,8 +21,8 @@
 namespace uavsec::cli {
 
 LoadedScenario LoadScenarioOrBuiltIn(const std::string& path) {
-  if (path.empty()) return {PaperScenario(), kBuiltInScenarioName};
-  return {LoadScenarioFile(path), path};
+  if (path.empty()) return {MakeWorld(PaperScenario()), kBuiltInScenarioName};
+  return {LoadWorld(LoadScenarioFile(path)), path};
 }
 
 void RequireDistinct(const std::string& output, const std::vector<std::string>& inputs) {
@@ -125,8 +126,8 @@ std::vector<PlannerRequest> ParsePlannerRequests(const std::string& command, con
   return out;
 }
 
-std::unique_ptr<Planner> MakeRequestedPlanner(const PlannerRequest& r, const Scenario& scenario, std::uint64_t seed) {
-  std::unique_ptr<Planner> p = MakePlanner(r.name, r.options, r.plugin, scenario);
+std::unique_ptr<Planner> MakeRequestedPlanner(const PlannerRequest& r, const World& world, std::uint64_t seed) {
+  std::unique_ptr<Planner> p = MakePlanner(r.name, r.options, r.plugin, world);
   if (!r.options.count("seed")) p->SetSeed(seed);
   return p;
 }

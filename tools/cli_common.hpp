@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "models/scenario.hpp"
+#include "models/world.hpp"
 #include "planners/planner.hpp"
 
 namespace uavsec::cli {
@@ -39,11 +40,13 @@ Command AddMapCommand(CLI::App& app);
 Command AddScenarioCommand(CLI::App& app);
 
 struct LoadedScenario {
-  Scenario scenario;
+  World world;         ///< the scenario with its map, built once
   std::string source;  ///< the file, or the built-in scenario's name
+  const Scenario& scenario() const { return world.scenario(); }
 };
 
-/// The file at `path`, or the built-in paper scenario when `path` is empty.
+/// The world of the file at `path` (its map file read), or of the built-in
+/// paper scenario when `path` is empty.
 LoadedScenario LoadScenarioOrBuiltIn(const std::string& path);
 
 /// An output that is also an input would destroy the input: InputError.
@@ -92,7 +95,7 @@ std::vector<PlannerRequest> ParsePlannerRequests(const std::string& command, con
 /// The planner a request names; the command's --seed goes to it
 /// (Planner::SetSeed, a plugin's too) unless the request gives its own
 /// seed option.
-std::unique_ptr<Planner> MakeRequestedPlanner(const PlannerRequest& r, const Scenario& scenario, std::uint64_t seed);
+std::unique_ptr<Planner> MakeRequestedPlanner(const PlannerRequest& r, const World& world, std::uint64_t seed);
 
 /// With --no-plots, figures left in DIR by an earlier run would no longer
 /// match its data files: remove them.

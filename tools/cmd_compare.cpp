@@ -26,7 +26,7 @@ int RunCompare(const CompareArgs& a) {
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
   std::vector<CompareEntry> entries;
   for (const PlannerRequest& r : ParsePlannerRequests("compare", a.planners, a.options, a.plugin)) {
-    std::unique_ptr<Planner> planner = MakeRequestedPlanner(r, loaded.scenario, a.seed);
+    std::unique_ptr<Planner> planner = MakeRequestedPlanner(r, loaded.world, a.seed);
     entries.push_back({std::move(planner), r.options, r.plugin});
   }
   // Only now, with every planner built and every option accepted, touch the disk.
@@ -35,10 +35,10 @@ int RunCompare(const CompareArgs& a) {
   engine_options.evaluator.worst_case = !a.bound_only;
   engine_options.evaluator.certify = a.certify;
   const bool show_progress = !a.quiet && ::isatty(STDERR_FILENO);
-  const Comparison c = RunComparison(loaded.scenario, entries, engine_options, [&](const std::string& n) {
+  const Comparison c = RunComparison(loaded.world, entries, engine_options, [&](const std::string& n) {
     if (show_progress) std::fprintf(stderr, "compare: running %s ...\n", n.c_str());
   });
-  WriteComparison(a.out_dir, c, loaded.scenario, loaded.source, engine_options);
+  WriteComparison(a.out_dir, c, loaded.scenario(), loaded.source, engine_options);
   if (!a.quiet) {
     std::cout << "compare on " << loaded.source << " (seed " << a.seed << "):\n";
     PrintComparisonTable(std::cout, c);

@@ -29,7 +29,7 @@ int RunEval(const EvalArgs& a) {
   const std::string plan_path = a.files.back();
   if (!a.json_path.empty()) RequireDistinct(a.json_path, {scenario_path, plan_path});
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(scenario_path);
-  const Scenario& s = loaded.scenario;
+  const Scenario& s = loaded.scenario();
   const Plan plan = ReadPlanCsv(plan_path, s.num_ma_elements(), s.mission.num_slots);
   EvaluatorOptions options;
   options.worst_case = !a.bound_only;
@@ -42,7 +42,7 @@ int RunEval(const EvalArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("uavsec eval: ") + e.what());
   }
-  const Evaluator evaluator(s, options);
+  const Evaluator evaluator(loaded.world, options);
   const Evaluation ev = evaluator.Evaluate(plan);
   if (!a.json_path.empty()) WriteEvaluationJson(a.json_path, ev, s, loaded.source, plan_path);
   if (!ev.valid) {

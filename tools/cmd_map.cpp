@@ -22,10 +22,15 @@ int RunMap(const MapArgs& a) {
     throw InputError("map: --out " + a.out_path + ": the file must end in .bt (OctoMap binary tree)");
   }
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
-  const std::unique_ptr<Environment> env = BuildEnvironment(loaded.scenario);
-  WriteMapFile(a.out_path, *env);
-  std::cout << "wrote " << a.out_path << ": " << env->occupied_voxels() << " occupied voxels of "
-            << loaded.scenario.environment.resolution_m << " m (" << loaded.source << ")\n";
+  const EnvironmentParams& params = loaded.scenario().environment;
+  // Open ground has no map in its world: the file is then an empty tree.
+  EnvironmentParams none;
+  none.resolution_m = params.resolution_m;
+  const Environment open_ground(none);
+  const Environment& env = loaded.world.environment() ? *loaded.world.environment() : open_ground;
+  WriteMapFile(a.out_path, env);
+  std::cout << "wrote " << a.out_path << ": " << env.occupied_voxels() << " occupied voxels of "
+            << params.resolution_m << " m (" << loaded.source << ")\n";
   return kExitOk;
 }
 

@@ -55,7 +55,7 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
   MonteCarloJob job;
   job.started = started;
-  job.scenario = &loaded.scenario;
+  job.world = &loaded.world;
   job.scenario_source = loaded.source;
   job.checkpoint = a.checkpoint;
   job.out_dir = a.out_dir;
@@ -88,20 +88,20 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
   }
 
   MonteCarloDescription& d = job.description;
-  d.scenario_yaml = ScenarioToYaml(loaded.scenario);
+  d.scenario_yaml = ScenarioToYaml(loaded.scenario());
   d.mode = a.mode;
   d.seed = a.seed;
   d.distribution = a.distribution == "uniform" ? "uniform" : "gaussian sigma_m=" + FieldChecker::Format(a.sigma_m);
   for (const PlannerRequest& r : ParsePlannerRequests("montecarlo", a.planners, a.options, a.plugin)) {
     // Built once here so that bad options are bad input before any work.
-    (void)MakePlanner(r.name, r.options, r.plugin, loaded.scenario);
+    (void)MakePlanner(r.name, r.options, r.plugin, loaded.world);
     std::string id = r.name;
     for (const auto& [k, v] : r.options) id += " " + k + "=" + v;
     if (!r.plugin.empty()) id += " plugin=" + r.plugin;
     d.planners.push_back(id);
-    const Scenario* scenario = &loaded.scenario;
+    const World* scenario_world = &loaded.world;
     const std::uint64_t seed = a.seed;
-    job.planners.push_back({r.name, [r, scenario, seed] { return MakeRequestedPlanner(r, *scenario, seed); }});
+    job.planners.push_back({r.name, [r, scenario_world, seed] { return MakeRequestedPlanner(r, *scenario_world, seed); }});
   }
   MonteCarloRanks ranks{world.rank(), world.size(),
                         [&world](const std::vector<Trial>& mine, int n) { return world.GatherTrials(mine, n); }};

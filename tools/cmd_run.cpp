@@ -36,20 +36,20 @@ int RunMission(const RunArgs& a) {
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
   const PlannerOptions options = ParseOptions(a.options);
   // The planner first: a bad name or option must not leave a folder behind.
-  const std::unique_ptr<Planner> planner = MakePlanner(a.planner, options, a.plugin, loaded.scenario);
+  const std::unique_ptr<Planner> planner = MakePlanner(a.planner, options, a.plugin, loaded.world);
   // Make sure the outputs can be written before flying the mission.
   RequireWritableFolder("run", a.out_dir);
   EngineOptions engine_options;
   engine_options.start_at_first_slot_velocity = !a.from_hover;
   engine_options.evaluator.worst_case = !a.bound_only;
-  const Engine engine(loaded.scenario, engine_options);
+  const Engine engine(loaded.world, engine_options);
   const bool show_progress = !a.quiet && ::isatty(STDERR_FILENO);
   const RunResult result = engine.Run(*planner, [&](int n, int total) {
     if (show_progress) std::fprintf(stderr, "\r%s: slot %d/%d", a.planner.c_str(), n, total);
   });
   if (show_progress) std::fprintf(stderr, "\n");
   RunDescription d{loaded.source, a.planner, options, a.plugin, engine_options};
-  WriteRunOutputs(a.out_dir, result, loaded.scenario, d);
+  WriteRunOutputs(a.out_dir, result, loaded.scenario(), d);
   if (!result.ok()) {
     std::cerr << "uavsec run: " << result.error << "\n"
               << "uavsec run: kept the " << result.completed_slots << " completed slots in " << a.out_dir << "/\n";
@@ -64,7 +64,7 @@ int RunMission(const RunArgs& a) {
     std::printf("energy J      %18.3f   %18.3f\n", p.total_energy_j, f.total_energy_j);
     std::printf("SEE bound     %18.6e   %18.6e   bit/Hz/J\n", p.see_bound_bit_per_hz_per_j, f.see_bound_bit_per_hz_per_j);
     std::printf("SEE worst     %18.6e   %18.6e   bit/Hz/J\n", p.see_worst_bit_per_hz_per_j, f.see_worst_bit_per_hz_per_j);
-    const double end_error = (result.flown.rows.back().q_m - loaded.scenario.mission.end_m).norm();
+    const double end_error = (result.flown.rows.back().q_m - loaded.scenario().mission.end_m).norm();
     std::printf("max deviation of the flown path: %.4f m; end error %.4f m; wall time %.3f s\n",
                 result.max_deviation_m, end_error, result.wall_time_s);
   }
@@ -74,7 +74,7 @@ int RunMission(const RunArgs& a) {
   if (!result.reached_end) {
     std::fprintf(stderr, "uavsec run: warning: the flown path ends %.3f m from q_F (more than %.3g m): the dynamics "
                  "could not follow the commands; the flown figures cover a shorter mission\n",
-                 (result.flown.rows.back().q_m - loaded.scenario.mission.end_m).norm(), kEndToleranceM);
+                 (result.flown.rows.back().q_m - loaded.scenario().mission.end_m).norm(), kEndToleranceM);
   }
   return kExitOk;
 }

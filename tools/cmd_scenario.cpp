@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "sim/io/map_io.hpp"
 #include "sim/io/scenario_yaml.hpp"
 #include "tools/cli_common.hpp"
 
@@ -17,11 +18,12 @@ struct ScenarioArgs {
 
 int RunScenario(const ScenarioArgs& a) {
   if (a.show->parsed()) {
-    std::cout << ScenarioToYaml(LoadScenarioOrBuiltIn(a.show_path).scenario);
+    std::cout << ScenarioToYaml(LoadScenarioOrBuiltIn(a.show_path).scenario());
     return kExitOk;
   }
-  const Scenario s = LoadScenarioFile(a.check_path);
-  std::cout << a.check_path << ": ok (scenario '" << s.name << "')\n";
+  // The world, not only the file: a map file that cannot be read is an error too.
+  const World world = LoadWorld(LoadScenarioFile(a.check_path));
+  std::cout << a.check_path << ": ok (scenario '" << world.scenario().name << "')\n";
   return kExitOk;
 }
 

@@ -95,7 +95,7 @@ void AngleBlockOptions::Validate() const { ValidateByCheck("AngleBlockOptions", 
 std::vector<double> ProjectAngleSequence(const std::vector<double>& a, double start, double limit_rad,
                                          double max_step_rad) {
   if (!(std::abs(start) <= limit_rad) || !(max_step_rad >= 0.0)) {
-    throw std::invalid_argument("ProjectAngleSequence: start outside the box or negative step limit");
+    throw std::logic_error("ProjectAngleSequence: start outside the box or negative step limit");
   }
   const int n = static_cast<int>(a.size());
   // Dykstra: x_{k+1} = P_i(x_k + p_i), p_i = x_k + p_i - x_{k+1}, cycling

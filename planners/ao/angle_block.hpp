@@ -61,7 +61,7 @@ Plan OptimizeAngles(const SlotScorer& scorer, const Plan& plan, const AngleBlock
 /// by Dykstra's alternating projections onto three sets whose projections
 /// are closed-form: the box, and the step constraints of odd and of even n
 /// (each a set of disjoint pairs). `a` holds a[1..N].
-/// @throws std::invalid_argument if start lies outside the box or max_step < 0.
+/// @throws std::logic_error (a caller's bug) if start lies outside the box or max_step < 0.
 std::vector<double> ProjectAngleSequence(const std::vector<double>& a, double start, double limit_rad,
                                          double max_step_rad);
 

@@ -200,15 +200,15 @@ std::unique_ptr<Planner> AoPlanner::MakeRobust(const PlannerOptions& options) {
   return std::make_unique<AoPlanner>("robust", AoPlannerOptions::FromOptions(options, o));
 }
 
-void AoPlanner::DoStart(const Scenario& input) {
+void AoPlanner::DoStart(const World& world) {
   using Clock = std::chrono::steady_clock;
-  const SlotScorer scorer(input);
-  const Scenario& scenario = scorer.scenario();  // with its map built once
+  const SlotScorer scorer(world);
+  const Scenario& scenario = world.scenario();
   iterations_.clear();
 
   Plan plan;
   if (initial_plan_) {
-    const std::vector<PlanViolation> bad = FindPlanViolations(scenario, *initial_plan_);
+    const std::vector<PlanViolation> bad = FindPlanViolations(world, *initial_plan_);
     if (!bad.empty()) {
       throw std::invalid_argument("the initial plan violates the scenario's constraints:\n" + FormatViolations(bad));
     }
@@ -217,12 +217,12 @@ void AoPlanner::DoStart(const Scenario& input) {
     // The straight line (zero beams, initial orientation), or around the
     // buildings in its way by the shortest collision-free path; throws,
     // saying why, if there is none within the speed limit.
-    plan = DetourPathPlan(scenario, FlightKeepOuts(scenario));
+    plan = DetourPathPlan(scenario, FlightKeepOuts(world));
   }
   if (!options_.optimize_trajectory) {
     // The direct baseline flies the straight line (or, in a city, the
     // shortest collision-free path) whatever it started from.
-    const Plan straight = DetourPathPlan(scenario, FlightKeepOuts(scenario));
+    const Plan straight = DetourPathPlan(scenario, FlightKeepOuts(world));
     for (int n = 0; n <= plan.num_slots(); ++n) plan.rows[n].q_m = straight.rows[n].q_m;
   }
   auto set_angles = [&](Plan& p) {
@@ -246,7 +246,7 @@ void AoPlanner::DoStart(const Scenario& input) {
     bound.objective = ObjectiveKind::kBound;
     AoPlanner start(name(), bound);
     if (initial_plan_) start.SetInitialPlan(*initial_plan_);
-    start.DoStart(scenario);
+    start.DoStart(world);
     plan = start.plan();
     RunWorst(scorer, std::move(plan));
     return;
@@ -418,7 +418,7 @@ void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
       bool planned = false;
       BlockStatus ignored;
       RunBlockGuarded(ignored, [&] {
-        baseline.DoStart(scenario);
+        baseline.DoStart(scorer.world());
         planned = true;
       });
       if (!planned) continue;

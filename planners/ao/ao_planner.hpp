@@ -112,7 +112,7 @@ class AoPlanner final : public Planner {
   const Plan& plan() const { return plan_; }
 
  private:
-  void DoStart(const Scenario& scenario) override;
+  void DoStart(const World& world) override;
   // The objective=worst loop from `plan` (iteration 0 already recorded).
   void RunWorst(const SlotScorer& scorer, Plan plan);
   SlotCommand DoCommand(const Observation& observation) override;

@@ -68,14 +68,14 @@ SlotBeamOptimizer::SlotBeamOptimizer(const BoundLinkBudget& b, double dt_s, int 
                                      const BeamBlockOptions& options)
     : options_((options.Validate(), options)), dt_s_(dt_s), slot_(slot) {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
-    throw std::invalid_argument("SlotBeamOptimizer: dt_s = " + FieldChecker::Format(dt_s) + " must be > 0");
+    throw std::logic_error("SlotBeamOptimizer: dt_s = " + FieldChecker::Format(dt_s) + " must be > 0");
   }
   if (b.g_user.size() != b.g_eve.size() || b.g_user.size() == 0) {
-    throw std::invalid_argument("SlotBeamOptimizer: g_user has " + std::to_string(b.g_user.size()) +
+    throw std::logic_error("SlotBeamOptimizer: g_user has " + std::to_string(b.g_user.size()) +
                                 " entries, g_eve " + std::to_string(b.g_eve.size()));
   }
   if (!(b.noise_user_w > 0.0) || !(b.noise_eve_w > 0.0)) {
-    throw std::invalid_argument("SlotBeamOptimizer: noise powers must be > 0");
+    throw std::logic_error("SlotBeamOptimizer: noise powers must be > 0");
   }
   // Raw powers are ~1e-10 W against 4e-15 W of noise: the solver only ever
   // sees SNRs and jamming-to-noise ratios per unit array gain.

@@ -143,8 +143,9 @@ struct SlotBeamResult {
 class SlotBeamOptimizer {
  public:
   /// @param slot plan row n (1..N): with options.seed the key of the draws.
-  /// @throws std::invalid_argument for invalid options, dt_s <= 0, or a
-  ///   budget with g_user, g_eve of different sizes or non-positive noise.
+  /// @throws std::invalid_argument for invalid options; std::logic_error (a
+  ///   caller's bug: a scorer's budget is always well formed) for dt_s <= 0,
+  ///   or a budget with g_user, g_eve of different sizes or non-positive noise.
   SlotBeamOptimizer(const BoundLinkBudget& budget, double dt_s, int slot, const BeamBlockOptions& options);
 
   /// Improves `w_start` for the price mu = lambda P_J [bit/s/Hz per unit

@@ -864,12 +864,12 @@ Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBloc
                     PlanObjective& objective, RobustBlockReport* report, RobustCuts* cuts) {
   options.Validate();
   if (objective.kind() != ObjectiveKind::kWorst) {
-    throw std::invalid_argument("OptimizeRobust: the objective must be the worst case (objective=worst)");
+    throw std::logic_error("OptimizeRobust: the objective must be the worst case (objective=worst)");
   }
   const Scenario& s = scorer.scenario();
   {
-    const std::vector<PlanViolation> bad = FindPlanViolations(s, plan);
-    if (!bad.empty()) throw std::invalid_argument("OptimizeRobust: input plan is invalid:\n" + FormatViolations(bad));
+    const std::vector<PlanViolation> bad = FindPlanViolations(scorer.world(), plan);
+    if (!bad.empty()) throw std::logic_error("OptimizeRobust: input plan is invalid:\n" + FormatViolations(bad));
   }
   RobustBlockReport local;
   RobustBlockReport& rep = report ? *report : local;
@@ -910,7 +910,7 @@ Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBloc
   }
   rep.see_initial_bit_per_hz_per_j = score.see_bit_per_hz_per_j;
 
-  const std::vector<KeepOut> keep_outs = options.move_positions ? FlightKeepOuts(s) : std::vector<KeepOut>{};
+  const std::vector<KeepOut> keep_outs = options.move_positions ? FlightKeepOuts(scorer.world()) : std::vector<KeepOut>{};
   double delta_m = options.trust_region_m, delta_rad = options.trust_region_rad;
   NlpOptions nlp_options;
   nlp_options.exact_hessian = true;
@@ -946,8 +946,8 @@ Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBloc
     Plan candidate = nlp.PlanFrom(res.x.data());
     double gain = -1.0;
     int added = 0;
-    const bool valid = FindPlanViolations(s, candidate).empty() &&
-                       (keep_outs.empty() || !FirstPathCollision(s, [&] {
+    const bool valid = FindPlanViolations(scorer.world(), candidate).empty() &&
+                       (keep_outs.empty() || !FirstPathCollision(scorer.world(), [&] {
                          std::vector<Eigen::Vector3d> path;
                          for (const PlanRow& r : candidate.rows) path.push_back(r.q_m);
                          return path;

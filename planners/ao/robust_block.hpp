@@ -86,8 +86,9 @@ struct RobustCuts {
 
 /// Returns `plan` improved for the worst case (never worse by `objective`,
 /// which must be a WorstObjective on `scorer`).
-/// @throws std::invalid_argument for bad options, an objective that is not
-///   the worst case, or an input plan that FindPlanViolations rejects.
+/// @throws std::invalid_argument for bad options; std::logic_error (a
+///   caller's bug) for an objective that is not the worst case or an input
+///   plan that FindPlanViolations rejects.
 Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBlockOptions& options,
                     PlanObjective& objective, RobustBlockReport* report = nullptr, RobustCuts* cuts = nullptr);
 

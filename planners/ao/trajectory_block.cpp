@@ -559,12 +559,12 @@ NlpProblem TrajectoryNlp::Problem() const {
   return p;
 }
 
-/// Whether no segment of `plan` collides with the scenario's map.
-bool CollisionFree(const Scenario& s, const Plan& plan) {
+/// Whether no segment of `plan` collides with the world's map.
+bool CollisionFree(const World& world, const Plan& plan) {
   std::vector<Eigen::Vector3d> path;
   path.reserve(plan.rows.size());
   for (const PlanRow& r : plan.rows) path.push_back(r.q_m);
-  return !FirstPathCollision(s, path).has_value();
+  return !FirstPathCollision(world, path).has_value();
 }
 
 /// `plan` with rows 1..N-1 moved horizontally to `x`.
@@ -651,8 +651,8 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
                         PlanObjective& objective, TrajectoryBlockReport* report) {
   options.Validate();
   const Scenario& s = scorer.scenario();
-  if (const auto violations = FindPlanViolations(s, plan); !violations.empty()) {
-    throw std::invalid_argument("OptimizeTrajectory: the input plan is not valid:\n" + FormatViolations(violations));
+  if (const auto violations = FindPlanViolations(scorer.world(), plan); !violations.empty()) {
+    throw std::logic_error("OptimizeTrajectory: the input plan is not valid:\n" + FormatViolations(violations));
   }
   TrajectoryBlockReport local;
   TrajectoryBlockReport& rep = report != nullptr ? *report : local;
@@ -677,7 +677,7 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
   // paper scenario for the same SEE to 1e-11, docs/performance.md).
   nlp_options.mu_init = kIpoptMuInit;
   // The buildings the path must keep out of (none over open ground).
-  const std::vector<KeepOut> keep_outs = FlightKeepOuts(s);
+  const std::vector<KeepOut> keep_outs = FlightKeepOuts(scorer.world());
   double delta = options.trust_region_m;
   for (int round = 1; round <= options.max_sca_iterations; ++round) {
     rep.sca_iterations = round;
@@ -711,7 +711,7 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
       Plan trial = b == 0 ? full : Blend(current, full, t);
       // The keep-out lines hold for every blend (convexity); the map's own
       // check is the judge all the same (a trial it rejects counts as no gain).
-      if (!keep_outs.empty() && !CollisionFree(s, trial)) {
+      if (!keep_outs.empty() && !CollisionFree(scorer.world(), trial)) {
         gain = -1.0;
         continue;
       }

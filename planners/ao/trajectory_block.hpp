@@ -94,8 +94,8 @@ struct TrajectoryBlockReport {
 /// ends the block with report->ok = false and IPOPT's status name (e.g.
 /// "Maximum_Iterations_Exceeded") in report->status; the last accepted plan
 /// is returned.
-/// @throws std::invalid_argument for bad options or an input plan that
-///   FindPlanViolations rejects.
+/// @throws std::invalid_argument for bad options; std::logic_error (a
+///   caller's bug) for an input plan that FindPlanViolations rejects.
 Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const TrajectoryBlockOptions& options,
                         PlanObjective& objective, TrajectoryBlockReport* report = nullptr);
 /// The same by the paper's bound (BoundObjective). With another objective

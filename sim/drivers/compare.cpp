@@ -54,11 +54,11 @@ bool Comparison::all_ok() const {
   return true;
 }
 
-Comparison RunComparison(const Scenario& scenario, std::vector<CompareEntry>& entries, const EngineOptions& options,
+Comparison RunComparison(const World& world, std::vector<CompareEntry>& entries, const EngineOptions& options,
                          const std::function<void(const std::string&)>& progress) {
-  const Engine engine(scenario, options);
+  const Engine engine(world, options);
   Comparison c;
-  c.ceiling = ComputeSeeCeiling(SlotScorer(scenario));
+  c.ceiling = ComputeSeeCeiling(SlotScorer(world));
   for (CompareEntry& e : entries) {
     if (progress) progress(e.planner->name());
     ComparedPlanner p;

@@ -40,7 +40,7 @@ struct Comparison {
 /// Flies every entry through one engine. A planner that fails is recorded
 /// (run.ok() false, run.status and run.error say why) and the others still run.
 /// @param progress called with the planner's name before it starts.
-Comparison RunComparison(const Scenario& scenario, std::vector<CompareEntry>& entries, const EngineOptions& engine,
+Comparison RunComparison(const World& world, std::vector<CompareEntry>& entries, const EngineOptions& engine,
                          const std::function<void(const std::string&)>& progress = {});
 
 /// compare.csv: one row per planner (columns in docs/outputs.md).

@@ -19,7 +19,7 @@ namespace uavsec {
 MonteCarloOutcome RunMonteCarloJob(const MonteCarloJob& job, const MonteCarloRanks& ranks,
                                    const std::function<void()>& before_trials, const MonteCarloProgress& progress) {
   using namespace std::chrono;
-  if (job.scenario == nullptr) throw std::logic_error("RunMonteCarloJob: no scenario");
+  if (job.world == nullptr) throw std::logic_error("RunMonteCarloJob: no world");
   if (ranks.size > 1 && !ranks.gather) throw std::logic_error("RunMonteCarloJob: several ranks and no gather");
   const auto wall_start = job.started.value_or(steady_clock::now());
   const bool root = ranks.rank == 0;
@@ -55,7 +55,7 @@ MonteCarloOutcome RunMonteCarloJob(const MonteCarloJob& job, const MonteCarloRan
   };
   std::vector<double> bound_see;
   RunTrials(
-      *job.scenario, job.planners, o, skip, owns,
+      *job.world, job.planners, o, skip, owns,
       [&](const std::vector<Trial>& batch) {
         trials.insert(trials.end(), batch.begin(), batch.end());
         if (steady_clock::now() - last_flush > seconds(2)) flush();
@@ -69,7 +69,7 @@ MonteCarloOutcome RunMonteCarloJob(const MonteCarloJob& job, const MonteCarloRan
 
   std::vector<std::string> names;
   for (const MonteCarloPlanner& p : job.planners) names.push_back(p.name);
-  const int num_slots = job.scenario->mission.num_slots;
+  const int num_slots = job.world->scenario().mission.num_slots;
   out.stats = Summarize(names, trials, num_slots);
   for (std::size_t k = 0; k < out.stats.size(); ++k) {
     out.stats[k].bound_see = k < bound_see.size() ? bound_see[k] : std::nan("");

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "models/scenario.hpp"
+#include "models/world.hpp"
 #include "sim/io/monte_carlo_output.hpp"
 #include "sim/monte_carlo.hpp"
 
@@ -30,7 +30,7 @@ struct MonteCarloRanks {
 };
 
 struct MonteCarloJob {
-  const Scenario* scenario{nullptr};
+  const World* world{nullptr};  ///< the scenario and its map
   std::string scenario_source;       ///< a file, or the built-in scenario's name
   MonteCarloDescription description;  ///< what a checkpoint must match
   std::vector<MonteCarloPlanner> planners;

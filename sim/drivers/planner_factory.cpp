@@ -10,7 +10,8 @@
 namespace uavsec {
 
 std::unique_ptr<Planner> MakePlanner(const std::string& name, PlannerOptions options, const std::string& plugin_path,
-                                     const Scenario& scenario) {
+                                     const World& world) {
+  const Scenario& scenario = world.scenario();
   std::string init_path;
   if (auto it = options.find("init"); it != options.end()) {
     init_path = it->second;
@@ -28,7 +29,7 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, PlannerOptions opt
       throw InputError("planner '" + name + "' has no option 'init' (it does not start from a plan)");
     }
     Plan plan = ReadPlanCsv(init_path, scenario.num_ma_elements(), scenario.mission.num_slots);
-    const std::vector<PlanViolation> bad = FindPlanViolations(scenario, plan);
+    const std::vector<PlanViolation> bad = FindPlanViolations(world, plan);
     if (!bad.empty()) {
       throw InputError("planner '" + name + "': init plan " + init_path + " violates the scenario's constraints:\n" +
                        FormatViolations(bad));

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "models/scenario.hpp"
+#include "models/world.hpp"
 #include "planners/planner.hpp"
 
 namespace uavsec {
@@ -16,6 +16,6 @@ namespace uavsec {
 /// @throws InputError for an unknown planner, a bad option, an unreadable
 /// or invalid init plan, or `init` given to a planner that does not take it.
 std::unique_ptr<Planner> MakePlanner(const std::string& name, PlannerOptions options, const std::string& plugin_path,
-                                     const Scenario& scenario);
+                                     const World& world);
 
 }  // namespace uavsec

@@ -62,7 +62,7 @@ class PluginPlanner final : public Planner {
   void SetInitialPlan(Plan plan) override { inner_->SetInitialPlan(std::move(plan)); }
 
  private:
-  void DoStart(const Scenario& scenario) override { inner_->Start(scenario); }
+  void DoStart(const World& world) override { inner_->Start(world); }
   SlotCommand DoCommand(const Observation& observation) override { return inner_->Command(observation); }
 
   std::shared_ptr<Library> lib_;

@@ -44,11 +44,10 @@ std::unique_ptr<octomap::OcTree> ReadMap(const std::string& path) {
 
 }  // namespace
 
-std::unique_ptr<Environment> BuildEnvironment(const Scenario& scenario) {
-  const EnvironmentParams& e = scenario.environment;
-  if (e.map_file.empty()) return std::make_unique<Environment>(e);
-  const std::unique_ptr<octomap::OcTree> loaded = ReadMap(e.map_file);
-  return std::make_unique<Environment>(e, loaded.get());
+World LoadWorld(Scenario scenario) {
+  if (scenario.environment.map_file.empty()) return MakeWorld(std::move(scenario));
+  const std::unique_ptr<octomap::OcTree> loaded = ReadMap(scenario.environment.map_file);
+  return MakeWorld(std::move(scenario), loaded.get());
 }
 
 void WriteMapFile(const std::string& path, const Environment& environment) {

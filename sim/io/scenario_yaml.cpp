@@ -442,8 +442,6 @@ Scenario LoadScenarioFile(const std::string& path) {
   if (!map.empty() && std::filesystem::path(map).is_relative()) {
     map = (std::filesystem::path(path).parent_path() / map).lexically_normal().string();
   }
-  // Built once here, shared by every copy of the scenario (planners, scorers, threads).
-  if (!s.environment.empty()) s.environment_map = BuildEnvironment(s);
   return s;
 }
 

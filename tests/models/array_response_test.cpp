@@ -1,4 +1,5 @@
 #include "models/array_response.hpp"
+#include "tests/models/expect_bug.hpp"
 
 #include <cmath>
 #include <complex>
@@ -58,8 +59,8 @@ TEST(ArrayResponseTest, MrtGainIsTheNumberOfElements) {
 }
 
 TEST(ArrayResponseTest, RejectsEmptyArray) {
-  EXPECT_THROW(UniformPlanarArray(0, 4), std::invalid_argument);
-  EXPECT_THROW(UniformPlanarArray(4, -1), std::invalid_argument);
+  test_support::ExpectBug([] { UniformPlanarArray(0, 4); });
+  test_support::ExpectBug([] { UniformPlanarArray(4, -1); });
 }
 
 }  // namespace

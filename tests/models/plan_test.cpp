@@ -20,7 +20,7 @@ std::vector<std::string> Constraints(const std::vector<PlanViolation>& v) {
 
 TEST(PlanTest, DirectPlanIsValid) {
   const Scenario s = PaperScenario();
-  EXPECT_TRUE(FindPlanViolations(s, DirectPathPlan(s)).empty());
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), DirectPathPlan(s)).empty());
 }
 
 TEST(PlanTest, EveryViolatedConstraintIsNamedWithItsRow) {
@@ -34,7 +34,7 @@ TEST(PlanTest, EveryViolatedConstraintIsNamedWithItsRow) {
   p.rows[11].w.setConstant({0.5, 0.5});     // |w| = sqrt(16 * 0.5) > 1
   p.rows[12].t_s = 3.0;                     // time
   p.rows[13].phi_rad.y() = 0.2;             // phi_y
-  const auto v = Constraints(FindPlanViolations(s, p));
+  const auto v = Constraints(FindPlanViolations(MakeWorld(s), p));
   for (const char* expected : {"endpoint@0", "speed@5", "speed@6", "altitude@7", "angle_range@9",
                                "angle_rate@9", "angle_rate@10", "beam_norm@11", "time@12", "phi_y@13"}) {
     EXPECT_NE(std::find(v.begin(), v.end(), expected), v.end()) << expected;
@@ -42,14 +42,14 @@ TEST(PlanTest, EveryViolatedConstraintIsNamedWithItsRow) {
   // phi_x = 1 rad is inside the box and reachable in one 1 s slot at pi rad/s.
   EXPECT_EQ(std::count(v.begin(), v.end(), "angle_rate@8"), 0);
   EXPECT_EQ(std::count(v.begin(), v.end(), "speed@1"), 0);
-  EXPECT_EQ(v.size(), 10u) << FormatViolations(FindPlanViolations(s, p));
+  EXPECT_EQ(v.size(), 10u) << FormatViolations(FindPlanViolations(MakeWorld(s), p));
 }
 
 TEST(PlanTest, WrongShapeIsReportedAlone) {
   const Scenario s = PaperScenario();
   Plan p = DirectPathPlan(s);
   p.rows.pop_back();
-  const auto v = FindPlanViolations(s, p);
+  const auto v = FindPlanViolations(MakeWorld(s), p);
   ASSERT_EQ(v.size(), 1u);
   EXPECT_EQ(v[0].constraint, "shape");
 }
@@ -58,8 +58,8 @@ TEST(PlanTest, RowZeroMustStartAtTheInitialOrientation) {
   Scenario s = PaperScenario();
   s.initial_angles_rad = {0.2, 0.0, 0.0};
   const Plan p = DirectPathPlan(s);
-  EXPECT_TRUE(FindPlanViolations(s, p).empty());
-  const auto v = Constraints(FindPlanViolations(PaperScenario(), p));
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), p).empty());
+  const auto v = Constraints(FindPlanViolations(MakeWorld(PaperScenario()), p));
   EXPECT_NE(std::find(v.begin(), v.end(), "initial_angles@0"), v.end());
 }
 
@@ -72,9 +72,9 @@ TEST(PlanTest, ToleranceEdgesHold) {
   p.rows[1].phi_rad.x() = 0.5;
   p.rows[4].phi_rad.x() = 0.6;
   p.rows[5].phi_rad.x() = 0.0;
-  EXPECT_TRUE(FindPlanViolations(s, p).empty()) << FormatViolations(FindPlanViolations(s, p));
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), p).empty()) << FormatViolations(FindPlanViolations(MakeWorld(s), p));
   p.rows[40].q_m.x() += 0.2e-6;
-  EXPECT_FALSE(FindPlanViolations(s, p).empty());
+  EXPECT_FALSE(FindPlanViolations(MakeWorld(s), p).empty());
 }
 
 }  // namespace
@@ -90,7 +90,7 @@ TEST(PlanCollisionTest, APlanThroughABuildingIsReportedAtTheSegmentThatEntersIt)
   Scenario s = PaperScenario();
   s.environment.boxes.push_back({{40.0, -10.0}, {60.0, 10.0}, 70.0});
   const Plan plan = DirectPathPlan(s);
-  const std::vector<PlanViolation> v = FindPlanViolations(s, plan);
+  const std::vector<PlanViolation> v = FindPlanViolations(MakeWorld(s), plan);
   ASSERT_FALSE(v.empty());
   EXPECT_EQ(v.front().constraint, "collision");
   EXPECT_EQ(v.front().row, 14);
@@ -105,20 +105,19 @@ TEST(PlanCollisionTest, APlanThroughABuildingIsReportedAtTheSegmentThatEntersIt)
   Scenario beside = PaperScenario();
   beside.environment.boxes.push_back({{40.0, 20.0}, {60.0, 40.0}, 70.0});
   beside.environment.boxes.push_back({{100.0, -10.0}, {120.0, 10.0}, 30.0});
-  EXPECT_TRUE(FindPlanViolations(beside, DirectPathPlan(beside)).empty());
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(beside), DirectPathPlan(beside)).empty());
 }
 
 TEST(PlanCollisionTest, PathsAreCheckedBetweenTheirPointsNotOnlyAtThem) {
   Scenario s = PaperScenario();
   s.environment.boxes.push_back({{40.0, -10.0}, {60.0, 10.0}, 70.0});
-  s.environment_map = s.BuiltEnvironment();
   // Both ends 20 m clear of the tower, the segment through it.
-  const auto c = FirstPathCollision(s, {{0.0, 0.0, 50.0}, {20.0, 0.0, 50.0}, {80.0, 0.0, 50.0}});
+  const auto c = FirstPathCollision(MakeWorld(s), {{0.0, 0.0, 50.0}, {20.0, 0.0, 50.0}, {80.0, 0.0, 50.0}});
   ASSERT_TRUE(c.has_value());
   EXPECT_EQ(c->segment, 1);
   EXPECT_GT(c->point_m.x(), 30.0);  // first point within 5 m (+ half a voxel diagonal) of x = 40
   EXPECT_LT(c->point_m.x(), 40.0);
-  EXPECT_FALSE(FirstPathCollision(PaperScenario(), {{0.0, 0.0, 50.0}, {80.0, 0.0, 50.0}}).has_value());
+  EXPECT_FALSE(FirstPathCollision(MakeWorld(PaperScenario()), {{0.0, 0.0, 50.0}, {80.0, 0.0, 50.0}}).has_value());
 }
 
 }  // namespace

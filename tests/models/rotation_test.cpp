@@ -1,4 +1,5 @@
 #include "models/rotation.hpp"
+#include "tests/models/expect_bug.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -56,8 +57,8 @@ TEST(RotationTest, BoresightAnglesStraightDownAreZero) {
 }
 
 TEST(RotationTest, BoresightAnglesRejectUpwardOrNonUnitDirections) {
-  EXPECT_THROW(BoresightAngles(Eigen::Vector3d::UnitZ()), std::invalid_argument);
-  EXPECT_THROW(BoresightAngles(Eigen::Vector3d(0, 0, -2)), std::invalid_argument);
+  test_support::ExpectBug([] { BoresightAngles(Eigen::Vector3d::UnitZ()); });
+  test_support::ExpectBug([] { BoresightAngles(Eigen::Vector3d(0, 0, -2)); });
 }
 
 }  // namespace

@@ -68,5 +68,18 @@ TEST(ScenarioTest, NonFiniteValuesAreRejected) {
   EXPECT_TRUE(HasIssue(s, "eve.nominal_position_m"));
 }
 
+TEST(ScenarioTest, NoiseThatUnderflowsToZeroWattsIsRejected) {
+  // -4000 dBm is 1e-403 W: 0 in a double, a division by zero in every SINR.
+  Scenario s = PaperScenario();
+  s.radio.noise_eve_dbm = -4000.0;
+  s.radio.noise_user_dbm = 400.0;  // 1e37 W: finite, but past any receiver
+  EXPECT_TRUE(HasIssue(s, "radio.noise_eve_dbm"));
+  EXPECT_TRUE(HasIssue(s, "radio.noise_user_dbm"));
+  s.radio.noise_eve_dbm = kMinNoiseDbm;
+  s.radio.noise_user_dbm = kMaxNoiseDbm;
+  EXPECT_TRUE(s.Check().empty());
+  EXPECT_GT(s.noise_eve_w(), 0.0);
+}
+
 }  // namespace
 }  // namespace uavsec

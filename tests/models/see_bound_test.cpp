@@ -16,7 +16,7 @@ TEST(SeeBoundTest, StraightLineWithoutJammingHasNoSecrecyAndHandEnergy) {
   // transmit energy, no rotation, and r_u = 9.8462 < r_e,bound = 9.9303
   // (docs/results.md), so every slot's secrecy is max(0, .) = 0.
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const BoundScore b = ScorePlanByBound(scorer, DirectPathPlan(s));
   ASSERT_EQ(b.slots.size(), 40u);
   EXPECT_NEAR(b.propulsion_energy_j, 40.0 * PropulsionPower_w(s.propulsion, 10.0), 1e-9);
@@ -29,7 +29,7 @@ TEST(SeeBoundTest, StraightLineWithoutJammingHasNoSecrecyAndHandEnergy) {
 
 TEST(SeeBoundTest, SumAgreesWithTheSlots) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   Plan plan = DirectPathPlan(s);
   for (int n = 1; n <= plan.num_slots(); ++n) plan.rows[n].w = Eigen::VectorXcd::Constant(16, {0.2, 0.1});
   BoundScore b = ScorePlanByBound(scorer, plan);
@@ -49,7 +49,7 @@ TEST(SeeBoundTest, SumAgreesWithTheSlots) {
 
 TEST(SeeBoundTest, CeilingOfThePaperScenario) {
   const Scenario s = PaperScenario();
-  const SeeCeiling c = ComputeSeeCeiling(SlotScorer(s));
+  const SeeCeiling c = ComputeSeeCeiling(SlotScorer(MakeWorld(s)));
   // The minimizer is stationary: P'(v*) = 0 by central differences, and
   // no speed on a grid over [0, V_max] is cheaper.
   const double v = c.min_power_speed_mps, h = 1e-4;

@@ -10,6 +10,7 @@
 
 #include "models/channel.hpp"
 #include "models/rotation.hpp"
+#include "tests/models/expect_bug.hpp"
 
 namespace uavsec {
 namespace {
@@ -24,7 +25,7 @@ Eigen::VectorXcd RandomBeam(int k, unsigned seed, double norm = 1.0) {
 
 TEST(SlotScorerTest, MrtGainAtTheUserIsNbTimesPathGain) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Eigen::Vector3d d = s.user.position_m - s.base_station.position_m;
   const Eigen::Vector3d u = d.normalized();
   // |h_Bu^H w_B|^2 = beta_Bu |g^H w_B|^2 = N_B beta_Bu.
@@ -40,7 +41,7 @@ TEST(SlotScorerTest, JammedUserRateMatchesExplicitChannelVectors) {
   // Second, independent computation: channel vectors h = sqrt(beta) g built
   // with Response() and the rotation of paper eqs. 1-4.
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Eigen::Vector3d q_J(20, 40, 50), phi(0.4, 0, -0.7);
   const Eigen::VectorXcd w = RandomBeam(16, 1, 0.8);
   const SlotState slot = scorer.PrepareSlot(q_J, phi, w);
@@ -54,7 +55,7 @@ TEST(SlotScorerTest, JammedUserRateMatchesExplicitChannelVectors) {
 
 TEST(SlotScorerTest, BoundByHandWithoutJamming) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const SlotState slot = scorer.PrepareSlot({0, 0, 50}, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(16));
   // rho_Be = |(150, 100)| = 180.278 m; dBe~ = sqrt(12.5^2 + (180.278 - 50)^2).
   const double d_be = std::hypot(12.5, std::hypot(150.0, 100.0) - 50.0);
@@ -69,7 +70,7 @@ TEST(SlotScorerTest, BoundByHandWithoutJamming) {
 TEST(SlotScorerTest, BoundEqualsPointRateWhenTheDiskIsAPoint) {
   Scenario s = PaperScenario();
   s.eve.radius_m = 0.0;
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   for (unsigned seed = 0; seed < 5; ++seed) {
     const SlotState slot = scorer.PrepareSlot({10.0 * seed, 5, 50}, {0.2, 0, 0.1 * seed}, RandomBeam(16, seed));
     EXPECT_NEAR(scorer.EveRateBound_bps_per_hz(slot), scorer.EveRate_bps_per_hz(slot, 150, 100), 1e-12);
@@ -79,7 +80,7 @@ TEST(SlotScorerTest, BoundEqualsPointRateWhenTheDiskIsAPoint) {
 TEST(SlotScorerTest, BoundBudgetReproducesBothRates) {
   // The planners' closed-form pieces must give back the scorer's own rates.
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Eigen::Vector3d q{40.0, 70.0, 50.0}, phi{0.4, 0.0, -0.7};
   const Eigen::VectorXcd w = RandomBeam(16, 7, 0.8);
   const BoundLinkBudget b = scorer.BoundBudget(q, phi);
@@ -93,9 +94,8 @@ TEST(SlotScorerTest, BoundBudgetReproducesBothRates) {
 }
 
 TEST(SlotScorerTest, BeamOfWrongSizeIsRejected) {
-  const SlotScorer scorer(PaperScenario());
-  EXPECT_THROW(scorer.PrepareSlot({0, 0, 50}, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(4)),
-               std::invalid_argument);
+  const SlotScorer scorer(MakeWorld(PaperScenario()));
+  test_support::ExpectBug([&] { scorer.PrepareSlot({0, 0, 50}, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(4)); });
 }
 
 }  // namespace
@@ -109,7 +109,7 @@ TEST(SlotScorerMapTest, ABuildingThatBlocksNothingChangesNoDigit) {
   // scores are bit-identical to open ground.
   Scenario city = PaperScenario();
   city.environment.boxes.push_back({{900.0, 900.0}, {920.0, 920.0}, 30.0});
-  const SlotScorer open(PaperScenario()), map(city);
+  const SlotScorer open(MakeWorld(PaperScenario())), map(MakeWorld(city));
   ASSERT_NE(map.environment(), nullptr);
   Eigen::VectorXcd w(16);
   for (int i = 0; i < 16; ++i) w(i) = std::polar(0.25, 0.7 * i);
@@ -132,7 +132,7 @@ TEST(SlotScorerMapTest, ABlockedLinkTakesTheScenarioLoss) {
   // the ray crosses y = 120..125 at z = 30..25 m. Nothing else is blocked.
   Scenario city = PaperScenario();
   city.environment.boxes.push_back({{90.0, 120.0}, {110.0, 125.0}, 40.0});
-  const SlotScorer open(PaperScenario()), map(city);
+  const SlotScorer open(MakeWorld(PaperScenario())), map(MakeWorld(city));
   const Eigen::Vector3d q(100, 100, 50), phi(0.1, 0.0, 0.0);
   const SlotState s = map.PrepareSlot(q, phi, Eigen::VectorXcd::Zero(16));
   EXPECT_EQ(s.user_link_factor, 0.01);  // 20 dB, the default blocked_loss_db
@@ -151,24 +151,13 @@ TEST(SlotScorerMapTest, ABlockedLinkTakesTheScenarioLoss) {
 
   // Per-metre loss instead: 10^(-0.5 L / 10) with L the occupied length.
   city.environment.loss_db_per_m = 0.5;
-  const SlotScorer per_m(city);
+  const SlotScorer per_m(MakeWorld(city));
   const SlotState p = per_m.PrepareSlot(q, phi, Eigen::VectorXcd::Zero(16));
   const double length = per_m.environment()->OccupiedLength_m(q, city.user.position_m);
   // 5 m of wall crossed at 45 degrees: 7.07 m, to the voxel walk's resolution.
   EXPECT_GT(length, 5.0);
   EXPECT_LT(length, 9.0);
   EXPECT_DOUBLE_EQ(p.user_link_factor, std::pow(10.0, -0.5 * length / 10.0));
-}
-
-TEST(SlotScorerMapTest, AMapFileThatWasNotLoadedIsNamed) {
-  Scenario s = PaperScenario();
-  s.environment.map_file = "city.bt";
-  try {
-    const SlotScorer scorer(s);
-    FAIL() << "expected an error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("environment.map_file 'city.bt' is not loaded"), std::string::npos) << e.what();
-  }
 }
 
 }  // namespace

@@ -65,7 +65,7 @@ TEST(WorstCaseCertificateTest, OptionsAreChecked) {
 TEST(WorstCaseCertificateTest, PointDiskIsCertifiedExactly) {
   Scenario s = PaperScenario();
   s.eve.radius_m = 0.0;
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   std::mt19937 rng(3);
   const SlotState slot = scorer.PrepareSlot({50, 20, 50}, {0.3, 0, 0.2}, RandomBeam(16, rng));
   const CertifiedWorstCase c = WorstCaseCertifier(scorer).Certify(slot);
@@ -78,7 +78,7 @@ TEST(WorstCaseCertificateTest, WithoutJammingTheBoundIsTheBsSignalsMaximum) {
   // nearest the BS array's strongest direction; a fine grid lies below the
   // bound and within the gap plus the grid's own error of it.
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const SlotState slot = scorer.PrepareSlot({0, 0, 50}, {0, 0, 0}, Eigen::VectorXcd::Zero(16));
   const CertifiedWorstCase c = WorstCaseCertifier(scorer).Certify(slot);
   ASSERT_TRUE(c.certified);
@@ -102,7 +102,7 @@ TEST(WorstCaseCertificateTest, AboveSearchAndGridAndWithinTheGapWhereCertified) 
   for (const int n : {2, 3, 4, 6, 8}) {
     Scenario s = PaperScenario();
     s.jammer.nx = s.jammer.ny = n;
-    const SlotScorer scorer(s);
+    const SlotScorer scorer(MakeWorld(s));
     WorstCaseSearch search(scorer);
     const WorstCaseCertifier certifier(scorer);
     for (int trial = 0; trial < 200; ++trial) {
@@ -156,7 +156,7 @@ TEST(WorstCaseCertificateTest, AboveSearchAndGridAndWithinTheGapWhereCertified) 
 
 TEST(WorstCaseCertificateTest, ABudgetTooSmallIsSaidAndStillABound) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   std::mt19937 rng(5);
   const Eigen::Vector3d q(150, 0, 50), phi(0.4, 0, 0.1);
   const SlotState slot = scorer.PrepareSlot(q, phi, TrialBeam(scorer, q, phi, 2, rng));
@@ -176,7 +176,7 @@ TEST(WorstCaseCertificateTest, CityBoundAboveTheFineGrid) {
   // fine grid there too.
   Scenario s = PaperScenario();
   s.environment.boxes = {{{105, 135}, {120, 160}, 25.0}, {{130, 35}, {190, 48}, 30.0}};
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   WorstCaseSearch search(scorer);
   const WorstCaseCertifier certifier(scorer);
   std::mt19937 rng(11);

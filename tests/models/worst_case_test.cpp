@@ -36,7 +36,7 @@ double SampledMax(const SlotScorer& scorer, const SlotState& slot, std::mt19937&
 TEST(WorstCaseTest, PointDiskIsThePointRate) {
   Scenario s = PaperScenario();
   s.eve.radius_m = 0.0;
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   std::mt19937 rng(1);
   const SlotState slot = scorer.PrepareSlot({50, 20, 50}, {0.3, 0, 0.2}, RandomBeam(16, rng));
   WorstCaseSearch search(scorer);
@@ -47,7 +47,7 @@ TEST(WorstCaseTest, PointDiskIsThePointRate) {
 TEST(WorstCaseTest, NeverBelowTheRateAtAnySampledPointOfTheDisk) {
   // Property: the worst case is a maximum over Theta, so no sample may beat it.
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   WorstCaseSearch search(scorer);
   std::mt19937 rng(2026);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -72,7 +72,7 @@ TEST(WorstCaseTest, FindsAPlantedJammingNullThatAGridMisses) {
   // case must be that unjammed maximum, reached at a needle-thin peak at q*.
   Scenario s = PaperScenario();
   s.jammer.power_w = 1000.0;  // jamming ~65 dB above noise away from nulls
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   WorstCaseSearch search(scorer);
   const Eigen::Vector3d q_J(150, 100, 50), phi(0.2, 0, -0.3);
   const WorstCaseResult unjammed =
@@ -102,7 +102,7 @@ TEST(WorstCaseTest, FindsBothZerosOfAClosePair) {
   // toward both, so both are exact zeros and the rate at each is unjammed.
   Scenario s = PaperScenario();
   s.jammer.power_w = 1000.0;
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Eigen::Vector3d q_J(150, 100, 50), phi(0.2, 0, -0.3);
   const Eigen::Matrix3d R = ArrayOrientation(phi);
   Eigen::MatrixXcd G(16, 2);
@@ -128,7 +128,7 @@ TEST(WorstCaseTest, FindsBothZerosOfAClosePair) {
 TEST(WorstCaseTest, MatchesADenseGridWithoutJamming) {
   // With w = 0 the rate is smooth; a 0.1 m grid is within 1e-4 of the maximum.
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   WorstCaseSearch search(scorer);
   for (const Eigen::Vector3d& q_J : {Eigen::Vector3d(-100, 0, 50), Eigen::Vector3d(150, 100, 50)}) {
     const SlotState slot = scorer.PrepareSlot(q_J, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(16));
@@ -142,7 +142,7 @@ TEST(WorstCaseTest, MatchesADenseGridWithoutJamming) {
 TEST(WorstCaseTest, MatchesAVeryDenseGridOnASmallDiskWithJamming) {
   Scenario s = PaperScenario();
   s.eve.radius_m = 4.0;
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   WorstCaseSearch search(scorer);
   std::mt19937 rng(11);
   for (int trial = 0; trial < 3; ++trial) {
@@ -183,7 +183,7 @@ Scenario ShadowedDisk() {
 
 TEST(WorstCaseTest, HonoursBlockageOfTheBsEveLinks) {
   const Scenario open = PaperScenario(), city = ShadowedDisk();
-  const SlotScorer open_scorer(open), city_scorer(city);
+  const SlotScorer open_scorer(MakeWorld(open)), city_scorer(MakeWorld(city));
   ASSERT_NE(city_scorer.environment(), nullptr);
   WorstCaseSearch open_search(open_scorer), city_search(city_scorer);
   const Eigen::Vector3d q_B = city.base_station.position_m;

@@ -53,7 +53,7 @@ void ExpectValidDetour(const Scenario& s, const std::vector<KeepOut>& keep_outs,
     }
     EXPECT_LE((b - a).norm(), step_limit_m + 1e-9) << "slot " << n;
   }
-  const std::vector<PlanViolation> violations = FindPlanViolations(s, plan);
+  const std::vector<PlanViolation> violations = FindPlanViolations(MakeWorld(s), plan);
   EXPECT_TRUE(violations.empty()) << FormatViolations(violations);
 }
 
@@ -187,8 +187,10 @@ TEST(DetourPathTest, MoreLegsThanSlotsIsAnError) {
 
 TEST(DetourPathTest, RejectsInvalidInput) {
   Scenario s = PaperScenario();
-  EXPECT_THROW(DetourPathPlan(s, {Disc(100, 0, -1)}), std::invalid_argument);
-  EXPECT_THROW(DetourPathPlan(s, {Rectangle(100, 0, 90, 10)}), std::invalid_argument);
+  // Malformed shapes are a caller's bug (FlightKeepOuts makes valid ones) ...
+  test_support::ExpectBug([&] { DetourPathPlan(s, {Disc(100, 0, -1)}); });
+  test_support::ExpectBug([&] { DetourPathPlan(s, {Rectangle(100, 0, 90, 10)}); });
+  // ... an invalid scenario is bad input.
   s.mission.num_slots = 0;
   EXPECT_THROW(DetourPathPlan(s, {}), std::invalid_argument);
 }

@@ -30,10 +30,11 @@ class ExamplePlanner final : public uavsec::Planner {
   const std::vector<uavsec::PlannerIteration>& iterations() const override { return iterations_; }
 
  private:
-  void DoStart(const uavsec::Scenario& scenario) override {
+  void DoStart(const uavsec::World& world) override {
+    const uavsec::Scenario& scenario = world.scenario();
     plan_ = init_ ? *init_ : uavsec::DirectPathPlan(scenario);
     for (int n = 1; n <= plan_.num_slots(); ++n) plan_.rows[n].w.setZero();
-    const uavsec::SlotScorer scorer(scenario);
+    const uavsec::SlotScorer scorer(world);
     iterations_.assign(2, {});
     uavsec::RecordIteration(0, uavsec::ScorePlanByBound(scorer, plan_), plan_, iterations_[0]);
     const std::complex<double> phase = std::polar(1.0, 0.1 * static_cast<double>(seed_));

@@ -21,7 +21,7 @@ class ReplayPlanner final : public Planner {
   std::vector<Observation> seen;
 
  private:
-  void DoStart(const Scenario&) override {}
+  void DoStart(const World&) override {}
   SlotCommand DoCommand(const Observation& obs) override {
     seen.push_back(obs);
     SlotCommand c{plan_.rows[obs.slot].q_m, plan_.rows[obs.slot].phi_rad, plan_.rows[obs.slot].w};
@@ -55,14 +55,14 @@ RunResult Fly(const Scenario& s, Planner& planner, bool from_hover = false) {
   EngineOptions o;
   o.evaluator.worst_case = false;
   o.start_at_first_slot_velocity = !from_hover;
-  return Engine(s, o).Run(planner);
+  return Engine(MakeWorld(s), o).Run(planner);
 }
 
 TEST(EngineTest, ConstantVelocityFlightCostsExactlyTheSlotModel) {
   const Scenario s = PaperScenario();
   EngineOptions o;
   o.evaluator.worst_case = false;
-  const Engine engine(s, o);
+  const Engine engine(MakeWorld(s), o);
   StraightPlanner planner;
   const RunResult r = engine.Run(planner);
   ASSERT_TRUE(r.ok()) << r.error;
@@ -169,7 +169,7 @@ TEST(EngineTest, PlannerFaultsNameThePlannerAndSlotAndKeepEarlierSlots) {
   const Scenario s = PaperScenario();
   EngineOptions o;
   o.evaluator.worst_case = false;
-  const Engine engine(s, o);
+  const Engine engine(MakeWorld(s), o);
   struct Case {
     ReplayPlanner::Fault fault;
     const char* expected;
@@ -205,7 +205,7 @@ TEST(EngineTest, APlannersBugLeavesTheEngine) {
   const Scenario s = PaperScenario();
   EngineOptions o;
   o.evaluator.worst_case = false;
-  const Engine engine(s, o);
+  const Engine engine(MakeWorld(s), o);
   ReplayPlanner planner(DirectPathPlan(s), ReplayPlanner::Fault::kBug, 3);
   EXPECT_THROW(engine.Run(planner), std::logic_error);
   EXPECT_TRUE(IsBug(std::out_of_range("x")));

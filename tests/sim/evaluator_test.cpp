@@ -16,7 +16,7 @@ namespace {
 
 TEST(EvaluatorTest, DirectPlanTotalsByHand) {
   const Scenario s = PaperScenario();
-  const Evaluator evaluator(s);
+  const Evaluator evaluator(MakeWorld(s));
   const Evaluation ev = evaluator.Evaluate(DirectPathPlan(s));
   ASSERT_TRUE(ev.valid);
   ASSERT_EQ(ev.slots.size(), 40u);
@@ -50,7 +50,7 @@ TEST(EvaluatorTest, InvalidPlanIsReportedNotScored) {
   const Scenario s = PaperScenario();
   Plan p = DirectPathPlan(s);
   p.rows[3].q_m.y() = 30;
-  const Evaluation ev = Evaluator(s).Evaluate(p);
+  const Evaluation ev = Evaluator(MakeWorld(s)).Evaluate(p);
   EXPECT_FALSE(ev.valid);
   EXPECT_TRUE(ev.slots.empty());
   EXPECT_EQ(ev.violations.size(), 2u);  // slots 3 and 4 exceed V_max dt
@@ -60,7 +60,7 @@ TEST(EvaluatorTest, BoundOnlyModeLeavesTheWorstCaseUndefined) {
   const Scenario s = PaperScenario();
   EvaluatorOptions o;
   o.worst_case = false;
-  const Evaluation ev = Evaluator(s, o).Evaluate(DirectPathPlan(s));
+  const Evaluation ev = Evaluator(MakeWorld(s), o).Evaluate(DirectPathPlan(s));
   EXPECT_TRUE(std::isnan(ev.slots[0].rate_eve_worst_bps_per_hz));
   EXPECT_TRUE(std::isnan(ev.totals.see_worst_bit_per_hz_per_j));
   EXPECT_FALSE(std::isnan(ev.totals.see_bound_bit_per_hz_per_j));
@@ -73,7 +73,7 @@ TEST(EvaluatorTest, CertifiedSeeIsALowerBoundOfTheWorstCase) {
   const Scenario s = PaperScenario();
   EvaluatorOptions o;
   o.certify = true;
-  const Evaluator evaluator(s, o);
+  const Evaluator evaluator(MakeWorld(s), o);
   const Evaluation ev = evaluator.Evaluate(DirectPathPlan(s));
   ASSERT_TRUE(ev.valid);
   double secrecy = 0.0;
@@ -87,7 +87,7 @@ TEST(EvaluatorTest, CertifiedSeeIsALowerBoundOfTheWorstCase) {
   EXPECT_EQ(ev.totals.uncertified_slots, 0);
   EXPECT_LE(ev.totals.see_certified_bit_per_hz_per_j, ev.totals.see_worst_bit_per_hz_per_j);
   // Without certify: NaN, and certify needs the search.
-  EXPECT_TRUE(std::isnan(Evaluator(s).Evaluate(DirectPathPlan(s)).totals.see_certified_bit_per_hz_per_j));
+  EXPECT_TRUE(std::isnan(Evaluator(MakeWorld(s)).Evaluate(DirectPathPlan(s)).totals.see_certified_bit_per_hz_per_j));
   o.worst_case = false;
   EXPECT_THROW(o.Validate(), std::invalid_argument);
 }
@@ -100,7 +100,7 @@ TEST(EvaluatorTest, RotationAndJammingEnergiesAddUp) {
     p.rows[n].w.setZero();
     p.rows[n].w[0] = 0.5;  // |w|^2 = 0.25 -> 2.5 J per slot
   }
-  const Evaluation ev = Evaluator(s).Evaluate(p);
+  const Evaluation ev = Evaluator(MakeWorld(s)).Evaluate(p);
   ASSERT_TRUE(ev.valid);
   EXPECT_NEAR(ev.totals.transmit_energy_j, 40 * 2.5, 1e-12);
   // Each slot: t = 0.5 / pi, P = 2 + 0.05 * 0.5.
@@ -119,7 +119,7 @@ namespace {
 // input: std::logic_error (exit 1), never std::invalid_argument (exit 2).
 TEST(EvaluatorTest, FlownShapeMismatchIsABugNotBadInput) {
   const Scenario s = PaperScenario();
-  const Evaluator evaluator(s);
+  const Evaluator evaluator(MakeWorld(s));
   const Plan flown = DirectPathPlan(s);
   try {
     evaluator.EvaluateFlown(flown, std::vector<double>(3, 1.0));

@@ -52,7 +52,7 @@ TEST(MonteCarloTest, WithAPointDiskEveryTrialIsTheDeterministicEvaluation) {
   MonteCarloOptions o;
   o.samples = 50;
   std::vector<double> bound;
-  const auto trials = RunTrials(s, Planners({{"straight", {{"beam", "eve"}}}}), o, {}, {}, {}, {}, &bound);
+  const auto trials = RunTrials(MakeWorld(s), Planners({{"straight", {{"beam", "eve"}}}}), o, {}, {}, {}, {}, &bound);
   ASSERT_EQ(trials.size(), 50u);
   for (const Trial& t : trials) {
     EXPECT_EQ(t.eve_m, s.eve.nominal_position_m.head<2>());
@@ -69,25 +69,25 @@ TEST(MonteCarloTest, ResultsAreIdenticalForOneAndTwoThreadsAndForASplitRun) {
   MonteCarloOptions o;
   o.samples = 3000;
   o.threads = 1;
-  const auto one = RunTrials(s, planners, o, {}, {}, {}, {}, nullptr);
+  const auto one = RunTrials(MakeWorld(s), planners, o, {}, {}, {}, {}, nullptr);
   o.threads = 2;
-  const auto two = RunTrials(s, planners, o, {}, {}, {}, {}, nullptr);
+  const auto two = RunTrials(MakeWorld(s), planners, o, {}, {}, {}, {}, nullptr);
   EXPECT_TRUE(SameTrials(one, two));
   // Two "ranks" (odd and even trials) merged: the same trials.
-  auto even = RunTrials(s, planners, o, {}, [](std::int64_t i) { return i % 2 == 0; }, {}, {}, nullptr);
-  const auto odd = RunTrials(s, planners, o, {}, [](std::int64_t i) { return i % 2 == 1; }, {}, {}, nullptr);
+  auto even = RunTrials(MakeWorld(s), planners, o, {}, [](std::int64_t i) { return i % 2 == 0; }, {}, {}, nullptr);
+  const auto odd = RunTrials(MakeWorld(s), planners, o, {}, [](std::int64_t i) { return i % 2 == 1; }, {}, {}, nullptr);
   even.insert(even.end(), odd.begin(), odd.end());
   std::sort(even.begin(), even.end(), [](const Trial& a, const Trial& b) { return a.index < b.index; });
   EXPECT_TRUE(SameTrials(one, even));
   // Skipped trials (a checkpoint's) are not run again.
-  const auto rest = RunTrials(s, planners, o, {0, 1, 2}, {}, {}, {}, nullptr);
+  const auto rest = RunTrials(MakeWorld(s), planners, o, {0, 1, 2}, {}, {}, {}, nullptr);
   ASSERT_EQ(rest.size(), 2997u);
   EXPECT_EQ(rest.front().index, 3);
   // Without jamming nothing depends on the slot: a trial is in outage in
   // every slot or in none, exactly where the unjammed eve out-hears the user
   // (counted here independently from the scorer's rates).
   const auto stats = Summarize({"eve", "zero"}, one, s.mission.num_slots);
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const SlotState quiet = scorer.PrepareSlot(s.mission.start_m, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(16));
   const double r_u = scorer.UserRate_bps_per_hz(quiet);
   int out_heard = 0;
@@ -106,7 +106,7 @@ TEST(MonteCarloTest, CheckpointRoundTripsExactlyAndRefusesAnotherRun) {
   const Scenario s = PaperScenario();
   MonteCarloOptions o;
   o.samples = 20;
-  const auto trials = RunTrials(s, Planners({{"straight", {{"beam", "eve"}}}}), o, {}, {}, {}, {}, nullptr);
+  const auto trials = RunTrials(MakeWorld(s), Planners({{"straight", {{"beam", "eve"}}}}), o, {}, {}, {}, {}, nullptr);
   MonteCarloDescription d{"scenario text", "evaluate", 1, "uniform", {"straight beam=eve"}};
   const auto path = (std::filesystem::temp_directory_path() / ("uavsec_mc_checkpoint_test." + std::to_string(::getpid()))).string();
   std::filesystem::remove(path);
@@ -172,14 +172,14 @@ TEST(MonteCarloTest, ReplanWithAPointDiskIsTheDeterministicPlanEveryTrialOnAnyTh
   o.samples = 4;
   o.threads = 1;
   const auto planners = Planners({{"fixed-antenna", {{"max_iterations", "1"}}}});
-  const auto one = RunTrials(s, planners, o, {}, {}, {}, {}, nullptr);
+  const auto one = RunTrials(MakeWorld(s), planners, o, {}, {}, {}, {}, nullptr);
   o.threads = 2;
-  const auto two = RunTrials(s, planners, o, {}, {}, {}, {}, nullptr);
+  const auto two = RunTrials(MakeWorld(s), planners, o, {}, {}, {}, {}, nullptr);
   EXPECT_TRUE(SameTrials(one, two));
   MonteCarloOptions evaluate;
   evaluate.samples = 1;
   std::vector<double> bound;
-  RunTrials(s, planners, evaluate, {}, {}, {}, {}, &bound);
+  RunTrials(MakeWorld(s), planners, evaluate, {}, {}, {}, {}, &bound);
   for (const Trial& t : one) {
     ASSERT_TRUE(t.scores[0].ok);
     EXPECT_NEAR(t.scores[0].see_bit_per_hz_per_j, bound[0], 1e-15) << t.index;
@@ -230,11 +230,11 @@ TEST(MonteCarloTest, HonoursBlockageOfTheBsEveLinks) {
   // hand from the open-ground signal S(p) (over open ground: without the 0.01).
   Scenario city = PaperScenario();
   city.environment.boxes.push_back({{55.0, 10.0}, {65.0, 80.0}, 30.0});
-  city.environment_map = city.BuiltEnvironment();
+  const World city_world = MakeWorld(city);
   const Plan plan = DirectPathPlan(city);
-  ASSERT_TRUE(FindPlanViolations(city, plan).empty());
-  const PointScorer mc_city(city, plan), mc_open(PaperScenario(), plan);
-  const SlotScorer open(PaperScenario()), scorer(city);
+  ASSERT_TRUE(FindPlanViolations(city_world, plan).empty());
+  const PointScorer mc_city(city_world, plan), mc_open(MakeWorld(PaperScenario()), plan);
+  const SlotScorer open(MakeWorld(PaperScenario())), scorer(city_world);
   const Eigen::Vector3d q_B = city.base_station.position_m;
   const EveSampler sampler(city, EveDistribution{}, 1);
   for (int i = 0; i < 20; ++i) {

@@ -527,6 +527,9 @@ YAML
     # Bad maps and map flags: exit 2, named.
     printf 'environment:\n  map_file: missing.bt\n' | cat "$SRC/scenarios/paper.yaml" - >missing.yaml
     run 2 "$UAVSEC" map missing.yaml --out x.bt; has err.txt "map file missing.bt: no such file"
+    # `scenario check` makes the world too: an unreadable map is not "ok".
+    run 2 "$UAVSEC" scenario check missing.yaml; has err.txt "map file missing.bt: no such file"
+    run 0 "$UAVSEC" scenario check frommap.yaml; has out.txt "frommap.yaml: ok"
     echo "not a map" >bad.bt
     printf 'environment:\n  map_file: bad.bt\n' | cat "$SRC/scenarios/paper.yaml" - >bad.yaml
     run 2 "$UAVSEC" map bad.yaml --out x.bt; has err.txt "map file bad.bt: not a valid OctoMap binary tree"

@@ -10,6 +10,7 @@
 #include "models/see_bound.hpp"
 #include "planners/direct_path.hpp"
 #include "planners/straight_planner.hpp"
+#include "tests/models/expect_bug.hpp"
 
 namespace uavsec {
 namespace {
@@ -57,14 +58,14 @@ TEST(AngleBlockTest, ProjectionHoldsTheBoxAndTheFixedStart) {
   EXPECT_NEAR(p[0], 0.05, 1e-14);
   EXPECT_NEAR(p[1], 0.1, 1e-14);
   EXPECT_NEAR(p[2], 0.02, 1e-14);
-  EXPECT_THROW(ProjectAngleSequence({0.0}, 2.0, kHalfPi, 0.1), std::invalid_argument);
+  test_support::ExpectBug([] { ProjectAngleSequence({0.0}, 2.0, kHalfPi, 0.1); });
 }
 
 TEST(AngleBlockTest, PointAtEveAimsTheBoresightWhereTheRateLimitAllows) {
   const Scenario s = PaperScenario();
   Plan plan = DirectPathPlan(s);
   PointAtEve(s, plan);
-  EXPECT_TRUE(FindPlanViolations(s, plan).empty());
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), plan).empty());
   int aimed = 0;
   for (int n = 1; n <= plan.num_slots(); ++n) {
     const Eigen::Vector3d boresight = ArrayOrientation(plan.rows[n].phi_rad).col(2);
@@ -89,14 +90,14 @@ Plan BeamedPlan(const Scenario& s) {
 
 TEST(AngleBlockTest, RaisesTheSeeAndTouchesOnlyTheAngles) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan start = BeamedPlan(s);
   const double see0 = ScorePlanByBound(scorer, start).see_bit_per_hz_per_j;
   AngleBlockReport report;
   const Plan out = OptimizeAngles(scorer, start, {}, &report);
   const double see1 = ScorePlanByBound(scorer, out).see_bit_per_hz_per_j;
   EXPECT_GT(see1, see0 * 1.01) << report.status;
-  EXPECT_TRUE(FindPlanViolations(s, out).empty());
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), out).empty());
   for (int n = 0; n <= out.num_slots(); ++n) {
     EXPECT_EQ(out.rows[n].q_m, start.rows[n].q_m);
     EXPECT_EQ(out.rows[n].w, start.rows[n].w);
@@ -106,7 +107,7 @@ TEST(AngleBlockTest, RaisesTheSeeAndTouchesOnlyTheAngles) {
 
 TEST(AngleBlockTest, SeeNeverDecreasesStepByStep) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   Plan plan = BeamedPlan(s);
   AngleBlockOptions one;
   one.max_iterations = 1;
@@ -129,7 +130,7 @@ TEST(AngleBlockTest, ClimbsNearlyAllTheWayToTheGridOptimumOfOneSlot) {
   s.mission.num_slots = 1;
   s.mission.flight_time_s = 30.0;
   s.mission.end_m = {200.0, 100.0, 50.0};  // 308 m in 30 s < V_max T
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   Plan plan = DirectPathPlan(s);
   plan.rows[1].w = 0.5 * EveMrtBeam(s, plan.rows[1].q_m, Eigen::Vector3d::Zero());
   AngleBlockOptions o;

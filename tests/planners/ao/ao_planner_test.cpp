@@ -57,7 +57,7 @@ TEST(AoPlannerTest, SolverFailuresAreReportedAndTheHistoryStaysMonotone) {
   o.max_iterations = 3;
   o.trajectory.ipopt_max_iterations = 1;
   AoPlanner traj_fails("proposed", o);
-  traj_fails.Start(s);
+  traj_fails.Start(MakeWorld(s));
   ASSERT_GE(traj_fails.iterations().size(), 2u);
   for (std::size_t k = 1; k < traj_fails.iterations().size(); ++k) {
     const PlannerIteration& it = traj_fails.iterations()[k];
@@ -66,18 +66,18 @@ TEST(AoPlannerTest, SolverFailuresAreReportedAndTheHistoryStaysMonotone) {
         << it.trajectory_status.ToString();
     EXPECT_GE(it.see_bound_bit_per_hz_per_j, traj_fails.iterations()[k - 1].see_bound_bit_per_hz_per_j);
   }
-  EXPECT_TRUE(FindPlanViolations(s, traj_fails.plan()).empty());
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), traj_fails.plan()).empty());
 
   AoPlannerOptions b;
   b.max_iterations = 2;
   b.beam.sdp.max_iterations = 1;
   AoPlanner beam_fails("proposed", b);
-  beam_fails.Start(s);
+  beam_fails.Start(MakeWorld(s));
   const PlannerIteration& first = beam_fails.iterations().at(1);
   EXPECT_TRUE(first.beam_status.failed()) << first.beam_status.ToString();
   EXPECT_NE(first.beam_status.detail.find("slot"), std::string::npos) << first.beam_status.ToString();
   EXPECT_GT(first.beam_sdp_solves, 0);
-  EXPECT_TRUE(FindPlanViolations(s, beam_fails.plan()).empty());
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), beam_fails.plan()).empty());
   for (std::size_t k = 1; k < beam_fails.iterations().size(); ++k) {
     EXPECT_GE(beam_fails.iterations()[k].see_bound_bit_per_hz_per_j,
               beam_fails.iterations()[k - 1].see_bound_bit_per_hz_per_j);
@@ -89,14 +89,16 @@ class PaperAo : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     scenario_ = new Scenario(PaperScenario());
+    world_ = new World(MakeWorld(*scenario_));
     for (const char* name : {"proposed", "eve-oriented", "direct", "fixed-antenna"}) {
       auto p = MakeBuiltInPlanner(name);
-      p->Start(*scenario_);
+      p->Start(*world_);
       planners_.push_back(std::move(p));
     }
   }
   static void TearDownTestSuite() {
     planners_.clear();
+    delete world_;
     delete scenario_;
   }
   static const AoPlanner& Get(const std::string& name) {
@@ -106,24 +108,26 @@ class PaperAo : public ::testing::Test {
     throw std::logic_error(name);
   }
   static double See(const std::string& name) {
-    return ScorePlanByBound(SlotScorer(*scenario_), Get(name).plan()).see_bit_per_hz_per_j;
+    return ScorePlanByBound(SlotScorer(*world_), Get(name).plan()).see_bit_per_hz_per_j;
   }
   static Scenario* scenario_;
+  static World* world_;
   static std::vector<std::unique_ptr<Planner>> planners_;
 };
 Scenario* PaperAo::scenario_ = nullptr;
+World* PaperAo::world_ = nullptr;
 std::vector<std::unique_ptr<Planner>> PaperAo::planners_;
 
 TEST_F(PaperAo, EveryPlanIsValidAndEverySeeHistoryNeverDecreases) {
   for (const auto& p : planners_) {
     const AoPlanner& ao = dynamic_cast<const AoPlanner&>(*p);
-    EXPECT_TRUE(FindPlanViolations(*scenario_, ao.plan()).empty()) << p->name();
+    EXPECT_TRUE(FindPlanViolations(*world_, ao.plan()).empty()) << p->name();
     const auto& its = ao.iterations();
     ASSERT_GE(its.size(), 2u) << p->name();
     EXPECT_EQ(its.front().iteration, 0);
     for (std::size_t k = 1; k < its.size(); ++k) {
       EXPECT_GE(its[k].see_bound_bit_per_hz_per_j, its[k - 1].see_bound_bit_per_hz_per_j) << p->name() << " " << k;
-      EXPECT_TRUE(FindPlanViolations(*scenario_, its[k].plan).empty()) << p->name() << " iteration " << k;
+      EXPECT_TRUE(FindPlanViolations(*world_, its[k].plan).empty()) << p->name() << " iteration " << k;
     }
     // The record is the plan's own score.
     EXPECT_DOUBLE_EQ(its.back().see_bound_bit_per_hz_per_j, See(p->name()));
@@ -138,7 +142,7 @@ TEST_F(PaperAo, ProposedIsAtLeastEveryBaselineOnItsObjective) {
 TEST_F(PaperAo, ProposedBeatsTheNaiveApproachAgainstTheCeiling) {
   // Issue 4: a general NLP over the whole plan, or slot by slot along the
   // straight line, reaches about 92% of r_u,max / min_v P_UAV(v).
-  const double ceiling = ComputeSeeCeiling(SlotScorer(*scenario_)).see_bit_per_hz_per_j;
+  const double ceiling = ComputeSeeCeiling(SlotScorer(*world_)).see_bit_per_hz_per_j;
   EXPECT_GT(See("proposed") / ceiling, 0.92);
   EXPECT_LT(See("proposed"), ceiling);  // no valid plan can beat it
 }
@@ -149,7 +153,7 @@ TEST_F(PaperAo, BaselinesKeepWhatTheyDoNotOptimize) {
   for (int n = 0; n <= direct.num_slots(); ++n) EXPECT_EQ(direct.rows[n].q_m, straight.rows[n].q_m);
   const Plan& fixed = Get("fixed-antenna").plan();
   for (const PlanRow& r : fixed.rows) EXPECT_EQ(r.phi_rad, scenario_->initial_angles_rad);
-  EXPECT_EQ(ScorePlanByBound(SlotScorer(*scenario_), fixed).ma_energy_j, 0.0);
+  EXPECT_EQ(ScorePlanByBound(SlotScorer(*world_), fixed).ma_energy_j, 0.0);
   Plan pointed = Get("eve-oriented").plan();
   PointAtEve(*scenario_, pointed);
   for (int n = 1; n <= pointed.num_slots(); ++n) {
@@ -160,7 +164,7 @@ TEST_F(PaperAo, BaselinesKeepWhatTheyDoNotOptimize) {
 TEST_F(PaperAo, SameSeedSameBeamsAndAGivenInitialPlanIsItsStart) {
   // Rerun `direct` (the cheapest) with the default seed: identical plan.
   auto again = MakeBuiltInPlanner("direct");
-  again->Start(*scenario_);
+  again->Start(*world_);
   const Plan& a = dynamic_cast<const AoPlanner&>(*again).plan();
   const Plan& b = Get("direct").plan();
   for (int n = 0; n <= a.num_slots(); ++n) EXPECT_EQ(a.rows[n].w, b.rows[n].w) << n;
@@ -169,7 +173,7 @@ TEST_F(PaperAo, SameSeedSameBeamsAndAGivenInitialPlanIsItsStart) {
   one.max_iterations = 1;
   AoPlanner from(std::string("proposed"), one);
   from.SetInitialPlan(Get("proposed").plan());
-  from.Start(*scenario_);
+  from.Start(*world_);
   EXPECT_DOUBLE_EQ(from.iterations().front().see_bound_bit_per_hz_per_j, See("proposed"));
   EXPECT_GE(from.iterations().back().see_bound_bit_per_hz_per_j, See("proposed"));
 
@@ -177,7 +181,7 @@ TEST_F(PaperAo, SameSeedSameBeamsAndAGivenInitialPlanIsItsStart) {
   bad.rows[5].q_m.x() += 100.0;  // a jump beyond V_max dt
   AoPlanner broken(std::string("proposed"), one);
   broken.SetInitialPlan(bad);
-  EXPECT_THROW(broken.Start(*scenario_), PlannerError);
+  EXPECT_THROW(broken.Start(*world_), PlannerError);
 }
 
 }  // namespace
@@ -192,8 +196,8 @@ TEST(AoPlannerCityTest, TheProposedPathKeepsOutOfABuildingInTheWayOfItsOpenGroun
   // stands in that bow; the straight line (y = 0) is clear of it.
   Scenario city = PaperScenario();
   city.environment.boxes.push_back({{110.0, 30.0}, {140.0, 80.0}, 70.0});
-  city.environment_map = city.BuiltEnvironment();
-  const std::vector<KeepOut> keep = FlightKeepOuts(city);
+  const World city_world = MakeWorld(city);
+  const std::vector<KeepOut> keep = FlightKeepOuts(city_world);
   ASSERT_EQ(keep.size(), 1u);
   const auto enters = [&](const Plan& p) {
     for (int n = 1; n <= p.num_slots(); ++n) {
@@ -202,18 +206,18 @@ TEST(AoPlannerCityTest, TheProposedPathKeepsOutOfABuildingInTheWayOfItsOpenGroun
     return false;
   };
   auto open = MakeBuiltInPlanner("proposed");
-  open->Start(PaperScenario());
+  open->Start(MakeWorld(PaperScenario()));
   ASSERT_TRUE(enters(dynamic_cast<const AoPlanner&>(*open).plan())) << "the test needs the tower in the way";
 
   auto planner = MakeBuiltInPlanner("proposed");
-  planner->Start(city);
+  planner->Start(city_world);
   const AoPlanner& ao = dynamic_cast<const AoPlanner&>(*planner);
-  EXPECT_TRUE(FindPlanViolations(city, ao.plan()).empty()) << FormatViolations(FindPlanViolations(city, ao.plan()));
+  EXPECT_TRUE(FindPlanViolations(city_world, ao.plan()).empty()) << FormatViolations(FindPlanViolations(city_world, ao.plan()));
   EXPECT_FALSE(enters(ao.plan()));
-  for (const PlannerIteration& it : ao.iterations()) EXPECT_TRUE(FindPlanViolations(city, it.plan).empty());
+  for (const PlannerIteration& it : ao.iterations()) EXPECT_TRUE(FindPlanViolations(city_world, it.plan).empty());
   // Still better than the straight line's direct baseline.
   auto direct = MakeBuiltInPlanner("direct");
-  direct->Start(city);
+  direct->Start(city_world);
   EXPECT_GT(ao.iterations().back().see_bound_bit_per_hz_per_j,
             dynamic_cast<const AoPlanner&>(*direct).iterations().back().see_bound_bit_per_hz_per_j);
 }
@@ -224,7 +228,7 @@ TEST(AoPlannerCityTest, NoCollisionFreePathIsSaidClearly) {
   city.environment.boxes.push_back({{40.0, -400.0}, {50.0, 400.0}, 70.0});
   auto planner = MakeBuiltInPlanner("proposed");
   try {
-    planner->Start(city);
+    planner->Start(MakeWorld(city));
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("longer than V_max T"), std::string::npos) << e.what();

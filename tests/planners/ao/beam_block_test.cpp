@@ -8,7 +8,6 @@
 #include <stdexcept>
 #include <string>
 
-#include <functional>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -163,7 +162,7 @@ TEST(BeamBlock, ZeroBeamWhenJammingCannotHelp) {
 
 TEST(BeamBlock, ReducedAndFullDimensionAgreeOnPaperSlot) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan plan = DirectPathPlan(s);
   for (const int n : {10, 22}) {
     const BoundLinkBudget b = scorer.BoundBudget(plan.rows[n].q_m, plan.rows[n].phi_rad);
@@ -186,7 +185,7 @@ TEST(BeamBlock, ReducedAndFullDimensionAgreeOnPaperSlot) {
 
 TEST(BeamBlock, PaperScenarioSeeRisesMonotonicallyFromZeroBeams) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan plan = DirectPathPlan(s);
   const double see0 = ScorePlanByBound(scorer, plan).see_bit_per_hz_per_j;
   EXPECT_EQ(see0, 0.0);  // straight path, no jamming: r_u < r_e,bound in every slot
@@ -211,7 +210,7 @@ TEST(BeamBlock, PaperScenarioSeeRisesMonotonicallyFromZeroBeams) {
     EXPECT_EQ(out.rows[n].q_m, plan.rows[n].q_m);
     EXPECT_EQ(out.rows[n].phi_rad, plan.rows[n].phi_rad);
   }
-  EXPECT_TRUE(FindPlanViolations(s, out).empty()) << FormatViolations(FindPlanViolations(s, out));
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), out).empty()) << FormatViolations(FindPlanViolations(MakeWorld(s), out));
   std::printf("[ paper ] SEE %.6g -> %.6g bit/Hz/J in %.3f s: %d Dinkelbach, %d SCA, %d SDP solves, "
               "%d rank-one, %d randomized\n",
               see0, see1, seconds, report.dinkelbach_iterations, report.sca_iterations, report.sdp_solves,
@@ -222,7 +221,7 @@ TEST(BeamBlock, NeverLowersSeeOfAGoodStart) {
   // Start from the block's own output: a second pass may not lose anything.
   Scenario s = PaperScenario();
   s.mission.num_slots = 10;
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan first = OptimizeBeams(scorer, DirectPathPlan(s), BeamBlockOptions{});
   const double see1 = ScorePlanByBound(scorer, first).see_bit_per_hz_per_j;
   const Plan second = OptimizeBeams(scorer, first, BeamBlockOptions{});
@@ -232,7 +231,7 @@ TEST(BeamBlock, NeverLowersSeeOfAGoodStart) {
 TEST(BeamBlock, SameSeedSameBeamsAlsoWhenRandomized) {
   Scenario s = PaperScenario();
   s.mission.num_slots = 8;
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan plan = DirectPathPlan(s);
   BeamBlockOptions o;
   o.rank_one_tolerance = 0.0;  // every solve goes through Gaussian randomization
@@ -243,13 +242,13 @@ TEST(BeamBlock, SameSeedSameBeamsAlsoWhenRandomized) {
   EXPECT_GT(ra.randomized, 0);
   EXPECT_EQ(ra.sdp_solves, rb.sdp_solves);
   for (int n = 1; n <= s.mission.num_slots; ++n) EXPECT_EQ(a.rows[n].w, b.rows[n].w) << "row " << n;
-  EXPECT_TRUE(FindPlanViolations(s, a).empty());
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), a).empty());
 }
 
 TEST(BeamBlock, SdpFailureKeepsBeamsAndNamesSlotAndCode) {
   Scenario s = PaperScenario();
   s.mission.num_slots = 4;
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan plan = DirectPathPlan(s);
   BeamBlockOptions o;
   o.sdp.max_iterations = 1;  // CSDP stops with code 4 (maximum iterations)
@@ -262,24 +261,16 @@ TEST(BeamBlock, SdpFailureKeepsBeamsAndNamesSlotAndCode) {
 
 TEST(BeamBlock, RejectsWrongShapes) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   Plan plan = DirectPathPlan(s);
   plan.rows.pop_back();
   test_support::ExpectBug([&] { OptimizeBeams(scorer, plan, BeamBlockOptions{}); });  // a plan of N slots is the caller's duty
   const BoundLinkBudget b = HandBudget(DftColumn(0), DftColumn(1), 1, 1, 1, 1);
   SlotBeamOptimizer opt(b, 1.0, 1, BeamBlockOptions{});
   // The caller's bugs: logic_error (exit 1), not invalid_argument (bad input, exit 2).
-  for (const auto& bad : std::vector<std::function<void()>>{[&] { opt.Improve(Eigen::VectorXcd::Zero(3), 0.0, 1); },
-                                                            [&] { opt.Improve(Eigen::VectorXcd::Zero(kK), -1.0, 1); }}) {
-    try {
-      bad();
-      ADD_FAILURE() << "no throw";
-    } catch (const std::invalid_argument& e) {
-      ADD_FAILURE() << "read as bad input: " << e.what();
-    } catch (const std::logic_error&) {
-    }
-  }
-  EXPECT_THROW(SlotBeamOptimizer(b, 0.0, 1, BeamBlockOptions{}), std::invalid_argument);
+  test_support::ExpectBug([&] { opt.Improve(Eigen::VectorXcd::Zero(3), 0.0, 1); });
+  test_support::ExpectBug([&] { opt.Improve(Eigen::VectorXcd::Zero(kK), -1.0, 1); });
+  test_support::ExpectBug([&] { SlotBeamOptimizer(b, 0.0, 1, BeamBlockOptions{}); });
 }
 
 }  // namespace

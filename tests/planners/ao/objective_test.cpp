@@ -19,7 +19,7 @@ using uavsec::testing::EveBeamPlan;
 
 TEST(ObjectiveTest, BoundIsThePapersBoundToTheLastDigit) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan plan = EveBeamPlan(s);
   BoundObjective bound(scorer);
   const BoundScore a = bound.Score(plan), b = ScorePlanByBound(scorer, plan);
@@ -30,7 +30,7 @@ TEST(ObjectiveTest, BoundIsThePapersBoundToTheLastDigit) {
 
 TEST(ObjectiveTest, WorstTakesEachSlotsEveRateFromTheSearch) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan plan = EveBeamPlan(s);
   WorstObjective worst(scorer);
   const BoundScore w = worst.Score(plan);
@@ -64,7 +64,7 @@ TEST(ObjectiveTest, WorstTakesEachSlotsEveRateFromTheSearch) {
 TEST(ObjectiveTest, ScoreSlotIsTheSlotOfScore) {
   // The angle block rescores single slots: they must be the whole plan's.
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan plan = EveBeamPlan(s);
   BoundObjective bound(scorer);
   WorstObjective worst(scorer);
@@ -84,7 +84,7 @@ TEST(ObjectiveTest, ScoreSlotIsTheSlotOfScore) {
 // worst case, and the default overload is the bound's to the last digit.
 TEST(ObjectiveTest, TheBoundsBlocksAcceptByTheObjectiveTheyAreGiven) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan plan = EveBeamPlan(s);
   WorstObjective worst(scorer);
   const double start = worst.Score(plan).see_bit_per_hz_per_j;

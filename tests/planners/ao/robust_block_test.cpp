@@ -12,6 +12,7 @@
 #include "planners/ao/objective.hpp"
 #include "planners/registry.hpp"
 #include "tests/planners/test_plans.hpp"
+#include "tests/models/expect_bug.hpp"
 
 namespace uavsec {
 namespace {
@@ -37,7 +38,7 @@ TEST(RobustBlock, DerivativesOfTheRoundsNlpMatchCentralDifferences) {
   // give 2.5e-4, and the check's own step changes it: the differences'
   // truncation, not a wrong term). The Hessian only steers IPOPT's steps.
   const Scenario s = TenSlots();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan plan = EveBeamPlan(s);
   RobustBlockOptions beams;
   beams.move_positions = beams.move_angles = false;
@@ -53,7 +54,7 @@ TEST(RobustBlock, DerivativesOfTheRoundsNlpMatchCentralDifferences) {
 
 TEST(RobustBlock, RaisesTheWorstCaseSeeAndKeepsThePlanValid) {
   const Scenario s = TenSlots();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan start = EveBeamPlan(s);
   WorstObjective objective(scorer);
   const double see0 = objective.Score(start).see_bit_per_hz_per_j;
@@ -64,7 +65,7 @@ TEST(RobustBlock, RaisesTheWorstCaseSeeAndKeepsThePlanValid) {
     o.move_positions = o.move_angles = joint;
     RobustBlockReport rep;
     const Plan out = OptimizeRobust(scorer, start, o, objective, &rep, &cuts);
-    EXPECT_TRUE(FindPlanViolations(s, out).empty()) << FormatViolations(FindPlanViolations(s, out));
+    EXPECT_TRUE(FindPlanViolations(MakeWorld(s), out).empty()) << FormatViolations(FindPlanViolations(MakeWorld(s), out));
     const double see = objective.Score(out).see_bit_per_hz_per_j;
     EXPECT_EQ(rep.see_initial_bit_per_hz_per_j, see0);
     EXPECT_EQ(rep.see_final_bit_per_hz_per_j, see);
@@ -85,9 +86,9 @@ TEST(RobustBlock, RaisesTheWorstCaseSeeAndKeepsThePlanValid) {
 
 TEST(RobustBlock, RefusesTheBoundObjectiveAndBadOptions) {
   const Scenario s = TenSlots();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   BoundObjective bound(scorer);
-  EXPECT_THROW(OptimizeRobust(scorer, EveBeamPlan(s), {}, bound), std::invalid_argument);
+  test_support::ExpectBug([&] { OptimizeRobust(scorer, EveBeamPlan(s), {}, bound); });
   RobustBlockOptions o;
   o.max_rounds = 0;
   try {
@@ -134,16 +135,16 @@ TEST(AoPlannerTest, ObjectiveOptionSelectsTheWorstCaseAndNamesTheValidValues) {
 
 TEST(AoPlannerTest, WorstObjectiveHistoryIsMonotoneAndBeatsTheBoundsPlan) {
   const Scenario s = TenSlots();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   AoPlannerOptions o;
   o.max_iterations = 2;
   o.robust.max_rounds = 3;
   o.joint_rounds = 2;
   AoPlanner bound("proposed", o);
-  bound.Start(s);
+  bound.Start(MakeWorld(s));
   o.objective = ObjectiveKind::kWorst;
   AoPlanner worst("robust", o);
-  worst.Start(s);
+  worst.Start(MakeWorld(s));
   WorstObjective objective(scorer);
   const double see_bound_plan = objective.Score(bound.plan()).see_bit_per_hz_per_j;
   const auto& its = worst.iterations();
@@ -159,7 +160,7 @@ TEST(AoPlannerTest, WorstObjectiveHistoryIsMonotoneAndBeatsTheBoundsPlan) {
   }
   // Measured: 0.0224 -> 0.0340 with these few rounds.
   EXPECT_GT(objective.Score(worst.plan()).see_bit_per_hz_per_j, 1.2 * see_bound_plan);
-  EXPECT_TRUE(FindPlanViolations(s, worst.plan()).empty());
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), worst.plan()).empty());
 }
 
 TEST(AoPlannerTest, WorstObjectiveFallsBackOnABaselineWithTheHigherWorstCase) {
@@ -169,23 +170,23 @@ TEST(AoPlannerTest, WorstObjectiveFallsBackOnABaselineWithTheHigherWorstCase) {
   // so the safety net must return the best baseline's plan, and say so in
   // an extra iteration.
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   WorstObjective objective(scorer);
   double best = 0.0;
   std::string best_name;
   for (const char* name : {"eve-oriented", "direct", "fixed-antenna"}) {
     const auto p = MakeBuiltInPlanner(name);
-    p->Start(s);
+    p->Start(MakeWorld(s));
     const double see = objective.Score(dynamic_cast<const AoPlanner&>(*p).plan()).see_bit_per_hz_per_j;
     if (see > best) best = see, best_name = name;
   }
   const auto proposed = MakeBuiltInPlanner("proposed");
-  proposed->Start(s);
+  proposed->Start(MakeWorld(s));
   const double see_proposed = objective.Score(dynamic_cast<const AoPlanner&>(*proposed).plan()).see_bit_per_hz_per_j;
   ASSERT_GT(best, see_proposed) << "the case needs a baseline that beats proposed by the worst case";
 
   const auto robust = MakeBuiltInPlanner("robust", {{"worst_iterations", "0"}});
-  robust->Start(s);
+  robust->Start(MakeWorld(s));
   const auto& r = dynamic_cast<const AoPlanner&>(*robust);
   EXPECT_EQ(objective.Score(r.plan()).see_bit_per_hz_per_j, best);
   ASSERT_EQ(r.iterations().size(), 2u);
@@ -197,12 +198,12 @@ TEST(AoPlannerTest, WorstObjectiveFallsBackOnABaselineWithTheHigherWorstCase) {
   // loop accepts by the worst case).
   EXPECT_GT(objective.Score(r.iterations().back().plan).see_bit_per_hz_per_j,
             objective.Score(r.iterations().front().plan).see_bit_per_hz_per_j);
-  EXPECT_TRUE(FindPlanViolations(s, r.plan()).empty());
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), r.plan()).empty());
 
   // The baselines' configurations do not hold every plan of theirs (direct
   // may not leave the straight line): they get no safety net.
   const auto direct = MakeBuiltInPlanner("direct", {{"objective", "worst"}, {"worst_iterations", "0"}});
-  direct->Start(s);
+  direct->Start(MakeWorld(s));
   EXPECT_EQ(dynamic_cast<const AoPlanner&>(*direct).iterations().size(), 1u);
 }
 
@@ -231,13 +232,13 @@ TEST_P(RobustBeatsEveryPlanner, ByTheWorstCase) {
   s.mission.num_slots = 20;
   GetParam().edit(s);
   ASSERT_NO_THROW(s.Validate());
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   WorstObjective objective(scorer);
   double best_other = 0.0;
   std::string best_name;
   for (const char* name : {"direct", "eve-oriented", "fixed-antenna", "proposed"}) {
     const auto p = MakeBuiltInPlanner(name);
-    p->Start(s);
+    p->Start(MakeWorld(s));
     const double see = objective.Score(dynamic_cast<const AoPlanner&>(*p).plan()).see_bit_per_hz_per_j;
     if (see > best_other) best_other = see, best_name = name;
   }
@@ -245,9 +246,9 @@ TEST_P(RobustBeatsEveryPlanner, ByTheWorstCase) {
   // about the method, and the defaults' numbers are in docs/results.md.
   const auto robust =
       MakeBuiltInPlanner("robust", {{"robust_rounds", "12"}, {"robust_joint_rounds", "3"}, {"worst_iterations", "1"}});
-  robust->Start(s);
+  robust->Start(MakeWorld(s));
   const Plan& plan = dynamic_cast<const AoPlanner&>(*robust).plan();
-  EXPECT_TRUE(FindPlanViolations(s, plan).empty());
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), plan).empty());
   const double see = objective.Score(plan).see_bit_per_hz_per_j;
   std::printf("%s: robust %.6f, best other %.6f (%s)\n", GetParam().name, see, best_other, best_name.c_str());
   EXPECT_GE(see, best_other) << "best other: " << best_name;

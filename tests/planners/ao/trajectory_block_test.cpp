@@ -11,6 +11,7 @@
 #include "models/see_bound.hpp"
 #include "planners/direct_path.hpp"
 #include "planners/straight_planner.hpp"
+#include "tests/models/expect_bug.hpp"
 
 namespace uavsec {
 namespace {
@@ -52,7 +53,7 @@ double MaxDistance_m(const Plan& a, const Plan& b) {
 double See(const SlotScorer& scorer, const Plan& plan) { return ScorePlanByBound(scorer, plan).see_bit_per_hz_per_j; }
 
 void ExpectValidTrajectory(const Scenario& s, const Plan& input, const Plan& out) {
-  EXPECT_TRUE(FindPlanViolations(s, out).empty()) << FormatViolations(FindPlanViolations(s, out));
+  EXPECT_TRUE(FindPlanViolations(MakeWorld(s), out).empty()) << FormatViolations(FindPlanViolations(MakeWorld(s), out));
   const int n_slots = out.num_slots();
   EXPECT_EQ(out.rows[0].q_m, s.mission.start_m);  // exactly: the endpoints are not variables
   EXPECT_EQ(out.rows[n_slots].q_m, s.mission.end_m);
@@ -90,16 +91,17 @@ TEST(TrajectoryBlock, BadOptionsAreNamed) {
       EXPECT_NE(what.find(part), std::string::npos) << part << " missing in: " << what;
     }
   }
-  const SlotScorer scorer(PaperScenario());
+  const SlotScorer scorer(MakeWorld(PaperScenario()));
   EXPECT_THROW(OptimizeTrajectory(scorer, DirectPathPlan(PaperScenario()), o), std::invalid_argument);
 }
 
 TEST(TrajectoryBlock, InvalidInputPlanThrows) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   Plan plan = DirectPathPlan(s);
   plan.rows[3].q_m.x() += 20.0;  // steps of ~20 m > V_max dt
-  EXPECT_THROW(OptimizeTrajectory(scorer, plan, {}), std::invalid_argument);
+  // The AO loop hands the block valid plans only: an invalid one is a bug.
+  test_support::ExpectBug([&] { OptimizeTrajectory(scorer, plan, {}); });
 }
 
 // Why the straight constant-speed line is the optimum without jamming: with
@@ -126,12 +128,12 @@ TEST(TrajectoryBlock, StraightLineIsTheMinimumEnergyPathOnThePaperScenario) {
 }
 
 TEST(TrajectoryBlock, WithoutJammingConvergesToTheStraightLine) {
-  EXPECT_EQ(See(SlotScorer(PaperScenario()), DirectPathPlan(PaperScenario())), 0.0);
+  EXPECT_EQ(See(SlotScorer(MakeWorld(PaperScenario())), DirectPathPlan(PaperScenario())), 0.0);
   const Scenario s = FarEveScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan straight = DirectPathPlan(s);
   const Plan bent = BentPath(s, 25.0);
-  ASSERT_TRUE(FindPlanViolations(s, bent).empty());
+  ASSERT_TRUE(FindPlanViolations(MakeWorld(s), bent).empty());
   ASSERT_GT(See(scorer, straight), 0.0);  // the bound's secrecy rate is positive without jamming
 
   TrajectoryBlockOptions o;
@@ -150,7 +152,7 @@ TEST(TrajectoryBlock, WithoutJammingConvergesToTheStraightLine) {
 
 TEST(TrajectoryBlock, JammingRaisesTheSeeFromTheStraightLine) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan start = WithEveBeam(s, DirectPathPlan(s));
   TrajectoryBlockReport report;
   const Plan out = OptimizeTrajectory(scorer, start, {}, &report);
@@ -162,7 +164,7 @@ TEST(TrajectoryBlock, JammingRaisesTheSeeFromTheStraightLine) {
 
 TEST(TrajectoryBlock, SeeNeverDecreasesAcrossRounds) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   TrajectoryBlockOptions one_round;
   one_round.max_sca_iterations = 1;
   for (const PropulsionSurrogate model : {PropulsionSurrogate::kExact, PropulsionSurrogate::kInducedSca}) {
@@ -186,7 +188,7 @@ TEST(TrajectoryBlock, InducedScaSurrogateAlsoApproachesTheStraightLine) {
   // (see PropulsionSurrogate::kInducedSca), but every round must lower the
   // energy and keep the plan valid.
   const Scenario s = FarEveScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan straight = DirectPathPlan(s);
   const Plan bent = BentPath(s, 25.0);
   TrajectoryBlockOptions o;
@@ -202,7 +204,7 @@ TEST(TrajectoryBlock, InducedScaSurrogateAlsoApproachesTheStraightLine) {
 
 TEST(TrajectoryBlock, SolverFailureIsReportedAndKeepsTheInput) {
   const Scenario s = PaperScenario();
-  const SlotScorer scorer(s);
+  const SlotScorer scorer(MakeWorld(s));
   const Plan start = WithEveBeam(s, DirectPathPlan(s));
   TrajectoryBlockOptions o;
   o.ipopt_max_iterations = 1;

@@ -36,7 +36,7 @@ TEST(CompareTest, RunsEveryPlannerAndWritesTheTableFiles) {
   EngineOptions engine;
   engine.evaluator.worst_case = false;  // the layout is under test here, not the search
   std::vector<std::string> seen;
-  const Comparison c = RunComparison(s, entries, engine, [&](const std::string& n) { seen.push_back(n); });
+  const Comparison c = RunComparison(MakeWorld(s), entries, engine, [&](const std::string& n) { seen.push_back(n); });
   EXPECT_EQ(seen, (std::vector<std::string>{"straight", "direct"}));
   ASSERT_EQ(c.planners.size(), 2u);
   EXPECT_TRUE(c.all_ok());
@@ -44,7 +44,7 @@ TEST(CompareTest, RunsEveryPlannerAndWritesTheTableFiles) {
   EXPECT_TRUE(c.planners[0].run.iterations.empty());
   ASSERT_FALSE(c.planners[1].run.iterations.empty());
   EXPECT_LE(c.planners[1].run.iterations.back().iteration, 2);
-  EXPECT_DOUBLE_EQ(c.ceiling.see_bit_per_hz_per_j, ComputeSeeCeiling(SlotScorer(s)).see_bit_per_hz_per_j);
+  EXPECT_DOUBLE_EQ(c.ceiling.see_bit_per_hz_per_j, ComputeSeeCeiling(SlotScorer(MakeWorld(s))).see_bit_per_hz_per_j);
 
   const auto dir = std::filesystem::temp_directory_path() / ("uavsec_compare_test." + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);

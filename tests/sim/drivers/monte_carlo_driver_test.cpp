@@ -39,9 +39,9 @@ class MonteCarloDriverTest : public ::testing::Test {
   // Two cheap planners (no solver), evaluate mode, `samples` uniform trials.
   MonteCarloJob Job(std::int64_t samples, const std::string& out, const std::string& checkpoint) const {
     MonteCarloJob job;
-    job.scenario = &scenario_;
+    job.world = &world_;
     job.scenario_source = "paper";
-    job.description.scenario_yaml = ScenarioToYaml(scenario_);
+    job.description.scenario_yaml = ScenarioToYaml(world_.scenario());
     job.description.mode = "evaluate";
     job.description.seed = 7;
     job.description.distribution = "uniform";
@@ -57,7 +57,7 @@ class MonteCarloDriverTest : public ::testing::Test {
     return job;
   }
 
-  const Scenario scenario_ = PaperScenario();
+  const World world_ = MakeWorld(PaperScenario());
   fs::path dir_;
 };
 

@@ -29,7 +29,7 @@ TEST(ReportJsonTest, ScenarioJsonHasTheYamlLayout) {
 
 TEST(ReportJsonTest, EvaluationTotalsAndSlotsRoundTripExactly) {
   const Scenario s = PaperScenario();
-  const Evaluation ev = Evaluator(s).Evaluate(DirectPathPlan(s));
+  const Evaluation ev = Evaluator(MakeWorld(s)).Evaluate(DirectPathPlan(s));
   const nlohmann::json j = nlohmann::json::parse(EvaluationToJson(ev).dump());
   EXPECT_TRUE(j["valid"]);
   ASSERT_EQ(j["slots"].size(), 40u);
@@ -43,12 +43,12 @@ TEST(ReportJsonTest, SkippedWorstCaseIsNullAndInvalidPlanHasNoScores) {
   const Scenario s = PaperScenario();
   EvaluatorOptions o;
   o.worst_case = false;
-  const nlohmann::json j = EvaluationToJson(Evaluator(s, o).Evaluate(DirectPathPlan(s)));
+  const nlohmann::json j = EvaluationToJson(Evaluator(MakeWorld(s), o).Evaluate(DirectPathPlan(s)));
   EXPECT_TRUE(j["slots"][0]["rate_eve_worst_bps_per_hz"].is_number());  // NaN in memory...
   EXPECT_TRUE(nlohmann::json::parse(j.dump())["slots"][0]["rate_eve_worst_bps_per_hz"].is_null());  // ...null on disk
   Plan bad = DirectPathPlan(s);
   bad.rows[2].w.setConstant(1.0);
-  const nlohmann::json inv = EvaluationToJson(Evaluator(s).Evaluate(bad));
+  const nlohmann::json inv = EvaluationToJson(Evaluator(MakeWorld(s)).Evaluate(bad));
   EXPECT_FALSE(inv["valid"]);
   EXPECT_EQ(inv["violations"][0]["constraint"], "beam_norm");
   EXPECT_EQ(inv["violations"][0]["row"], 2);
