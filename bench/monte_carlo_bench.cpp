@@ -14,9 +14,10 @@ namespace {
 
 // The eve-oriented beam of the straight planner: jamming on in every slot,
 // so every evaluation computes the full array response.
-Plan JammingPlan(const Scenario& s) {
+Plan JammingPlan(const World& world) {
+  const Scenario& s = world.scenario();
   auto p = MakeBuiltInPlanner("straight", {{"beam", "eve"}});
-  p->Start(MakeWorld(s));
+  p->Start(world);
   Plan plan;
   plan.rows.push_back({});
   plan.rows[0].q_m = s.mission.start_m;
@@ -33,7 +34,8 @@ Plan JammingPlan(const Scenario& s) {
 void BM_EveSlotEvaluations(benchmark::State& state) {
   Scenario s = PaperScenario();
   s.jammer.nx = s.jammer.ny = static_cast<int>(state.range(0));
-  const PointScorer scorer(MakeWorld(s), JammingPlan(s));
+  const World world = MakeWorld(s);
+  const PointScorer scorer(world, JammingPlan(world));
   const EveSampler sampler(s, {}, 1);
   std::uint64_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(scorer.Score(sampler.TruePosition(i++)));
@@ -58,11 +60,12 @@ Scenario UrbanScenario() {
 // collision-free detour (the straight line crosses the tower) with the
 // straight planner's eve-oriented beams.
 void BM_EveSlotEvaluationsUrban(benchmark::State& state) {
-  const Scenario s = UrbanScenario();
-  Plan plan = JammingPlan(s);
-  const Plan detour = DetourPathPlan(s, FlightKeepOuts(MakeWorld(s)));
+  const World world = MakeWorld(UrbanScenario());  // the map built once
+  const Scenario& s = world.scenario();
+  Plan plan = JammingPlan(world);
+  const Plan detour = DetourPathPlan(s, world.keep_outs());
   for (int n = 0; n <= s.mission.num_slots; ++n) plan.rows[n].q_m = detour.rows[n].q_m;
-  const PointScorer scorer(MakeWorld(s), plan);
+  const PointScorer scorer(world, plan);
   const EveSampler sampler(s, {}, 1);
   std::uint64_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(scorer.Score(sampler.TruePosition(i++)));
@@ -72,13 +75,14 @@ BENCHMARK(BM_EveSlotEvaluationsUrban);
 
 // Whole trials (draw + score), the threads of RunTrials; items/s = eve-slot evaluations.
 void BM_EvaluateTrials(benchmark::State& state) {
-  const Scenario s = PaperScenario();
+  const World world = MakeWorld(PaperScenario());
+  const Scenario& s = world.scenario();
   const std::vector<MonteCarloPlanner> planners = {
       {"straight", [] { return MakeBuiltInPlanner("straight", {{"beam", "eve"}}); }}};
   MonteCarloOptions o;
   o.samples = 200000;
   o.threads = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(RunTrials(MakeWorld(s), planners, o, {}, {}, {}, {}, nullptr).size());
+  for (auto _ : state) benchmark::DoNotOptimize(RunTrials(world, planners, o, {}, {}, {}, {}, nullptr).size());
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * o.samples * s.mission.num_slots);
 }
 BENCHMARK(BM_EvaluateTrials)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

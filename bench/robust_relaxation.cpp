@@ -1,3 +1,5 @@
+// Over 500 lines: one study tool (relaxation, its grid and the two-point
+// variant, and its report) that is run alone, not a library unit.
 // An upper bound of the worst-case SEE that ANY plan can reach on a
 // scenario, by a relaxation solved globally over the path (docs/results.md,
 // "How far from the best robust plan"). Not a test: a study tool, ~2 s on

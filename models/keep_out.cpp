@@ -120,13 +120,6 @@ std::vector<KeepOut> FlightKeepOuts(const Environment& environment, double altit
   return out;
 }
 
-std::vector<KeepOut> FlightKeepOuts(const World& world) {
-  const Environment* env = world.environment();
-  if (!env) return {};
-  const Scenario& scenario = world.scenario();
-  return FlightKeepOuts(*env, scenario.mission.altitude_m, scenario.environment.safety_radius_m);
-}
-
 namespace {
 
 /// The closest pair of points of segment a -> b and a convex shape: the

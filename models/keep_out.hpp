@@ -21,7 +21,6 @@
 
 #include "models/environment.hpp"
 #include "models/scenario.hpp"
-#include "models/world.hpp"
 
 namespace uavsec {
 
@@ -44,6 +43,7 @@ struct KeepOut {
 
 /// The keep-out shapes for flight at altitude_m with the given safety radius
 /// (see the file comment), boxes first, then cylinders, then map voxels.
+/// A world computes its own once: World::keep_outs().
 std::vector<KeepOut> FlightKeepOuts(const Environment& environment, double altitude_m, double safety_radius_m);
 
 /// A linear keep-out constraint normal . q[waypoint] >= lower (2-D).
@@ -66,9 +66,5 @@ struct KeepOutLine {
 std::vector<KeepOutLine> SeparatingLines(const std::vector<KeepOut>& keep_outs,
                                          const std::vector<Eigen::Vector2d>& path, double reach_m,
                                          double margin_m);
-
-/// The same for the world's map, its scenario's mission altitude and
-/// environment.safety_radius_m; empty over open ground.
-std::vector<KeepOut> FlightKeepOuts(const World& world);
 
 }  // namespace uavsec

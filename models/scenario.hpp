@@ -89,7 +89,9 @@ struct Scenario {
   /// Buildings and map (YAML `environment:`, optional; none by default).
   /// Only parameters: the map itself is built once by MakeWorld (models/world.hpp).
   EnvironmentParams environment;
-  /// Every broken rule, keyed by YAML path (e.g. "eve.radius_m").
+  /// Every broken rule, keyed by YAML path (e.g. "eve.radius_m"). Unlike
+  /// the options' Check(FieldChecker&), it returns the issues: the YAML
+  /// loader maps each key path to its line in the file before reporting.
   std::vector<FieldIssue> Check() const;
   /// @throws std::invalid_argument listing every broken rule.
   void Validate() const;

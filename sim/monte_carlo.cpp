@@ -108,7 +108,10 @@ std::vector<Trial> RunTrials(const World& world, const std::vector<MonteCarloPla
       double see = 0.0;
       try {
         fixed.emplace_back(world, PlanWith(planners[k], world, &see));
-      } catch (const std::exception& e) {
+      } catch (const PlanFailure& e) {
+        // The engine's report of a failed plan: named. Anything else (bad
+        // input from the planner's factory, a bug) leaves with its type,
+        // so the CLI's exit code still says which it was.
         throw std::runtime_error("planner '" + planners[k].name + "' failed to plan: " + e.what());
       }
       if (bound_see) (*bound_see)[k] = see;

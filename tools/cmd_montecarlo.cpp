@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -163,6 +164,10 @@ int RunMonteCarlo(const MonteCarloArgs& a) {
     return RunMonteCarloOn(world, a);
   } catch (const InputError& e) {
     std::cerr << "uavsec: rank " << world.rank() << ": " << e.what() << "\n";
+    code = kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    // As main maps it for one rank: a configuration the code cannot serve.
+    std::cerr << "uavsec: rank " << world.rank() << ": error: " << e.what() << "\n";
     code = kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "uavsec: rank " << world.rank() << ": error: " << e.what() << "\n";

@@ -1,4 +1,6 @@
 #!/usr/bin/python3
+# Over 500 lines: one script so that a compare or montecarlo folder can be
+# redrawn with nothing but this file and matplotlib (README, "Using it").
 """Plot the output folder of `uavsec compare` or `uavsec montecarlo`.
 
 Usage:

@@ -217,12 +217,12 @@ void AoPlanner::DoStart(const World& world) {
     // The straight line (zero beams, initial orientation), or around the
     // buildings in its way by the shortest collision-free path; throws,
     // saying why, if there is none within the speed limit.
-    plan = DetourPathPlan(scenario, FlightKeepOuts(world));
+    plan = DetourPathPlan(scenario, world.keep_outs());
   }
   if (!options_.optimize_trajectory) {
     // The direct baseline flies the straight line (or, in a city, the
     // shortest collision-free path) whatever it started from.
-    const Plan straight = DetourPathPlan(scenario, FlightKeepOuts(world));
+    const Plan straight = DetourPathPlan(scenario, world.keep_outs());
     for (int n = 0; n <= plan.num_slots(); ++n) plan.rows[n].q_m = straight.rows[n].q_m;
   }
   auto set_angles = [&](Plan& p) {

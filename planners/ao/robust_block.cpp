@@ -910,7 +910,7 @@ Plan OptimizeRobust(const SlotScorer& scorer, const Plan& plan, const RobustBloc
   }
   rep.see_initial_bit_per_hz_per_j = score.see_bit_per_hz_per_j;
 
-  const std::vector<KeepOut> keep_outs = options.move_positions ? FlightKeepOuts(scorer.world()) : std::vector<KeepOut>{};
+  const std::vector<KeepOut> keep_outs = options.move_positions ? scorer.world().keep_outs() : std::vector<KeepOut>{};
   double delta_m = options.trust_region_m, delta_rad = options.trust_region_rad;
   NlpOptions nlp_options;
   nlp_options.exact_hessian = true;

@@ -677,7 +677,7 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
   // paper scenario for the same SEE to 1e-11, docs/performance.md).
   nlp_options.mu_init = kIpoptMuInit;
   // The buildings the path must keep out of (none over open ground).
-  const std::vector<KeepOut> keep_outs = FlightKeepOuts(scorer.world());
+  const std::vector<KeepOut>& keep_outs = scorer.world().keep_outs();
   double delta = options.trust_region_m;
   for (int round = 1; round <= options.max_sca_iterations; ++round) {
     rep.sca_iterations = round;

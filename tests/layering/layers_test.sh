@@ -46,6 +46,14 @@ for f in $(find models planners sim tools -name '*.[ch]pp' | sort); do
     echo "$f: $lines lines and no 'Over 500 lines: <reason>' in its first 20 lines"; fail=1
   fi
 done
+# Benchmarks, tests and scripts are held to the same length rule.
+for f in $(find bench tests tools python -type f \( -name '*.[ch]pp' -o -name '*.py' -o -name '*.sh' \) 2>/dev/null | sort); do
+  [[ $f == tools/*.[ch]pp ]] && continue  # checked above
+  lines=$(wc -l <"$f")
+  if (( lines > 500 )) && ! head -n 20 "$f" | grep -q "Over 500 lines:"; then
+    echo "$f: $lines lines and no 'Over 500 lines: <reason>' in its first 20 lines"; fail=1
+  fi
+done
 echo "includes between layers (tools -> drivers -> io -> sim -> planners -> models):"
 for e in "${!edges[@]}"; do echo "  $e: ${edges[$e]}"; done | sort
 exit $fail

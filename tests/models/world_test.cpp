@@ -4,9 +4,12 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
+#include "models/keep_out.hpp"
 #include "models/plan.hpp"
 #include "planners/direct_path.hpp"
+#include "tests/models/expect_bug.hpp"
 
 namespace uavsec {
 namespace {
@@ -91,6 +94,40 @@ TEST(WorldTest, AMapFileThatWasNeverReadIsNamed) {
   } catch (const std::logic_error& e) {
     EXPECT_NE(std::string(e.what()).find("environment.map_file 'city.bt' is not loaded"), std::string::npos) << e.what();
   }
+}
+
+TEST(WorldTest, ATreeForAScenarioWithoutAMapFileIsABug) {
+  // Its voxels would be in the map but in no keep-out, and no scenario key
+  // would describe them.
+  octomap::OcTree tree(1.0);
+  tree.updateNode(octomap::point3d(50.0f, 0.0f, 40.0f), true);
+  test_support::ExpectBug([&] { (void)MakeWorld(PaperScenario(), &tree); });
+}
+
+TEST(WorldTest, KeepOutsAreComputedWithTheWorldAndFollowTheAltitude) {
+  const World w = MakeWorld(WithTower());
+  const Scenario& s = w.scenario();
+  const std::vector<KeepOut> expected =
+      FlightKeepOuts(*w.environment(), s.mission.altitude_m, s.environment.safety_radius_m);
+  ASSERT_EQ(w.keep_outs().size(), 1u);  // the tower's grown footprint
+  EXPECT_EQ(w.keep_outs()[0].min_xy_m, expected[0].min_xy_m);
+  EXPECT_EQ(w.keep_outs()[0].max_xy_m, expected[0].max_xy_m);
+  const World copy = w;  // NOLINT: the copy is what is tested
+  EXPECT_EQ(&copy.keep_outs(), &w.keep_outs());  // shared, not recomputed
+
+  Scenario moved = s;
+  moved.eve.nominal_position_m = {100.0, 20.0, 0.0};
+  EXPECT_EQ(&w.WithScenario(moved).keep_outs(), &w.keep_outs());
+
+  // Flying at 90 m, 20 m above the 70 m tower, its footprint is no keep-out
+  // (90 - 5 m safety - half a voxel diagonal > 70).
+  Scenario high = s;
+  high.mission.altitude_m = 90.0;
+  high.mission.start_m.z() = high.mission.end_m.z() = 90.0;
+  const World over = w.WithScenario(high);
+  EXPECT_EQ(over.environment(), w.environment());
+  EXPECT_TRUE(over.keep_outs().empty());
+  EXPECT_TRUE(MakeWorld(PaperScenario()).keep_outs().empty());
 }
 
 }  // namespace

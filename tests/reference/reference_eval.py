@@ -1,4 +1,7 @@
 #!/usr/bin/python3
+# Over 500 lines: one self-contained file by design (an independent
+# reimplementation of the whole model that shares no code, not even a helper
+# module, with what it checks).
 """Independent reference evaluator for uavsec plans (numpy only).
 
 Written from shared/model-conventions.md alone, without reading the C++

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 #include <unistd.h>  // getpid: the BLAS variants of a suite run concurrently
@@ -206,6 +208,37 @@ TEST(MonteCarloTest, DamagedCheckpointIsRefused) {
     EXPECT_NE(std::string(e.what()).find("line 8 has 'zero' where a number belongs"), std::string::npos) << e.what();
   }
   std::filesystem::remove(path);
+}
+
+// Only a failed plan becomes "planner 'x' failed to plan" (exit 1): bad
+// input from a planner's factory stays bad input (exit 2) and a bug stays
+// a bug (a logic_error, exit 1 as an internal error), whatever the layer.
+TEST(MonteCarloTest, EvaluateModeKeepsTheTypeOfWhatAPlannerThrows) {
+  const World world = MakeWorld(PaperScenario());
+  MonteCarloOptions o;
+  o.samples = 2;
+  const std::vector<MonteCarloPlanner> bad_input = {
+      {"p", []() -> std::unique_ptr<Planner> { throw InputError("plugin option 'x' is unknown"); }}};
+  EXPECT_THROW(RunTrials(world, bad_input, o, {}, {}, {}, {}, nullptr), InputError);
+  const std::vector<MonteCarloPlanner> bug = {
+      {"p", []() -> std::unique_ptr<Planner> { throw std::out_of_range("index 9 of 3"); }}};
+  EXPECT_THROW(RunTrials(world, bug, o, {}, {}, {}, {}, nullptr), std::out_of_range);
+  // A planner that fails (its command throws a runtime_error) is named.
+  class Failing final : public Planner {
+   public:
+    Failing() : Planner("failing") {}
+
+   private:
+    void DoStart(const World&) override {}
+    SlotCommand DoCommand(const Observation&) override { throw std::runtime_error("boom"); }
+  };
+  const std::vector<MonteCarloPlanner> failing = {{"p", [] { return std::make_unique<Failing>(); }}};
+  try {
+    (void)RunTrials(world, failing, o, {}, {}, {}, {}, nullptr);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("planner 'p' failed to plan: ", 0), 0u) << e.what();
+  }
 }
 
 TEST(MonteCarloTest, OptionsAreValidated) {

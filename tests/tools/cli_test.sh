@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Command-line behaviour of `uavsec`: exit codes, messages, outputs.
 # Usage: cli_test.sh UAVSEC_BIN SOURCE_DIR CASE
+# Over 500 lines: one case per command-line behaviour, each a few lines,
+# dispatched by name below; splitting by command would duplicate the helpers.
 set -uo pipefail
 UAVSEC=$1
 SRC=$2

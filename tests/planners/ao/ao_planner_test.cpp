@@ -197,7 +197,7 @@ TEST(AoPlannerCityTest, TheProposedPathKeepsOutOfABuildingInTheWayOfItsOpenGroun
   Scenario city = PaperScenario();
   city.environment.boxes.push_back({{110.0, 30.0}, {140.0, 80.0}, 70.0});
   const World city_world = MakeWorld(city);
-  const std::vector<KeepOut> keep = FlightKeepOuts(city_world);
+  const std::vector<KeepOut> keep = city_world.keep_outs();
   ASSERT_EQ(keep.size(), 1u);
   const auto enters = [&](const Plan& p) {
     for (int n = 1; n <= p.num_slots(); ++n) {
