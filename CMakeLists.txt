@@ -103,6 +103,7 @@ add_library(uavsec_models
   models/energy.cpp
   models/environment.cpp
   models/keep_out.cpp
+  models/nearest_name.cpp
   models/plan.cpp
   models/propulsion.cpp
   models/rates.cpp
@@ -167,6 +168,7 @@ add_library(uavsec_io
   sim/io/atomic_file.cpp
   sim/io/map_io.cpp
   sim/io/monte_carlo_output.cpp
+  sim/io/output_folder.cpp
   sim/io/plan_csv.cpp
   sim/io/report_json.cpp
   sim/io/run_output.cpp

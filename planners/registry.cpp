@@ -2,7 +2,9 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "models/nearest_name.hpp"
 #include "planners/ao/ao_planner.hpp"
 #include "planners/straight_planner.hpp"
 
@@ -41,9 +43,15 @@ std::unique_ptr<Planner> MakeBuiltInPlanner(std::string_view name, const Planner
     }
   }
   std::string valid;
-  for (const PlannerEntry& e : kPlanners) valid += (valid.empty() ? "" : ", ") + std::string(e.name);
-  throw std::invalid_argument("unknown planner '" + std::string(name) + "'; built-in planners: " + valid +
-                              " (or load one with --plugin LIB.so)");
+  std::vector<std::string> names;
+  for (const PlannerEntry& e : kPlanners) {
+    valid += (valid.empty() ? "" : ", ") + std::string(e.name);
+    names.emplace_back(e.name);
+  }
+  const std::string nearest = NearestName(std::string(name), names);
+  throw std::invalid_argument("unknown planner '" + std::string(name) + "'" +
+                              (nearest.empty() ? "" : "; did you mean '" + nearest + "'?") +
+                              "; built-in planners: " + valid + " (or load one with --plugin LIB.so)");
 }
 
 }  // namespace uavsec

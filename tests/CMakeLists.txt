@@ -19,6 +19,7 @@ add_executable(uavsec_tests
   models/validation_test.cpp
   models/worst_case_test.cpp
   models/worst_case_certificate_test.cpp
+  models/nearest_name_test.cpp
   models/world_test.cpp
   planners/ao/angle_block_test.cpp
   planners/ao/ao_planner_test.cpp
@@ -42,6 +43,7 @@ add_executable(uavsec_tests
   sim/linked_libraries_test.cpp
   sim/monte_carlo_test.cpp
   sim/ode_integrator_test.cpp
+  sim/io/output_folder_test.cpp
   sim/io/plan_csv_test.cpp
   sim/io/report_json_test.cpp
   sim/io/scenario_yaml_test.cpp

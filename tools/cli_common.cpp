@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 
+#include "models/nearest_name.hpp"
 #include "planners/registry.hpp"
 #include "sim/drivers/planner_factory.hpp"
 #include "sim/io/map_io.hpp"
@@ -25,6 +26,38 @@ LoadedScenario LoadScenarioOrBuiltIn(const std::string& path) {
   return {LoadWorld(LoadScenarioFile(path)), path};
 }
 
+std::vector<std::string> FlagHints(const CLI::App& app, int argc, char** argv) {
+  // The deepest subcommand that was selected before the error.
+  const CLI::App* cmd = &app;
+  for (bool deeper = true; deeper;) {
+    deeper = false;
+    for (const CLI::App* sub : cmd->get_subcommands()) {
+      cmd = sub;
+      deeper = true;
+      break;
+    }
+  }
+  std::vector<std::string> flags;
+  for (const CLI::App* a = cmd; a; a = a->get_parent()) {
+    for (const CLI::Option* opt : a->get_options()) {
+      for (const std::string& name : opt->get_lnames()) flags.push_back("--" + name);
+    }
+  }
+  std::vector<std::string> hints;
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.rfind("--", 0) != 0 || arg.size() < 3) continue;
+    arg = arg.substr(0, arg.find('='));
+    if (std::find(flags.begin(), flags.end(), arg) != flags.end()) continue;
+    const std::string nearest = NearestName(arg, flags);
+    const std::string where = cmd == &app ? "uavsec" : "uavsec " + cmd->get_name();
+    hints.push_back(arg + " is not an option of " + where +
+                    (nearest.empty() ? "; see " + where + " --help" : "; did you mean " + nearest + "?"));
+  }
+  return hints;
+}
+
 void RequireDistinct(const std::string& output, const std::vector<std::string>& inputs) {
   std::error_code ec;
   for (const std::string& in : inputs) {
@@ -32,17 +65,6 @@ void RequireDistinct(const std::string& output, const std::vector<std::string>& 
       throw InputError("output '" + output + "' is the input file '" + in + "'; choose another name");
     }
   }
-}
-
-void RequireWritableFolder(const std::string& command, const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw InputError(command + ": cannot use '" + dir + "' as the output folder" +
-                     (ec ? ": " + ec.message() : ": it is not a folder"));
-  }
-  WriteFileAtomically((std::filesystem::path(dir) / ".uavsec_write_test").string(), "");
-  std::filesystem::remove(std::filesystem::path(dir) / ".uavsec_write_test", ec);
 }
 
 CLI::Validator NonEmptyPath() {
@@ -87,6 +109,9 @@ void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string&
   app->add_option("--plugin", a.plugin, "Shared library providing a planner named in --planners")->option_text("LIB.so");
   app->add_flag("--no-plots", a.no_plots, "Do not draw the PNG figures (no Python needed)");
   app->add_flag("--quiet", a.quiet, "No progress and no table on the terminal");
+  app->add_flag("--force", a.force,
+                "Write into DIR even if it is not empty and not an earlier output of this command (the files of "
+                "an earlier uavsec run there are replaced, other files kept)");
 }
 
 std::vector<PlannerRequest> ParsePlannerRequests(const std::string& command, const std::string& list,
@@ -130,11 +155,6 @@ std::unique_ptr<Planner> MakeRequestedPlanner(const PlannerRequest& r, const Wor
   std::unique_ptr<Planner> p = MakePlanner(r.name, r.options, r.plugin, world);
   if (!r.options.count("seed")) p->SetSeed(seed);
   return p;
-}
-
-void RemoveStaleFigures(const std::string& dir, std::initializer_list<const char*> names) {
-  std::error_code ec;
-  for (const char* n : names) std::filesystem::remove(std::filesystem::path(dir) / n, ec);
 }
 
 int RunPlotTool(const std::string& command, const std::string& dir) {

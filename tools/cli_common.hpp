@@ -49,11 +49,13 @@ struct LoadedScenario {
 /// paper scenario when `path` is empty.
 LoadedScenario LoadScenarioOrBuiltIn(const std::string& path);
 
+/// For a command line CLI11 rejected: "--planner is not an option of
+/// uavsec compare; did you mean --planners?" for each unknown --flag, by
+/// the options of the (sub)command it was given to.
+std::vector<std::string> FlagHints(const CLI::App& app, int argc, char** argv);
+
 /// An output that is also an input would destroy the input: InputError.
 void RequireDistinct(const std::string& output, const std::vector<std::string>& inputs);
-
-/// Creates `dir` if needed and proves it writable, before hours of work go into it.
-void RequireWritableFolder(const std::string& command, const std::string& dir);
 
 /// A CLI11 check that a path is not empty.
 CLI::Validator NonEmptyPath();
@@ -74,6 +76,7 @@ struct PlannerListArgs {
   std::string plugin;
   bool no_plots = false;
   bool quiet = false;
+  bool force = false;  ///< write into a non-empty folder that is not an earlier output (OutputFolder)
 };
 void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string& default_out,
                            const std::string& default_planners);
@@ -96,10 +99,6 @@ std::vector<PlannerRequest> ParsePlannerRequests(const std::string& command, con
 /// (Planner::SetSeed, a plugin's too) unless the request gives its own
 /// seed option.
 std::unique_ptr<Planner> MakeRequestedPlanner(const PlannerRequest& r, const World& world, std::uint64_t seed);
-
-/// With --no-plots, figures left in DIR by an earlier run would no longer
-/// match its data files: remove them.
-void RemoveStaleFigures(const std::string& dir, std::initializer_list<const char*> names);
 
 /// Runs tools/plot_compare.py on the folder (no shell: the folder name is
 /// passed as one argument whatever it contains). Returns its exit status;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sim/drivers/compare.hpp"
+#include "sim/io/output_folder.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/report_table.hpp"
 
@@ -30,7 +31,7 @@ int RunCompare(const CompareArgs& a) {
     entries.push_back({std::move(planner), r.options, r.plugin});
   }
   // Only now, with every planner built and every option accepted, touch the disk.
-  RequireWritableFolder("compare", a.out_dir);
+  const OutputFolder folder = OutputFolder::Claim("compare", a.out_dir, a.force);
   EngineOptions engine_options;
   engine_options.evaluator.worst_case = !a.bound_only;
   engine_options.evaluator.certify = a.certify;
@@ -47,10 +48,11 @@ int RunCompare(const CompareArgs& a) {
   int status = c.all_ok() ? kExitOk : kExitFailed;
   if (!c.all_ok()) std::cerr << "uavsec compare: at least one planner failed (see the table and compare.json)\n";
   if (a.no_plots) {
-    RemoveStaleFigures(a.out_dir, {"energy_per_iteration.png", "see_per_iteration.png", "trajectories.png", "figures.json"});
+    folder.Finish();  // an earlier run's figures would no longer match the data: removed
     return status;
   }
   const int plot = RunPlotTool("compare", a.out_dir);
+  folder.Finish();
   if (plot != 0) {
     std::cerr << "uavsec compare: the figures failed (plot_compare.py exit " << plot << "); the data files in "
               << a.out_dir << " are complete\n";

@@ -1,5 +1,8 @@
 // uavsec eval: validate a plan file and score it (bound, worst case, certificate).
 
+#include <algorithm>
+#include <filesystem>
+#include <initializer_list>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -9,6 +12,7 @@
 #include "sim/io/input_error.hpp"
 #include "sim/io/plan_csv.hpp"
 #include "sim/io/report_json.hpp"
+#include "sim/io/scenario_yaml.hpp"
 #include "tools/cli_common.hpp"
 #include "tools/report_table.hpp"
 
@@ -24,13 +28,48 @@ struct EvalArgs {
   long budget_cells{CertificateOptions{}.max_cells};
 };
 
+std::string MadeForAnother(const std::string& plan_path, const PlanOrigin& origin, const LoadedScenario& loaded) {
+  return plan_path + " was made for scenario '" + origin.scenario_name + "' (fingerprint " + origin.fingerprint +
+         "), not for " + loaded.source + " ('" + loaded.scenario().name + "', fingerprint " +
+         ScenarioFingerprint(loaded.scenario()) + "): give that scenario, uavsec eval SCENARIO.yaml " + plan_path;
+}
+
 int RunEval(const EvalArgs& a) {
+  auto ends_with = [](const std::string& f, std::initializer_list<const char*> exts) {
+    const std::string ext = std::filesystem::path(f).extension().string();
+    return std::any_of(exts.begin(), exts.end(), [&ext](const char* e) { return ext == e; });
+  };
+  if (a.files.size() == 2 && ends_with(a.files[0], {".csv"}) && ends_with(a.files[1], {".yaml", ".yml"})) {
+    throw InputError("eval: the scenario comes first, then the plan: uavsec eval " + a.files[1] + " " + a.files[0]);
+  }
+  if (a.files.size() == 1 && ends_with(a.files[0], {".yaml", ".yml"})) {
+    throw InputError("eval: " + a.files[0] + " looks like a scenario; give the plan too: uavsec eval " + a.files[0] +
+                     " PLAN.csv");
+  }
   const std::string scenario_path = a.files.size() == 2 ? a.files[0] : "";
   const std::string plan_path = a.files.back();
   if (!a.json_path.empty()) RequireDistinct(a.json_path, {scenario_path, plan_path});
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(scenario_path);
   const Scenario& s = loaded.scenario();
-  const Plan plan = ReadPlanCsv(plan_path, s.num_ma_elements(), s.mission.num_slots);
+  // Without a SCENARIO the score is against the built-in one: said first,
+  // so that a plan made for another scenario is not scored silently.
+  if (scenario_path.empty()) {
+    std::cout << "scenario: " << loaded.source << " (no SCENARIO given: uavsec eval SCENARIO.yaml " << plan_path
+              << " scores against another)\n";
+  }
+  PlanOrigin origin;
+  const Plan plan = [&] {
+    try {
+      return ReadPlanCsv(plan_path, s.num_ma_elements(), s.mission.num_slots, &origin);
+    } catch (const InputError& e) {
+      // Read against the wrong scenario, a plan has the wrong size: say so.
+      if (origin.fingerprint.empty() || origin.fingerprint == ScenarioFingerprint(s)) throw;
+      throw InputError(std::string(e.what()) + "\n" + MadeForAnother(plan_path, origin, loaded));
+    }
+  }();
+  if (!origin.fingerprint.empty() && origin.fingerprint != ScenarioFingerprint(s)) {
+    std::cerr << "uavsec eval: warning: " << MadeForAnother(plan_path, origin, loaded) << "\n";
+  }
   EvaluatorOptions options;
   options.worst_case = !a.bound_only;
   if (a.certify && a.bound_only) throw InputError("--certify and --bound-only exclude each other");

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "sim/drivers/planner_factory.hpp"
 #include "sim/io/input_error.hpp"
 #include "sim/io/scenario_yaml.hpp"
+#include "sim/io/output_folder.hpp"
 #include "tools/cli_common.hpp"
 
 namespace uavsec::cli {
@@ -89,7 +91,7 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
   }
 
   MonteCarloDescription& d = job.description;
-  d.scenario_yaml = ScenarioToYaml(loaded.scenario());
+  d.scenario_fingerprint = ScenarioFingerprint(loaded.scenario());
   d.mode = a.mode;
   d.seed = a.seed;
   d.distribution = a.distribution == "uniform" ? "uniform" : "gaussian sigma_m=" + FieldChecker::Format(a.sigma_m);
@@ -108,10 +110,11 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
                         [&world](const std::vector<Trial>& mine, int n) { return world.GatherTrials(mine, n); }};
   const bool show = !a.quiet && root && ::isatty(STDERR_FILENO);
   auto run_start = steady_clock::now();
+  std::optional<OutputFolder> folder;  // claimed by rank 0 only
   const MonteCarloOutcome out = RunMonteCarloJob(
       job, ranks,
       [&] {
-        RequireWritableFolder("montecarlo", a.out_dir);
+        folder.emplace(OutputFolder::Claim("montecarlo", a.out_dir, a.force));
         run_start = steady_clock::now();
       },
       [&](std::int64_t done, std::int64_t total) {
@@ -141,10 +144,11 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
     }
   }
   if (a.no_plots) {
-    RemoveStaleFigures(a.out_dir, {"see_cdf.png", "figures.json"});
+    folder->Finish();  // an earlier run's figure would no longer match the data: removed
     return status;
   }
   const int plot = RunPlotTool("montecarlo", a.out_dir);
+  folder->Finish();
   if (plot != 0) {
     std::cerr << "uavsec montecarlo: the CDF figure failed (plot_compare.py exit " << plot << "); the data files in "
               << a.out_dir << " are complete\n";

@@ -18,7 +18,8 @@ struct PlanArgs {
 int RunPlanStraight(const PlanArgs& a) {
   RequireDistinct(a.out_path, {a.scenario_path});
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
-  WritePlanCsv(a.out_path, DirectPathPlan(loaded.scenario()));
+  const PlanOrigin origin = PlanOriginOf(loaded.scenario());
+  WritePlanCsv(a.out_path, DirectPathPlan(loaded.scenario()), &origin);
   std::cout << "wrote " << a.out_path << " (straight line, " << loaded.scenario().mission.num_slots << " slots, "
             << loaded.source << ")\n";
   return kExitOk;

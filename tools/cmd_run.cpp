@@ -12,6 +12,7 @@
 #include "sim/engine.hpp"
 #include "sim/io/input_error.hpp"
 #include "sim/io/run_output.hpp"
+#include "sim/io/output_folder.hpp"
 #include "tools/cli_common.hpp"
 
 namespace uavsec::cli {
@@ -27,6 +28,7 @@ struct RunArgs {
   bool list = false;
   bool from_hover = false;
   bool bound_only = false;
+  bool force = false;
 };
 
 int RunMission(const RunArgs& a) {
@@ -38,7 +40,7 @@ int RunMission(const RunArgs& a) {
   // The planner first: a bad name or option must not leave a folder behind.
   const std::unique_ptr<Planner> planner = MakePlanner(a.planner, options, a.plugin, loaded.world);
   // Make sure the outputs can be written before flying the mission.
-  RequireWritableFolder("run", a.out_dir);
+  const OutputFolder folder = OutputFolder::Claim("run", a.out_dir, a.force);
   EngineOptions engine_options;
   engine_options.start_at_first_slot_velocity = !a.from_hover;
   engine_options.evaluator.worst_case = !a.bound_only;
@@ -50,6 +52,7 @@ int RunMission(const RunArgs& a) {
   if (show_progress) std::fprintf(stderr, "\n");
   RunDescription d{loaded.source, a.planner, options, a.plugin, engine_options};
   WriteRunOutputs(a.out_dir, result, loaded.scenario(), d);
+  folder.Finish();  // e.g. an earlier AO run's iterations.csv, which this run has not
   if (!result.ok()) {
     std::cerr << "uavsec run: " << result.error << "\n"
               << "uavsec run: kept the " << result.completed_slots << " completed slots in " << a.out_dir << "/\n";
@@ -97,6 +100,9 @@ Command AddRunCommand(CLI::App& app) {
   run->add_flag("--quiet", a->quiet, "No progress line and no summary on the terminal");
   run->add_flag("--from-hover", a->from_hover, "Start from hover instead of at the first slot's commanded velocity");
   run->add_flag("--bound-only", a->bound_only, "Skip the worst-case search over the eve disk");
+  run->add_flag("--force", a->force,
+                "Write into DIR even if it is not empty and not an earlier run output (the files of an earlier "
+                "uavsec run there are replaced, other files kept)");
   run->footer(
       "Examples:\n"
       "  uavsec run --planner proposed --out runs/proposed\n"

@@ -18,12 +18,27 @@ struct ScenarioArgs {
 
 int RunScenario(const ScenarioArgs& a) {
   if (a.show->parsed()) {
-    std::cout << ScenarioToYaml(LoadScenarioOrBuiltIn(a.show_path).scenario());
+    if (a.show_path.empty()) {
+      // The built-in scenario is where users start their own: a copy must
+      // not pass for the paper's (outputs and plan files record the name).
+      Scenario mine = PaperScenario();
+      mine.name = "my-scenario";
+      std::cout << ScenarioToYaml(mine);
+    } else {
+      std::cout << ScenarioToYaml(LoadScenarioOrBuiltIn(a.show_path).scenario());
+    }
     return kExitOk;
   }
   // The world, not only the file: a map file that cannot be read is an error too.
   const World world = LoadWorld(LoadScenarioFile(a.check_path));
-  std::cout << a.check_path << ": ok (scenario '" << world.scenario().name << "')\n";
+  const Scenario& s = world.scenario();
+  const Scenario paper = PaperScenario();
+  std::cout << a.check_path << ": ok (scenario '" << s.name << "', fingerprint " << ScenarioFingerprint(s) << ")\n";
+  if (s.name == paper.name && ScenarioFingerprint(s) != ScenarioFingerprint(paper)) {
+    std::cerr << "uavsec scenario check: warning: " << a.check_path << " is named '" << paper.name
+              << "' but is not the paper's scenario (its fingerprint " << ScenarioFingerprint(paper)
+              << "): give it its own name, or its outputs will pass for the paper's\n";
+  }
   return kExitOk;
 }
 

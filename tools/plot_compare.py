@@ -106,7 +106,8 @@ def read_csv(path):
     """(header, data rows) of a CSV file; blank lines are dropped."""
     try:
         with open(path, newline="", encoding="utf-8") as f:
-            rows = list(csv.reader(f))
+            # '#' lines are comments (the scenario line of a plan file).
+            rows = [r for r in csv.reader(f) if not (r and r[0].startswith("#"))]
     except FileNotFoundError:
         raise InputError(f"{path}: file not found") from None
     except OSError as e:

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
+    for (const std::string& hint : FlagHints(app, argc, argv)) std::cerr << "uavsec: " << hint << "\n";
     return kExitBadInput;
   }
 

@@ -16,19 +16,6 @@
 namespace uavsec {
 namespace {
 
-// 64-bit FNV-1a: enough to notice that a scenario changed (the checkpoint
-// also names what else differs in plain text).
-std::string Fingerprint(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016" PRIx64, h);
-  return buf;
-}
-
 std::string Join(const std::vector<std::string>& v) {
   std::string out;
   for (const std::string& s : v) out += (out.empty() ? "" : ";") + s;
@@ -90,7 +77,7 @@ std::string MonteCarloJson(const MonteCarloDescription& d, const std::string& so
                         {"bound_see_bit_per_hz_per_j", num(s.bound_see)}});
   }
   const nlohmann::json j = {{"scenario", source},
-                            {"scenario_fingerprint", Fingerprint(d.scenario_yaml)},
+                            {"scenario_fingerprint", d.scenario_fingerprint},
                             {"mode", d.mode},
                             {"samples", samples},
                             {"seed", d.seed},
@@ -102,7 +89,7 @@ std::string MonteCarloJson(const MonteCarloDescription& d, const std::string& so
 
 void WriteCheckpoint(const std::string& path, const MonteCarloDescription& d, const std::vector<Trial>& trials) {
   std::string out = "uavsec-montecarlo-checkpoint 1\n";
-  out += "scenario " + Fingerprint(d.scenario_yaml) + "\n";
+  out += "scenario " + d.scenario_fingerprint + "\n";
   out += "mode " + d.mode + "\n";
   out += "seed " + std::to_string(d.seed) + "\n";
   out += "distribution " + d.distribution + "\n";
@@ -138,7 +125,7 @@ std::vector<Trial> ReadCheckpoint(const std::string& path, const MonteCarloDescr
   if (!std::getline(in, line) || line != "uavsec-montecarlo-checkpoint 1") {
     throw InputError("checkpoint " + path + ": not a uavsec Monte Carlo checkpoint");
   }
-  expect("scenario", Fingerprint(d.scenario_yaml), "scenario (fingerprint)");
+  expect("scenario", d.scenario_fingerprint, "scenario (fingerprint)");
   expect("mode", d.mode, "mode");
   expect("seed", std::to_string(d.seed), "seed");
   expect("distribution", d.distribution, "distribution");

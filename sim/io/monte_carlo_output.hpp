@@ -17,7 +17,7 @@ namespace uavsec {
 /// description is refused under another. The sample count is not part of
 /// it (trial i is the same for any count), so a run can be extended.
 struct MonteCarloDescription {
-  std::string scenario_yaml;  ///< the resolved scenario (ScenarioToYaml)
+  std::string scenario_fingerprint;  ///< ScenarioFingerprint of the resolved scenario
   std::string mode;           ///< "evaluate" or "replan"
   std::uint64_t seed{1};
   std::string distribution;   ///< "uniform" or "gaussian sigma_m=<v>"

@@ -1,5 +1,6 @@
 #include "sim/io/plan_csv.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -11,12 +12,18 @@
 #include <sstream>
 
 #include "sim/io/atomic_file.hpp"
+#include "models/nearest_name.hpp"
 #include "sim/io/input_error.hpp"
+#include "sim/io/scenario_yaml.hpp"
 
 namespace uavsec {
 namespace {
 
 constexpr int kFixedColumns = 8;  // n, t, x, y, z, phi_x, phi_y, phi_z
+// "# uavsec plan for scenario fingerprint <16 hex>; name: <name>": the
+// fingerprint first, so that any name (even one with "; name: ") reads back.
+constexpr const char* kOriginPrefix = "# uavsec plan for scenario fingerprint ";
+constexpr const char* kOriginSeparator = "; name: ";
 
 std::vector<std::string> SplitCells(const std::string& line) {
   std::vector<std::string> cells;
@@ -54,60 +61,101 @@ std::vector<std::string> PlanCsvColumns(int num_elements) {
   return cols;
 }
 
-Plan ParsePlanCsv(std::istream& in, const std::string& source, int num_elements, int num_slots) {
+Plan ParsePlanCsv(std::istream& in, const std::string& source, int num_elements, int num_slots,
+                  PlanOrigin* origin) {
   const std::vector<std::string> expected = PlanCsvColumns(num_elements);
   std::string line;
   int line_no = 0;
-  auto error = [&](int at_line, const std::string& what) {
-    return InputError(source + ":" + std::to_string(at_line) + ": " + what);
+  // Every problem is listed (up to kMaxProblems), so one edit fixes them all.
+  std::vector<std::string> problems;
+  int more = 0;
+  auto problem = [&](int at_line, const std::string& what) {
+    if (problems.size() < kMaxPlanProblems) {
+      problems.push_back(source + (at_line > 0 ? ":" + std::to_string(at_line) : "") + ": " + what);
+    } else {
+      ++more;
+    }
   };
+  auto finish = [&]() {
+    if (problems.empty()) return;
+    std::string msg;
+    for (const std::string& p : problems) msg += (msg.empty() ? "" : "\n") + p;
+    if (more > 0) msg += "\n" + source + ": ... and " + std::to_string(more) + " more problems";
+    throw InputError(msg);
+  };
+  // Lines starting with '#' are comments (the origin line uavsec writes).
   auto next_line = [&]() -> bool {
-    if (!std::getline(in, line)) return false;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    return true;
+    while (std::getline(in, line)) {
+      ++line_no;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
+      if (line.rfind('#', 0) == 0) {
+        if (origin && line.rfind(kOriginPrefix, 0) == 0) {
+          const std::string rest = line.substr(std::strlen(kOriginPrefix));
+          const auto sep = rest.find(kOriginSeparator);
+          if (sep != std::string::npos) {
+            origin->fingerprint = rest.substr(0, sep);
+            origin->scenario_name = rest.substr(sep + std::strlen(kOriginSeparator));
+          }
+        }
+        continue;
+      }
+      return true;
+    }
+    return false;
   };
 
   if (!next_line()) throw InputError(source + ": the plan file is empty (expected a header line)");
-  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
+  const int header_line = line_no;
   const std::vector<std::string> header = SplitCells(line);
   // Column position of each canonical column, found by name.
   std::map<std::string, int> position;
+  std::vector<std::string> unknown;
   for (int c = 0; c < static_cast<int>(header.size()); ++c) {
     if (!position.emplace(header[c], c).second) {
-      throw error(1, "duplicate column '" + header[c] + "' (columns " + std::to_string(position[header[c]] + 1) +
-                         " and " + std::to_string(c + 1) + ")");
+      problem(header_line, "duplicate column '" + header[c] + "' (columns " + std::to_string(position[header[c]] + 1) +
+                               " and " + std::to_string(c + 1) + ")");
     }
   }
-  std::vector<int> column_of(expected.size());
+  std::vector<int> column_of(expected.size(), -1);
+  std::vector<std::string> missing;
   for (size_t e = 0; e < expected.size(); ++e) {
     const auto it = position.find(expected[e]);
     if (it == position.end()) {
-      throw error(1, "missing column '" + expected[e] + "' (a plan for this scenario's " +
-                         std::to_string(num_elements) + "-element array needs the " + std::to_string(expected.size()) +
-                         " columns n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,...,w" +
-                         std::to_string(num_elements - 1) + "_im)");
+      missing.push_back(expected[e]);
+      continue;
     }
     column_of[e] = it->second;
     position.erase(it);
   }
-  if (!position.empty()) {
-    const auto& [name, col] = *position.begin();
-    throw error(1, "unknown column '" + name + "' (column " + std::to_string(col + 1) + "); a plan for this scenario's " +
-                       std::to_string(num_elements) + "-element array has only w0..w" +
-                       std::to_string(num_elements - 1));
+  // Unknown columns first, each with the missing one it most likely is.
+  std::vector<std::pair<int, std::string>> unknown_by_column;
+  for (const auto& [name, col] : position) unknown_by_column.push_back({col, name});
+  std::sort(unknown_by_column.begin(), unknown_by_column.end());
+  const std::string layout = "a plan for this scenario's " + std::to_string(num_elements) + "-element array has the " +
+                             std::to_string(expected.size()) + " columns n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,...,w" +
+                             std::to_string(num_elements - 1) + "_im";
+  for (const auto& [col, name] : unknown_by_column) {
+    const std::string nearest = NearestName(name, missing);
+    problem(header_line, "unknown column '" + name + "' (column " + std::to_string(col + 1) + ")" +
+                             (nearest.empty() ? "; " + layout : "; did you mean '" + nearest + "'?"));
   }
+  for (const std::string& m : missing) problem(header_line, "missing column '" + m + "' (" + layout + ")");
+  finish();  // without every column in place the rows cannot be read
 
   Plan plan;
   std::vector<double> values(expected.size());
+  int rows_seen = 0;
   while (next_line()) {
     if (line.find_first_not_of(" \t") == std::string::npos) continue;  // blank lines are ignored
-    const int row = static_cast<int>(plan.rows.size());
+    const int row = rows_seen++;
     const std::vector<std::string> cells = SplitCells(line);
     if (cells.size() != header.size()) {
-      throw error(line_no, "row " + std::to_string(row) + " has " + std::to_string(cells.size()) +
-                               " cells, the header has " + std::to_string(header.size()));
+      problem(line_no, "row " + std::to_string(row) + " has " + std::to_string(cells.size()) +
+                           " cells, the header has " + std::to_string(header.size()));
+      continue;
     }
+    bool row_ok = true;
     for (size_t e = 0; e < expected.size(); ++e) {
       const std::string& cell = cells[column_of[e]];
       const char* begin = cell.c_str();
@@ -117,16 +165,19 @@ Plan ParsePlanCsv(std::istream& in, const std::string& source, int num_elements,
       const std::string where = "row " + std::to_string(row) + ", column '" + expected[e] + "'";
       // strtod also reads hex ("0x1p3"); a plan file holds decimal numbers.
       if (cell.empty() || end != begin + cell.size() || cell.find_first_of("xX") != std::string::npos) {
-        throw error(line_no, where + ": '" + cell + "' is not a number");
-      }
-      if (!std::isfinite(v)) {  // nan, inf, or overflow to inf
-        throw error(line_no, where + ": '" + cell + "' is not a finite number");
+        problem(line_no, where + ": '" + cell + "' is not a number");
+        row_ok = false;
+      } else if (!std::isfinite(v)) {  // nan, inf, or overflow to inf
+        problem(line_no, where + ": '" + cell + "' is not a finite number");
+        row_ok = false;
       }
       values[e] = v;
     }
+    if (!row_ok) continue;
     if (values[0] != row) {
-      throw error(line_no, "row " + std::to_string(row) + ", column 'n': expected n = " + std::to_string(row) +
-                               ", found " + cells[column_of[0]] + " (rows must be n = 0, 1, ..., N in order)");
+      problem(line_no, "row " + std::to_string(row) + ", column 'n': expected n = " + std::to_string(row) +
+                           ", found " + cells[column_of[0]] + " (rows must be n = 0, 1, ..., N in order)");
+      continue;
     }
     PlanRow r;
     r.t_s = values[1];
@@ -136,23 +187,27 @@ Plan ParsePlanCsv(std::istream& in, const std::string& source, int num_elements,
     for (int k = 0; k < num_elements; ++k) r.w[k] = {values[kFixedColumns + 2 * k], values[kFixedColumns + 2 * k + 1]};
     plan.rows.push_back(std::move(r));
   }
-  if (static_cast<int>(plan.rows.size()) != num_slots + 1) {
-    throw InputError(source + ": " + std::to_string(plan.rows.size()) + " data rows, the scenario needs N + 1 = " +
-                     std::to_string(num_slots + 1) + " (n = 0.." + std::to_string(num_slots) + ")");
+  if (rows_seen != num_slots + 1) {
+    problem(0, std::to_string(rows_seen) + " data rows, the scenario needs N + 1 = " +
+                         std::to_string(num_slots + 1) + " (n = 0.." + std::to_string(num_slots) + ")");
   }
+  finish();
   return plan;
 }
 
-Plan ReadPlanCsv(const std::string& path, int num_elements, int num_slots) {
+Plan ReadPlanCsv(const std::string& path, int num_elements, int num_slots, PlanOrigin* origin) {
   if (std::filesystem::is_directory(path)) throw InputError(path + ": is a directory, not a plan file");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open plan file: " + std::strerror(errno));
-  return ParsePlanCsv(in, path, num_elements, num_slots);
+  return ParsePlanCsv(in, path, num_elements, num_slots, origin);
 }
 
-std::string FormatPlanCsv(const Plan& plan) {
+PlanOrigin PlanOriginOf(const Scenario& scenario) { return {scenario.name, ScenarioFingerprint(scenario)}; }
+
+std::string FormatPlanCsv(const Plan& plan, const PlanOrigin* origin) {
   const int k = plan.rows.empty() ? 0 : static_cast<int>(plan.rows.front().w.size());
   std::string out;
+  if (origin) out += kOriginPrefix + origin->fingerprint + kOriginSeparator + origin->scenario_name + "\n";
   const std::vector<std::string> cols = PlanCsvColumns(k);
   for (size_t c = 0; c < cols.size(); ++c) out += (c ? "," : "") + cols[c];
   out += '\n';
@@ -174,6 +229,8 @@ std::string FormatPlanCsv(const Plan& plan) {
   return out;
 }
 
-void WritePlanCsv(const std::string& path, const Plan& plan) { WriteFileAtomically(path, FormatPlanCsv(plan)); }
+void WritePlanCsv(const std::string& path, const Plan& plan, const PlanOrigin* origin) {
+  WriteFileAtomically(path, FormatPlanCsv(plan, origin));
+}
 
 }  // namespace uavsec

@@ -87,8 +87,9 @@ void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario&
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create output folder '" + dir + "': " + ec.message());
   const std::filesystem::path base(dir);
-  WriteFileAtomically((base / "plan.csv").string(), FormatPlanCsv(r.commanded));
-  WriteFileAtomically((base / "flown.csv").string(), FormatPlanCsv(r.flown));
+  const PlanOrigin origin = PlanOriginOf(scenario);
+  WriteFileAtomically((base / "plan.csv").string(), FormatPlanCsv(r.commanded, &origin));
+  WriteFileAtomically((base / "flown.csv").string(), FormatPlanCsv(r.flown, &origin));
   WriteFileAtomically((base / "slots.csv").string(), SlotsCsv(r, scenario.dt_s()));
   if (!r.iterations.empty()) WriteFileAtomically((base / "iterations.csv").string(), IterationsCsv(r));
 

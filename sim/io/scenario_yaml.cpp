@@ -4,8 +4,11 @@
 #include "sim/io/scenario_yaml.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -17,24 +20,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "models/nearest_name.hpp"
 #include "sim/io/input_error.hpp"
 #include "sim/io/map_io.hpp"
 
 namespace uavsec {
 namespace {
-
-size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
 
 // How a key's value is read into the scenario.
 enum class Kind { kNumber, kInteger, kVector3, kString };
@@ -44,6 +35,7 @@ struct Key {
   Kind kind;
   bool required;
   std::function<void*(Scenario&)> field;  // address of the target member
+  const char* doc;                        // one line: symbol, meaning, unit (scenario show prints it)
 };
 
 struct Section {
@@ -62,70 +54,70 @@ std::function<void*(Scenario&)> Field(Group Scenario::*group, T Group::*member) 
 
 const std::vector<Section>& Schema() {
   static const std::vector<Section> schema = {
-      {"", {{"name", Kind::kString, false, Field(&Scenario::name)}}},
+      {"", {{"name", Kind::kString, false, Field(&Scenario::name), "change it for your own scenario: outputs and plan files record this name"}}},
       {"radio",
-       {{"frequency_hz", Kind::kNumber, true, Field(&Scenario::radio, &RadioParams::frequency_hz)},
-        {"noise_user_dbm", Kind::kNumber, true, Field(&Scenario::radio, &RadioParams::noise_user_dbm)},
-        {"noise_eve_dbm", Kind::kNumber, true, Field(&Scenario::radio, &RadioParams::noise_eve_dbm)}}},
+       {{"frequency_hz", Kind::kNumber, true, Field(&Scenario::radio, &RadioParams::frequency_hz), "f, carrier frequency [Hz]"},
+        {"noise_user_dbm", Kind::kNumber, true, Field(&Scenario::radio, &RadioParams::noise_user_dbm), "sigma_u^2, noise power at the user [dBm]"},
+        {"noise_eve_dbm", Kind::kNumber, true, Field(&Scenario::radio, &RadioParams::noise_eve_dbm), "sigma_e^2, noise power at the eve [dBm]"}}},
       {"base_station",
-       {{"position_m", Kind::kVector3, true, Field(&Scenario::base_station, &BaseStationParams::position_m)},
-        {"num_antennas", Kind::kInteger, true, Field(&Scenario::base_station, &BaseStationParams::num_antennas)},
-        {"power_w", Kind::kNumber, true, Field(&Scenario::base_station, &BaseStationParams::power_w)}}},
+       {{"position_m", Kind::kVector3, true, Field(&Scenario::base_station, &BaseStationParams::position_m), "q_B, base station position; z is its height H_B > 0 [m]"},
+        {"num_antennas", Kind::kInteger, true, Field(&Scenario::base_station, &BaseStationParams::num_antennas), "N_B, antennas of the BS (ULA along x, half-wavelength spacing)"},
+        {"power_w", Kind::kNumber, true, Field(&Scenario::base_station, &BaseStationParams::power_w), "P_B, BS transmit power [W]"}}},
       {"jammer",
-       {{"nx", Kind::kInteger, true, Field(&Scenario::jammer, &JammerParams::nx)},
-        {"ny", Kind::kInteger, true, Field(&Scenario::jammer, &JammerParams::ny)},
-        {"power_w", Kind::kNumber, true, Field(&Scenario::jammer, &JammerParams::power_w)}}},
-      {"user", {{"position_m", Kind::kVector3, true, Field(&Scenario::user, &UserParams::position_m)}}},
+       {{"nx", Kind::kInteger, true, Field(&Scenario::jammer, &JammerParams::nx), "N_x, MA panel elements along the panel x axis"},
+        {"ny", Kind::kInteger, true, Field(&Scenario::jammer, &JammerParams::ny), "N_y, MA panel elements along the panel y axis (N_MA = nx ny)"},
+        {"power_w", Kind::kNumber, true, Field(&Scenario::jammer, &JammerParams::power_w), "P_J, the jamming beam's power limit, ||w||^2 <= P_J [W]"}}},
+      {"user", {{"position_m", Kind::kVector3, true, Field(&Scenario::user, &UserParams::position_m), "q_u, the legitimate user, on the ground (z = 0) [m]"}}},
       {"eve",
-       {{"nominal_position_m", Kind::kVector3, true, Field(&Scenario::eve, &EveParams::nominal_position_m)},
-        {"radius_m", Kind::kNumber, true, Field(&Scenario::eve, &EveParams::radius_m)}}},
+       {{"nominal_position_m", Kind::kVector3, true, Field(&Scenario::eve, &EveParams::nominal_position_m), "qe~, the eve's estimated position, on the ground [m]"},
+        {"radius_m", Kind::kNumber, true, Field(&Scenario::eve, &EveParams::radius_m), "eps, the eve is anywhere within this distance of the estimate [m]"}}},
       {"path_loss",
-       {{"bs_user", Kind::kNumber, true, Field(&Scenario::path_loss, &PathLossParams::bs_user)},
-        {"bs_eve", Kind::kNumber, true, Field(&Scenario::path_loss, &PathLossParams::bs_eve)},
-        {"jammer_user", Kind::kNumber, true, Field(&Scenario::path_loss, &PathLossParams::jammer_user)},
-        {"jammer_eve", Kind::kNumber, true, Field(&Scenario::path_loss, &PathLossParams::jammer_eve)}}},
+       {{"bs_user", Kind::kNumber, true, Field(&Scenario::path_loss, &PathLossParams::bs_user), "alpha_Bu, path-loss exponent BS -> user"},
+        {"bs_eve", Kind::kNumber, true, Field(&Scenario::path_loss, &PathLossParams::bs_eve), "alpha_Be, path-loss exponent BS -> eve"},
+        {"jammer_user", Kind::kNumber, true, Field(&Scenario::path_loss, &PathLossParams::jammer_user), "alpha_Ju, path-loss exponent UAV -> user"},
+        {"jammer_eve", Kind::kNumber, true, Field(&Scenario::path_loss, &PathLossParams::jammer_eve), "alpha_Je, path-loss exponent UAV -> eve"}}},
       {"mission",
-       {{"start_m", Kind::kVector3, true, Field(&Scenario::mission, &MissionParams::start_m)},
-        {"end_m", Kind::kVector3, true, Field(&Scenario::mission, &MissionParams::end_m)},
-        {"altitude_m", Kind::kNumber, true, Field(&Scenario::mission, &MissionParams::altitude_m)},
-        {"flight_time_s", Kind::kNumber, true, Field(&Scenario::mission, &MissionParams::flight_time_s)},
-        {"num_slots", Kind::kInteger, true, Field(&Scenario::mission, &MissionParams::num_slots)},
-        {"max_speed_mps", Kind::kNumber, true, Field(&Scenario::mission, &MissionParams::max_speed_mps)}}},
+       {{"start_m", Kind::kVector3, true, Field(&Scenario::mission, &MissionParams::start_m), "q_I, where the UAV starts; z = altitude_m [m]"},
+        {"end_m", Kind::kVector3, true, Field(&Scenario::mission, &MissionParams::end_m), "q_F, where it must end; z = altitude_m [m]"},
+        {"altitude_m", Kind::kNumber, true, Field(&Scenario::mission, &MissionParams::altitude_m), "H_J, the flight altitude [m]"},
+        {"flight_time_s", Kind::kNumber, true, Field(&Scenario::mission, &MissionParams::flight_time_s), "T, mission duration [s]"},
+        {"num_slots", Kind::kInteger, true, Field(&Scenario::mission, &MissionParams::num_slots), "N, time slots (dt = T / N)"},
+        {"max_speed_mps", Kind::kNumber, true, Field(&Scenario::mission, &MissionParams::max_speed_mps), "V_max, speed limit [m/s]"}}},
       {"propulsion",
-       {{"p0_w", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::p0_w)},
-        {"p1_w", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::p1_w)},
-        {"u_tip_sq_m2_per_s2", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::u_tip_sq_m2_per_s2)},
-        {"v0_mps", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::v0_mps)},
-        {"drag_ratio", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::drag_ratio)},
+       {{"p0_w", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::p0_w), "P_0, blade profile power in hover [W]"},
+        {"p1_w", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::p1_w), "P_1, induced power in hover [W]"},
+        {"u_tip_sq_m2_per_s2", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::u_tip_sq_m2_per_s2), "U_tip^2, rotor blade tip speed squared [m^2/s^2]"},
+        {"v0_mps", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::v0_mps), "v_0, mean rotor induced velocity in hover [m/s]"},
+        {"drag_ratio", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::drag_ratio), "r_drag, fuselage drag ratio"},
         {"air_density_kg_per_m3", Kind::kNumber, true,
-         Field(&Scenario::propulsion, &PropulsionParams::air_density_kg_per_m3)},
-        {"rotor_solidity", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::rotor_solidity)},
-        {"rotor_disc_area_m2", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::rotor_disc_area_m2)}}},
+         Field(&Scenario::propulsion, &PropulsionParams::air_density_kg_per_m3), "rho, air density [kg/m^3]"},
+        {"rotor_solidity", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::rotor_solidity), "S, rotor solidity"},
+        {"rotor_disc_area_m2", Kind::kNumber, true, Field(&Scenario::propulsion, &PropulsionParams::rotor_disc_area_m2), "A, rotor disc area [m^2]"}}},
       {"ma_rotation",
-       {{"base_power_w", Kind::kNumber, true, Field(&Scenario::ma_rotation, &MaRotationParams::base_power_w)},
-        {"zeta_w_per_rad", Kind::kNumber, true, Field(&Scenario::ma_rotation, &MaRotationParams::zeta_w_per_rad)},
-        {"xi_w_per_rad", Kind::kNumber, true, Field(&Scenario::ma_rotation, &MaRotationParams::xi_w_per_rad)},
-        {"omega_x_rad_per_s", Kind::kNumber, false, Field(&Scenario::ma_rotation, &MaRotationParams::omega_x_rad_per_s)},
-        {"omega_z_rad_per_s", Kind::kNumber, false, Field(&Scenario::ma_rotation, &MaRotationParams::omega_z_rad_per_s)},
-        {"initial_angles_rad", Kind::kVector3, false, Field(&Scenario::initial_angles_rad)}}},
+       {{"base_power_w", Kind::kNumber, true, Field(&Scenario::ma_rotation, &MaRotationParams::base_power_w), "P_base, the rotation motor's standing power [W]"},
+        {"zeta_w_per_rad", Kind::kNumber, true, Field(&Scenario::ma_rotation, &MaRotationParams::zeta_w_per_rad), "zeta, power per radian turned about X' [W/rad]"},
+        {"xi_w_per_rad", Kind::kNumber, true, Field(&Scenario::ma_rotation, &MaRotationParams::xi_w_per_rad), "xi, power per radian turned about Z' [W/rad]"},
+        {"omega_x_rad_per_s", Kind::kNumber, false, Field(&Scenario::ma_rotation, &MaRotationParams::omega_x_rad_per_s), "optional: panel rate limit about X' [rad/s]"},
+        {"omega_z_rad_per_s", Kind::kNumber, false, Field(&Scenario::ma_rotation, &MaRotationParams::omega_z_rad_per_s), "optional: panel rate limit about Z' [rad/s]"},
+        {"initial_angles_rad", Kind::kVector3, false, Field(&Scenario::initial_angles_rad), "optional: phi[0] = (phi_x, phi_y, phi_z); phi_y = 0 [rad]"}}},
       {"dynamics",
-       {{"mass_kg", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::mass_kg)},
-        {"max_accel_mps2", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::max_accel_mps2)},
+       {{"mass_kg", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::mass_kg), "optional: UAV mass of the flight model [kg]"},
+        {"max_accel_mps2", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::max_accel_mps2), "optional: acceleration limit of the flight model [m/s^2]"},
         {"position_gain_per_s2", Kind::kNumber, false,
-         Field(&Scenario::dynamics, &RotorDynamicsParams::position_gain_per_s2)},
+         Field(&Scenario::dynamics, &RotorDynamicsParams::position_gain_per_s2), "optional: tracking controller k_p [1/s^2]"},
         {"velocity_gain_per_s", Kind::kNumber, false,
-         Field(&Scenario::dynamics, &RotorDynamicsParams::velocity_gain_per_s)},
-        {"gravity_mps2", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::gravity_mps2)},
-        {"rtol", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::rtol)},
-        {"atol", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::atol)}}},
+         Field(&Scenario::dynamics, &RotorDynamicsParams::velocity_gain_per_s), "optional: tracking controller k_d [1/s]"},
+        {"gravity_mps2", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::gravity_mps2), "optional: g [m/s^2]"},
+        {"rtol", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::rtol), "optional: ODE relative tolerance (SUNDIALS ERKStep)"},
+        {"atol", Kind::kNumber, false, Field(&Scenario::dynamics, &RotorDynamicsParams::atol), "optional: ODE absolute tolerance"}}},
       // Last, so the writer can append the obstacle lists (kObstacleLists)
       // to the open section.
       {"environment",
-       {{"resolution_m", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::resolution_m)},
-        {"blocked_loss_db", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::blocked_loss_db)},
-        {"loss_db_per_m", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::loss_db_per_m)},
-        {"safety_radius_m", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::safety_radius_m)},
-        {"map_file", Kind::kString, false, Field(&Scenario::environment, &EnvironmentParams::map_file)}}},
+       {{"resolution_m", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::resolution_m), "optional: voxel edge of the built map [m]"},
+        {"blocked_loss_db", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::blocked_loss_db), "optional: extra loss of a link through a building [dB]"},
+        {"loss_db_per_m", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::loss_db_per_m), "optional: if > 0, loss per metre inside buildings instead [dB/m]"},
+        {"safety_radius_m", Kind::kNumber, false, Field(&Scenario::environment, &EnvironmentParams::safety_radius_m), "optional: clearance kept from every obstacle [m]"},
+        {"map_file", Kind::kString, false, Field(&Scenario::environment, &EnvironmentParams::map_file), "optional: an OctoMap (.bt/.ot) merged in, relative to this file"}}},
   };
   return schema;
 }
@@ -265,11 +257,8 @@ class Loader {
       }
       if (std::find(valid.begin(), valid.end(), key) != valid.end()) continue;
       std::string msg = "unknown key '" + prefix + key + "'";
-      const auto closest = std::min_element(valid.begin(), valid.end(), [&key](const auto& a, const auto& b) {
-        return EditDistance(key, a) < EditDistance(key, b);
-      });
-      if (closest != valid.end() && EditDistance(key, *closest) <= std::max<size_t>(3, key.size() / 2)) {
-        msg += "; did you mean '" + prefix + *closest + "'?";
+      if (const std::string closest = NearestName(key, valid); !closest.empty()) {
+        msg += "; did you mean '" + prefix + closest + "'?";
       } else {
         msg += "; valid keys here: ";
         for (size_t i = 0; i < valid.size(); ++i) msg += (i ? ", " : "") + valid[i];
@@ -461,47 +450,125 @@ void ForEachScenarioKey(const Scenario& scenario,
   }
 }
 
+namespace {
+
+// The shortest text that reads back as exactly `v` (std::to_chars), with
+// ".0" before a bare exponent so that YAML 1.1 readers (PyYAML) read a
+// number too ("1e-08" would be a string there; "1.0e-08" is a float).
+std::string ShortestNumber(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string t(buf, r.ptr);
+  const auto e = t.find('e');
+  if (e != std::string::npos && t.find('.') == std::string::npos) t.insert(e, ".0");
+  return t;
+}
+
+std::string Quoted(const std::string& text) {
+  YAML::Emitter e;
+  e << YAML::DoubleQuoted << text;
+  return e.c_str();
+}
+
+// "key: value" padded so that the comments line up, then "# doc".
+void KeyLine(std::string& out, const std::string& indent, const std::string& key, const std::string& value,
+             const char* doc) {
+  std::string line = indent + key + ": " + value;
+  if (doc && *doc) {
+    line.resize(std::max<std::size_t>(line.size() + 2, 36), ' ');
+    line += std::string("# ") + doc;
+  }
+  out += line + "\n";
+}
+
+}  // namespace
+
 std::string ScenarioToYaml(const Scenario& scenario) {
-  YAML::Emitter out;
-  out.SetDoublePrecision(17);
-  out << YAML::BeginMap;
-  std::string open_section;
-  ForEachScenarioKey(scenario, [&](const char* section, const char* key, const ScenarioValue& value) {
-    if (open_section != section) {
-      if (!open_section.empty()) out << YAML::EndMap;
-      open_section = section;
-      out << YAML::Key << section << YAML::Value << YAML::BeginMap;
-    }
-    out << YAML::Key << key << YAML::Value;
-    if (const auto* d = std::get_if<double>(&value)) out << *d;
-    else if (const auto* i = std::get_if<int>(&value)) out << *i;
-    else if (const auto* str = std::get_if<std::string>(&value)) out << YAML::DoubleQuoted << *str;
-    else {
-      const auto& q = std::get<Eigen::Vector3d>(value);
-      out << YAML::Flow << YAML::BeginSeq << q.x() << q.y() << q.z() << YAML::EndSeq;
-    }
-  });
-  // The environment's obstacle lists close its section (it is the schema's last).
-  ForEachObstacleList(scenario, [&out](const char* list, const std::vector<ObstacleFields>& obstacles) {
-    out << YAML::Key << list << YAML::Value << YAML::BeginSeq;
-    for (const ObstacleFields& fields : obstacles) {
-      out << YAML::Flow << YAML::BeginMap;
-      for (const auto& [key, value] : fields) {
-        out << YAML::Key << key << YAML::Value;
-        if (const double* v = std::get_if<double>(&value)) {
-          out << *v;
-        } else {
-          const Eigen::Vector2d& p = std::get<Eigen::Vector2d>(value);
-          out << YAML::Flow << YAML::BeginSeq << p.x() << p.y() << YAML::EndSeq;
+  Scenario s = scenario;  // Key::field hands out mutable addresses
+  std::string out =
+      "# A uavsec scenario (schema, units and rules: docs/scenario.md). Keys marked optional may be left\n"
+      "# out; unknown keys are errors. Check an edited file with: uavsec scenario check FILE\n";
+  for (const Section& sec : Schema()) {
+    const std::string indent = *sec.name ? "  " : "";
+    if (*sec.name) out += std::string("\n") + sec.name + ":\n";
+    for (const Key& key : sec.keys) {
+      void* v = key.field(s);
+      std::string value;
+      switch (key.kind) {
+        case Kind::kNumber: value = ShortestNumber(*static_cast<double*>(v)); break;
+        case Kind::kInteger: value = std::to_string(*static_cast<int*>(v)); break;
+        case Kind::kString: value = Quoted(*static_cast<std::string*>(v)); break;
+        case Kind::kVector3: {
+          const auto& q = *static_cast<Eigen::Vector3d*>(v);
+          value = "[" + ShortestNumber(q.x()) + ", " + ShortestNumber(q.y()) + ", " + ShortestNumber(q.z()) + "]";
+          break;
         }
       }
-      out << YAML::EndMap;
+      KeyLine(out, indent, key.name, value, key.doc);
     }
-    out << YAML::EndSeq;
+  }
+  // The environment's obstacle lists close its section (it is the schema's last).
+  ForEachObstacleList(scenario, [&out](const char* list, const std::vector<ObstacleFields>& obstacles) {
+    const char* doc = std::string(list) == "boxes"
+                          ? "optional: buildings {min_xy_m: [x, y], max_xy_m: [x, y], height_m: h} [m]"
+                          : "optional: towers {center_xy_m: [x, y], radius_m: r, height_m: h} [m]";
+    if (obstacles.empty()) {
+      KeyLine(out, "  ", list, "[]", doc);
+      return;
+    }
+    KeyLine(out, "  ", list, "", doc);
+    for (const ObstacleFields& fields : obstacles) {
+      std::string item;
+      for (const auto& [key, value] : fields) {
+        item += std::string(item.empty() ? "" : ", ") + key + ": ";
+        if (const double* v = std::get_if<double>(&value)) {
+          item += ShortestNumber(*v);
+        } else {
+          const Eigen::Vector2d& p = std::get<Eigen::Vector2d>(value);
+          item += "[" + ShortestNumber(p.x()) + ", " + ShortestNumber(p.y()) + "]";
+        }
+      }
+      out += "    - {" + item + "}\n";
+    }
   });
-  if (!open_section.empty()) out << YAML::EndMap;
-  out << YAML::EndMap;
-  return std::string(out.c_str()) + "\n";
+  return out;
+}
+
+std::string ScenarioFingerprint(const Scenario& scenario) {
+  std::string text;
+  auto number = [&text](double v) {
+    char buf[32];
+    const int len = std::snprintf(buf, sizeof buf, "%.17g", v);
+    text.append(buf, len);
+  };
+  ForEachScenarioKey(scenario, [&](const char* section, const char* key, const ScenarioValue& value) {
+    if (!*section && std::string(key) == "name") return;
+    text += std::string(section) + "." + key + "=";
+    if (const auto* d = std::get_if<double>(&value)) number(*d);
+    else if (const auto* i = std::get_if<int>(&value)) text += std::to_string(*i);
+    else if (const auto* str = std::get_if<std::string>(&value)) text += *str;
+    else {
+      const auto& q = std::get<Eigen::Vector3d>(value);
+      for (int c = 0; c < 3; ++c) number(q[c]), text += ' ';
+    }
+    text += '\n';
+  });
+  ForEachObstacleList(scenario, [&](const char* list, const std::vector<ObstacleFields>& obstacles) {
+    for (const ObstacleFields& fields : obstacles) {
+      text += std::string(list) + ":";
+      for (const auto& [key, value] : fields) {
+        text += std::string(" ") + key + "=";
+        if (const double* v = std::get_if<double>(&value)) number(*v);
+        else number(std::get<Eigen::Vector2d>(value).x()), text += ' ', number(std::get<Eigen::Vector2d>(value).y());
+      }
+      text += '\n';
+    }
+  });
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bits
+  for (const unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
 }
 
 void ForEachObstacleList(const Scenario& scenario,

@@ -22,8 +22,9 @@ Scenario LoadScenarioFile(const std::string& path);
 /// Same, from text; `source` names it in messages.
 Scenario LoadScenarioYaml(const std::string& text, const std::string& source);
 
-/// The scenario as YAML in the schema's layout, every key present and every
-/// number written to round-trip exactly (LoadScenarioYaml inverts it).
+/// The scenario as YAML in the schema's layout, every key present with its
+/// one-line comment, every number in the shortest form that round-trips
+/// exactly (LoadScenarioYaml inverts it).
 std::string ScenarioToYaml(const Scenario& scenario);
 
 /// A scenario value as the schema types it.
@@ -45,6 +46,13 @@ using ObstacleFields = std::vector<std::pair<const char*, ObstacleValue>>;
 /// share it with the loader's key table, as ForEachScenarioKey does.
 void ForEachObstacleList(const Scenario& scenario,
                          const std::function<void(const char* list, const std::vector<ObstacleFields>& obstacles)>& visit);
+
+/// A short fingerprint of what the scenario says (every key but `name`,
+/// the obstacle lists and the map file's path; not the map file's bytes):
+/// 16 hex digits of a 64-bit FNV-1a hash of its keys in schema order, the
+/// numbers in round-trip form. Two scenarios with one fingerprint describe
+/// the same mission; plan files record it (sim/io/plan_csv.hpp).
+std::string ScenarioFingerprint(const Scenario& scenario);
 
 /// Name shown for the built-in scenario in messages and outputs.
 inline constexpr const char* kBuiltInScenarioName = "<built-in paper scenario>";

@@ -747,7 +747,8 @@ def read_plan(path, sc):
     problems = []
     with open(path, newline="") as fh:
         rows = list(csv.reader(fh))
-    rows = [r for r in rows if r and any(c.strip() for c in r)]
+    # '#' lines are comments (uavsec writes the plan's scenario as one).
+    rows = [r for r in rows if r and any(c.strip() for c in r) and not r[0].startswith("#")]
     if not rows:
         return None, ["plan file is empty"]
     header = [c.strip() for c in rows[0]]
@@ -1291,7 +1292,7 @@ def cmd_evaluate(args):
         log = (lambda m: print(m, file=sys.stderr)) if args.verbose else None
         out = evaluate(sc, plan, viol, log=log)
         with open(args.plan, newline="") as fh:
-            rows = [r for r in csv.reader(fh) if r][1:]
+            rows = [r for r in csv.reader(fh) if r and not r[0].startswith("#")][1:]
         out["reference_inputs"] = {"scenario": sc.raw,
                                    "plan": {"rows": [[float(c) for c in r] for r in rows]}}
     out["reference_seconds"] = time.time() - t0

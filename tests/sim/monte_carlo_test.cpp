@@ -109,7 +109,7 @@ TEST(MonteCarloTest, CheckpointRoundTripsExactlyAndRefusesAnotherRun) {
   MonteCarloOptions o;
   o.samples = 20;
   const auto trials = RunTrials(MakeWorld(s), Planners({{"straight", {{"beam", "eve"}}}}), o, {}, {}, {}, {}, nullptr);
-  MonteCarloDescription d{"scenario text", "evaluate", 1, "uniform", {"straight beam=eve"}};
+  MonteCarloDescription d{"fedcba9876543210", "evaluate", 1, "uniform", {"straight beam=eve"}};
   const auto path = (std::filesystem::temp_directory_path() / ("uavsec_mc_checkpoint_test." + std::to_string(::getpid()))).string();
   std::filesystem::remove(path);
   EXPECT_TRUE(ReadCheckpoint(path, d).empty());
@@ -124,7 +124,7 @@ TEST(MonteCarloTest, CheckpointRoundTripsExactlyAndRefusesAnotherRun) {
     EXPECT_NE(std::string(e.what()).find("another seed (1, now 2)"), std::string::npos) << e.what();
   }
   other = d;
-  other.scenario_yaml = "changed";
+  other.scenario_fingerprint = "0123456789abcdef";
   EXPECT_THROW(ReadCheckpoint(path, other), InputError);
   std::filesystem::remove(path);
 }

@@ -5,6 +5,12 @@ foreach(case numbers_close help straight_then_eval certify bad_flags bad_scenari
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
 endforeach()
 
+# A researcher's first hour (issue 14): one case per complaint.
+foreach(case plan_knows_its_scenario helpful_messages scenario_show_reads_well out_folder_holds_one_run)
+  add_test(NAME first_hour.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/first_hour_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
+endforeach()
+
 # The cases that plan with IPOPT and CSDP run once under each BLAS
 # (tests/CMakeLists.txt): <variant>.cli.<case>, e.g. openblas.cli.compare.
 set(solver_cases compare compare_bad compare_urban montecarlo montecarlo_paper robust)

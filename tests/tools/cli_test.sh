@@ -7,19 +7,7 @@ set -uo pipefail
 UAVSEC=$1
 SRC=$2
 CASE=$3
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK"
-
-fail() { echo "FAIL [$CASE]: $*"; exit 1; }
-# run EXPECTED_CODE cmd...: runs, captures stdout/stderr, checks the exit code.
-run() {
-  local want=$1; shift
-  "$@" >out.txt 2>err.txt
-  local got=$?
-  [ "$got" = "$want" ] || { cat out.txt err.txt; fail "'$*' exited $got, expected $want"; }
-}
-has() { grep -qF -- "$2" "$1" || { cat "$1"; fail "$1 lacks: $2"; }; }
+source "$(dirname "$0")/cli_helpers.sh"
 
 # close EXPECTED ACTUAL: the same numbers to the solvers' accuracy (the
 # tolerance and its derivation: numbers_close.py); wall times are skipped.
@@ -74,7 +62,8 @@ case "$CASE" in
     ;;
   straight_then_eval)
     run 0 "$UAVSEC" plan straight --out plan.csv
-    [ "$(wc -l <plan.csv)" = 42 ] || fail "plan.csv should have a header and 41 rows"
+    [ "$(wc -l <plan.csv)" = 43 ] || fail "plan.csv should have its scenario line, a header and 41 rows"
+    has plan.csv "# uavsec plan for scenario fingerprint "
     run 0 "$UAVSEC" eval plan.csv --json eval.json
     has out.txt "SEE"; has out.txt "propulsion 7831.524 J"
     has eval.json '"valid": true'
@@ -153,12 +142,12 @@ PY
     ;;
   bad_plan)
     "$UAVSEC" plan straight --out plan.csv >/dev/null || fail "plan straight"
-    sed '5s/^3,3,-70,/3,3,abc,/' plan.csv >nonnum.csv
+    sed '6s/^3,3,-70,/3,3,abc,/' plan.csv >nonnum.csv
     echo keep >eval.json
     run 2 "$UAVSEC" eval nonnum.csv --json eval.json
-    has err.txt "nonnum.csv:5: row 3, column 'x': 'abc' is not a number"
+    has err.txt "nonnum.csv:6: row 3, column 'x': 'abc' is not a number"
     [ "$(cat eval.json)" = keep ] || fail "a failed run touched the existing output"
-    head -n 30 plan.csv >short.csv
+    head -n 31 plan.csv >short.csv
     run 2 "$UAVSEC" eval short.csv; has err.txt "29 data rows, the scenario needs N + 1 = 41"
     cut -d, -f1-39 plan.csv >narrow.csv
     run 2 "$UAVSEC" eval narrow.csv; has err.txt "missing column 'w15_im'"
@@ -167,7 +156,7 @@ PY
   invalid_plan)
     "$UAVSEC" plan straight --out plan.csv >/dev/null || fail "plan straight"
     # Row 3 jumps 30 m sideways: slots 3 and 4 exceed V_max dt = 15 m.
-    awk -F, 'BEGIN{OFS=","} NR==5{$4=30} {print}' plan.csv >fast.csv
+    awk -F, 'BEGIN{OFS=","} NR==6{$4=30} {print}' plan.csv >fast.csv
     run 3 "$UAVSEC" eval fast.csv --json fast.json
     has err.txt "not a valid plan"; has err.txt "row 3: speed:"; has err.txt "row 4: speed:"
     has fast.json '"valid": false'
@@ -184,7 +173,7 @@ PY
     run 2 "$UAVSEC" eval adir; has err.txt "adir: is a directory, not a plan file"
     printf '\xEF\xBB\xBF' | cat - plan.csv >bom.csv
     run 0 "$UAVSEC" eval bom.csv --bound-only
-    sed '3s/^1,1,/0x1,1,/' plan.csv >hex.csv
+    sed '4s/^1,1,/0x1,1,/' plan.csv >hex.csv
     run 2 "$UAVSEC" eval hex.csv; has err.txt "row 1, column 'n': '0x1' is not a number"
     cp plan.csv keep.csv
     run 2 "$UAVSEC" eval keep.csv --json keep.csv; has err.txt "is the input file"
@@ -378,14 +367,17 @@ PY
         --option direct:max_iterations=1 --option straight:beam=eve --no-plots --bound-only
     check_blas ok/compare.json
     [ -s ok/compare.csv ] && [ ! -e ok/trajectories.png ] || fail "--no-plots"
-    # Into a folder with figures of an earlier run: those go, they no longer match.
-    touch ok/see_per_iteration.png
-    run 0 "$UAVSEC" compare --out ok --planners straight --no-plots --bound-only
-    [ ! -e ok/see_per_iteration.png ] || fail "a stale figure was left next to new data"
     has ok/direct/iterations.csv "iteration,see_bound"
     # A non-iterative planner next to an AO one: the figures are still drawn.
     run 0 "$UAVSEC" compare --out mixed --planners direct,straight --option direct:max_iterations=1 --bound-only
     [ -s mixed/trajectories.png ] && [ -s mixed/see_per_iteration.png ] || fail "figures with a non-AO planner"
+    # Into the folder of that run: its figures go (they no longer match the
+    # data), and so does the planner no longer listed; a user's file stays.
+    echo note >mixed/notes.txt
+    run 0 "$UAVSEC" compare --out mixed --planners straight --no-plots --bound-only
+    [ ! -e mixed/see_per_iteration.png ] && [ ! -e mixed/figures.json ] || fail "a stale figure was left next to new data"
+    [ ! -e mixed/direct ] || fail "the folder of a planner no longer listed was left"
+    [ -s mixed/notes.txt ] || fail "a file no uavsec run wrote was removed"
     ;;
   montecarlo)
     run 0 "$UAVSEC" montecarlo --planners straight,direct --option straight:beam=eve --option direct:max_iterations=1 \
@@ -414,7 +406,7 @@ PY
     # The robust planner end to end on an 8-slot paper mission, few rounds:
     # run flies it (its worst-case SEE above proposed's, read from the
     # summaries), montecarlo --mode replan plans it per trial.
-    "$UAVSEC" scenario show | sed 's/^  num_slots: 40$/  num_slots: 8/' >s8.yaml
+    "$UAVSEC" scenario show | sed 's/^  num_slots: 40 /  num_slots: 8 /' >s8.yaml
     grep -q "num_slots: 8" s8.yaml || fail "could not write the 8-slot scenario"
     light=(--option robust_rounds=6 --option robust_joint_rounds=2 --option worst_iterations=1)
     run 0 "$UAVSEC" run s8.yaml --planner robust "${light[@]}" --out r --quiet
@@ -564,7 +556,7 @@ YAML
     has err.txt "planner 'example', slot 5: example failure"
     has bad/summary.json '"status": "failed"'
     has bad/summary.json '"failure": "planner failed"'
-    [ "$(wc -l <bad/plan.csv)" = 6 ] || fail "plan.csv should keep rows 0..4"
+    [ "$(grep -vc '^#' bad/plan.csv)" = 6 ] || fail "plan.csv should keep rows 0..4"
     run 2 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner other --out x; has err.txt "provides planner 'example', not 'other'"
     run 2 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --option bogus=1 --out x
     has err.txt "unknown option 'bogus' (valid: beam_norm, fail_at)"
@@ -586,7 +578,7 @@ YAML
     has s1/example/iterations.csv ',"accepted"'
     run 0 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example \
       --option init="$SRC/docs/figures/paper_plans/robust.csv" --out ini --quiet --bound-only
-    [ "$(cut -d, -f3,4 ini/plan.csv)" = "$(cut -d, -f3,4 "$SRC/docs/figures/paper_plans/robust.csv")" ] ||
+    [ "$(grep -v '^#' ini/plan.csv | cut -d, -f3,4)" = "$(grep -v '^#' "$SRC/docs/figures/paper_plans/robust.csv" | cut -d, -f3,4)" ] ||
       fail "the plugin did not fly its init plan's path"
     echo "not a library" >fake.so
     run 2 "$UAVSEC" run --plugin ./fake.so --planner example --out x; has err.txt "cannot load plugin './fake.so'"
@@ -594,7 +586,7 @@ YAML
     ;;
   scenario_show)
     run 0 "$UAVSEC" scenario show; cp out.txt resolved.yaml
-    run 0 "$UAVSEC" scenario check resolved.yaml; has out.txt "ok (scenario 'paper')"
+    run 0 "$UAVSEC" scenario check resolved.yaml; has out.txt "ok (scenario 'my-scenario'"
     run 0 "$UAVSEC" scenario show resolved.yaml
     cmp out.txt resolved.yaml || fail "show is not a fixed point"
     ;;

@@ -41,7 +41,7 @@ class MonteCarloDriverTest : public ::testing::Test {
     MonteCarloJob job;
     job.world = &world_;
     job.scenario_source = "paper";
-    job.description.scenario_yaml = ScenarioToYaml(world_.scenario());
+    job.description.scenario_fingerprint = ScenarioFingerprint(world_.scenario());
     job.description.mode = "evaluate";
     job.description.seed = 7;
     job.description.distribution = "uniform";

@@ -1,5 +1,6 @@
 #include "sim/io/plan_csv.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -106,6 +107,61 @@ TEST(PlanCsvTest, WriteIsAtomicAndReadable) {
   EXPECT_EQ(back.rows[40].q_m, p.rows[40].q_m);
   std::filesystem::remove(path);
   EXPECT_THROW(WritePlanCsv("/nonexistent/dir/p.csv", p), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+TEST(PlanCsvTest, TheOriginLineRoundTripsAndOtherCommentsAreSkipped) {
+  const Plan p = RandomPlan(3, 2, 7);  // 3 slots, 2 elements
+  const PlanOrigin origin{"my city; name: tricky", "0123456789abcdef"};
+  const std::string csv = FormatPlanCsv(p, &origin);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "# uavsec plan for scenario fingerprint 0123456789abcdef; name: my city; name: tricky");
+  // A comment between rows (a user's note) is skipped too.
+  std::string annotated = csv;
+  annotated.insert(annotated.find("\n1,") + 1, "# a note\n");
+  std::istringstream in(annotated);
+  PlanOrigin back;
+  const Plan q = ParsePlanCsv(in, "p.csv", 2, 3, &back);
+  EXPECT_EQ(back.scenario_name, origin.scenario_name);
+  EXPECT_EQ(back.fingerprint, origin.fingerprint);
+  ASSERT_EQ(q.rows.size(), p.rows.size());
+  EXPECT_EQ(q.rows[3].w, p.rows[3].w);
+  // Without the line (another tool's plan) the origin stays empty.
+  std::istringstream plain(FormatPlanCsv(p));
+  PlanOrigin none;
+  (void)ParsePlanCsv(plain, "p.csv", 2, 3, &none);
+  EXPECT_TRUE(none.fingerprint.empty() && none.scenario_name.empty());
+  EXPECT_EQ(PlanOriginOf(PaperScenario()).scenario_name, "paper");
+  EXPECT_EQ(PlanOriginOf(PaperScenario()).fingerprint.size(), 16u);
+}
+
+TEST(PlanCsvTest, EveryProblemIsListedUpToTheCap) {
+  const std::string header = "n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im\n";
+  // Rows 1 and 3 broken, row 2 fine, and one row too few: three problems.
+  const std::string csv = header + "0,0,1,2,3,0,0,0,0,0\n1,1,abc,2,3,0,0,0,0,0\n2,2,1,2,3,0,0,0,0,0\n3,3,1,2,3,0,0,0,0\n";
+  EXPECT_EQ(ErrorOf(csv, 1, 4),
+            "p.csv:3: row 1, column 'x': 'abc' is not a number\n"
+            "p.csv:5: row 3 has 9 cells, the header has 10\n"
+            "p.csv: 4 data rows, the scenario needs N + 1 = 5 (n = 0..4)");
+  // A renamed column: unknown, with the missing one it most likely is; and
+  // a column that is just missing.
+  EXPECT_EQ(ErrorOf("n,t,x,y,z,phi_x,phi_y,phi_z,w0_real\n", 1, 1),
+            "p.csv:1: unknown column 'w0_real' (column 9); did you mean 'w0_re'?\n"
+            "p.csv:1: missing column 'w0_re' (a plan for this scenario's 1-element array has the 10 columns "
+            "n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,...,w0_im)\n"
+            "p.csv:1: missing column 'w0_im' (a plan for this scenario's 1-element array has the 10 columns "
+            "n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,...,w0_im)");
+  // 30 bad rows: kMaxPlanProblems listed, the rest counted.
+  std::string many = header;
+  for (int n = 0; n < 30; ++n) many += std::to_string(n) + ",0,bad,2,3,0,0,0,0,0\n";
+  const std::string e = ErrorOf(many, 1, 29);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(e.begin(), e.end(), '\n')), kMaxPlanProblems);
+  EXPECT_NE(e.find("\np.csv: ... and 10 more problems"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include <regex>
 #include <sstream>
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -176,11 +178,13 @@ namespace {
 TEST(ScenarioYamlTest, ObstaclesRoundTripThroughTheOneTable) {
   const Scenario city = LoadScenarioFile(std::string(UAVSEC_SOURCE_DIR) + "/scenarios/urban.yaml");
   const std::string yaml = ScenarioToYaml(city);
-  EXPECT_NE(yaml.find("  boxes:\n"
+  EXPECT_NE(yaml.find("  boxes:                            # optional: buildings {min_xy_m: [x, y], max_xy_m: [x, y], "
+                      "height_m: h} [m]\n"
                       "    - {min_xy_m: [40, -15], max_xy_m: [70, 15], height_m: 70}\n"
                       "    - {min_xy_m: [130, 35], max_xy_m: [190, 48], height_m: 30}\n"
                       "    - {min_xy_m: [105, 135], max_xy_m: [120, 160], height_m: 25}\n"
-                      "  cylinders:\n"
+                      "  cylinders:                        # optional: towers {center_xy_m: [x, y], radius_m: r, "
+                      "height_m: h} [m]\n"
                       "    - {center_xy_m: [230, -8], radius_m: 6, height_m: 60}\n"),
             std::string::npos)
       << yaml;
@@ -191,6 +195,44 @@ TEST(ScenarioYamlTest, ObstaclesRoundTripThroughTheOneTable) {
   EXPECT_EQ(j["environment"]["cylinders"][0],
             nlohmann::json({{"center_xy_m", {230.0, -8.0}}, {"radius_m", 6.0}, {"height_m", 60.0}}));
   EXPECT_EQ(j["environment"]["boxes"].size(), 3u);
+}
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+// The fingerprint says whether two scenarios describe the same mission: the
+// name does not count, every key and obstacle does.
+TEST(ScenarioYamlTest, TheFingerprintSeesEveryKeyButTheName) {
+  const Scenario paper = PaperScenario();
+  const std::string fp = ScenarioFingerprint(paper);
+  ASSERT_EQ(fp.size(), 16u);
+  EXPECT_EQ(fp.find_first_not_of("0123456789abcdef"), std::string::npos) << fp;
+  Scenario renamed = paper;
+  renamed.name = "mine";
+  EXPECT_EQ(ScenarioFingerprint(renamed), fp);
+  EXPECT_EQ(ScenarioFingerprint(LoadScenarioYaml(ScenarioToYaml(paper), "shown")), fp);
+  int keys = 0;
+  ForEachScenarioKey(paper, [&](const char* section, const char* key, const ScenarioValue&) {
+    if (!*section && std::string(key) == "name") return;
+    ++keys;
+  });
+  EXPECT_GT(keys, 40);
+  Scenario s = paper;
+  s.jammer.power_w *= std::nextafter(1.0, 2.0);  // one ulp
+  EXPECT_NE(ScenarioFingerprint(s), fp);
+  s = paper;
+  s.mission.start_m.y() = 1e-9;
+  s.mission.end_m.y() = 1e-9;
+  EXPECT_NE(ScenarioFingerprint(s), fp);
+  s = paper;
+  s.environment.boxes.push_back({{40.0, -15.0}, {70.0, 15.0}, 70.0});
+  const std::string with_box = ScenarioFingerprint(s);
+  EXPECT_NE(with_box, fp);
+  s.environment.boxes[0].height_m = 71.0;
+  EXPECT_NE(ScenarioFingerprint(s), with_box);
 }
 
 }  // namespace

@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# A researcher's first hour (issue 14): no silent wrong answers, outputs that
+# explain themselves. One case per numbered complaint of the issue.
+# Usage: first_hour_test.sh UAVSEC_BIN SOURCE_DIR CASE
+set -uo pipefail
+UAVSEC=$1
+SRC=$2
+CASE=$3
+source "$(dirname "$0")/cli_helpers.sh"
+
+case "$CASE" in
+  # 1. A plan records the scenario it was made for; eval says which
+  # scenario it scores against and warns when it is not the plan's.
+  plan_knows_its_scenario)
+    run 0 "$UAVSEC" plan straight --out p.csv
+    run 0 "$UAVSEC" scenario check "$SRC/scenarios/paper.yaml"
+    fp=$(sed -n "s/.*ok (scenario 'paper', fingerprint \([0-9a-f]\{16\}\)).*/\1/p" out.txt)
+    [ -n "$fp" ] || fail "scenario check does not print the fingerprint"
+    [ "$(head -1 p.csv)" = "# uavsec plan for scenario fingerprint $fp; name: paper" ] ||
+      fail "the plan's first line does not name its scenario: $(head -1 p.csv)"
+    run 0 "$UAVSEC" eval p.csv --bound-only
+    [ "$(head -1 out.txt)" = "scenario: <built-in paper scenario> (no SCENARIO given: uavsec eval SCENARIO.yaml p.csv scores against another)" ] ||
+      fail "eval without a scenario does not say which it used first: $(head -1 out.txt)"
+    [ ! -s err.txt ] || fail "a plan scored against its own scenario gave a warning: $(cat err.txt)"
+    # The same mission with twice the jamming power: scored, with a warning.
+    sed 's/^  power_w: 10.0 /  power_w: 20.0 /' "$SRC/scenarios/paper.yaml" >strong.yaml
+    grep -q "power_w: 20.0" strong.yaml || fail "could not write strong.yaml"
+    run 0 "$UAVSEC" eval strong.yaml p.csv --bound-only
+    has err.txt "warning: p.csv was made for scenario 'paper' (fingerprint $fp), not for strong.yaml"
+    # Another tool's plan (no origin line) loads without a warning.
+    grep -v '^#' p.csv >other_tool.csv
+    run 0 "$UAVSEC" eval strong.yaml other_tool.csv --bound-only
+    [ ! -s err.txt ] || fail "a plan without an origin line gave a warning: $(cat err.txt)"
+    # A plan of the wrong size for the scenario: the error says why.
+    sed 's/^  num_slots: 40 /  num_slots: 20 /' "$SRC/scenarios/paper.yaml" >twenty.yaml
+    run 2 "$UAVSEC" eval twenty.yaml p.csv
+    has err.txt "41 data rows, the scenario needs N + 1 = 21"
+    has err.txt "p.csv was made for scenario 'paper'"
+    # A copy of the built-in scenario is not 'paper', and a file that keeps
+    # the name but changes a value is flagged.
+    run 0 "$UAVSEC" scenario show
+    has out.txt 'name: "my-scenario"'
+    has out.txt "# change it for your own scenario: outputs and plan files record this name"
+    run 0 "$UAVSEC" scenario check strong.yaml
+    has err.txt "warning: strong.yaml is named 'paper' but is not the paper's scenario"
+    ;;
+  # 7. Messages that help: did you mean, argument order, every problem of a
+  # plan file, unknown columns by name.
+  helpful_messages)
+    run 2 "$UAVSEC" compare --planner direct --out c
+    has err.txt "--planner"; has err.txt "did you mean --planners?"
+    run 2 "$UAVSEC" run --planners direct --out r
+    has err.txt "did you mean --planner?"
+    run 2 "$UAVSEC" montecarlo --sample 10 --out m
+    has err.txt "did you mean --samples?"
+    [ ! -e c ] && [ ! -e r ] && [ ! -e m ] || fail "a rejected command created its output folder"
+    run 2 "$UAVSEC" run --planner proposd --out r
+    has err.txt "unknown planner 'proposd'; did you mean 'proposed'?"
+    run 0 "$UAVSEC" plan straight --out p.csv
+    run 2 "$UAVSEC" eval p.csv "$SRC/scenarios/paper.yaml"
+    has err.txt "the scenario comes first, then the plan: uavsec eval $SRC/scenarios/paper.yaml p.csv"
+    run 2 "$UAVSEC" eval "$SRC/scenarios/paper.yaml"
+    has err.txt "looks like a scenario; give the plan too"
+    # A renamed column is named as unknown, with the one it most likely is.
+    sed '2s/w3_re/w3_real/' p.csv >renamed.csv
+    run 2 "$UAVSEC" eval renamed.csv
+    has err.txt "renamed.csv:2: unknown column 'w3_real' (column 15); did you mean 'w3_re'?"
+    # Three bad rows in one file: all three reported, each with its line.
+    sed -e '4s/^1,1,/1,1,abc/' -e '8s/^5,5,/5,5,inf/' -e '10s/^7,/9,/' p.csv >three.csv
+    run 2 "$UAVSEC" eval three.csv
+    has err.txt "three.csv:4: row 1, column 'x': 'abc"
+    has err.txt "three.csv:8: row 5, column 'x': 'inf"
+    has err.txt "three.csv:10: row 7, column 'n': expected n = 7, found 9"
+    # Past the cap, the rest is counted.
+    awk -F, 'BEGIN{OFS=","} NR>2{$3="bad"} {print}' p.csv >all_bad.csv
+    run 2 "$UAVSEC" eval all_bad.csv
+    [ "$(grep -c "column 'x': 'bad' is not a number" err.txt)" = 20 ] || fail "not 20 problems listed"
+    has err.txt "all_bad.csv: ... and 21 more problems"
+    ;;
+  # 8. scenario show: shortest round-trip numbers, a comment on every key.
+  scenario_show_reads_well)
+    run 0 "$UAVSEC" scenario show
+    cp out.txt shown.yaml
+    if grep -nE '9{6,}|0{6,}[1-9]' shown.yaml; then fail "scenario show prints float noise"; fi
+    has shown.yaml "  p0_w: 125.4 "
+    has shown.yaml "  v0_mps: 2.5669 "
+    has shown.yaml "  rtol: 1.0e-08 "
+    # Every key line has its comment.
+    if grep -nE '^ *[a-z_0-9]+: [^#]*$' shown.yaml | grep -vE '^[0-9]+:[a-z_]+:$'; then
+      fail "a key of scenario show has no comment"
+    fi
+    has shown.yaml "  radius_m: 50 "; has shown.yaml "# eps, the eve is anywhere within this distance of the estimate [m]"
+    # Still exactly the built-in scenario (but for the name).
+    sed 's/^name: "my-scenario"/name: "paper"/' shown.yaml >paper_again.yaml
+    run 0 "$UAVSEC" scenario check paper_again.yaml
+    [ ! -s err.txt ] || fail "scenario show does not round-trip to the paper's scenario: $(cat err.txt)"
+    /usr/bin/python3 -c 'import sys, yaml; d = yaml.safe_load(open(sys.argv[1])); assert isinstance(d["dynamics"]["rtol"], float), d["dynamics"]' shown.yaml ||
+      fail "a YAML 1.1 reader does not read scenario show's numbers as numbers"
+    ;;
+  # 3. --out holds exactly one run: a foreign non-empty folder is refused
+  # without --force; an earlier output loses what the new run does not write.
+  out_folder_holds_one_run)
+    mkdir mine; echo "my notes" >mine/notes.txt
+    run 2 "$UAVSEC" compare --planners direct --bound-only --no-plots --out mine --quiet
+    has err.txt "compare: --out mine is not empty and is not an earlier output of uavsec compare"
+    has err.txt "add --force"
+    [ "$(ls -A mine)" = notes.txt ] || fail "a refused compare wrote into the folder: $(ls -A mine)"
+    run 0 "$UAVSEC" compare --planners direct --bound-only --no-plots --out mine --quiet --force
+    [ -s mine/direct/plan.csv ] && [ "$(cat mine/notes.txt)" = "my notes" ] || fail "--force lost a file or wrote none"
+    # Two planners, then one: the second run leaves no folder of the first.
+    run 0 "$UAVSEC" compare --planners direct,straight --bound-only --no-plots --out c --quiet
+    [ -d c/straight ] || fail "compare did not write c/straight"
+    run 0 "$UAVSEC" compare --planners direct --bound-only --no-plots --out c --quiet
+    [ ! -e c/straight ] || fail "a stale planner folder was left: $(ls c)"
+    [ -s c/direct/plan.csv ] && [ -s c/compare.csv ] || fail "the second compare's outputs are missing"
+    # Another command's output folder is not compare's, and the reverse.
+    run 2 "$UAVSEC" run --planner direct --out c --quiet --bound-only
+    has err.txt "run: --out c is not empty and holds the output of uavsec compare"
+    run 0 "$UAVSEC" run --planner proposed --option max_iterations=1 --out r --quiet --bound-only
+    [ -s r/iterations.csv ] || fail "an AO run wrote no iterations.csv"
+    run 0 "$UAVSEC" run --planner straight --out r --quiet --bound-only
+    [ ! -e r/iterations.csv ] || fail "a straight run kept the earlier AO run's iterations.csv"
+    run 2 "$UAVSEC" montecarlo --planners direct --samples 10 --no-plots --out r --quiet
+    has err.txt "holds the output of uavsec run"
+    run 0 "$UAVSEC" montecarlo --planners direct --samples 10 --no-plots --out r --quiet --force
+    [ ! -e r/plan.csv ] && [ -s r/montecarlo.json ] || fail "--force kept the earlier run's files: $(ls r)"
+    ;;
+  *) fail "unknown case" ;;
+esac
+exit 0
