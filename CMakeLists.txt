@@ -227,6 +227,14 @@ install(TARGETS uavsec_models uavsec_planners uavsec_sim uavsec_io uavsec_driver
 install(TARGETS uavsec RUNTIME DESTINATION bin)
 install(DIRECTORY models sim planners DESTINATION include/uavsec FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT uavsecTargets NAMESPACE uavsec:: DESTINATION lib/cmake/uavsec)
+# find_package(uavsec) for out-of-tree plugins (docs/examples/plugin/).
+include(CMakePackageConfigHelpers)
+configure_package_config_file(tools/cmake/uavsecConfig.cmake.in "${PROJECT_BINARY_DIR}/uavsecConfig.cmake"
+                              INSTALL_DESTINATION lib/cmake/uavsec)
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/uavsecConfigVersion.cmake"
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/uavsecConfig.cmake" "${PROJECT_BINARY_DIR}/uavsecConfigVersion.cmake"
+        DESTINATION lib/cmake/uavsec)
 
 if(UAVSEC_BUILD_TESTS)
   enable_testing()

@@ -17,11 +17,12 @@ std::size_t EditDistance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
-std::string NearestName(const std::string& name, const std::vector<std::string>& valid) {
+std::string NearestName(const std::string& name, const std::vector<std::string>& valid, std::size_t max_distance) {
+  if (max_distance == kDefaultTypoDistance) max_distance = std::max<std::size_t>(3, name.size() / 2);
   const auto closest = std::min_element(valid.begin(), valid.end(), [&name](const auto& a, const auto& b) {
     return EditDistance(name, a) < EditDistance(name, b);
   });
-  if (closest == valid.end() || EditDistance(name, *closest) > std::max<std::size_t>(3, name.size() / 2)) return "";
+  if (closest == valid.end() || EditDistance(name, *closest) > max_distance) return "";
   return *closest;
 }
 

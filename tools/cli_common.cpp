@@ -27,7 +27,8 @@ LoadedScenario LoadScenarioOrBuiltIn(const std::string& path) {
 }
 
 std::vector<std::string> FlagHints(const CLI::App& app, int argc, char** argv) {
-  // The deepest subcommand that was selected before the error.
+  // The deepest subcommand that was selected before the error, and its
+  // full name ("uavsec scenario show").
   const CLI::App* cmd = &app;
   for (bool deeper = true; deeper;) {
     deeper = false;
@@ -37,23 +38,24 @@ std::vector<std::string> FlagHints(const CLI::App& app, int argc, char** argv) {
       break;
     }
   }
+  std::string where;
+  for (const CLI::App* a = cmd; a; a = a->get_parent()) where = a->get_name() + (where.empty() ? "" : " " + where);
+  // Only its own options: a subcommand does not take its parents'.
   std::vector<std::string> flags;
-  for (const CLI::App* a = cmd; a; a = a->get_parent()) {
-    for (const CLI::Option* opt : a->get_options()) {
-      for (const std::string& name : opt->get_lnames()) flags.push_back("--" + name);
-    }
+  for (const CLI::Option* opt : cmd->get_options()) {
+    for (const std::string& name : opt->get_lnames()) flags.push_back(name);
   }
   std::vector<std::string> hints;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--") break;
     if (arg.rfind("--", 0) != 0 || arg.size() < 3) continue;
-    arg = arg.substr(0, arg.find('='));
+    arg = arg.substr(2, arg.find('=') == std::string::npos ? std::string::npos : arg.find('=') - 2);
     if (std::find(flags.begin(), flags.end(), arg) != flags.end()) continue;
-    const std::string nearest = NearestName(arg, flags);
-    const std::string where = cmd == &app ? "uavsec" : "uavsec " + cmd->get_name();
-    hints.push_back(arg + " is not an option of " + where +
-                    (nearest.empty() ? "; see " + where + " --help" : "; did you mean " + nearest + "?"));
+    // A typo, not another word: at most a third of the letters wrong.
+    const std::string nearest = NearestName(arg, flags, std::max<std::size_t>(1, arg.size() / 3));
+    hints.push_back("--" + arg + " is not an option of " + where +
+                    (nearest.empty() ? "; see " + where + " --help" : "; did you mean --" + nearest + "?"));
   }
   return hints;
 }
@@ -109,6 +111,7 @@ void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string&
   app->add_option("--plugin", a.plugin, "Shared library providing a planner named in --planners")->option_text("LIB.so");
   app->add_flag("--no-plots", a.no_plots, "Do not draw the PNG figures (no Python needed)");
   app->add_flag("--quiet", a.quiet, "No progress and no table on the terminal");
+  app->add_flag("--wide", a.wide, "Every column of the terminal table (lines over 100 characters)");
   app->add_flag("--force", a.force,
                 "Write into DIR even if it is not empty and not an earlier output of this command (the files of "
                 "an earlier uavsec run there are replaced, other files kept)");

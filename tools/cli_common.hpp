@@ -76,6 +76,7 @@ struct PlannerListArgs {
   std::string plugin;
   bool no_plots = false;
   bool quiet = false;
+  bool wide = false;   ///< every column of the terminal table
   bool force = false;  ///< write into a non-empty folder that is not an earlier output (OutputFolder)
 };
 void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string& default_out,

@@ -42,7 +42,7 @@ int RunCompare(const CompareArgs& a) {
   WriteComparison(a.out_dir, c, loaded.scenario(), loaded.source, engine_options);
   if (!a.quiet) {
     std::cout << "compare on " << loaded.source << " (seed " << a.seed << "):\n";
-    PrintComparisonTable(std::cout, c);
+    PrintComparisonTable(std::cout, c, a.wide);
     std::cout << "wrote " << a.out_dir << "/compare.csv, compare.json and one folder per planner\n";
   }
   int status = c.all_ok() ? kExitOk : kExitFailed;
@@ -52,14 +52,18 @@ int RunCompare(const CompareArgs& a) {
     return status;
   }
   const int plot = RunPlotTool("compare", a.out_dir);
-  folder.Finish();
+  if (plot == 0) {
+    folder.Finish({"energy_per_iteration.png", "see_per_iteration.png", "trajectories.png", "figures.json"});
+  } else {
+    folder.Finish();  // the earlier run's figures would no longer match: removed
+  }
   if (plot != 0) {
     std::cerr << "uavsec compare: the figures failed (plot_compare.py exit " << plot << "); the data files in "
               << a.out_dir << " are complete\n";
     status = kExitFailed;
   } else if (!a.quiet) {
-    std::cout << "wrote " << a.out_dir
-              << "/{energy_per_iteration,see_per_iteration,trajectories}.png and figures.json (their data)\n";
+    std::cout << "wrote the figures in " << a.out_dir << "/: energy_per_iteration.png, see_per_iteration.png,\n"
+              << "  trajectories.png, and their data in figures.json\n";
   }
   return status;
 }

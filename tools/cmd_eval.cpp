@@ -1,8 +1,7 @@
 // uavsec eval: validate a plan file and score it (bound, worst case, certificate).
 
-#include <algorithm>
 #include <filesystem>
-#include <initializer_list>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -24,9 +23,39 @@ struct EvalArgs {
   std::string json_path;
   bool bound_only = false;
   bool certify = false;
+  bool wide = false;
   double gap_bps_per_hz{CertificateOptions{}.gap_bps_per_hz};
   long budget_cells{CertificateOptions{}.max_cells};
 };
+
+// The first line that is not blank or a comment.
+std::string FirstContentLine(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  for (bool first = true; std::getline(in, line); first = false) {
+    if (first && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
+    if (line.rfind('#', 0) == 0 || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    return line;
+  }
+  return "";
+}
+
+// A plan's header names its columns (docs/outputs.md).
+bool LooksLikePlanFile(const std::string& path) {
+  const std::string first = FirstContentLine(path);
+  return first.find("phi_x") != std::string::npos && first.find(',') != std::string::npos;
+}
+
+// A scenario starts with a YAML key.
+bool LooksLikeScenarioFile(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".yaml" || ext == ".yml") return true;
+  // Else its first line is a top-level key: "name: ..." or "radio:".
+  const std::string first = FirstContentLine(path);
+  const auto colon = first.find(':');
+  return colon != std::string::npos && colon > 0 &&
+         first.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") == colon;
+}
 
 std::string MadeForAnother(const std::string& plan_path, const PlanOrigin& origin, const LoadedScenario& loaded) {
   return plan_path + " was made for scenario '" + origin.scenario_name + "' (fingerprint " + origin.fingerprint +
@@ -35,14 +64,15 @@ std::string MadeForAnother(const std::string& plan_path, const PlanOrigin& origi
 }
 
 int RunEval(const EvalArgs& a) {
-  auto ends_with = [](const std::string& f, std::initializer_list<const char*> exts) {
-    const std::string ext = std::filesystem::path(f).extension().string();
-    return std::any_of(exts.begin(), exts.end(), [&ext](const char* e) { return ext == e; });
-  };
-  if (a.files.size() == 2 && ends_with(a.files[0], {".csv"}) && ends_with(a.files[1], {".yaml", ".yml"})) {
+  // Argument-order mistakes, recognized by what the files hold.
+  if (a.files.size() == 2 && LooksLikePlanFile(a.files[0])) {
+    if (LooksLikePlanFile(a.files[1])) {
+      throw InputError("eval: " + a.files[0] + " and " + a.files[1] +
+                       " are both plan files; give one scenario and one plan: uavsec eval SCENARIO.yaml PLAN.csv");
+    }
     throw InputError("eval: the scenario comes first, then the plan: uavsec eval " + a.files[1] + " " + a.files[0]);
   }
-  if (a.files.size() == 1 && ends_with(a.files[0], {".yaml", ".yml"})) {
+  if (a.files.size() == 1 && !LooksLikePlanFile(a.files[0]) && LooksLikeScenarioFile(a.files[0])) {
     throw InputError("eval: " + a.files[0] + " looks like a scenario; give the plan too: uavsec eval " + a.files[0] +
                      " PLAN.csv");
   }
@@ -54,8 +84,7 @@ int RunEval(const EvalArgs& a) {
   // Without a SCENARIO the score is against the built-in one: said first,
   // so that a plan made for another scenario is not scored silently.
   if (scenario_path.empty()) {
-    std::cout << "scenario: " << loaded.source << " (no SCENARIO given: uavsec eval SCENARIO.yaml " << plan_path
-              << " scores against another)\n";
+    std::cout << "scenario: " << loaded.source << " (none given; for yours: uavsec eval SCENARIO.yaml PLAN.csv)\n";
   }
   PlanOrigin origin;
   const Plan plan = [&] {
@@ -91,7 +120,7 @@ int RunEval(const EvalArgs& a) {
               << FormatViolations(ev.violations);
     return kExitInvalidPlan;
   }
-  PrintEvaluationTable(std::cout, ev, s);
+  PrintEvaluationTable(std::cout, ev, s, a.wide);
   if (!a.json_path.empty()) std::cout << "\nwrote " << a.json_path << "\n";
   return kExitOk;
 }
@@ -105,6 +134,7 @@ Command AddEvalCommand(CLI::App& app) {
   eval->add_option("--json", a->json_path, "Also write everything as JSON to FILE (atomically)")
       ->option_text("FILE")
       ->check(NonEmptyPath());
+  eval->add_flag("--wide", a->wide, "Every column of the per-slot table (lines over 100 characters)");
   eval->add_flag("--bound-only", a->bound_only, "Skip the worst-case search over the eve disk (bound only)");
   CLI::Option* certify_flag = eval->add_flag("--certify", a->certify,
                  "Also prove an upper bound of each slot's eve rate over the whole disk (branch and bound) and a "

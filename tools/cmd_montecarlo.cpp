@@ -18,9 +18,10 @@
 #include "sim/drivers/mpi_world.hpp"
 #include "sim/drivers/planner_factory.hpp"
 #include "sim/io/input_error.hpp"
-#include "sim/io/scenario_yaml.hpp"
 #include "sim/io/output_folder.hpp"
+#include "sim/io/scenario_yaml.hpp"
 #include "tools/cli_common.hpp"
+#include "tools/report_table.hpp"
 
 namespace uavsec::cli {
 namespace {
@@ -35,21 +36,6 @@ struct MonteCarloArgs : PlannerListArgs {
   std::string checkpoint;
   CLI::Option* sigma_option{nullptr};  ///< --sigma-m: given on the command line?
 };
-
-void PrintMonteCarloTable(const std::vector<PlannerStatistics>& stats) {
-  std::printf("%-14s %12s %25s %11s %11s %11s %8s %8s %8s %7s %7s %11s %11s\n", "planner", "mean SEE", "95% CI",
-              "p5 SEE", "p50 SEE", "p95 SEE", "p5 sec", "p50 sec", "p95 sec", "out/slt", "out/msn", "worst SEE",
-              "bound SEE");
-  for (const PlannerStatistics& s : stats) {
-    std::printf("%-14s %12.5e [%11.5e,%11.5e] %11.5e %11.5e %11.5e %8.2f %8.2f %8.2f %7.4f %7.4f %11.5e %11.5e\n",
-                s.name.c_str(), s.mean_see, s.ci95_low_see, s.ci95_high_see, s.p5_see, s.p50_see, s.p95_see,
-                s.p5_secrecy, s.p50_secrecy, s.p95_secrecy, s.outage_slot_probability, s.outage_mission_probability,
-                s.worst_see, s.bound_see);
-    if (s.failed_trials > 0) std::printf("  %s failed in %lld trials\n", s.name.c_str(), static_cast<long long>(s.failed_trials));
-  }
-  std::printf("SEE in bit/Hz/J, secrecy (sec) in bit/Hz; out/slt, out/msn: secrecy outage probability per slot and "
-              "over the mission; bound SEE: the plan's SEE by the paper's bound\n");
-}
 
 int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
   using namespace std::chrono;
@@ -130,10 +116,9 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
   if (!root) return kExitOk;
   if (!a.quiet) {
     std::cout << "montecarlo on " << loaded.source << ": " << a.samples << " trials, mode " << a.mode << ", seed "
-              << a.seed
-              << (out.resumed_trials ? ", " + std::to_string(out.resumed_trials) + " resumed from the checkpoint" : "")
-              << "\n";
-    PrintMonteCarloTable(out.stats);
+              << a.seed << "\n";
+    if (out.resumed_trials) std::cout << out.resumed_trials << " trials resumed from the checkpoint\n";
+    PrintMonteCarloTable(std::cout, out.stats, a.wide);
     std::cout << "wrote " << a.out_dir << "/montecarlo.json, trials.csv, run-info.json\n";
   }
   int status = kExitOk;
@@ -148,7 +133,11 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
     return status;
   }
   const int plot = RunPlotTool("montecarlo", a.out_dir);
-  folder->Finish();
+  if (plot == 0) {
+    folder->Finish({"see_cdf.png", "figures.json"});
+  } else {
+    folder->Finish();  // the earlier run's figure would no longer match: removed
+  }
   if (plot != 0) {
     std::cerr << "uavsec montecarlo: the CDF figure failed (plot_compare.py exit " << plot << "); the data files in "
               << a.out_dir << " are complete\n";

@@ -61,12 +61,13 @@ int RunMission(const RunArgs& a) {
   if (!a.quiet) {
     const auto& p = result.planned.totals;
     const auto& f = result.flown_eval.totals;
-    std::printf("planner %s on %s: wrote %s/{plan,flown,slots}.csv and summary.json\n", a.planner.c_str(),
-                loaded.source.c_str(), a.out_dir.c_str());
+    std::printf("planner %s on %s\n", a.planner.c_str(), loaded.source.c_str());
+    std::printf("wrote %s/: plan.csv, flown.csv, slots.csv, summary.json\n", a.out_dir.c_str());
     std::printf("              planned (slot model)   flown (integrated)\n");
     std::printf("energy J      %18.3f   %18.3f\n", p.total_energy_j, f.total_energy_j);
     std::printf("SEE bound     %18.6e   %18.6e   bit/Hz/J\n", p.see_bound_bit_per_hz_per_j, f.see_bound_bit_per_hz_per_j);
     std::printf("SEE worst     %18.6e   %18.6e   bit/Hz/J\n", p.see_worst_bit_per_hz_per_j, f.see_worst_bit_per_hz_per_j);
+    std::printf("(SEE worst: worst case (per slot), the eve at the worst point of its disk in every slot)\n");
     const double end_error = (result.flown.rows.back().q_m - loaded.scenario().mission.end_m).norm();
     std::printf("max deviation of the flown path: %.4f m; end error %.4f m; wall time %.3f s\n",
                 result.max_deviation_m, end_error, result.wall_time_s);

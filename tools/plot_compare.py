@@ -11,8 +11,10 @@ If DIR holds compare.json (a `uavsec compare` folder), reads it and, for
 every planner listed there, DIR/<dir>/iterations.csv and DIR/<dir>/plan.csv,
 and writes the paper's three figures into OUTDIR (default DIR):
     energy_per_iteration.png  total energy [J] vs AO iteration
-    see_per_iteration.png     SEE by the bound (solid) and worst case (dashed)
-                              vs AO iteration, with the SEE ceiling
+    see_per_iteration.png     SEE by the bound (solid) and worst case per slot
+                              (dashed) vs AO iteration, with the SEE ceiling
+    (both per-iteration figures start at iteration 1, where the planners
+    differ: iteration 0 is the common straight start, far below)
     trajectories.png          x-y trajectories with the nodes and eve disk
 
 If DIR holds montecarlo.json (a `uavsec montecarlo` folder), reads it and
@@ -58,6 +60,7 @@ import numpy as np
 
 matplotlib.use("Agg")  # headless: never needs a display
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 DPI = 150
 FIGSIZE = (6.4, 4.8)
@@ -106,8 +109,9 @@ def read_csv(path):
     """(header, data rows) of a CSV file; blank lines are dropped."""
     try:
         with open(path, newline="", encoding="utf-8") as f:
-            # '#' lines are comments (the scenario line of a plan file).
-            rows = [r for r in csv.reader(f) if not (r and r[0].startswith("#"))]
+            # '#' lines are comments (the scenario line of a plan file),
+            # dropped before the CSV parser sees a quote in one.
+            rows = list(csv.reader(line for line in f if not line.startswith("#")))
     except FileNotFoundError:
         raise InputError(f"{path}: file not found") from None
     except OSError as e:
@@ -405,6 +409,24 @@ def colour(i):
     return f"C{i % 10}"
 
 
+def legend_outside(ax, handles=None, title=None):
+    """The legend right of the axes, never over a curve (savefig crops to
+    what is drawn: bbox_inches="tight")."""
+    kw = dict(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize="small", title=title)
+    if handles is not None:
+        kw["handles"] = handles
+    ax.legend(**kw)
+
+
+def from_first_iteration(it, key):
+    """(iterations, values) from iteration 1 on when there are any: iteration
+    0 is every AO planner's straight start, far below where they differ."""
+    pairs = [(i, v) for i, v in zip(it["iteration"], series(it[key]))]
+    if any(i >= 1 for i, _ in pairs):
+        pairs = [(i, v) for i, v in pairs if i >= 1]
+    return [i for i, _ in pairs], [v for _, v in pairs]
+
+
 def fig_energy(data):
     data = data["compare"]
     fig, ax = new_axes()
@@ -412,13 +434,12 @@ def fig_energy(data):
         it = p["iterations"]
         if it is None:
             continue
-        ax.plot(it["iteration"], series(it["total_energy_j"]), marker="o",
-                color=p["colour"], label=p["name"])
-    ax.set_xlabel("AO iteration")
+        ax.plot(*from_first_iteration(it, "total_energy_j"), marker="o", color=p["colour"], label=p["name"])
+    ax.set_xlabel("AO iteration [-] (from 1; 0 is the straight start)")
     ax.set_ylabel("total energy [J]")
     ax.set_title("Total energy per iteration (bound's slot model)")
     ax.xaxis.get_major_locator().set_params(integer=True)
-    ax.legend()
+    legend_outside(ax)
     return fig
 
 
@@ -429,22 +450,25 @@ def fig_see(data):
         it = p["iterations"]
         if it is None:
             continue
-        ax.plot(it["iteration"], series(it["see_bound_bit_per_hz_per_j"]), marker="o",
-                color=p["colour"], label=f"{p['name']} (bound)")
+        ax.plot(*from_first_iteration(it, "see_bound_bit_per_hz_per_j"), marker="o", color=p["colour"])
         worst = it["see_worst_bit_per_hz_per_j"]
         # The worst case is not always evaluated; skip it when absent.
         if any(v is not None for v in worst):
-            ax.plot(it["iteration"], series(worst), linestyle="--", marker="s",
-                    color=p["colour"], label=f"{p['name']} (worst case)")
-    ax.axhline(data["ceiling_bit_per_hz_per_j"], linestyle=":", color="black",
-               label="ceiling r_u,max / min P_UAV")
-    ax.set_xlabel("AO iteration")
+            ax.plot(*from_first_iteration(it, "see_worst_bit_per_hz_per_j"), linestyle="--", marker="s",
+                    color=p["colour"])
+    ax.axhline(data["ceiling_bit_per_hz_per_j"], linestyle=":", color="black")
+    ax.set_xlabel("AO iteration [-] (from 1; 0 is the straight start)")
     ax.set_ylabel("SEE [bit/Hz/J]")
     ax.set_title("Secrecy energy efficiency per iteration")
     ax.xaxis.get_major_locator().set_params(integer=True)
-    # The curves rise from 0 at iteration 0 and the ceiling runs along the
-    # top: the lower right is the empty corner.
-    ax.legend(fontsize="small", loc="lower right")
+    # One entry per planner (its colour) and one per line style, instead of
+    # one per curve.
+    handles = [Line2D([], [], color=p["colour"], marker="o", label=p["name"])
+               for p in data["planners"] if p["iterations"] is not None]
+    handles += [Line2D([], [], color="0.3", linestyle="-", label="by the bound"),
+                Line2D([], [], color="0.3", linestyle="--", label="worst case (per slot)"),
+                Line2D([], [], color="black", linestyle=":", label="ceiling r_u,max / min P_UAV")]
+    legend_outside(ax, handles)
     return fig
 
 
@@ -495,7 +519,7 @@ def fig_trajectories(data):
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title("UAV trajectories")
-    ax.legend(fontsize="small", loc="best")
+    legend_outside(ax)
     return fig
 
 
@@ -507,20 +531,22 @@ def fig_see_cdf(data):
         # Fraction of trials <= x: 0 left of the smallest SEE, then a step
         # at each vertex (one vectorised step path per planner).
         ax.step(series(cdf["see_bit_per_hz_per_j"]), series(cdf["fraction"]), where="post",
-                color=p["colour"], label=p["name"])
-        ax.axvline(p["mean_see_bit_per_hz_per_j"], linestyle="--", color=p["colour"],
-                   label=f"{p['name']} mean")
+                color=p["colour"])
+        ax.axvline(p["mean_see_bit_per_hz_per_j"], linestyle="--", color=p["colour"])
         if p["bound_see_bit_per_hz_per_j"] is not None:
-            ax.axvline(p["bound_see_bit_per_hz_per_j"], linestyle=":", color=p["colour"],
-                       label=f"{p['name']} bound")
+            ax.axvline(p["bound_see_bit_per_hz_per_j"], linestyle=":", color=p["colour"])
     ax.set_ylim(0.0, 1.02)
     ax.set_xlabel("SEE [bit/Hz/J]")
-    ax.set_ylabel("fraction of trials <= SEE")
+    ax.set_ylabel("fraction of trials <= SEE [-]")
     ax.set_title(f"SEE over eve positions ({data['trials']} trials)")
-    # SEE CDFs of jammed missions rise late and steeply on the right
-    # (most trials near the bound): the upper left is the empty corner.
+    # One entry per planner and one per line style (12 entries for four
+    # planners before), outside the axes.
     if data["planners"]:
-        ax.legend(fontsize="small", loc="upper left")
+        handles = [Line2D([], [], color=p["colour"], label=p["name"]) for p in data["planners"]]
+        handles += [Line2D([], [], color="0.3", linestyle="-", label="CDF over the trials"),
+                    Line2D([], [], color="0.3", linestyle="--", label="mean"),
+                    Line2D([], [], color="0.3", linestyle=":", label="SEE by the bound")]
+        legend_outside(ax, handles)
     return fig
 
 
@@ -578,7 +604,7 @@ def main(argv=None):
                                  f"({type(e).__name__}: {e})") from None
             tmp = os.path.join(out, f".{name}.tmp")
             temps.append((tmp, os.path.join(out, name)))
-            fig.savefig(tmp, format="png", dpi=DPI, metadata=PNG_METADATA)
+            fig.savefig(tmp, format="png", dpi=DPI, metadata=PNG_METADATA, bbox_inches="tight")
             plt.close(fig)
         if not from_data:
             tmp = os.path.join(out, ".figures.json.tmp")

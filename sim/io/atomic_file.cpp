@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -12,6 +13,12 @@
 
 namespace uavsec {
 namespace {
+
+std::mutex written_mutex;
+std::vector<std::string>& Written() {
+  static std::vector<std::string> written;
+  return written;
+}
 
 // An output path that cannot be written is bad input (exit status 2).
 [[noreturn]] void Fail(const std::string& what, const std::string& path, int err) {
@@ -40,6 +47,20 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
     std::remove(tmp.c_str());
     Fail("rename", path, err);
   }
+  const std::lock_guard<std::mutex> lock(written_mutex);
+  Written().push_back(path);
+}
+
+std::vector<std::string> FilesWrittenSince(std::size_t from) {
+  const std::lock_guard<std::mutex> lock(written_mutex);
+  const std::vector<std::string>& w = Written();
+  return from < w.size() ? std::vector<std::string>(w.begin() + static_cast<std::ptrdiff_t>(from), w.end())
+                         : std::vector<std::string>{};
+}
+
+std::size_t FilesWrittenCount() {
+  const std::lock_guard<std::mutex> lock(written_mutex);
+  return Written().size();
 }
 
 }  // namespace uavsec

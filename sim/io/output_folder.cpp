@@ -8,7 +8,6 @@
 #include <utility>
 
 #include <nlohmann/json.hpp>
-#include <sys/stat.h>
 
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/input_error.hpp"
@@ -54,22 +53,6 @@ void WriteManifest(const fs::path& dir, const std::string& command, const std::v
 
 }  // namespace
 
-OutputFolder::Snapshot OutputFolder::Files(const std::string& dir) {
-  Snapshot out;
-  std::error_code ec;
-  const fs::path d(dir);
-  for (auto it = fs::recursive_directory_iterator(d, ec); !ec && it != fs::recursive_directory_iterator();
-       it.increment(ec)) {
-    if (!it->is_regular_file() || it->path().filename() == kManifest) continue;
-    struct stat st {};
-    if (::stat(it->path().c_str(), &st) != 0) continue;
-    out[it->path().lexically_relative(d).generic_string()] =
-        Stamp{static_cast<std::uint64_t>(st.st_ino), static_cast<std::int64_t>(st.st_size),
-              static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
-  }
-  return out;
-}
-
 OutputFolder OutputFolder::Claim(const std::string& command, const std::string& dir, bool force) {
   const fs::path d(dir);
   std::error_code ec;
@@ -101,29 +84,46 @@ OutputFolder OutputFolder::Claim(const std::string& command, const std::string& 
   // leaves a folder that the next run of this command takes, and that run
   // still knows the earlier files.
   WriteManifest(d, command, m.files);
-  return OutputFolder(command, dir, m.files, Files(dir));
+  return OutputFolder(command, dir, m.files, FilesWrittenCount());
 }
 
-void OutputFolder::Finish() const {
-  const fs::path d(dir_);
+void OutputFolder::Finish(const std::vector<std::string>& also_written) const {
   std::error_code ec;
-  std::vector<std::string> mine;  // sorted: the snapshot is a map
-  for (const auto& [path, stamp] : Files(dir_)) {
-    const auto before = at_claim_.find(path);
-    if (before == at_claim_.end() || before->second != stamp) mine.push_back(path);
-  }
-  const std::set<std::string> keep(mine.begin(), mine.end());
+  const fs::path root = fs::canonical(dir_, ec);
+  if (ec) throw InputError(command_ + ": " + dir_ + ": " + ec.message());
+  // What this run wrote: its own atomic writes under the folder since the
+  // claim, and what the caller names (the plotting tool's files).
+  std::set<std::string> mine;
+  auto add = [&](const fs::path& written) {
+    std::error_code e;
+    const fs::path rel = fs::weakly_canonical(written, e).lexically_relative(root);
+    if (e || rel.empty() || *rel.begin() == ".." || rel == kManifest) return;
+    if (fs::is_regular_file(root / rel, e)) mine.insert(rel.generic_string());
+  };
+  for (const std::string& f : FilesWrittenSince(written_mark_)) add(f);
+  for (const std::string& f : also_written) add(fs::path(dir_) / f);
   std::set<fs::path> parents;
   for (const std::string& f : previous_) {
-    if (keep.count(f)) continue;
-    fs::remove(d / f, ec);
-    for (fs::path p = fs::path(f).parent_path(); !p.empty(); p = p.parent_path()) parents.insert(p);
+    if (mine.count(f)) continue;
+    // Only a regular file that really lies inside the folder, reached
+    // without a symbolic link: a manifest is no way to remove files elsewhere.
+    const fs::path rel(f);
+    bool through_link = false;
+    fs::path at = root;
+    for (const fs::path& part : rel) {
+      at /= part;
+      if (fs::is_symlink(at, ec)) through_link = true;
+    }
+    if (through_link || !fs::is_regular_file(fs::symlink_status(root / rel, ec))) continue;
+    fs::remove(root / rel, ec);
+    for (fs::path p = rel.parent_path(); !p.empty(); p = p.parent_path()) parents.insert(p);
   }
   // Deepest first: a folder emptied by the removals goes too.
   for (auto it = parents.rbegin(); it != parents.rend(); ++it) {
-    if (fs::is_directory(d / *it, ec) && fs::is_empty(d / *it, ec)) fs::remove(d / *it, ec);
+    const fs::path p = root / *it;
+    if (fs::is_directory(fs::symlink_status(p, ec)) && fs::is_empty(p, ec)) fs::remove(p, ec);
   }
-  WriteManifest(d, command_, mine);
+  WriteManifest(root, command_, std::vector<std::string>(mine.begin(), mine.end()));
 }
 
 }  // namespace uavsec

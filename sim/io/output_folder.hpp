@@ -9,16 +9,14 @@
 /// folder or figure is left beside results that no longer list it.
 ///
 /// The manifest `.uavsec-output.json` ({"command": ..., "files": [...]})
-/// names the command and the files of the last complete run. A file counts
-/// as this run's when it is new since the claim or was replaced (another
-/// inode, as every atomic write makes), or changed in size or modification
-/// time. Files the manifest does not list (a user's notes) are never
-/// removed.
+/// names the command and the files of the last complete run: those this
+/// process wrote into the folder with WriteFileAtomically since the claim,
+/// and those the caller names (the plotting tool's figures). Files the
+/// manifest does not list (a user's notes, even one edited during the run)
+/// are never removed, nor anything reached through a symbolic link.
 
-#include <cstdint>
-#include <map>
+#include <cstddef>
 #include <string>
-#include <tuple>
 #include <vector>
 
 namespace uavsec {
@@ -31,8 +29,10 @@ class OutputFolder {
   static OutputFolder Claim(const std::string& command, const std::string& dir, bool force);
 
   /// The run is complete: removes the earlier run's files that this run did
-  /// not rewrite (and folders left empty), then records this run's files.
-  void Finish() const;
+  /// not write again (and folders left empty), then records this run's
+  /// files. `also_written`: files under the folder (relative paths) written
+  /// by another process, such as the plotting tool.
+  void Finish(const std::vector<std::string>& also_written = {}) const;
 
   const std::string& dir() const { return dir_; }
 
@@ -40,20 +40,16 @@ class OutputFolder {
   static constexpr const char* kManifest = ".uavsec-output.json";
 
  private:
-  // (inode, size, modification time in ns) of a file.
-  using Stamp = std::tuple<std::uint64_t, std::int64_t, std::int64_t>;
-  using Snapshot = std::map<std::string, Stamp>;
-  OutputFolder(std::string command, std::string dir, std::vector<std::string> previous, Snapshot at_claim)
+  OutputFolder(std::string command, std::string dir, std::vector<std::string> previous, std::size_t written_mark)
       : command_(std::move(command)),
         dir_(std::move(dir)),
         previous_(std::move(previous)),
-        at_claim_(std::move(at_claim)) {}
-  static Snapshot Files(const std::string& dir);
+        written_mark_(written_mark) {}
 
   std::string command_;
   std::string dir_;
   std::vector<std::string> previous_;  // files of the earlier run, relative to dir_
-  Snapshot at_claim_;                  // every file in the folder when it was claimed
+  std::size_t written_mark_;           // FilesWrittenCount() at the claim
 };
 
 }  // namespace uavsec

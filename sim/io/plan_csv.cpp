@@ -105,7 +105,10 @@ Plan ParsePlanCsv(std::istream& in, const std::string& source, int num_elements,
     return false;
   };
 
-  if (!next_line()) throw InputError(source + ": the plan file is empty (expected a header line)");
+  bool have_header = false;
+  while ((have_header = next_line()) && line.find_first_not_of(" \t") == std::string::npos) {
+  }  // blank lines before the header are skipped too
+  if (!have_header) throw InputError(source + ": the plan file is empty (expected a header line)");
   const int header_line = line_no;
   const std::vector<std::string> header = SplitCells(line);
   // Column position of each canonical column, found by name.
@@ -140,7 +143,12 @@ Plan ParsePlanCsv(std::istream& in, const std::string& source, int num_elements,
     problem(header_line, "unknown column '" + name + "' (column " + std::to_string(col + 1) + ")" +
                              (nearest.empty() ? "; " + layout : "; did you mean '" + nearest + "'?"));
   }
-  for (const std::string& m : missing) problem(header_line, "missing column '" + m + "' (" + layout + ")");
+  if (!missing.empty()) {
+    std::string names;
+    for (const std::string& m : missing) names += (names.empty() ? "'" : ", '") + m + "'";
+    problem(header_line, std::string(missing.size() == 1 ? "missing column " : "missing columns ") + names + " (" +
+                             layout + ")");
+  }
   finish();  // without every column in place the rows cannot be read
 
   Plan plan;
@@ -207,7 +215,15 @@ PlanOrigin PlanOriginOf(const Scenario& scenario) { return {scenario.name, Scena
 std::string FormatPlanCsv(const Plan& plan, const PlanOrigin* origin) {
   const int k = plan.rows.empty() ? 0 : static_cast<int>(plan.rows.front().w.size());
   std::string out;
-  if (origin) out += kOriginPrefix + origin->fingerprint + kOriginSeparator + origin->scenario_name + "\n";
+  if (origin) {
+    // One line whatever the name holds: control characters (a newline would
+    // end the comment) become spaces.
+    std::string name = origin->scenario_name;
+    for (char& c : name) {
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+    }
+    out += kOriginPrefix + origin->fingerprint + kOriginSeparator + name + "\n";
+  }
   const std::vector<std::string> cols = PlanCsvColumns(k);
   for (size_t c = 0; c < cols.size(); ++c) out += (c ? "," : "") + cols[c];
   out += '\n';

@@ -745,10 +745,11 @@ def write_plan(path, sc, plan):
 def read_plan(path, sc):
     """Read a plan CSV; returns (Plan or None, list of structural problems)."""
     problems = []
+    # '#' lines are comments (uavsec writes the plan's scenario as one),
+    # dropped before the CSV parser sees a quote in one.
     with open(path, newline="") as fh:
-        rows = list(csv.reader(fh))
-    # '#' lines are comments (uavsec writes the plan's scenario as one).
-    rows = [r for r in rows if r and any(c.strip() for c in r) and not r[0].startswith("#")]
+        rows = list(csv.reader(line for line in fh if not line.startswith("#")))
+    rows = [r for r in rows if r and any(c.strip() for c in r)]
     if not rows:
         return None, ["plan file is empty"]
     header = [c.strip() for c in rows[0]]
@@ -1292,7 +1293,7 @@ def cmd_evaluate(args):
         log = (lambda m: print(m, file=sys.stderr)) if args.verbose else None
         out = evaluate(sc, plan, viol, log=log)
         with open(args.plan, newline="") as fh:
-            rows = [r for r in csv.reader(fh) if r and not r[0].startswith("#")][1:]
+            rows = [r for r in csv.reader(line for line in fh if not line.startswith("#")) if r][1:]
         out["reference_inputs"] = {"scenario": sc.raw,
                                    "plan": {"rows": [[float(c) for c in r] for r in rows]}}
     out["reference_seconds"] = time.time() - t0

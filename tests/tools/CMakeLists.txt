@@ -6,10 +6,16 @@ foreach(case numbers_close help straight_then_eval certify bad_flags bad_scenari
 endforeach()
 
 # A researcher's first hour (issue 14): one case per complaint.
-foreach(case plan_knows_its_scenario helpful_messages scenario_show_reads_well out_folder_holds_one_run)
+foreach(case plan_knows_its_scenario worst_case_words out_folder_holds_one_run narrow_tables helpful_messages
+             scenario_show_reads_well)
   add_test(NAME first_hour.${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/first_hour_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
 endforeach()
+
+# cmake --install, then the out-of-tree plugin of docs/examples/plugin
+# built against the installed package (issue 14).
+add_test(NAME install.out_of_tree_plugin
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 
 # The cases that plan with IPOPT and CSDP run once under each BLAS
 # (tests/CMakeLists.txt): <variant>.cli.<case>, e.g. openblas.cli.compare.

@@ -220,7 +220,7 @@ PY
       has out.txt "$p "
       for f in plan.csv flown.csv slots.csv summary.json iterations.csv; do [ -s "out/$p/$f" ] || fail "no $p/$f"; done
     done
-    has out.txt "ceiling r_u,max / min_v P_UAV(v)"
+    has out.txt "  ceiling      r_u,max / min_v P_UAV(v)"
     for f in compare.csv compare.json energy_per_iteration.png see_per_iteration.png trajectories.png; do
       [ -s "out/$f" ] || fail "compare did not write $f"
     done
@@ -290,7 +290,8 @@ for n in see:
 worst = {n: float(r["see_worst_bit_per_hz_per_j"]) for n, r in rows.items()}
 assert all(worst["robust"] >= v for v in worst.values()), worst
 # The straight line would cross the 70 m tower over x in [40, 70], |y| <= 15.
-ys = [float(r["y"]) for r in csv.DictReader(open(f"{d}/direct/plan.csv")) if 30 <= float(r["x"]) <= 80]
+plan = (line for line in open(f"{d}/direct/plan.csv") if not line.startswith("#"))  # its scenario line
+ys = [float(r["y"]) for r in csv.DictReader(plan) if 30 <= float(r["x"]) <= 80]
 assert ys and min(abs(y) for y in ys) > 15 + 5, ys
 buildings = json.load(open(f"{d}/compare.json"))["buildings"]
 assert len(buildings["boxes"]) == 3 and len(buildings["cylinders"]) == 1, buildings

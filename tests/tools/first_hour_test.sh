@@ -19,7 +19,7 @@ case "$CASE" in
     [ "$(head -1 p.csv)" = "# uavsec plan for scenario fingerprint $fp; name: paper" ] ||
       fail "the plan's first line does not name its scenario: $(head -1 p.csv)"
     run 0 "$UAVSEC" eval p.csv --bound-only
-    [ "$(head -1 out.txt)" = "scenario: <built-in paper scenario> (no SCENARIO given: uavsec eval SCENARIO.yaml p.csv scores against another)" ] ||
+    [ "$(head -1 out.txt)" = "scenario: <built-in paper scenario> (none given; for yours: uavsec eval SCENARIO.yaml PLAN.csv)" ] ||
       fail "eval without a scenario does not say which it used first: $(head -1 out.txt)"
     [ ! -s err.txt ] || fail "a plan scored against its own scenario gave a warning: $(cat err.txt)"
     # The same mission with twice the jamming power: scored, with a warning.
@@ -56,11 +56,28 @@ case "$CASE" in
     [ ! -e c ] && [ ! -e r ] && [ ! -e m ] || fail "a rejected command created its output folder"
     run 2 "$UAVSEC" run --planner proposd --out r
     has err.txt "unknown planner 'proposd'; did you mean 'proposed'?"
+    # A nested command is named in full; a word that is no typo gets no guess,
+    # and a subcommand is not offered its parent's flags.
+    run 2 "$UAVSEC" scenario show --wide
+    has err.txt "--wide is not an option of uavsec scenario show; see uavsec scenario show --help"
+    run 2 "$UAVSEC" compare --foo --out c
+    has err.txt "--foo is not an option of uavsec compare; see uavsec compare --help"
+    run 2 "$UAVSEC" run --verbose --out r
+    if grep -q "did you mean --version" err.txt; then fail "run was offered the top level's --version"; fi
     run 0 "$UAVSEC" plan straight --out p.csv
     run 2 "$UAVSEC" eval p.csv "$SRC/scenarios/paper.yaml"
     has err.txt "the scenario comes first, then the plan: uavsec eval $SRC/scenarios/paper.yaml p.csv"
     run 2 "$UAVSEC" eval "$SRC/scenarios/paper.yaml"
     has err.txt "looks like a scenario; give the plan too"
+    # By what the files hold, whatever their names.
+    cp p.csv plan_no_ext; cp "$SRC/scenarios/paper.yaml" scen_no_ext
+    run 2 "$UAVSEC" eval plan_no_ext scen_no_ext
+    has err.txt "the scenario comes first, then the plan: uavsec eval scen_no_ext plan_no_ext"
+    run 2 "$UAVSEC" eval p.csv p.csv
+    has err.txt "are both plan files; give one scenario and one plan"
+    # Blank lines before the header are fine.
+    { echo; echo; cat p.csv; } >blank_first.csv
+    run 0 "$UAVSEC" eval blank_first.csv --bound-only
     # A renamed column is named as unknown, with the one it most likely is.
     sed '2s/w3_re/w3_real/' p.csv >renamed.csv
     run 2 "$UAVSEC" eval renamed.csv
@@ -124,6 +141,73 @@ case "$CASE" in
     has err.txt "holds the output of uavsec run"
     run 0 "$UAVSEC" montecarlo --planners direct --samples 10 --no-plots --out r --quiet --force
     [ ! -e r/plan.csv ] && [ -s r/montecarlo.json ] || fail "--force kept the earlier run's files: $(ls r)"
+    ;;
+  # 2. "worst" means one thing per name: "worst case (per slot)" in eval and
+  # compare, "worst trial" in montecarlo, each said under its table; the
+  # bound's finding is one line that says what it means.
+  worst_case_words)
+    run 0 "$UAVSEC" plan straight --out p.csv
+    run 0 "$UAVSEC" eval p.csv
+    has out.txt "r_e worst    rate_eve_worst_bps_per_hz: the eve's rate, worst case (per slot) over the disk"
+    has out.txt "SEE         bound 0.000000e+00 bit/Hz/J, worst case (per slot) 0.000000e+00 bit/Hz/J"
+    has out.txt "bound       understates the eve's rate by up to 0.7216 bit/s/Hz (slot 1): docs/results.md"
+    if grep -q "NOT an upper bound" out.txt; then fail "the alarming bound line is back"; fi
+    run 0 "$UAVSEC" compare --planners straight --option straight:beam=eve --no-plots --out c
+    has out.txt "  worst case (per slot): the eve at the worst point of its disk in every slot, a bound on any eve"
+    run 0 "$UAVSEC" montecarlo --planners straight --option straight:beam=eve --samples 50 --no-plots --out m
+    has out.txt "worst trial"
+    has out.txt "  worst trial: the worst of the sampled static eves, not the worst case (per slot) of compare"
+    if grep -q "worst SEE" out.txt; then fail "montecarlo still says 'worst SEE'"; fi
+    ;;
+  # 6. Tables fit 100 columns, every label explained in the CSV's words;
+  # --wide shows every column.
+  narrow_tables)
+    run 0 "$UAVSEC" plan straight --out p.csv
+    run 0 "$UAVSEC" eval p.csv; cp out.txt eval.txt
+    run 0 "$UAVSEC" compare --planners straight,direct --option direct:max_iterations=1 --no-plots --out c
+    cp out.txt compare.txt
+    run 0 "$UAVSEC" montecarlo --planners straight --samples 50 --no-plots --out m; cp out.txt mc.txt
+    for f in eval.txt compare.txt mc.txt; do
+      awk -v f="$f" 'length($0) > 100 { print f ":" NR ": " length($0) " characters: " $0; bad = 1 } END { exit bad }' "$f" ||
+        fail "$f has lines over 100 characters"
+    done
+    # Every label of a header is explained below it with its CSV/JSON key,
+    # and the key is one the command's files really have.
+    explained() {  # FILE LABEL KEY: a footer line "  LABEL  KEY: meaning" (KEY[0] for a component)
+      /usr/bin/python3 - "$@" <<'PY' || { cat "$1"; fail "$1: no footer for '$2' ($3)"; }
+import re, sys
+f, label, key = sys.argv[1:]
+pat = re.compile(r"^  " + re.escape(label) + r" +" + re.escape(key) + r"(\[[01]\])?: ")
+sys.exit(0 if any(pat.match(l) for l in open(f)) else 1)
+PY
+    }
+    eval_labels=("v m/s:speed_mps" "P_UAV W:propulsion_power_w" "r_u:rate_user_bps_per_hz"
+                 "r_e bound:rate_eve_bound_bps_per_hz" "r_e worst:rate_eve_worst_bps_per_hz"
+                 "worst x m:worst_eve_position_m" "worst y m:worst_eve_position_m"
+                 "sec bound:secrecy_rate_bound_bps_per_hz" "sec worst:secrecy_rate_worst_bps_per_hz")
+    run 0 "$UAVSEC" eval p.csv --json e.json
+    for l in "${eval_labels[@]}"; do
+      explained eval.txt "${l%%:*}" "${l#*:}"
+      grep -q "\"${l#*:}\"" e.json || fail "eval's JSON has no key ${l#*:}"
+    done
+    n=$(/usr/bin/python3 -c 'import re, sys; print(sum(bool(re.match(r"^  \S.* [a-z_]+(\[[01]\])?: ", l)) for l in open(sys.argv[1])))' eval.txt)
+    [ "$n" = "${#eval_labels[@]}" ] || fail "eval's footer explains $n columns, not its ${#eval_labels[@]}"
+    for l in "SEE bound:see_bound_bit_per_hz_per_j" "SEE worst:see_worst_bit_per_hz_per_j" \
+             "bound %:fraction_of_ceiling_bound" "worst %:fraction_of_ceiling_worst" "secrecy:secrecy_bound_bit_per_hz" \
+             "E_total J:total_energy_j" "iter:ao_iterations" "time s:planning_time_s"; do
+      explained compare.txt "${l%%:*}" "${l#*:}"
+      head -1 c/compare.csv | grep -q "${l#*:}" || fail "compare.csv has no column ${l#*:}"
+    done
+    for l in "mean SEE:mean_see_bit_per_hz_per_j" "95% CI of mean:ci95_see_bit_per_hz_per_j" \
+             "p5 SEE:see_percentiles_bit_per_hz_per_j" "outage:outage_probability_slot" "worst trial:worst_trial" \
+             "bound SEE:bound_see_bit_per_hz_per_j"; do
+      explained mc.txt "${l%%:*}" "${l#*:}"
+      grep -q "\"${l#*:}\"" m/montecarlo.json || fail "montecarlo.json has no key ${l#*:}"
+    done
+    run 0 "$UAVSEC" compare --planners straight --no-plots --bound-only --out c --wide
+    has out.txt "E_transmit J"; has out.txt "transmit_energy_j: jamming (transmit) energy [J]"
+    if grep -q "E_com" out.txt; then fail "E_com is not the CSV's word"; fi
+    run 0 "$UAVSEC" eval p.csv --wide; has out.txt "E_transmit J"
     ;;
   *) fail "unknown case" ;;
 esac

@@ -209,7 +209,8 @@ def load(path):
         with open(path, newline="", encoding="utf-8") as f:
             if path.endswith(".json"):
                 return "json", json.load(f)
-            rows = [r for r in csv.reader(f) if r]
+            # '#' lines are comments (a plan file's scenario line).
+            rows = [r for r in csv.reader(line for line in f if not line.startswith("#")) if r]
             if not rows:
                 raise ValueError("empty CSV")
             return "csv", rows

@@ -356,4 +356,31 @@ set -e
   || fail "neither json: message does not name what is missing: $msg"
 [ -z "$(find "$neither" -name '*.png')" ] || fail "neither json: PNG written"
 
+# --- layout (issue 14): the per-iteration figures start where the planners
+# differ (iteration 1), every legend lies outside the axes, the CDF's legend
+# has one entry per planner and per line style, every axis has a unit ---
+"$py" - "$script" "$d/figures.json" "$mc/figures.json" <<'PY' || fail "figure layout"
+import importlib.util, json, sys
+spec = importlib.util.spec_from_file_location("plot_compare", sys.argv[1])
+pc = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(pc)
+cmp, mc = json.load(open(sys.argv[2])), json.load(open(sys.argv[3]))
+figures = [(n, make(cmp)) for n, make in pc.COMPARE_FIGURES] + [(n, make(mc)) for n, make in pc.MONTECARLO_FIGURES]
+for name, fig in figures:
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    box, leg = ax.get_window_extent(), ax.get_legend()
+    assert leg is not None, name
+    lb = leg.get_window_extent()
+    assert lb.x0 >= box.x1, f"{name}: the legend overlaps the axes ({lb.x0} < {box.x1})"
+    for label in (ax.get_xlabel(), ax.get_ylabel()):
+        assert "[" in label and "]" in label, f"{name}: axis label without a unit: {label!r}"
+    if name.endswith("per_iteration.png"):
+        xs = [x for line in ax.get_lines() for x in line.get_xdata() if line.get_linestyle() != ":"]
+        assert xs and min(xs) >= 1, f"{name}: iteration 0 drawn: {sorted(set(xs))}"
+    if name == "see_cdf.png":
+        n = len(mc["montecarlo"]["planners"])
+        assert len(leg.get_texts()) == n + 3, [t.get_text() for t in leg.get_texts()]
+PY
+
 echo "plot_test: all checks passed"

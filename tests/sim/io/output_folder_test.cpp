@@ -78,6 +78,32 @@ TEST_F(OutputFolderTest, AnotherCommandsOutputIsRefusedAndReplacedWhenForced) {
   EXPECT_TRUE(fs::exists(dir_ / "plan.csv"));
 }
 
+TEST_F(OutputFolderTest, AUsersFileEditedDuringTheRunIsNeverTheRuns) {
+  const OutputFolder first = OutputFolder::Claim("run", dir_.string(), false);
+  Write("plan.csv");
+  first.Finish();
+  const OutputFolder second = OutputFolder::Claim("run", dir_.string(), true);
+  std::ofstream(dir_ / "notes.txt") << "written by the user while the run ran\n";
+  Write("plan.csv");
+  second.Finish();
+  const OutputFolder third = OutputFolder::Claim("run", dir_.string(), false);
+  third.Finish();  // writes nothing: the earlier run's plan.csv goes, the notes stay
+  EXPECT_TRUE(fs::exists(dir_ / "notes.txt"));
+  EXPECT_FALSE(fs::exists(dir_ / "plan.csv"));
+}
+
+TEST_F(OutputFolderTest, NothingIsRemovedThroughASymbolicLink) {
+  fs::create_directories(dir_ / "out");
+  fs::create_directories(dir_ / "elsewhere");
+  WriteFileAtomically((dir_ / "elsewhere" / "victim.txt").string(), "keep");
+  fs::create_directory_symlink(dir_ / "elsewhere", dir_ / "out" / "link");
+  WriteFileAtomically((dir_ / "out" / OutputFolder::kManifest).string(),
+                      R"({"command": "run", "files": ["link/victim.txt"]})");
+  OutputFolder::Claim("run", (dir_ / "out").string(), false).Finish();
+  EXPECT_TRUE(fs::exists(dir_ / "elsewhere" / "victim.txt"));
+  EXPECT_TRUE(fs::is_symlink(dir_ / "out" / "link"));
+}
+
 TEST_F(OutputFolderTest, AnInterruptedRunsFolderIsTakenByTheSameCommand) {
   const OutputFolder first = OutputFolder::Claim("montecarlo", dir_.string(), false);
   Write("montecarlo.checkpoint");  // killed here: no Finish

@@ -136,6 +136,15 @@ TEST(PlanCsvTest, TheOriginLineRoundTripsAndOtherCommentsAreSkipped) {
   PlanOrigin none;
   (void)ParsePlanCsv(plain, "p.csv", 2, 3, &none);
   EXPECT_TRUE(none.fingerprint.empty() && none.scenario_name.empty());
+  // Blank lines before the header are skipped like comments.
+  std::istringstream blank("\n  \n" + csv);
+  EXPECT_EQ(ParsePlanCsv(blank, "p.csv", 2, 3).rows.size(), 4u);
+  // A name with a newline or quotes stays one comment line.
+  const PlanOrigin odd{"two\nlines, \"quoted\"", "0123456789abcdef"};
+  std::istringstream odd_in(FormatPlanCsv(p, &odd));
+  PlanOrigin odd_back;
+  EXPECT_EQ(ParsePlanCsv(odd_in, "p.csv", 2, 3, &odd_back).rows.size(), 4u);
+  EXPECT_EQ(odd_back.scenario_name, "two lines, \"quoted\"");
   EXPECT_EQ(PlanOriginOf(PaperScenario()).scenario_name, "paper");
   EXPECT_EQ(PlanOriginOf(PaperScenario()).fingerprint.size(), 16u);
 }
@@ -152,10 +161,8 @@ TEST(PlanCsvTest, EveryProblemIsListedUpToTheCap) {
   // a column that is just missing.
   EXPECT_EQ(ErrorOf("n,t,x,y,z,phi_x,phi_y,phi_z,w0_real\n", 1, 1),
             "p.csv:1: unknown column 'w0_real' (column 9); did you mean 'w0_re'?\n"
-            "p.csv:1: missing column 'w0_re' (a plan for this scenario's 1-element array has the 10 columns "
-            "n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,...,w0_im)\n"
-            "p.csv:1: missing column 'w0_im' (a plan for this scenario's 1-element array has the 10 columns "
-            "n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,...,w0_im)");
+            "p.csv:1: missing columns 'w0_re', 'w0_im' (a plan for this scenario's 1-element array has the 10 "
+            "columns n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,...,w0_im)");
   // 30 bad rows: kMaxPlanProblems listed, the rest counted.
   std::string many = header;
   for (int n = 0; n < 30; ++n) many += std::to_string(n) + ",0,bad,2,3,0,0,0,0,0\n";
