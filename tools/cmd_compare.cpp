@@ -93,6 +93,8 @@ Command AddCompareCommand(CLI::App& app) {
       "Writes DIR/compare.csv, DIR/compare.json, DIR/<planner>/ (run outputs + iterations.csv) and\n"
       "DIR/{energy_per_iteration,see_per_iteration,trajectories}.png with their data in DIR/figures.json\n"
       "(docs/outputs.md).\n"
+      "DIR must be new, empty or an earlier compare output; --force writes into another folder, keeping\n"
+      "files no uavsec run wrote. Stale files of the earlier run are removed (docs/outputs.md).\n"
       "Exit status: 0 ok, 1 a planner or the figures failed (the rest is written), 2 bad input.\n");
   return {compare, [a] { return RunCompare(*a); }};
 }

@@ -189,6 +189,8 @@ Command AddMonteCarloCommand(CLI::App& app) {
       "  uavsec montecarlo --mode replan --planners direct --samples 50 --checkpoint mc.ckpt --out mc_replan\n"
       "Writes DIR/montecarlo.json and DIR/trials.csv (results only: two runs compare byte for byte),\n"
       "DIR/run-info.json (timings, host, BLAS), DIR/see_cdf.png and its data DIR/figures.json (docs/outputs.md).\n"
+      "DIR must be new, empty or an earlier montecarlo output; --force writes into another folder, keeping\n"
+      "files no uavsec run wrote. Stale files of the earlier run are removed (docs/outputs.md).\n"
       "Exit status: 0 ok, 1 a planner or the figure failed, 2 bad input.\n");
   return {mc, [a] { return RunMonteCarlo(*a); }};
 }

@@ -111,6 +111,8 @@ Command AddRunCommand(CLI::App& app) {
       "  uavsec run scenarios/paper.yaml --planner straight --option beam=eve --out runs/straight_eve\n"
       "  uavsec run --plugin ./libmine.so --planner mine --out runs/mine\n"
       "  uavsec run --list\n"
+      "DIR must be new, empty or an earlier run output; --force writes into another folder, keeping\n"
+      "files no uavsec run wrote. Stale files of the earlier run are removed (docs/outputs.md).\n"
       "Exit status: 0 ok, 1 the planner or the integrator failed (completed slots kept), 2 bad input.\n");
   return {run, [a] { return RunMission(*a); }};
 }
