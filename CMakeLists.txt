@@ -133,6 +133,7 @@ add_library(uavsec_planners
   planners/ao/angle_block.cpp
   planners/ao/ao_planner.cpp
   planners/ao/beam_block.cpp
+  planners/ao/beam_surrogate.cpp
   planners/ao/beam_transport.cpp
   planners/ao/objective.cpp
   planners/ao/robust_block.cpp

@@ -41,6 +41,18 @@ BENCHMARK_CAPTURE(BM_PaperScenario, eve_oriented, "eve-oriented")->Unit(benchmar
 BENCHMARK_CAPTURE(BM_PaperScenario, direct, "direct")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_PaperScenario, fixed_antenna, "fixed-antenna")->Unit(benchmark::kMillisecond)->Iterations(3);
 
+// The proposed AO with each beam solver (issue 15): CSDP, the reference,
+// against the exact 3-unknown barrier solver (planners/ao/beam_surrogate.hpp).
+void BM_ProposedBeamSolver(benchmark::State& state, const char* solver) {
+  for (auto _ : state) {
+    auto planner = MakeBuiltInPlanner("proposed", {{"beam_solver", solver}});
+    planner->Start(MakeWorld(PaperScenario()));
+    Counters(state, dynamic_cast<const AoPlanner&>(*planner));
+  }
+}
+BENCHMARK_CAPTURE(BM_ProposedBeamSolver, csdp, "csdp")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_ProposedBeamSolver, barrier, "barrier")->Unit(benchmark::kMillisecond)->Iterations(3);
+
 // The robust planner (proposed with objective=worst): issue 12's target is
 // <= 5 s on one core. Counters as above plus the worst-case SEE.
 void BM_Robust(benchmark::State& state, int slots, int array) {

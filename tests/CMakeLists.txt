@@ -24,6 +24,7 @@ add_executable(uavsec_tests
   planners/ao/angle_block_test.cpp
   planners/ao/ao_planner_test.cpp
   planners/ao/beam_block_test.cpp
+  planners/ao/beam_surrogate_test.cpp
   planners/ao/block_guard_test.cpp
   planners/solvers/csdp_sdp_test.cpp
   planners/detour_path_test.cpp
@@ -103,7 +104,7 @@ endforeach()
 # LinkedLibrariesTest, which checks in each variant that the test process
 # really loaded that variant's BLAS (UAVSEC_EXPECT_BLAS_DIR).
 set(UAVSEC_SOLVER_SUITES
-    AoPlannerTest AoPlannerCityTest PaperAo BeamBlock CsdpSdp IpoptNlp ObjectiveTest RobustBlock TrajectoryBlock CompareTest
+    AoPlannerTest AoPlannerCityTest PaperAo BeamBlock BeamSurrogate CsdpSdp IpoptNlp ObjectiveTest RobustBlock TrajectoryBlock CompareTest
     MonteCarloTest
     LinkedLibrariesTest)
 list(TRANSFORM UAVSEC_SOLVER_SUITES APPEND ".*" OUTPUT_VARIABLE _suites)

@@ -140,6 +140,16 @@ void ParseAoOptions(const PlannerOptions& options, AoPlannerOptions& o) {
       {"beam_sca_tolerance", real(o.beam.sca_tolerance)},
       {"rank_one_tolerance", real(o.beam.rank_one_tolerance)},
       {"draws", integer(o.beam.randomization_draws)},
+      {"beam_solver",
+       [&](const std::string&, const std::string& v) {
+         if (v == "csdp") {
+           o.beam.solver = BeamBlockOptions::Solver::kCsdp;
+         } else if (v == "barrier") {
+           o.beam.solver = BeamBlockOptions::Solver::kBarrier;
+         } else {
+           throw std::invalid_argument("option beam_solver=" + v + " (valid: csdp, barrier)");
+         }
+       }},
       {"robust_rounds", integer(o.robust.max_rounds)},
       {"robust_joint_rounds", integer(o.joint_rounds)},
       {"worst_iterations", integer(o.worst_iterations)},

@@ -59,6 +59,8 @@ void BeamBlockOptions::Check(const FieldChecker& c) const {
   c.NonNegative("sca_tolerance", sca_tolerance);
   c.AtLeast("randomization_draws", randomization_draws, 0);
   c.InRange("rank_one_tolerance", rank_one_tolerance, 0.0, 1.0);
+  c.Require(solver == Solver::kCsdp || reduce_to_span, "solver", "barrier",
+            "needs reduce_to_span (its variable is the span's real 2 x 2 Y)");
   sdp.Check(c.Nested("sdp"));
 }
 
@@ -194,6 +196,23 @@ void SlotBeamOptimizer::FillSurrogate(const Eigen::VectorXcd& w, double mu, int 
   }
 }
 
+BeamSurrogate SlotBeamOptimizer::Surrogate(const Eigen::VectorXcd& w, double mu) const {
+  // FillSurrogate's terms (see there) for a real Y: tr(C Y) - sum_t
+  // u0_t / (ln 2 (c0_t + a_t tr(H_t Y))).
+  const double x_u0 = SquaredGain(g_u_, w), x_e0 = SquaredGain(g_e_, w);
+  const double d2 = a_u_ / (kLn2 * (1.0 + a_u_ * x_u0));
+  const double d3 = a_e_ / (kLn2 * (1.0 + snr_e_ + a_e_ * x_e0));
+  const int r = static_cast<int>(basis_.cols());
+  BeamSurrogate s;
+  s.dim = r;
+  s.c.topLeftCorner(r, r) = -d2 * hu_hat_ - d3 * he_hat_ - mu * Eigen::MatrixXd::Identity(r, r);
+  s.a[0].topLeftCorner(r, r) = a_u_ * hu_hat_;
+  s.a[1].topLeftCorner(r, r) = a_e_ * he_hat_;
+  s.offset = {1.0 + snr_u_, 1.0};
+  s.weight = {(1.0 + snr_u_ + a_u_ * x_u0) / kLn2, (1.0 + a_e_ * x_e0) / kLn2};
+  return s;
+}
+
 Eigen::VectorXcd SlotBeamOptimizer::RecoverBeam(const Eigen::MatrixXd& y_block, double mu, int round, int sca,
                                                 SlotBeamResult* res) const {
   const int r = static_cast<int>(basis_.cols());
@@ -258,21 +277,28 @@ SlotBeamResult SlotBeamOptimizer::Improve(const Eigen::VectorXcd& w_start, doubl
   Eigen::VectorXcd w = w_start;
   double f = SmoothObjective(w, mu);
   for (int sca = 0; sca < options_.max_sca_iterations; ++sca) {
-    SdpProblem p;
-    AppendShapes(&p);
-    p.c.resize(p.shapes.size());
-    FillSurrogate(w, mu, 0, &p);
-    const SdpSolution sol = SolveSdp(p, options_.sdp);
-    ++res.sdp_solves;
-    if (!sol.usable()) {
-      res.ok = false;
-      res.csdp_code = sol.csdp_code;
-      res.sdp_status = sol.status;
-      res.w = w_start;
-      res.objective = Objective(w_start, mu);
-      return res;
+    Eigen::MatrixXd y_block;
+    if (options_.solver == BeamBlockOptions::Solver::kBarrier && real_) {
+      y_block = SolveBeamSurrogate(Surrogate(w, mu)).y;
+      ++res.sdp_solves;
+    } else {
+      SdpProblem p;
+      AppendShapes(&p);
+      p.c.resize(p.shapes.size());
+      FillSurrogate(w, mu, 0, &p);
+      const SdpSolution sol = SolveSdp(p, options_.sdp);
+      ++res.sdp_solves;
+      if (!sol.usable()) {
+        res.ok = false;
+        res.csdp_code = sol.csdp_code;
+        res.sdp_status = sol.status;
+        res.w = w_start;
+        res.objective = Objective(w_start, mu);
+        return res;
+      }
+      y_block = sol.x[0];
     }
-    const Eigen::VectorXcd w_new = RecoverBeam(sol.x[0], mu, round, sca, &res);
+    const Eigen::VectorXcd w_new = RecoverBeam(y_block, mu, round, sca, &res);
     const double f_new = SmoothObjective(w_new, mu);
     if (!(f_new > f)) break;  // recovery lost the gain: keep the current beam
     const double gain = f_new - f;

@@ -90,6 +90,7 @@
 #include "models/slot_scorer.hpp"
 #include "models/validation.hpp"
 #include "planners/ao/objective.hpp"
+#include "planners/ao/beam_surrogate.hpp"
 #include "planners/solvers/csdp_sdp.hpp"
 
 namespace uavsec {
@@ -103,6 +104,12 @@ struct BeamBlockOptions {
   std::uint64_t seed{1};              ///< of the Gaussian draws (deterministic per slot)
   double rank_one_tolerance{1e-6};    ///< W counts as rank one when lambda_2 <= this * lambda_1
   bool reduce_to_span{true};          ///< solve in span{g_user, g_eve} (exact, see above) or in all K dimensions
+  /// How each SCA step's surrogate is solved: CSDP (the reference), or the
+  /// exact 3-unknown barrier solver of beam_surrogate.hpp (needs
+  /// reduce_to_span; the same optimum to CSDP's tolerance, without its
+  /// per-call cost).
+  enum class Solver { kCsdp, kBarrier };
+  Solver solver{Solver::kCsdp};
   SdpOptions sdp{};                   ///< CSDP's tolerances
 
   /// @throws std::invalid_argument naming every bad field.
@@ -168,6 +175,8 @@ class SlotBeamOptimizer {
   // The surrogate at beam w: C's blocks first_block .. first_block + 3 and
   // the slot's five constraints (appended; other blocks' entries left empty).
   void FillSurrogate(const Eigen::VectorXcd& w, double power_price, int first_block, SdpProblem* p) const;
+  // The same surrogate for SolveBeamSurrogate (real span basis only).
+  BeamSurrogate Surrogate(const Eigen::VectorXcd& w, double power_price) const;
   // A beam from the solution's embedded Y block (principal eigenvector, or
   // Gaussian randomization when Y is not rank one), counted in res.
   Eigen::VectorXcd RecoverBeam(const Eigen::MatrixXd& y_block, double power_price, int round, int sca,
