@@ -278,10 +278,21 @@ SlotBeamResult SlotBeamOptimizer::Improve(const Eigen::VectorXcd& w_start, doubl
   double f = SmoothObjective(w, mu);
   for (int sca = 0; sca < options_.max_sca_iterations; ++sca) {
     Eigen::MatrixXd y_block;
+    bool solved = false;
     if (options_.solver == BeamBlockOptions::Solver::kBarrier && real_) {
-      y_block = SolveBeamSurrogate(Surrogate(w, mu)).y;
+      const BeamSurrogateSolution b = SolveBeamSurrogate(Surrogate(w, mu));
       ++res.sdp_solves;
-    } else {
+      // Not converged (never seen on the paper scenario or the 2 000 test
+      // instances): this step falls back to CSDP, the reference, rather
+      // than use a point of unknown accuracy.
+      if (b.converged) {
+        y_block = b.y;
+        solved = true;
+      } else {
+        ++res.barrier_fallbacks;
+      }
+    }
+    if (!solved) {
       SdpProblem p;
       AppendShapes(&p);
       p.c.resize(p.shapes.size());
@@ -362,6 +373,7 @@ Plan OptimizeBeams(const SlotScorer& scorer, const Plan& plan, const BeamBlockOp
       rep.sdp_solves += r.sdp_solves;
       rep.rank_one_exact += r.rank_one_exact;
       rep.randomized += r.randomized;
+      rep.barrier_fallbacks += r.barrier_fallbacks;
       rep.sca_iterations += r.sca_iterations;
       if (!r.ok) {
         rep.ok = false;

@@ -107,7 +107,8 @@ struct BeamBlockOptions {
   /// How each SCA step's surrogate is solved: CSDP (the reference), or the
   /// exact 3-unknown barrier solver of beam_surrogate.hpp (needs
   /// reduce_to_span; the same optimum to CSDP's tolerance, without its
-  /// per-call cost).
+  /// per-call cost). A barrier solve that does not converge falls back to
+  /// CSDP for that step (counted in barrier_fallbacks).
   enum class Solver { kCsdp, kBarrier };
   Solver solver{Solver::kCsdp};
   SdpOptions sdp{};                   ///< CSDP's tolerances
@@ -124,6 +125,7 @@ struct BeamBlockReport {
   int sdp_solves{0};
   int rank_one_exact{0};      ///< slot solutions whose W was rank one
   int randomized{0};          ///< slot solutions recovered by Gaussian randomization
+  int barrier_fallbacks{0};   ///< beam_solver=barrier steps that did not converge and went to CSDP
   int dinkelbach_iterations{0};
   int sca_iterations{0};      ///< accepted SCA steps, all slots
   double see_initial_bit_per_hz_per_j{0.0};  ///< input plan's SEE by the bound
@@ -142,6 +144,7 @@ struct SlotBeamResult {
   int sca_iterations{0};     ///< accepted SCA steps
   int rank_one_exact{0};
   int randomized{0};
+  int barrier_fallbacks{0};  ///< beam_solver=barrier steps that did not converge and went to CSDP
 };
 
 /// One slot's beam problem (see the file comment). Immutable after

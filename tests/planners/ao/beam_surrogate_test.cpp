@@ -139,6 +139,7 @@ TEST(BeamSurrogate, BeamBlockGivesTheSameSeeWithEitherSolver) {
   (void)OptimizeBeams(scorer, plan, csdp, &rc);
   (void)OptimizeBeams(scorer, plan, barrier, &rb);
   ASSERT_TRUE(rc.ok && rb.ok) << rc.status << " / " << rb.status;
+  EXPECT_EQ(rb.barrier_fallbacks, 0);  // every barrier solve converged
   EXPECT_NEAR(rb.see_final_bit_per_hz_per_j, rc.see_final_bit_per_hz_per_j, 1e-6 * rc.see_final_bit_per_hz_per_j);
   for (std::size_t i = 1; i < rb.see_history.size(); ++i) EXPECT_GE(rb.see_history[i], rb.see_history[i - 1]);
   std::printf("[ beam block ] SEE %.9g (CSDP, %d solves, %d rank one, %d randomized, %d Dinkelbach) vs %.9g (barrier, "
