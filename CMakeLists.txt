@@ -41,6 +41,8 @@ endif()
 add_feature_info(UAVSEC_WITH_MPI UAVSEC_WITH_MPI "montecarlo across MPI ranks (OpenMPI)")
 # OctoMap 1.9: targets `octomap` and `octomath` (no namespace).
 find_package(octomap REQUIRED)
+# Google Highway 1.0: SIMD with run-time dispatch and vector math (models/eve_batch).
+find_package(hwy 1.0 REQUIRED)
 find_package(PkgConfig REQUIRED)
 # IPOPT 3.11 ships no CMake config. When MPI joins the link line it must come
 # before IPOPT: the sequential MUMPS inside IPOPT exports fake MPI symbols.
@@ -102,6 +104,7 @@ add_library(uavsec_models
   models/channel.cpp
   models/energy.cpp
   models/environment.cpp
+  models/eve_batch.cpp
   models/keep_out.cpp
   models/nearest_name.cpp
   models/plan.cpp
@@ -119,7 +122,10 @@ add_library(uavsec_models
 )
 uavsec_layer_library(models "${UAVSEC_LAYER_ROOT}")
 target_compile_definitions(uavsec_models PUBLIC UAVSEC_VERSION="${PROJECT_VERSION}")
-target_link_libraries(uavsec_models PUBLIC Eigen3::Eigen octomap octomath)
+target_link_libraries(uavsec_models PUBLIC Eigen3::Eigen octomap octomath PRIVATE hwy::hwy hwy::hwy_contrib)
+# Highway's dynamic dispatch re-includes eve_batch.cpp once per instruction
+# set from its own header (HWY_TARGET_INCLUDE "eve_batch.cpp").
+set_source_files_properties(models/eve_batch.cpp PROPERTIES COMPILE_OPTIONS "-iquote;${PROJECT_SOURCE_DIR}/models")
 
 # planners: the planners, the AO loop and its blocks (ao/), and the one
 # adapter per solver library (solvers/).

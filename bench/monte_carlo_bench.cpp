@@ -3,7 +3,10 @@
 // and 2 threads.
 #include <benchmark/benchmark.h>
 
+#include "models/eve_batch.hpp"
 #include "models/keep_out.hpp"
+#include "models/rates.hpp"
+#include "models/slot_scorer.hpp"
 #include "planners/detour_path.hpp"
 #include "planners/registry.hpp"
 #include "sim/eve_sampler.hpp"
@@ -30,7 +33,8 @@ Plan JammingPlan(const World& world) {
   return plan;
 }
 
-// items/s = eve-slot evaluations per second on one core.
+// items/s = eve-slot evaluations per second on one core. One point per
+// Score() call: the batched kernels run one useful lane of a vector here.
 void BM_EveSlotEvaluations(benchmark::State& state) {
   Scenario s = PaperScenario();
   s.jammer.nx = s.jammer.ny = static_cast<int>(state.range(0));
@@ -42,6 +46,51 @@ void BM_EveSlotEvaluations(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * scorer.slots());
 }
 BENCHMARK(BM_EveSlotEvaluations)->Arg(4)->Arg(8);
+
+// The same through the scalar reference (SlotScorer::EveSignal_w, JammingAt
+// and the rates per slot), what Monte Carlo ran before the batched kernels.
+void BM_EveSlotEvaluationsScalar(benchmark::State& state) {
+  Scenario s = PaperScenario();
+  s.jammer.nx = s.jammer.ny = static_cast<int>(state.range(0));
+  const World world = MakeWorld(s);
+  const SlotScorer scorer(world);
+  const Plan plan = JammingPlan(world);
+  std::vector<SlotState> slots;
+  for (int n = 1; n <= s.mission.num_slots; ++n) slots.push_back(scorer.PrepareSlot(plan.rows[n].q_m, plan.rows[n].phi_rad, plan.rows[n].w));
+  const EveSampler sampler(s, {}, 1);
+  std::uint64_t i = 0;
+  for (auto _ : state) {
+    const Eigen::Vector2d e = sampler.TruePosition(i++);
+    const double signal_w = scorer.EveSignal_w(e.x(), e.y());
+    double sum = 0.0;
+    for (const SlotState& slot : slots) {
+      sum += SecrecyRate_bps_per_hz(3.0, Rate_bps_per_hz(scorer.EveSinrFrom(signal_w, scorer.JammingAt(slot, e.x(), e.y()).power_w)));
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * s.mission.num_slots);
+}
+BENCHMARK(BM_EveSlotEvaluationsScalar)->Arg(4)->Arg(8);
+
+// Monte Carlo's way: a chunk of 512 trials' points through every slot
+// together (PointScorer::ScoreBatch), SIMD across the points.
+void BM_EveSlotEvaluationsBatched(benchmark::State& state) {
+  Scenario s = PaperScenario();
+  s.jammer.nx = s.jammer.ny = static_cast<int>(state.range(0));
+  const World world = MakeWorld(s);
+  const PointScorer scorer(world, JammingPlan(world));
+  const EveSampler sampler(s, {}, 1);
+  std::vector<Eigen::Vector2d> eves;
+  for (std::uint64_t i = 0; i < 512; ++i) eves.push_back(sampler.TruePosition(i));
+  std::vector<TrialScore> out(eves.size());
+  for (auto _ : state) {
+    scorer.ScoreBatch(eves.data(), eves.size(), out.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * scorer.slots() * 512);
+  state.SetLabel(EveBatchInstructionSet());
+}
+BENCHMARK(BM_EveSlotEvaluationsBatched)->Arg(2)->Arg(4)->Arg(8)->Arg(16);
 
 // The buildings of scenarios/urban.yaml, in code (the benchmark runs from
 // any directory).
@@ -72,6 +121,25 @@ void BM_EveSlotEvaluationsUrban(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * scorer.slots());
 }
 BENCHMARK(BM_EveSlotEvaluationsUrban);
+
+void BM_EveSlotEvaluationsUrbanBatched(benchmark::State& state) {
+  const World world = MakeWorld(UrbanScenario());
+  const Scenario& s = world.scenario();
+  Plan plan = JammingPlan(world);
+  const Plan detour = DetourPathPlan(s, world.keep_outs());
+  for (int n = 0; n <= s.mission.num_slots; ++n) plan.rows[n].q_m = detour.rows[n].q_m;
+  const PointScorer scorer(world, plan);
+  const EveSampler sampler(s, {}, 1);
+  std::vector<Eigen::Vector2d> eves;
+  for (std::uint64_t i = 0; i < 512; ++i) eves.push_back(sampler.TruePosition(i));
+  std::vector<TrialScore> out(eves.size());
+  for (auto _ : state) {
+    scorer.ScoreBatch(eves.data(), eves.size(), out.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * scorer.slots() * 512);
+}
+BENCHMARK(BM_EveSlotEvaluationsUrbanBatched);
 
 // Whole trials (draw + score), the threads of RunTrials; items/s = eve-slot evaluations.
 void BM_EvaluateTrials(benchmark::State& state) {

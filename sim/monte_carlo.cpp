@@ -4,11 +4,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 
+#include "models/eve_batch.hpp"
 #include "models/rates.hpp"
 #include "models/see_bound.hpp"
 #include "models/slot_scorer.hpp"
@@ -40,22 +42,38 @@ PointScorer::PointScorer(const World& world, const Plan& plan) {
 }
 
 TrialScore PointScorer::Score(const Eigen::Vector2d& eve) const {
-  const Prepared& p = *prepared_;
-  // The BS's signal at the eve does not depend on the slot: once per trial.
-  const double signal_w = p.scorer.EveSignal_w(eve.x(), eve.y());
   TrialScore t;
-  t.ok = true;
-  double secrecy_rate_sum = 0.0;
-  for (std::size_t n = 0; n < p.slots.size(); ++n) {
-    const double jam_w = p.scorer.JammingAt(p.slots[n], eve.x(), eve.y()).power_w;
-    const double r_e = Rate_bps_per_hz(p.scorer.EveSinrFrom(signal_w, jam_w));
-    const double r_sec = SecrecyRate_bps_per_hz(p.rate_user[n], r_e);
-    if (r_sec == 0.0) ++t.outage_slots;
-    secrecy_rate_sum += r_sec;
-  }
-  t.secrecy_bit_per_hz = secrecy_rate_sum * p.dt_s;
-  t.see_bit_per_hz_per_j = t.secrecy_bit_per_hz / p.total_energy_j;
+  ScoreBatch(&eve, 1, &t);
   return t;
+}
+
+void PointScorer::ScoreBatch(const Eigen::Vector2d* eve, std::size_t n, TrialScore* out) const {
+  const Prepared& p = *prepared_;
+  // Structure of arrays for the SIMD kernels; at most kBlock points at a
+  // time, so the buffers stay in the L1 cache.
+  constexpr std::size_t kBlock = 256;
+  double x[kBlock], y[kBlock], signal_w[kBlock], jam_w[kBlock], secrecy[kBlock], outage[kBlock];
+  for (std::size_t start = 0; start < n; start += kBlock) {
+    const std::size_t m = std::min(kBlock, n - start);
+    for (std::size_t i = 0; i < m; ++i) {
+      x[i] = eve[start + i].x();
+      y[i] = eve[start + i].y();
+      secrecy[i] = outage[i] = 0.0;
+    }
+    // The BS's signal at the eve does not depend on the slot: once per point.
+    EveSignalsBatch(p.scorer, x, y, m, signal_w);
+    for (std::size_t k = 0; k < p.slots.size(); ++k) {
+      JammingPowersBatch(p.scorer, p.slots[k], x, y, m, jam_w);
+      AddSecrecyRates(p.rate_user[k], p.scorer.noise_eve_w(), signal_w, jam_w, m, secrecy, outage);
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      TrialScore& t = out[start + i];
+      t.ok = true;
+      t.outage_slots = static_cast<int>(outage[i]);
+      t.secrecy_bit_per_hz = secrecy[i] * p.dt_s;
+      t.see_bit_per_hz_per_j = t.secrecy_bit_per_hz / p.total_energy_j;
+    }
+  }
 }
 
 void MonteCarloOptions::Check(const FieldChecker& c) const {
@@ -124,14 +142,10 @@ std::vector<Trial> RunTrials(const World& world, const std::vector<MonteCarloPla
   }
   std::vector<Trial> out(todo.size());
 
-  auto run_trial = [&](std::int64_t index) {
+  auto run_trial = [&](std::int64_t index) {  // replan mode
     Trial t;
     t.index = index;
     t.eve_m = sampler.TruePosition(static_cast<std::uint64_t>(index));
-    if (!replan) {
-      for (const PointScorer& s : fixed) t.scores.push_back(s.Score(t.eve_m));
-      return t;
-    }
     t.estimate_m = sampler.Estimate(static_cast<std::uint64_t>(index), t.eve_m);
     Scenario moved = scenario;
     moved.eve.nominal_position_m = {t.estimate_m.x(), t.estimate_m.y(), 0.0};
@@ -155,6 +169,7 @@ std::vector<Trial> RunTrials(const World& world, const std::vector<MonteCarloPla
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
   std::mutex mu;
+  std::condition_variable wake;  // a chunk finished, or a worker failed
   std::vector<std::size_t> finished_chunks;  // not yet handed to on_batch
   std::size_t chunks_finished = 0;
   std::exception_ptr error;
@@ -163,16 +178,38 @@ std::vector<Trial> RunTrials(const World& world, const std::vector<MonteCarloPla
       const std::size_t c = next.fetch_add(1);
       if (c >= num_chunks || stop) return;
       try {
-        for (std::size_t j = c * chunk; j < std::min(todo.size(), (c + 1) * chunk); ++j) out[j] = run_trial(todo[j]);
+        const std::size_t begin = c * chunk, end = std::min(todo.size(), (c + 1) * chunk);
+        if (replan) {
+          for (std::size_t j = begin; j < end; ++j) out[j] = run_trial(todo[j]);
+        } else {
+          // evaluate mode: the chunk's points through each plan together.
+          std::vector<Eigen::Vector2d> eves(end - begin);
+          std::vector<TrialScore> scores(end - begin);
+          for (std::size_t j = begin; j < end; ++j) {
+            out[j].index = todo[j];
+            out[j].eve_m = eves[j - begin] = sampler.TruePosition(static_cast<std::uint64_t>(todo[j]));
+            out[j].scores.resize(fixed.size());
+          }
+          for (std::size_t k = 0; k < fixed.size(); ++k) {
+            fixed[k].ScoreBatch(eves.data(), eves.size(), scores.data());
+            for (std::size_t j = begin; j < end; ++j) out[j].scores[k] = scores[j - begin];
+          }
+        }
       } catch (...) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (!error) error = std::current_exception();
-        stop = true;
+        {
+          std::lock_guard<std::mutex> lock(mu);
+          if (!error) error = std::current_exception();
+          stop = true;
+        }
+        wake.notify_one();
         return;
       }
-      std::lock_guard<std::mutex> lock(mu);
-      finished_chunks.push_back(c);
-      ++chunks_finished;
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        finished_chunks.push_back(c);
+        ++chunks_finished;
+      }
+      wake.notify_one();
     }
   };
   std::vector<std::thread> pool;
@@ -199,12 +236,16 @@ std::vector<Trial> RunTrials(const World& world, const std::vector<MonteCarloPla
   for (;;) {
     bool all_done;
     {
-      std::lock_guard<std::mutex> lock(mu);
+      // Woken by each finished chunk (a fixed sleep here once added up to
+      // 50 ms to every run); the timeout only bounds a missed wake-up.
+      std::unique_lock<std::mutex> lock(mu);
+      wake.wait_for(lock, std::chrono::milliseconds(200), [&] {
+        return error || chunks_finished == num_chunks || !finished_chunks.empty();
+      });
       all_done = error || chunks_finished == num_chunks;
     }
     drain();
     if (all_done) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);

@@ -84,13 +84,18 @@ struct PlannerStatistics {
   double bound_see{std::nan("")};
 };
 
-/// Scores one fixed plan at single eve points, fast (the evaluate mode's
-/// hot path): everything that does not depend on the eve is prepared once.
+/// Scores one fixed plan at eve points, fast (the evaluate mode's hot
+/// path): everything that does not depend on the eve is prepared once, and
+/// many points go through each slot together, SIMD across the points
+/// (models/eve_batch.hpp).
 class PointScorer {
  public:
   PointScorer(const World& world, const Plan& plan);
   /// SEE, secrecy and outage slots with the eve standing at (x, y, 0).
   TrialScore Score(const Eigen::Vector2d& eve_xy_m) const;
+  /// Score() of eve_xy_m[i] into out[i] for i < n; a point's score does not
+  /// depend on the others in the batch (bit for bit: eve_batch.hpp).
+  void ScoreBatch(const Eigen::Vector2d* eve_xy_m, std::size_t n, TrialScore* out) const;
   /// Eve-slot evaluations per Score() call (the throughput unit).
   int slots() const { return static_cast<int>(slots_.size()); }
 

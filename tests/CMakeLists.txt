@@ -7,6 +7,7 @@ add_executable(uavsec_tests
   models/channel_test.cpp
   models/energy_test.cpp
   models/environment_test.cpp
+  models/eve_batch_test.cpp
   models/keep_out_test.cpp
   models/plan_test.cpp
   models/propulsion_test.cpp
@@ -49,7 +50,8 @@ add_executable(uavsec_tests
   sim/io/report_json_test.cpp
   sim/io/scenario_yaml_test.cpp
 )
-target_link_libraries(uavsec_tests PRIVATE uavsec::core GTest::gtest_main nlohmann_json::nlohmann_json uavsec_warnings)
+# hwy: eve_batch_test runs every instruction set Highway compiled (SetSupportedTargetsForTest).
+target_link_libraries(uavsec_tests PRIVATE uavsec::core GTest::gtest_main nlohmann_json::nlohmann_json uavsec_warnings hwy::hwy)
 # The tests' shared helpers (tests/models/eve_disk_helpers.hpp, ...).
 uavsec_layer_root(tests tests/models tests/planners)
 target_include_directories(uavsec_tests PRIVATE "${UAVSEC_LAYER_ROOT}")

@@ -8,7 +8,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libsundials-dev coinor-libipopt-dev libsdp-dev librandom123-dev
-  libopenmpi-dev openmpi-bin liboctomap-dev
+  libopenmpi-dev openmpi-bin liboctomap-dev libhwy-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-yaml python3-matplotlib
   # Both BLAS/LAPACK builds Debian offers: the solver tests run under each

@@ -46,7 +46,8 @@ std::string TrialsCsv(const std::vector<std::string>& planners, const std::vecto
     for (const TrialScore& s : t.scores) {
       AppendCsvCell(out, s.ok ? s.see_bit_per_hz_per_j : nan);
       AppendCsvCell(out, s.ok ? s.secrecy_bit_per_hz : nan);
-      out += s.ok ? "," + std::to_string(s.outage_slots) : std::string(",");
+      out += ',';
+      if (s.ok) out += std::to_string(s.outage_slots);
     }
     out += '\n';
   }

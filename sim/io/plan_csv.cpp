@@ -40,9 +40,11 @@ std::vector<std::string> SplitCells(const std::string& line) {
 
 void AppendNumber(std::string& out, double v) {
   char buf[32];
-  // %.17g round-trips every finite double.
-  const int len = std::snprintf(buf, sizeof buf, "%.17g", v);
-  out.append(buf, len);
+  // The shortest text that reads back as the same double (Ryu, in
+  // libstdc++): exact like %.17g, shorter, and ~10x faster, which matters
+  // for the millions of cells of a Monte Carlo trials.csv.
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
 }
 
 }  // namespace

@@ -579,8 +579,12 @@ YAML
     has s1/example/iterations.csv ',"accepted"'
     run 0 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example \
       --option init="$SRC/docs/figures/paper_plans/robust.csv" --out ini --quiet --bound-only
-    [ "$(grep -v '^#' ini/plan.csv | cut -d, -f3,4)" = "$(grep -v '^#' "$SRC/docs/figures/paper_plans/robust.csv" | cut -d, -f3,4)" ] ||
-      fail "the plugin did not fly its init plan's path"
+    # The same doubles (the text may differ: %.17g then, shortest round-trip now).
+    /usr/bin/python3 - ini/plan.csv "$SRC/docs/figures/paper_plans/robust.csv" <<'PY' || fail "the plugin did not fly its init plan's path"
+import sys
+rows = [[[float(c) for c in l.split(",")[2:4]] for l in [l for l in open(f) if not l.startswith("#")][1:]] for f in sys.argv[1:3]]
+sys.exit(0 if rows[0] == rows[1] and rows[0] else 1)
+PY
     echo "not a library" >fake.so
     run 2 "$UAVSEC" run --plugin ./fake.so --planner example --out x; has err.txt "cannot load plugin './fake.so'"
     run 2 "$UAVSEC" run --plugin ./missing.so --planner example --out x; has err.txt "cannot load plugin './missing.so'"

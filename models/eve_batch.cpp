@@ -1,0 +1,241 @@
+// Highway's dynamic dispatch compiles this file once per instruction set:
+// foreach_target.h includes it again (HWY_TARGET_INCLUDE, found through
+// the -iquote of this one source in CMakeLists.txt) with HWY_NAMESPACE set
+// to each target, and the HWY_ONCE part at the end, compiled once, picks
+// the best one at run time.
+#include "models/eve_batch.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <stdexcept>
+
+#ifndef UAVSEC_EVE_BATCH_LINK_
+#define UAVSEC_EVE_BATCH_LINK_
+namespace uavsec::eve_batch_detail {
+
+// One transmitter's link to ground points (x, y, 0), without the map:
+//   power = scale_w * d^-alpha * |g(u)^H w|^2,   u = (p - origin) / d
+// in the transmitter's array frame (axes as world vectors). The BS's ULA is
+// the case ny = 1 with a zero y axis.
+struct Link {
+  double origin[3];
+  double x_axis[3];
+  double y_axis[3];
+  const std::complex<double>* w;  // nx * ny coefficients, k = a * ny + b
+  int nx;
+  int ny;
+  double scale_w;  // transmit power times beta0
+  double alpha;
+};
+
+}  // namespace uavsec::eve_batch_detail
+#endif
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "eve_batch.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/contrib/math/math-inl.h>
+#include <hwy/aligned_allocator.h>
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace uavsec::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+using eve_batch_detail::Link;
+
+// Lanes a padded tail buffer can hold on the stack (x86 has at most 8
+// doubles per vector; wider scalable vectors take the heap).
+constexpr std::size_t kStackLanes = 16;
+
+template <class D>
+HWY_INLINE hn::Vec<D> LinkPower(D d, const Link& l, hn::Vec<D> x, hn::Vec<D> y) {
+  using V = hn::Vec<D>;
+  const V dx = hn::Sub(x, hn::Set(d, l.origin[0]));
+  const V dy = hn::Sub(y, hn::Set(d, l.origin[1]));
+  const V dz = hn::Set(d, -l.origin[2]);
+  const V d2 = hn::MulAdd(dx, dx, hn::MulAdd(dy, dy, hn::Mul(dz, dz)));
+  const V inv = hn::Div(hn::Set(d, 1.0), hn::Sqrt(d2));
+  const V ux = hn::Mul(hn::MulAdd(hn::Set(d, l.x_axis[0]), dx,
+                                  hn::MulAdd(hn::Set(d, l.x_axis[1]), dy, hn::Mul(hn::Set(d, l.x_axis[2]), dz))),
+                       inv);
+  // conj(g_k) = conj(e_x)^a conj(e_y)^b with conj(e) = exp(-j pi u): the
+  // recurrence of UniformPlanarArray::Gain, lane by lane.
+  const V ax = hn::Mul(hn::Set(d, -3.14159265358979323846), ux);
+  const V exr = hn::Cos(d, ax), exi = hn::Sin(d, ax);
+  V eyr = hn::Set(d, 1.0), eyi = hn::Zero(d);
+  if (l.ny > 1) {
+    const V uy = hn::Mul(hn::MulAdd(hn::Set(d, l.y_axis[0]), dx,
+                                    hn::MulAdd(hn::Set(d, l.y_axis[1]), dy, hn::Mul(hn::Set(d, l.y_axis[2]), dz))),
+                         inv);
+    const V ay = hn::Mul(hn::Set(d, -3.14159265358979323846), uy);
+    eyr = hn::Cos(d, ay);
+    eyi = hn::Sin(d, ay);
+  }
+  V sum_r = hn::Zero(d), sum_i = hn::Zero(d);
+  V px_r = hn::Set(d, 1.0), px_i = hn::Zero(d);
+  for (int a = 0; a < l.nx; ++a) {
+    const std::complex<double>* row = l.w + a * l.ny;
+    V rr = hn::Set(d, row[l.ny - 1].real()), ri = hn::Set(d, row[l.ny - 1].imag());
+    for (int b = l.ny - 2; b >= 0; --b) {
+      const V tr = hn::Add(hn::NegMulAdd(ri, eyi, hn::Mul(rr, eyr)), hn::Set(d, row[b].real()));
+      ri = hn::Add(hn::MulAdd(rr, eyi, hn::Mul(ri, eyr)), hn::Set(d, row[b].imag()));
+      rr = tr;
+    }
+    sum_r = hn::Add(sum_r, hn::NegMulAdd(px_i, ri, hn::Mul(px_r, rr)));
+    sum_i = hn::Add(sum_i, hn::MulAdd(px_r, ri, hn::Mul(px_i, rr)));
+    const V nr = hn::NegMulAdd(px_i, exi, hn::Mul(px_r, exr));
+    px_i = hn::MulAdd(px_r, exi, hn::Mul(px_i, exr));
+    px_r = nr;
+  }
+  const V gain_sq = hn::MulAdd(sum_r, sum_r, hn::Mul(sum_i, sum_i));
+  // d^-alpha = (d^2)^(-alpha/2) = exp(-alpha/2 log d^2), as the scalar pow.
+  const V path = hn::Exp(d, hn::Mul(hn::Set(d, -0.5 * l.alpha), hn::Log(d, d2)));
+  return hn::Mul(hn::Mul(hn::Set(d, l.scale_w), path), gain_sq);
+}
+
+void LinkPowers(const Link& l, const double* HWY_RESTRICT x, const double* HWY_RESTRICT y, std::size_t n,
+                double* HWY_RESTRICT out) {
+  const hn::ScalableTag<double> d;
+  const std::size_t lanes = hn::Lanes(d);
+  std::size_t i = 0;
+  for (; i + lanes <= n; i += lanes) {
+    hn::StoreU(LinkPower(d, l, hn::LoadU(d, x + i), hn::LoadU(d, y + i)), d, out + i);
+  }
+  if (i == n) return;
+  // The tail in a full vector, padded with its last point: the same
+  // instructions as every other point, so no value depends on where in a
+  // batch it was.
+  const std::size_t rest = n - i;
+  hwy::AlignedFreeUniquePtr<double[]> heap;
+  HWY_ALIGN double stack[3 * kStackLanes];
+  double* buf = stack;
+  if (lanes > kStackLanes) {
+    heap = hwy::AllocateAligned<double>(3 * lanes);
+    buf = heap.get();
+  }
+  double *bx = buf, *by = buf + lanes, *bo = buf + 2 * lanes;
+  for (std::size_t j = 0; j < lanes; ++j) {
+    bx[j] = x[i + std::min(j, rest - 1)];
+    by[j] = y[i + std::min(j, rest - 1)];
+  }
+  hn::Store(LinkPower(d, l, hn::Load(d, bx), hn::Load(d, by)), d, bo);
+  std::copy(bo, bo + rest, out + i);
+}
+
+template <class D>
+HWY_INLINE void SecrecyStep(D d, hn::Vec<D> rate_user, hn::Vec<D> noise, hn::Vec<D> inv_ln2, const double* s,
+                            const double* j, double* sum, double* outage) {
+  using V = hn::Vec<D>;
+  const V sinr = hn::Div(hn::LoadU(d, s), hn::Add(hn::LoadU(d, j), noise));
+  const V r_sec = hn::Max(hn::Zero(d), hn::Sub(rate_user, hn::Mul(hn::Log1p(d, sinr), inv_ln2)));
+  hn::StoreU(hn::Add(hn::LoadU(d, sum), r_sec), d, sum);
+  const V in_outage = hn::IfThenElseZero(hn::Eq(r_sec, hn::Zero(d)), hn::Set(d, 1.0));
+  hn::StoreU(hn::Add(hn::LoadU(d, outage), in_outage), d, outage);
+}
+
+void SecrecyRates(double rate_user, double noise_w, const double* HWY_RESTRICT s, const double* HWY_RESTRICT j,
+                  std::size_t n, double* HWY_RESTRICT sum, double* HWY_RESTRICT outage) {
+  const hn::ScalableTag<double> d;
+  const std::size_t lanes = hn::Lanes(d);
+  const auto ru = hn::Set(d, rate_user), noise = hn::Set(d, noise_w), inv_ln2 = hn::Set(d, 1.0 / std::log(2.0));
+  std::size_t i = 0;
+  for (; i + lanes <= n; i += lanes) SecrecyStep(d, ru, noise, inv_ln2, s + i, j + i, sum + i, outage + i);
+  if (i == n) return;
+  // The tail padded, as in LinkPowers.
+  const std::size_t rest = n - i;
+  hwy::AlignedFreeUniquePtr<double[]> heap;
+  HWY_ALIGN double stack[4 * kStackLanes];
+  double* buf = stack;
+  if (lanes > kStackLanes) {
+    heap = hwy::AllocateAligned<double>(4 * lanes);
+    buf = heap.get();
+  }
+  double *bs = buf, *bj = buf + lanes, *bsum = buf + 2 * lanes, *bout = buf + 3 * lanes;
+  for (std::size_t k = 0; k < lanes; ++k) {
+    const std::size_t at = i + std::min(k, rest - 1);
+    bs[k] = s[at];
+    bj[k] = j[at];
+    bsum[k] = sum[at];
+    bout[k] = outage[at];
+  }
+  SecrecyStep(d, ru, noise, inv_ln2, bs, bj, bsum, bout);
+  std::copy(bsum, bsum + rest, sum + i);
+  std::copy(bout, bout + rest, outage + i);
+}
+
+const char* InstructionSet() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace uavsec::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace uavsec {
+
+HWY_EXPORT(LinkPowers);
+HWY_EXPORT(SecrecyRates);
+HWY_EXPORT(InstructionSet);
+
+namespace {
+
+eve_batch_detail::Link MakeLink(const Eigen::Vector3d& origin, const Eigen::Vector3d& x_axis,
+                                const Eigen::Vector3d& y_axis, const Eigen::VectorXcd& w, int nx, int ny,
+                                double scale_w, double alpha) {
+  eve_batch_detail::Link l{};
+  for (int k = 0; k < 3; ++k) {
+    l.origin[k] = origin[k];
+    l.x_axis[k] = x_axis[k];
+    l.y_axis[k] = y_axis[k];
+  }
+  l.w = w.data();
+  l.nx = nx;
+  l.ny = ny;
+  l.scale_w = scale_w;
+  l.alpha = alpha;
+  return l;
+}
+
+}  // namespace
+
+void EveSignalsBatch(const SlotScorer& scorer, const double* x_m, const double* y_m, std::size_t n,
+                     double* signal_w) {
+  if (n == 0) return;
+  const Scenario& s = scorer.scenario();
+  const Eigen::Vector3d& q_B = s.base_station.position_m;
+  // The ULA lies along world x: only u_x enters (SlotScorer::EveSignal_w).
+  const eve_batch_detail::Link l =
+      MakeLink(q_B, Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero(), scorer.bs_beam(), scorer.bs_array().nx(), 1,
+               s.base_station.power_w * s.beta0(), s.path_loss.bs_eve);
+  HWY_DYNAMIC_DISPATCH(LinkPowers)(l, x_m, y_m, n, signal_w);
+  if (const Environment* env = scorer.environment()) {
+    for (std::size_t i = 0; i < n; ++i) signal_w[i] *= env->LinkPowerFactor(q_B, Eigen::Vector3d(x_m[i], y_m[i], 0.0));
+  }
+}
+
+void JammingPowersBatch(const SlotScorer& scorer, const SlotState& slot, const double* x_m, const double* y_m,
+                        std::size_t n, double* jam_w) {
+  if (n == 0) return;
+  const Scenario& s = scorer.scenario();
+  const UniformPlanarArray& ma = scorer.ma_array();
+  if (slot.w_J.size() != ma.size()) throw std::logic_error("JammingPowersBatch: the slot's beam does not fit the array");
+  const eve_batch_detail::Link l = MakeLink(slot.q_J_m, slot.x_axis_W, slot.y_axis_W, slot.w_J, ma.nx(), ma.ny(),
+                                            s.jammer.power_w * s.beta0(), s.path_loss.jammer_eve);
+  HWY_DYNAMIC_DISPATCH(LinkPowers)(l, x_m, y_m, n, jam_w);
+  if (const Environment* env = scorer.environment()) {
+    for (std::size_t i = 0; i < n; ++i) jam_w[i] *= env->LinkPowerFactor(slot.q_J_m, Eigen::Vector3d(x_m[i], y_m[i], 0.0));
+  }
+}
+
+void AddSecrecyRates(double rate_user_bps_per_hz, double noise_eve_w, const double* signal_w, const double* jam_w,
+                     std::size_t n, double* secrecy_sum_bps_per_hz, double* outage_slots) {
+  if (n == 0) return;
+  HWY_DYNAMIC_DISPATCH(SecrecyRates)(rate_user_bps_per_hz, noise_eve_w, signal_w, jam_w, n, secrecy_sum_bps_per_hz,
+                                     outage_slots);
+}
+
+const char* EveBatchInstructionSet() { return HWY_DYNAMIC_DISPATCH(InstructionSet)(); }
+
+}  // namespace uavsec
+#endif  // HWY_ONCE
