@@ -50,8 +50,10 @@ using eve_batch_detail::Link;
 // doubles per vector; wider scalable vectors take the heap).
 constexpr std::size_t kStackLanes = 16;
 
+// The power at (x, y, 0); the array gain g^H w (re, im) in gain_r, gain_i.
 template <class D>
-HWY_INLINE hn::Vec<D> LinkPower(D d, const Link& l, hn::Vec<D> x, hn::Vec<D> y) {
+HWY_INLINE hn::Vec<D> LinkPower(D d, const Link& l, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D>& gain_r,
+                                hn::Vec<D>& gain_i) {
   using V = hn::Vec<D>;
   const V dx = hn::Sub(x, hn::Set(d, l.origin[0]));
   const V dy = hn::Sub(y, hn::Set(d, l.origin[1]));
@@ -90,19 +92,30 @@ HWY_INLINE hn::Vec<D> LinkPower(D d, const Link& l, hn::Vec<D> x, hn::Vec<D> y) 
     px_i = hn::MulAdd(px_r, exi, hn::Mul(px_i, exr));
     px_r = nr;
   }
+  gain_r = sum_r;
+  gain_i = sum_i;
   const V gain_sq = hn::MulAdd(sum_r, sum_r, hn::Mul(sum_i, sum_i));
   // d^-alpha = (d^2)^(-alpha/2) = exp(-alpha/2 log d^2), as the scalar pow.
   const V path = hn::Exp(d, hn::Mul(hn::Set(d, -0.5 * l.alpha), hn::Log(d, d2)));
   return hn::Mul(hn::Mul(hn::Set(d, l.scale_w), path), gain_sq);
 }
 
+// out[i] = the power at point i; with gain_re and gain_im (else null) also
+// the array gain there.
 void LinkPowers(const Link& l, const double* HWY_RESTRICT x, const double* HWY_RESTRICT y, std::size_t n,
-                double* HWY_RESTRICT out) {
+                double* HWY_RESTRICT out, double* HWY_RESTRICT gain_re, double* HWY_RESTRICT gain_im) {
   const hn::ScalableTag<double> d;
+  using V = hn::Vec<decltype(d)>;
   const std::size_t lanes = hn::Lanes(d);
+  const bool gains = gain_re != nullptr;
   std::size_t i = 0;
+  V gr, gi;
   for (; i + lanes <= n; i += lanes) {
-    hn::StoreU(LinkPower(d, l, hn::LoadU(d, x + i), hn::LoadU(d, y + i)), d, out + i);
+    hn::StoreU(LinkPower(d, l, hn::LoadU(d, x + i), hn::LoadU(d, y + i), gr, gi), d, out + i);
+    if (gains) {
+      hn::StoreU(gr, d, gain_re + i);
+      hn::StoreU(gi, d, gain_im + i);
+    }
   }
   if (i == n) return;
   // The tail in a full vector, padded with its last point: the same
@@ -110,19 +123,25 @@ void LinkPowers(const Link& l, const double* HWY_RESTRICT x, const double* HWY_R
   // batch it was.
   const std::size_t rest = n - i;
   hwy::AlignedFreeUniquePtr<double[]> heap;
-  HWY_ALIGN double stack[3 * kStackLanes];
+  HWY_ALIGN double stack[5 * kStackLanes];
   double* buf = stack;
   if (lanes > kStackLanes) {
-    heap = hwy::AllocateAligned<double>(3 * lanes);
+    heap = hwy::AllocateAligned<double>(5 * lanes);
     buf = heap.get();
   }
-  double *bx = buf, *by = buf + lanes, *bo = buf + 2 * lanes;
+  double *bx = buf, *by = buf + lanes, *bo = buf + 2 * lanes, *br = buf + 3 * lanes, *bi = buf + 4 * lanes;
   for (std::size_t j = 0; j < lanes; ++j) {
     bx[j] = x[i + std::min(j, rest - 1)];
     by[j] = y[i + std::min(j, rest - 1)];
   }
-  hn::Store(LinkPower(d, l, hn::Load(d, bx), hn::Load(d, by)), d, bo);
+  hn::Store(LinkPower(d, l, hn::Load(d, bx), hn::Load(d, by), gr, gi), d, bo);
   std::copy(bo, bo + rest, out + i);
+  if (gains) {
+    hn::Store(gr, d, br);
+    hn::Store(gi, d, bi);
+    std::copy(br, br + rest, gain_re + i);
+    std::copy(bi, bi + rest, gain_im + i);
+  }
 }
 
 template <class D>
@@ -208,7 +227,7 @@ void EveSignalsBatch(const SlotScorer& scorer, const double* x_m, const double* 
   const eve_batch_detail::Link l =
       MakeLink(q_B, Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero(), scorer.bs_beam(), scorer.bs_array().nx(), 1,
                s.base_station.power_w * s.beta0(), s.path_loss.bs_eve);
-  HWY_DYNAMIC_DISPATCH(LinkPowers)(l, x_m, y_m, n, signal_w);
+  HWY_DYNAMIC_DISPATCH(LinkPowers)(l, x_m, y_m, n, signal_w, nullptr, nullptr);
   if (const Environment* env = scorer.environment()) {
     for (std::size_t i = 0; i < n; ++i) signal_w[i] *= env->LinkPowerFactor(q_B, Eigen::Vector3d(x_m[i], y_m[i], 0.0));
   }
@@ -216,13 +235,19 @@ void EveSignalsBatch(const SlotScorer& scorer, const double* x_m, const double* 
 
 void JammingPowersBatch(const SlotScorer& scorer, const SlotState& slot, const double* x_m, const double* y_m,
                         std::size_t n, double* jam_w) {
+  JammingBatch(scorer, slot, x_m, y_m, n, jam_w, nullptr, nullptr);
+}
+
+void JammingBatch(const SlotScorer& scorer, const SlotState& slot, const double* x_m, const double* y_m,
+                  std::size_t n, double* jam_w, double* gain_re, double* gain_im) {
   if (n == 0) return;
+  if ((gain_re == nullptr) != (gain_im == nullptr)) throw std::logic_error("JammingBatch: give both gain arrays or none");
   const Scenario& s = scorer.scenario();
   const UniformPlanarArray& ma = scorer.ma_array();
-  if (slot.w_J.size() != ma.size()) throw std::logic_error("JammingPowersBatch: the slot's beam does not fit the array");
+  if (slot.w_J.size() != ma.size()) throw std::logic_error("JammingBatch: the slot's beam does not fit the array");
   const eve_batch_detail::Link l = MakeLink(slot.q_J_m, slot.x_axis_W, slot.y_axis_W, slot.w_J, ma.nx(), ma.ny(),
                                             s.jammer.power_w * s.beta0(), s.path_loss.jammer_eve);
-  HWY_DYNAMIC_DISPATCH(LinkPowers)(l, x_m, y_m, n, jam_w);
+  HWY_DYNAMIC_DISPATCH(LinkPowers)(l, x_m, y_m, n, jam_w, gain_re, gain_im);
   if (const Environment* env = scorer.environment()) {
     for (std::size_t i = 0; i < n; ++i) jam_w[i] *= env->LinkPowerFactor(slot.q_J_m, Eigen::Vector3d(x_m[i], y_m[i], 0.0));
   }

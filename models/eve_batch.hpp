@@ -38,6 +38,12 @@ void EveSignalsBatch(const SlotScorer& scorer, const double* x_m, const double* 
 void JammingPowersBatch(const SlotScorer& scorer, const SlotState& slot, const double* x_m, const double* y_m,
                         std::size_t n, double* jam_w);
 
+/// JammingPowersBatch, and with gain_re and gain_im (both or neither: null)
+/// also the array gain g_Je^H w_J at each point (JammingAt's array_gain):
+/// what the worst-case search's grid needs for its winding numbers.
+void JammingBatch(const SlotScorer& scorer, const SlotState& slot, const double* x_m, const double* y_m,
+                  std::size_t n, double* jam_w, double* gain_re, double* gain_im);
+
 /// One slot's secrecy rates added up per point: for each i,
 ///   r_sec = max(0, rate_user - log2(1 + signal_w[i] / (jam_w[i] + noise_w)))
 /// is added to secrecy_sum[i], and outage_slots[i] grows by 1 where r_sec is

@@ -1,11 +1,15 @@
+// Over 500 lines: one search (grid sweep, zeros, refinement, boundary) whose
+// stages share one workspace and its invariants; split, they would not read alone.
 #include "models/worst_case.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
 
+#include "models/eve_batch.hpp"
 #include "models/rates.hpp"
 
 namespace uavsec {
@@ -122,9 +126,51 @@ void WorstCaseSearch::Consider(Point p, double sinr, WorstCaseResult& best) cons
   }
 }
 
+void WorstCaseSearch::Jammings(const SlotState& slot, const double* x, const double* y, std::size_t n, double* jam_w,
+                               double* gain_re, double* gain_im) const {
+  if (scorer_.environment() == nullptr) {
+    JammingBatch(scorer_, slot, x, y, n, jam_w, gain_re, gain_im);
+    return;
+  }
+  // In a city the rays cost ~100 x the arithmetic, and the search's path
+  // there is chaotic in the last bits (piecewise constant factors, pruning
+  // across faces: docs/model.md), so it stays on the scalar reference,
+  // which is the same on every CPU, whatever its SIMD units.
+  for (std::size_t i = 0; i < n; ++i) {
+    const Jamming j = scorer_.JammingAt(slot, x[i], y[i]);
+    jam_w[i] = j.power_w;
+    if (gain_re != nullptr) {
+      gain_re[i] = j.array_gain.real();
+      gain_im[i] = j.array_gain.imag();
+    }
+  }
+}
+
 double WorstCaseSearch::Sinr(const SlotState& slot, Point p, WorstCaseResult& best) const {
-  ++best.evaluations;
-  return scorer_.EveSinrFrom(scorer_.EveSignal_w(p.x, p.y), scorer_.JammingAt(slot, p.x, p.y).power_w);
+  double v;
+  Sinrs(slot, &p, 1, &v, best);
+  return v;
+}
+
+void WorstCaseSearch::Sinrs(const SlotState& slot, const Point* p, int n, double* sinr, WorstCaseResult& best) const {
+  // Through the batched kernels (over open ground) even for one point: a
+  // point's value is the same alone or in a stencil (eve_batch.hpp), so
+  // finite differences never mix two implementations' rounding.
+  constexpr int kMax = 8;
+  if (n > kMax) throw std::logic_error("WorstCaseSearch::Sinrs: more than 8 points");
+  double x[kMax] = {}, y[kMax] = {}, signal_w[kMax], jam_w[kMax];
+  for (int i = 0; i < n; ++i) {
+    x[i] = p[i].x;
+    y[i] = p[i].y;
+  }
+  if (scorer_.environment() == nullptr) {
+    EveSignalsBatch(scorer_, x, y, n, signal_w);
+  } else {
+    for (int i = 0; i < n; ++i) signal_w[i] = scorer_.EveSignal_w(x[i], y[i]);
+  }
+  Jammings(slot, x, y, n, jam_w, nullptr, nullptr);
+  for (int i = 0; i < n; ++i) sinr[i] = scorer_.EveSinrFrom(signal_w[i], jam_w[i]);
+  best.evaluations += n;
 }
 
 void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, WorstCaseResult& best) const {
@@ -135,6 +181,10 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
   // angle takes over (and hands back to the interior if stepping inward
   // gains). Without derivatives of the model this needs nothing but gamma.
   auto log_sinr = [&](Point q) { return std::log(Sinr(slot, q, best) + 1e-300); };
+  auto log_sinrs = [&](std::initializer_list<Point> q, double* out) {
+    Sinrs(slot, q.begin(), static_cast<int>(q.size()), out, best);
+    for (std::size_t i = 0; i < q.size(); ++i) out[i] = std::log(out[i] + 1e-300);
+  };
   Point p = ProjectToDisk(start);
   double value = log_sinr(p);
   double trust = step_m;
@@ -145,9 +195,10 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
       // Difference step well below the trust radius: at a needle peak the
       // curvature changes on the scale of the peak itself.
       const double h = std::max(0.1 * tol, 1e-3 * trust);
-      const double fxp = log_sinr({p.x + h, p.y}), fxm = log_sinr({p.x - h, p.y});
-      const double fyp = log_sinr({p.x, p.y + h}), fym = log_sinr({p.x, p.y - h});
-      const double fpp = log_sinr({p.x + h, p.y + h}), fmm = log_sinr({p.x - h, p.y - h});
+      double f[6];  // the stencil in one batch
+      log_sinrs({{p.x + h, p.y}, {p.x - h, p.y}, {p.x, p.y + h}, {p.x, p.y - h}, {p.x + h, p.y + h}, {p.x - h, p.y - h}},
+                f);
+      const double fxp = f[0], fxm = f[1], fyp = f[2], fym = f[3], fpp = f[4], fmm = f[5];
       const double gx = (fxp - fxm) / (2 * h), gy = (fyp - fym) / (2 * h);
       const double hxx = (fxp - 2 * value + fxm) / (h * h), hyy = (fyp - 2 * value + fym) / (h * h);
       const double hxy = (fpp + fmm - fxp - fxm - fyp - fym + 2 * value) / (2 * h * h);
@@ -192,15 +243,18 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
     if (!hit_boundary) break;
     // Along the boundary circle, in arc length t = eps * angle: the same
     // trust-region Newton in one dimension.
-    auto on_circle = [&](double t) {
+    auto circle_point = [&](double t) {
       const double a = t / radius_m_;
-      return log_sinr({center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)});
+      return Point{center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)};
     };
+    auto on_circle = [&](double t) { return log_sinr(circle_point(t)); };
     double arc = radius_m_ * std::atan2(p.y - center_.y(), p.x - center_.x());
     double arc_trust = std::max(trust, 10 * tol);
     for (int it = 0; it < 100 && arc_trust >= tol; ++it) {
       const double h = std::max(0.1 * tol, 1e-3 * arc_trust);
-      const double fp = on_circle(arc + h), fm = on_circle(arc - h);
+      double f[2];
+      log_sinrs({circle_point(arc + h), circle_point(arc - h)}, f);
+      const double fp = f[0], fm = f[1];
       const double g = (fp - fm) / (2 * h), curv = (fp - 2 * value + fm) / (h * h);
       const bool newton = curv < 0;
       double step = newton ? -g / curv : (g > 0 ? arc_trust : -arc_trust);
@@ -241,11 +295,15 @@ bool WorstCaseSearch::NewtonZero(const SlotState& slot, Point start, double limi
   // progress means no zero nearby (a deep minimum), so give up early.
   for (int it = 0; it < 12; ++it) {
     best.evaluations += 3;
-    const std::complex<double> f = scorer_.JammingArrayGain(slot, p.x, p.y);
+    // The point and its two forward neighbours in one batch.
+    const double x[3] = {p.x, p.x + h, p.x}, y[3] = {p.y, p.y, p.y + h};
+    double jam_w[3], re[3], im[3];
+    Jammings(slot, x, y, 3, jam_w, re, im);
+    const std::complex<double> f(re[0], im[0]);
     if (std::abs(f) >= last_abs) return false;
     last_abs = std::abs(f);
-    const std::complex<double> fx = (scorer_.JammingArrayGain(slot, p.x + h, p.y) - f) / h;
-    const std::complex<double> fy = (scorer_.JammingArrayGain(slot, p.x, p.y + h) - f) / h;
+    const std::complex<double> fx = (std::complex<double>(re[1], im[1]) - f) / h;
+    const std::complex<double> fy = (std::complex<double>(re[2], im[2]) - f) / h;
     const double det = fx.real() * fy.imag() - fy.real() * fx.imag();
     if (!(std::abs(det) > 0.0)) return false;
     // [fx fy] [dx dy]^T = -f in real 2x2 form (Cramer's rule).
@@ -287,39 +345,69 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   gain_.resize(cells);
   quadrant_.resize(cells);
   gain_sq_.resize(cells);
-  for (int i = first; i < side_; i += k) {
-    for (int j = first; j < side_; j += k) {
-      const int idx = i * side_ + j;
-      if (distance_m[idx] > ring_r) {
-        state_[idx] = 0;
-        continue;
+  // The lattice of this stride within the ring, memoized per stride (few
+  // occur), its jamming evaluated in one batch (models/eve_batch.hpp).
+  auto lattice = std::find_if(lattices_.begin(), lattices_.end(), [k](const Lattice& l) { return l.stride == k; });
+  if (lattice == lattices_.end()) {
+    Lattice l;
+    l.stride = k;
+    for (int i = first; i < side_; i += k) {
+      for (int j = first; j < side_; j += k) {
+        const int idx = i * side_ + j;
+        if (distance_m[idx] > ring_r) {
+          l.outside.push_back(idx);
+          continue;
+        }
+        const Point p = GridPoint(idx);
+        l.inside.push_back(idx);
+        l.x.push_back(p.x);
+        l.y.push_back(p.y);
       }
-      state_[idx] = distance_m[idx] <= radius_m_ ? 1 : 2;  // 1 in the disk, 2 the ring
-      const Point p = GridPoint(idx);
-      const Jamming jam = scorer_.JammingAt(slot, p.x, p.y);
-      ++best.evaluations;
-      gain_[idx] = jam.array_gain;
-      quadrant_[idx] = static_cast<char>(Quadrant(jam.array_gain));
-      gain_sq_[idx] = std::norm(jam.array_gain);
-      sinr_[idx] = scorer_.EveSinrFrom(grid_signal_w[idx], jam.power_w);
-      if (state_[idx] == 1) Consider(p, sinr_[idx], best);
     }
+    lattice = lattices_.insert(lattices_.end(), std::move(l));
   }
-  // The boundary circle at the same spacing.
+  for (int idx : lattice->outside) state_[idx] = 0;
+  const std::size_t m = lattice->inside.size();
+  jam_w_.resize(std::max<std::size_t>(m, 1));
+  gain_re_.resize(jam_w_.size());
+  gain_im_.resize(jam_w_.size());
+  Jammings(slot, lattice->x.data(), lattice->y.data(), m, jam_w_.data(), gain_re_.data(), gain_im_.data());
+  best.evaluations += static_cast<int>(m);
+  for (std::size_t t = 0; t < m; ++t) {
+    const int idx = lattice->inside[t];
+    state_[idx] = distance_m[idx] <= radius_m_ ? 1 : 2;  // 1 in the disk, 2 the ring
+    const std::complex<double> g(gain_re_[t], gain_im_[t]);
+    gain_[idx] = g;
+    quadrant_[idx] = static_cast<char>(Quadrant(g));
+    gain_sq_[idx] = std::norm(g);
+    sinr_[idx] = scorer_.EveSinrFrom(grid_signal_w[idx], jam_w_[t]);
+    if (state_[idx] == 1) Consider({lattice->x[t], lattice->y[t]}, sinr_[idx], best);
+  }
+  // The boundary circle at the same spacing; its points and BS signal
+  // depend only on the point count (memoized: a slot pays no BS -> eve ray
+  // or BS array sum again).
   const int circle_n = std::max(16, static_cast<int>(std::ceil(2.0 * kPi * radius_m_ / h)));
+  auto memo = std::find_if(circle_memo_.begin(), circle_memo_.end(),
+                           [&](const Circle& c) { return static_cast<int>(c.x.size()) == circle_n; });
+  if (memo == circle_memo_.end()) {
+    Circle c;
+    for (int i = 0; i < circle_n; ++i) {
+      const double a = 2.0 * kPi * i / circle_n;
+      c.x.push_back(center_.x() + radius_m_ * std::cos(a));
+      c.y.push_back(center_.y() + radius_m_ * std::sin(a));
+      c.signal_w.push_back(scorer_.EveSignal_w(c.x.back(), c.y.back()));
+    }
+    memo = circle_memo_.insert(circle_memo_.end(), std::move(c));
+  }
   circle_.resize(circle_n);
   circle_sinr_.resize(circle_n);
-  auto memo = std::find_if(circle_signal_memo_.begin(), circle_signal_memo_.end(),
-                           [&](const auto& m) { return m.first == circle_n; });
-  const bool known = memo != circle_signal_memo_.end();
-  if (!known) memo = circle_signal_memo_.insert(circle_signal_memo_.end(), {circle_n, std::vector<double>(circle_n)});
-  circle_signal_w_ = memo->second;
+  circle_signal_w_ = memo->signal_w;
+  jam_w_.resize(std::max<std::size_t>(jam_w_.size(), circle_n));
+  Jammings(slot, memo->x.data(), memo->y.data(), circle_n, jam_w_.data(), nullptr, nullptr);
+  best.evaluations += circle_n;
   for (int c = 0; c < circle_n; ++c) {
-    const double a = 2.0 * kPi * c / circle_n;
-    circle_[c] = {center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)};
-    if (!known) circle_signal_w_[c] = memo->second[c] = scorer_.EveSignal_w(circle_[c].x, circle_[c].y);
-    ++best.evaluations;
-    circle_sinr_[c] = scorer_.EveSinrFrom(circle_signal_w_[c], scorer_.JammingAt(slot, circle_[c].x, circle_[c].y).power_w);
+    circle_[c] = {memo->x[c], memo->y[c]};
+    circle_sinr_[c] = scorer_.EveSinrFrom(circle_signal_w_[c], jam_w_[c]);
     Consider(circle_[c], circle_sinr_[c], best);
   }
   const int di = k * side_, dj = k;

@@ -91,6 +91,12 @@ class WorstCaseSearch {
     double signal_w;
   };
   double Sinr(const SlotState& slot, Point p, WorstCaseResult& best) const;
+  /// Jamming (and with gain_re/gain_im, the array gain) at n points:
+  /// batched over open ground, the scalar reference in a city.
+  void Jammings(const SlotState& slot, const double* x, const double* y, std::size_t n, double* jam_w,
+                double* gain_re, double* gain_im) const;
+  /// gamma_e at n <= 8 points in one batch.
+  void Sinrs(const SlotState& slot, const Point* p, int n, double* sinr, WorstCaseResult& best) const;
   void Consider(Point p, double sinr, WorstCaseResult& best) const;
   void Refine(const SlotState& slot, Point start, double step_m, WorstCaseResult& best) const;
   bool NewtonZero(const SlotState& slot, Point start, double limit_m, Point& zero, WorstCaseResult& best) const;
@@ -123,10 +129,23 @@ class WorstCaseSearch {
   std::vector<Point> circle_;
   std::vector<double> circle_sinr_;
   std::vector<double> circle_signal_w_;
-  // The BS signal on the boundary circle depends only on its point count
-  // (the slot's stride): kept per count, so a slot pays no BS -> eve ray
-  // (with a map) or BS array sum again. Few counts occur (strides 1 to 4).
-  std::vector<std::pair<int, std::vector<double>>> circle_signal_memo_;
+  // Per stride (few occur: 2 to 8 cells), the lattice points within the
+  // ring, as index and coordinate arrays for the batched jamming, and
+  // those outside it.
+  struct Lattice {
+    int stride{0};
+    std::vector<int> inside, outside;
+    std::vector<double> x, y;
+  };
+  std::vector<Lattice> lattices_;
+  // Per point count (the slot's stride), the boundary circle's points and
+  // BS signal, so a slot pays no BS -> eve ray (with a map) or BS array
+  // sum again.
+  struct Circle {
+    std::vector<double> x, y, signal_w;
+  };
+  std::vector<Circle> circle_memo_;
+  std::vector<double> jam_w_, gain_re_, gain_im_;  // batch outputs
   std::vector<Candidate> candidates_;
   std::vector<Point> zeros_;
 };

@@ -120,10 +120,11 @@ TEST(WorstCaseCertificateTest, AboveSearchAndGridAndWithinTheGapWhereCertified) 
       EXPECT_GE(c.upper_bound_bps_per_hz, grid) << n << "x" << n << " trial " << trial;
       EXPECT_GE(c.best_found_bps_per_hz, found.rate_bps_per_hz);  // it starts from the search's point
       EXPECT_LE(c.cells, CertificateOptions{}.max_cells);
-      // The best point is attained: its rate is the scorer's there.
-      EXPECT_DOUBLE_EQ(std::max(found.rate_bps_per_hz, scorer.EveRate_bps_per_hz(slot, c.best_position_m.x(),
-                                                                                   c.best_position_m.y())),
-                       c.best_found_bps_per_hz);
+      // The best point is attained: its rate is the scorer's there (the
+      // search's value comes from the batched kernels: 1e-12 relative).
+      const double attained =
+          std::max(found.rate_bps_per_hz, scorer.EveRate_bps_per_hz(slot, c.best_position_m.x(), c.best_position_m.y()));
+      EXPECT_NEAR(attained, c.best_found_bps_per_hz, 1e-12 * attained);
       if (c.certified) {
         ++certified;
         EXPECT_LE(c.gap_bps_per_hz(), 1e-3) << n << "x" << n << " trial " << trial;

@@ -41,7 +41,10 @@ TEST(WorstCaseTest, PointDiskIsThePointRate) {
   const SlotState slot = scorer.PrepareSlot({50, 20, 50}, {0.3, 0, 0.2}, RandomBeam(16, rng));
   WorstCaseSearch search(scorer);
   const WorstCaseResult r = search.Find(slot);
-  EXPECT_DOUBLE_EQ(r.rate_bps_per_hz, scorer.EveRate_bps_per_hz(slot, 150, 100));
+  // The search evaluates through the batched kernels, which agree with the
+  // scalar scorer to 1e-12 relative (models/eve_batch.hpp).
+  const double want = scorer.EveRate_bps_per_hz(slot, 150, 100);
+  EXPECT_NEAR(r.rate_bps_per_hz, want, 1e-12 * want);
 }
 
 TEST(WorstCaseTest, NeverBelowTheRateAtAnySampledPointOfTheDisk) {

@@ -150,7 +150,10 @@ case "$CASE" in
     run 0 "$UAVSEC" eval p.csv
     has out.txt "r_e worst    rate_eve_worst_bps_per_hz: the eve's rate, worst case (per slot) over the disk"
     has out.txt "SEE         bound 0.000000e+00 bit/Hz/J, worst case (per slot) 0.000000e+00 bit/Hz/J"
-    has out.txt "bound       understates the eve's rate by up to 0.7216 bit/s/Hz (slot 1): docs/results.md"
+    # Unjammed, every slot's worst case is the same to ~1e-15: which slot
+    # the largest gap names is a tie-break, the gap is not.
+    grep -qE "^bound       understates the eve's rate by up to 0\.7216 bit/s/Hz \(slot [0-9]+\): docs/results.md" out.txt ||
+      { cat out.txt; fail "eval does not say by how much the bound understates the eve's rate"; }
     if grep -q "NOT an upper bound" out.txt; then fail "the alarming bound line is back"; fi
     run 0 "$UAVSEC" compare --planners straight --option straight:beam=eve --no-plots --out c
     has out.txt "  worst case (per slot): the eve at the worst point of its disk in every slot, a bound on any eve"
