@@ -31,11 +31,25 @@ Eigen::Vector3d UniformPlanarArray::ElementPosition_m(int k, double wavelength_m
 }
 
 Eigen::VectorXcd UniformPlanarArray::Response(double u_x, double u_y) const {
+  // g_k = e_x^a e_y^b: two sincos and products (as in Gain) instead of one
+  // sincos per element, which made Response the angle block's main cost.
+  // The recurrence's rounding grows with a + b: ~1e-15 for 16 x 16.
+  const std::complex<double> ex = UnitPhasor(std::numbers::pi * u_x);
+  const std::complex<double> ey = UnitPhasor(std::numbers::pi * u_y);
+  const double exr = ex.real(), exi = ex.imag(), eyr = ey.real(), eyi = ey.imag();
   Eigen::VectorXcd g(size());
+  double px_r = 1.0, px_i = 0.0;  // e_x^a
   for (int a = 0; a < nx_; ++a) {
+    double r = px_r, i = px_i;  // e_x^a e_y^b
     for (int b = 0; b < ny_; ++b) {
-      g[a * ny_ + b] = std::polar(1.0, std::numbers::pi * (a * u_x + b * u_y));
+      g[a * ny_ + b] = {r, i};
+      const double nr = r * eyr - i * eyi;
+      i = r * eyi + i * eyr;
+      r = nr;
     }
+    const double nr = px_r * exr - px_i * exi;
+    px_i = px_r * exi + px_i * exr;
+    px_r = nr;
   }
   return g;
 }

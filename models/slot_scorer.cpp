@@ -88,14 +88,20 @@ double SlotScorer::EveRateBound_bps_per_hz(const SlotState& slot) const {
                              .sinr);
 }
 
-BoundLinkBudget SlotScorer::BoundBudget(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad) const {
+void SlotScorer::ResponsesToUserAndEve(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad,
+                                       Eigen::VectorXcd& g_user, Eigen::VectorXcd& g_eve) const {
   const Eigen::Matrix3d R_WA = ArrayOrientation(phi_rad);
-  const Scenario& s = *scenario_;
-  const PathLossParams& a = s.path_loss;
   auto response = [&](const Eigen::Vector3d& p_WR) {
     const Eigen::Vector3d u = (p_WR - q_J_m).normalized();
     return ma_.Response(R_WA.col(0).dot(u), R_WA.col(1).dot(u));
   };
+  g_user = response(scenario_->user.position_m);
+  g_eve = response(scenario_->eve.nominal_position_m);
+}
+
+BoundLinkBudget SlotScorer::BoundBudget(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad) const {
+  const Scenario& s = *scenario_;
+  const PathLossParams& a = s.path_loss;
   auto bs_gain = [&](const Eigen::Vector3d& p_WR) {
     const Eigen::Vector3d from_bs = p_WR - s.base_station.position_m;
     return std::norm(bs_.Gain(from_bs.x() / from_bs.norm(), 0.0, w_B_.data()));
@@ -104,8 +110,7 @@ BoundLinkBudget SlotScorer::BoundBudget(const Eigen::Vector3d& q_J_m, const Eige
   const Eigen::Vector3d& q_e = s.eve.nominal_position_m;
   const double eps = s.eve.radius_m;
   BoundLinkBudget b;
-  b.g_user = response(q_u);
-  b.g_eve = response(q_e);
+  ResponsesToUserAndEve(q_J_m, phi_rad, b.g_user, b.g_eve);
   b.bs_signal_user_w = s.base_station.power_w *
                        PathGain(beta0_, (q_u - s.base_station.position_m).norm(), a.bs_user) * bs_gain(q_u) *
                        bs_user_factor_;

@@ -84,6 +84,11 @@ class SlotScorer {
   /// (no beam needed: the beam enters only through g^H w).
   BoundLinkBudget BoundBudget(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad) const;
 
+  /// The MA responses toward the user and the nominal eve (array frame),
+  /// BoundBudget's g_user and g_eve alone: what a beam's basis needs.
+  void ResponsesToUserAndEve(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad, Eigen::VectorXcd& g_user,
+                             Eigen::VectorXcd& g_eve) const;
+
   /// r_u = log2(1 + gamma_u) (position known exactly).
   double UserRate_bps_per_hz(const SlotState& slot) const;
 

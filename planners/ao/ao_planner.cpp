@@ -207,6 +207,12 @@ std::unique_ptr<Planner> AoPlanner::MakeFixedAntenna(const PlannerOptions& optio
 std::unique_ptr<Planner> AoPlanner::MakeRobust(const PlannerOptions& options) {
   AoPlannerOptions o;
   o.objective = ObjectiveKind::kWorst;
+  // CSDP for the beam steps: robust's outcome depends on the beam steps'
+  // last digits (its rounds follow the worst case's moving argmax), and on
+  // the paper scenario it ended at a worst-case SEE of 0.04339 with CSDP
+  // but 0.04177 with the barrier solver (docs/performance.md). Its time is
+  // the joint IPOPT rounds, so CSDP costs it little.
+  o.beam.solver = BeamBlockOptions::Solver::kCsdp;
   return std::make_unique<AoPlanner>("robust", AoPlannerOptions::FromOptions(options, o));
 }
 

@@ -104,13 +104,14 @@ struct BeamBlockOptions {
   std::uint64_t seed{1};              ///< of the Gaussian draws (deterministic per slot)
   double rank_one_tolerance{1e-6};    ///< W counts as rank one when lambda_2 <= this * lambda_1
   bool reduce_to_span{true};          ///< solve in span{g_user, g_eve} (exact, see above) or in all K dimensions
-  /// How each SCA step's surrogate is solved: CSDP (the reference), or the
-  /// exact 3-unknown barrier solver of beam_surrogate.hpp (needs
-  /// reduce_to_span; the same optimum to CSDP's tolerance, without its
-  /// per-call cost). A barrier solve that does not converge falls back to
-  /// CSDP for that step (counted in barrier_fallbacks).
+  /// How each SCA step's surrogate is solved: the exact 3-unknown barrier
+  /// solver of beam_surrogate.hpp (the default; needs reduce_to_span; the
+  /// same optimum as CSDP to CSDP's tolerance, without its per-call cost),
+  /// or CSDP (the reference, and the only choice without reduce_to_span).
+  /// A barrier solve that does not converge falls back to CSDP for that step
+  /// (counted in barrier_fallbacks).
   enum class Solver { kCsdp, kBarrier };
-  Solver solver{Solver::kCsdp};
+  Solver solver{Solver::kBarrier};
   SdpOptions sdp{};                   ///< CSDP's tolerances
 
   /// @throws std::invalid_argument naming every bad field.

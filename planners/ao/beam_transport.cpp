@@ -6,11 +6,14 @@ namespace uavsec {
 namespace {
 
 // Orthonormal basis of span{g_user, g_eve}; false if the two are parallel.
-bool Basis(const BoundLinkBudget& b, Eigen::VectorXcd& e_u, Eigen::VectorXcd& e_e) {
-  e_u = b.g_user / b.g_user.norm();
-  e_e = b.g_eve - e_u.dot(b.g_eve) * e_u;  // dot() conjugates e_u
+bool Basis(const SlotScorer& scorer, const Eigen::Vector3d& q_m, const Eigen::Vector3d& phi_rad, Eigen::VectorXcd& e_u,
+           Eigen::VectorXcd& e_e) {
+  Eigen::VectorXcd g_user, g_eve;
+  scorer.ResponsesToUserAndEve(q_m, phi_rad, g_user, g_eve);
+  e_u = g_user / g_user.norm();
+  e_e = g_eve - e_u.dot(g_eve) * e_u;  // dot() conjugates e_u
   const double r = e_e.norm();
-  if (r < 1e-9 * b.g_eve.norm()) return false;
+  if (r < 1e-9 * g_eve.norm()) return false;
   e_e /= r;
   return true;
 }
@@ -21,8 +24,7 @@ Eigen::VectorXcd TransportBeam(const SlotScorer& scorer, const PlanRow& from, co
                                const Eigen::Vector3d& phi_to_rad) {
   if (from.w.squaredNorm() == 0.0) return from.w;
   Eigen::VectorXcd u0, e0, u1, e1;
-  if (!Basis(scorer.BoundBudget(from.q_m, from.phi_rad), u0, e0) ||
-      !Basis(scorer.BoundBudget(q_to_m, phi_to_rad), u1, e1)) {
+  if (!Basis(scorer, from.q_m, from.phi_rad, u0, e0) || !Basis(scorer, q_to_m, phi_to_rad, u1, e1)) {
     return from.w;
   }
   const std::complex<double> c_u = u0.dot(from.w), c_e = e0.dot(from.w);

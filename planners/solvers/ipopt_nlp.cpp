@@ -65,24 +65,31 @@ const char* StatusName(Ipopt::ApplicationReturnStatus s) {
 // keeps the first one for SolveNlp to rethrow.
 class ProblemTnlp final : public Ipopt::TNLP {
  public:
-  ProblemTnlp(const NlpProblem& p, NlpResult& result) : p_(p), result_(result) {}
+  ProblemTnlp(const NlpProblem& p, NlpResult& result) : p_(&p), result_(&result) {}
 
   std::exception_ptr error() const { return error_; }
+  /// The next solve's problem (of the same structure) and result: IPOPT's
+  /// ReOptimizeTNLP wants the TNLP object it saw before.
+  void Reset(const NlpProblem& p, NlpResult& result) {
+    p_ = &p;
+    result_ = &result;
+    error_ = nullptr;
+  }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
-    n = p_.num_variables;
-    m = p_.num_constraints;
-    nnz_jac_g = static_cast<Ipopt::Index>(p_.jacobian_rows.size());
-    nnz_h_lag = static_cast<Ipopt::Index>(p_.hessian_rows.size());
+    n = p_->num_variables;
+    m = p_->num_constraints;
+    nnz_jac_g = static_cast<Ipopt::Index>(p_->jacobian_rows.size());
+    nnz_h_lag = static_cast<Ipopt::Index>(p_->hessian_rows.size());
     index_style = C_STYLE;
     return true;
   }
 
   bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m, Ipopt::Number* g_l,
                        Ipopt::Number* g_u) override {
-    for (Ipopt::Index i = 0; i < n; ++i) x_l[i] = p_.x_lower[i], x_u[i] = p_.x_upper[i];
-    for (Ipopt::Index i = 0; i < m; ++i) g_l[i] = p_.g_lower[i], g_u[i] = p_.g_upper[i];
+    for (Ipopt::Index i = 0; i < n; ++i) x_l[i] = p_->x_lower[i], x_u[i] = p_->x_upper[i];
+    for (Ipopt::Index i = 0; i < m; ++i) g_l[i] = p_->g_lower[i], g_u[i] = p_->g_upper[i];
     return true;
   }
 
@@ -90,20 +97,20 @@ class ProblemTnlp final : public Ipopt::TNLP {
                           Ipopt::Index, bool init_lambda, Ipopt::Number*) override {
     // Only a primal start is offered (warm_start_init_point stays "no").
     if (!init_x || init_z || init_lambda) return false;
-    for (Ipopt::Index i = 0; i < n; ++i) x[i] = p_.x_start[i];
+    for (Ipopt::Index i = 0; i < n; ++i) x[i] = p_->x_start[i];
     return true;
   }
 
   bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& obj_value) override {
     return Guard([&] {
-      obj_value = p_.objective(x);
+      obj_value = p_->objective(x);
       return std::isfinite(obj_value);
     });
   }
 
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad_f) override {
     return Guard([&] {
-      p_.gradient(x, grad_f);
+      p_->gradient(x, grad_f);
       return AllFinite(grad_f, n);
     });
   }
@@ -111,7 +118,7 @@ class ProblemTnlp final : public Ipopt::TNLP {
   bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
     if (m == 0) return true;
     return Guard([&] {
-      p_.constraints(x, g);
+      p_->constraints(x, g);
       return AllFinite(g, m);
     });
   }
@@ -119,12 +126,12 @@ class ProblemTnlp final : public Ipopt::TNLP {
   bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index nele_jac, Ipopt::Index* iRow,
                   Ipopt::Index* jCol, Ipopt::Number* values) override {
     if (values == nullptr) {
-      for (Ipopt::Index k = 0; k < nele_jac; ++k) iRow[k] = p_.jacobian_rows[k], jCol[k] = p_.jacobian_cols[k];
+      for (Ipopt::Index k = 0; k < nele_jac; ++k) iRow[k] = p_->jacobian_rows[k], jCol[k] = p_->jacobian_cols[k];
       return true;
     }
     if (nele_jac == 0) return true;
     return Guard([&] {
-      p_.jacobian(x, values);
+      p_->jacobian(x, values);
       return AllFinite(values, nele_jac);
     });
   }
@@ -133,12 +140,12 @@ class ProblemTnlp final : public Ipopt::TNLP {
               const Ipopt::Number* lambda, bool, Ipopt::Index nele_hess, Ipopt::Index* iRow, Ipopt::Index* jCol,
               Ipopt::Number* values) override {
     if (values == nullptr) {
-      for (Ipopt::Index k = 0; k < nele_hess; ++k) iRow[k] = p_.hessian_rows[k], jCol[k] = p_.hessian_cols[k];
+      for (Ipopt::Index k = 0; k < nele_hess; ++k) iRow[k] = p_->hessian_rows[k], jCol[k] = p_->hessian_cols[k];
       return true;
     }
     if (nele_hess == 0) return true;
     return Guard([&] {
-      p_.hessian(x, obj_factor, lambda, values);
+      p_->hessian(x, obj_factor, lambda, values);
       return AllFinite(values, nele_hess);
     });
   }
@@ -153,8 +160,8 @@ class ProblemTnlp final : public Ipopt::TNLP {
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
                          const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
                          Ipopt::Number obj_value, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    result_.x.assign(x, x + n);
-    result_.objective = obj_value;
+    result_->x.assign(x, x + n);
+    result_->objective = obj_value;
   }
 
  private:
@@ -176,8 +183,8 @@ class ProblemTnlp final : public Ipopt::TNLP {
     return true;
   }
 
-  const NlpProblem& p_;
-  NlpResult& result_;
+  const NlpProblem* p_;
+  NlpResult* result_;
   std::exception_ptr error_;
 };
 
@@ -241,13 +248,31 @@ std::string ToString(NlpStatus status) {
   return "unknown";
 }
 
-NlpResult SolveNlp(const NlpProblem& problem, const NlpOptions& options) {
-  options.Validate();
-  CheckProblem(problem, options.exact_hessian);
-  // MUMPS (inside IPOPT) is not thread-safe: one solve at a time per process.
-  static std::mutex mumps_mutex;
-  const std::lock_guard<std::mutex> lock(mumps_mutex);
+namespace {
 
+// What must match for a solve to reuse the previous one's application.
+struct StructureKey {
+  int n{0}, m{0};
+  std::vector<int> jacobian_rows, jacobian_cols, hessian_rows, hessian_cols;
+  int max_iterations{0}, print_level{0}, mumps_mem_percent{0};
+  double tolerance{0.0}, mu_init{0.0};
+  bool exact_hessian{true};
+  bool operator==(const StructureKey&) const = default;
+};
+
+StructureKey KeyOf(const NlpProblem& p, const NlpOptions& o) {
+  return {p.num_variables, p.num_constraints, p.jacobian_rows, p.jacobian_cols,
+          o.exact_hessian ? p.hessian_rows : std::vector<int>{}, o.exact_hessian ? p.hessian_cols : std::vector<int>{},
+          o.max_iterations, o.print_level, o.mumps_mem_percent, o.tolerance, o.mu_init, o.exact_hessian};
+}
+
+struct Session {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<ProblemTnlp> tnlp;
+  StructureKey key;
+};
+
+Ipopt::SmartPtr<Ipopt::IpoptApplication> NewApplication(const NlpOptions& options) {
   // IPOPT 3.11 declares the factory as a global extern "C" function.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   if (Ipopt::IsNull(app)) throw std::runtime_error("SolveNlp: IpoptApplicationFactory returned null");
@@ -272,13 +297,44 @@ NlpResult SolveNlp(const NlpProblem& problem, const NlpOptions& options) {
   if (init != Ipopt::Solve_Succeeded) {
     throw std::runtime_error(std::string("SolveNlp: IpoptApplication::Initialize failed with ") + StatusName(init));
   }
+  return app;
+}
+
+}  // namespace
+
+NlpResult SolveNlp(const NlpProblem& problem, const NlpOptions& options) {
+  options.Validate();
+  CheckProblem(problem, options.exact_hessian);
+  // MUMPS (inside IPOPT) is not thread-safe: one solve at a time per process.
+  static std::mutex mumps_mutex;
+  const std::lock_guard<std::mutex> lock(mumps_mutex);
 
   NlpResult result;
   result.x = problem.x_start;
   result.objective = std::numeric_limits<double>::quiet_NaN();
-  Ipopt::SmartPtr<ProblemTnlp> tnlp = new ProblemTnlp(problem, result);
-  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::GetRawPtr(tnlp));
-  if (tnlp->error()) std::rethrow_exception(tnlp->error());
+
+  // IPOPT's set-up (options, the algorithm's objects, MUMPS's instance and
+  // its analysis) costs more than a small solve: a problem of the same
+  // structure and options as the previous one is solved again by the same
+  // application (ReOptimizeTNLP), as an SCA loop's rounds are.
+  static Session session;
+  const StructureKey key = KeyOf(problem, options);
+  Ipopt::ApplicationReturnStatus status;
+  if (Ipopt::IsValid(session.app) && session.key == key) {
+    session.tnlp->Reset(problem, result);
+    status = session.app->ReOptimizeTNLP(Ipopt::GetRawPtr(session.tnlp));
+  } else {
+    session = Session{};
+    session.app = NewApplication(options);
+    session.tnlp = new ProblemTnlp(problem, result);
+    status = session.app->OptimizeTNLP(Ipopt::GetRawPtr(session.tnlp));
+    session.key = key;
+  }
+  const Ipopt::SmartPtr<Ipopt::IpoptApplication> app = session.app;
+  const std::exception_ptr error = session.tnlp->error();
+  // After a callback threw or IPOPT failed, start the next solve afresh.
+  if (error || (status != Ipopt::Solve_Succeeded && status != Ipopt::Solved_To_Acceptable_Level)) session = Session{};
+  if (error) std::rethrow_exception(error);
 
   result.ipopt_status = StatusName(status);
   result.status = status == Ipopt::Solve_Succeeded              ? NlpStatus::kSolved

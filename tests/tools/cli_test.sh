@@ -244,7 +244,13 @@ PY
     # CPU leads it to another nearby local optimum (measured: 1 % apart);
     # its properties are checked below instead.
     check_blas out/compare.json
-    close "$SRC/docs/figures/paper_compare.csv" out/compare.csv --skip-name robust ||
+    # ma_energy_j (~1 J of 8 075) is a sum of |phi[n] - phi[n-1]| terms,
+    # so 1e-4 of its own size is not what the solvers pin: each angle is
+    # pinned to 1e-4 of its range pi/2 (numbers_close.py), each difference
+    # to twice that, and E_MA grows by ~P_base / omega = 2 / pi J per rad
+    # turned (docs/model.md, eq. 10): 40 slots x 0.64 J/rad x 3.1e-4 rad
+    # = 8e-3 J absolute (measured under OpenBLAS: 1.7e-4 J).
+    close "$SRC/docs/figures/paper_compare.csv" out/compare.csv --skip-name robust --atol ma_energy_j=8e-3 ||
       fail "compare differs from docs/figures/paper_compare.csv (regenerate on purpose: tools/regenerate_figures.sh)"
     close "$SRC/docs/figures/paper_compare_figures.json" out/figures.json --skip-name robust ||
       fail "the figures' data differ from docs/figures/paper_compare_figures.json (regenerate on purpose: tools/regenerate_figures.sh)"
@@ -303,7 +309,7 @@ PY
     # "Urban": a 1e-7 change of a plan under another BLAS moves a mission's
     # worst-case SEE by up to 0.7 %), so no solver tolerance bounds them.
     check_blas urban/compare.json
-    close "$SRC/docs/figures/urban_compare.csv" urban/compare.csv --skip-name robust \
+    close "$SRC/docs/figures/urban_compare.csv" urban/compare.csv --skip-name robust --atol ma_energy_j=8e-3 \
         --skip-suffix _worst --skip-suffix worst_bit_per_hz --skip-suffix worst_bit_per_hz_per_j ||
       fail "compare differs from docs/figures/urban_compare.csv (regenerate on purpose: tools/regenerate_figures.sh)"
     close "$SRC/docs/figures/urban_compare_figures.json" urban/figures.json --skip-name robust \

@@ -42,8 +42,10 @@ functions of that point, so they agree to the same 1e-4.  The AO loop's own
 stopping rule gives the same scale for the SEE: it stops once an iteration
 gains less than tolerance = 1e-4 of the SEE.  Measured (docs/performance.md,
 "BLAS and rounding"): reference BLAS vs OpenBLAS and Release vs Debug builds
-differ by at most 1e-5 relative in any compared number (the MA energy of one
-planner; most by 1e-9 - 1e-7), so the bound holds with room, and any model
+differ by at most 1e-5 relative in any compared number (most by 1e-9 -
+1e-7; the MA energy, a sum of small angle differences, by up to 1.6e-4 of
+itself since issue 15: cli_test.sh compares it with an absolute tolerance
+derived from the angles' pinning), so the bound holds with room, and any model
 or code change that moves a result by more than 1e-4 of itself fails. Count
 shares (a Monte Carlo outage probability) step by one count: the caller
 allows for flips with --atol.

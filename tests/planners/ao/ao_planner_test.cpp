@@ -70,6 +70,7 @@ TEST(AoPlannerTest, SolverFailuresAreReportedAndTheHistoryStaysMonotone) {
 
   AoPlannerOptions b;
   b.max_iterations = 2;
+  b.beam.solver = BeamBlockOptions::Solver::kCsdp;  // the failing solver
   b.beam.sdp.max_iterations = 1;
   AoPlanner beam_fails("proposed", b);
   beam_fails.Start(MakeWorld(s));

@@ -46,8 +46,11 @@ BoundLinkBudget HandBudget(const Eigen::VectorXcd& g_u, const Eigen::VectorXcd& 
   return b;
 }
 
+// CSDP with tight tolerances: these tests pin the SDR itself (span-reduced
+// and full), the reference the barrier solver is held to.
 BeamBlockOptions TightOptions() {
   BeamBlockOptions o;
+  o.solver = BeamBlockOptions::Solver::kCsdp;
   o.max_sca_iterations = 400;
   o.sca_tolerance = 0.0;  // until a step no longer gains
   o.sdp.objtol = 1e-9;
@@ -251,6 +254,7 @@ TEST(BeamBlock, SdpFailureKeepsBeamsAndNamesSlotAndCode) {
   const SlotScorer scorer(MakeWorld(s));
   const Plan plan = DirectPathPlan(s);
   BeamBlockOptions o;
+  o.solver = BeamBlockOptions::Solver::kCsdp;
   o.sdp.max_iterations = 1;  // CSDP stops with code 4 (maximum iterations)
   BeamBlockReport report;
   const Plan out = OptimizeBeams(scorer, plan, o, &report);

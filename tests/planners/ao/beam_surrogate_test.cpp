@@ -134,6 +134,7 @@ TEST(BeamSurrogate, BeamBlockGivesTheSameSeeWithEitherSolver) {
   const SlotScorer scorer(MakeWorld(sc));
   const Plan plan = DirectPathPlan(sc);
   BeamBlockOptions csdp, barrier;
+  csdp.solver = BeamBlockOptions::Solver::kCsdp;
   barrier.solver = BeamBlockOptions::Solver::kBarrier;
   BeamBlockReport rc, rb;
   (void)OptimizeBeams(scorer, plan, csdp, &rc);

@@ -115,6 +115,35 @@ TEST(IpoptNlp, ConvexQpWithActiveBoundAndConstraint) {
   EXPECT_NEAR(r.objective, 3.25, 1e-7);
 }
 
+// SolveNlp re-solves a problem of the previous one's structure with the same
+// IPOPT application (ReOptimizeTNLP). That must not change any result: the
+// same problem solved right after another of its structure, after one of
+// another structure (a fresh application) and twice in a row gives the
+// same iterate bit for bit, and a callback's exception in between does
+// not poison the next solve.
+TEST(IpoptNlp, ReusedApplicationGivesTheFreshResult) {
+  NlpProblem a = Hs071();
+  NlpProblem b = Hs071();
+  b.x_start = {2, 4, 4, 2};
+  b.x_upper = {5, 4.5, 5, 5};
+  const NlpResult flush = SolveNlp(BoundedQp());  // another structure: the next solve is fresh
+  ASSERT_TRUE(flush.converged());
+  const NlpResult fresh = SolveNlp(b);
+  ASSERT_TRUE(fresh.converged()) << fresh.ipopt_status;
+  EXPECT_NEAR(fresh.x[1], 4.5, 1e-7);  // the tightened bound is active
+  ASSERT_TRUE(SolveNlp(a).converged());
+  const NlpResult reused = SolveNlp(b);  // after a, same structure: reused
+  EXPECT_EQ(reused.x, fresh.x);
+  EXPECT_EQ(reused.objective, fresh.objective);
+  EXPECT_EQ(reused.iterations, fresh.iterations);
+  NlpProblem bad = Hs071();
+  bad.constraints = [](const double*, double*) { throw std::domain_error("constraint blew up"); };
+  EXPECT_THROW(SolveNlp(bad), std::domain_error);
+  const NlpResult after = SolveNlp(b);
+  EXPECT_EQ(after.x, fresh.x);
+  EXPECT_EQ(after.iterations, fresh.iterations);
+}
+
 TEST(IpoptNlp, InfeasibleProblemIsReportedNotHidden) {
   // x0^2 + x1^2 <= -1 has no solution.
   NlpProblem p;
