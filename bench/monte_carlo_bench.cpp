@@ -74,12 +74,9 @@ BENCHMARK(BM_EveSlotEvaluationsScalar)->Arg(4)->Arg(8);
 
 // Monte Carlo's way: a chunk of 512 trials' points through every slot
 // together (PointScorer::ScoreBatch), SIMD across the points.
-void BM_EveSlotEvaluationsBatched(benchmark::State& state) {
-  Scenario s = PaperScenario();
-  s.jammer.nx = s.jammer.ny = static_cast<int>(state.range(0));
-  const World world = MakeWorld(s);
-  const PointScorer scorer(world, JammingPlan(world));
-  const EveSampler sampler(s, {}, 1);
+void RunBatched(benchmark::State& state, const World& world, const Plan& plan) {
+  const PointScorer scorer(world, plan);
+  const EveSampler sampler(world.scenario(), {}, 1);
   std::vector<Eigen::Vector2d> eves;
   for (std::uint64_t i = 0; i < 512; ++i) eves.push_back(sampler.TruePosition(i));
   std::vector<TrialScore> out(eves.size());
@@ -89,6 +86,13 @@ void BM_EveSlotEvaluationsBatched(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * scorer.slots() * 512);
   state.SetLabel(EveBatchInstructionSet());
+}
+
+void BM_EveSlotEvaluationsBatched(benchmark::State& state) {
+  Scenario s = PaperScenario();
+  s.jammer.nx = s.jammer.ny = static_cast<int>(state.range(0));
+  const World world = MakeWorld(s);
+  RunBatched(state, world, JammingPlan(world));
 }
 BENCHMARK(BM_EveSlotEvaluationsBatched)->Arg(2)->Arg(4)->Arg(8)->Arg(16);
 
@@ -108,14 +112,18 @@ Scenario UrbanScenario() {
 // ray (the BS -> eve one is cached per trial). The plan flies the
 // collision-free detour (the straight line crosses the tower) with the
 // straight planner's eve-oriented beams.
-void BM_EveSlotEvaluationsUrban(benchmark::State& state) {
-  const World world = MakeWorld(UrbanScenario());  // the map built once
+Plan UrbanPlan(const World& world) {
   const Scenario& s = world.scenario();
   Plan plan = JammingPlan(world);
   const Plan detour = DetourPathPlan(s, world.keep_outs());
   for (int n = 0; n <= s.mission.num_slots; ++n) plan.rows[n].q_m = detour.rows[n].q_m;
-  const PointScorer scorer(world, plan);
-  const EveSampler sampler(s, {}, 1);
+  return plan;
+}
+
+void BM_EveSlotEvaluationsUrban(benchmark::State& state) {
+  const World world = MakeWorld(UrbanScenario());  // the map built once
+  const PointScorer scorer(world, UrbanPlan(world));
+  const EveSampler sampler(world.scenario(), {}, 1);
   std::uint64_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(scorer.Score(sampler.TruePosition(i++)));
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * scorer.slots());
@@ -124,20 +132,7 @@ BENCHMARK(BM_EveSlotEvaluationsUrban);
 
 void BM_EveSlotEvaluationsUrbanBatched(benchmark::State& state) {
   const World world = MakeWorld(UrbanScenario());
-  const Scenario& s = world.scenario();
-  Plan plan = JammingPlan(world);
-  const Plan detour = DetourPathPlan(s, world.keep_outs());
-  for (int n = 0; n <= s.mission.num_slots; ++n) plan.rows[n].q_m = detour.rows[n].q_m;
-  const PointScorer scorer(world, plan);
-  const EveSampler sampler(s, {}, 1);
-  std::vector<Eigen::Vector2d> eves;
-  for (std::uint64_t i = 0; i < 512; ++i) eves.push_back(sampler.TruePosition(i));
-  std::vector<TrialScore> out(eves.size());
-  for (auto _ : state) {
-    scorer.ScoreBatch(eves.data(), eves.size(), out.data());
-    benchmark::DoNotOptimize(out.data());
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * scorer.slots() * 512);
+  RunBatched(state, world, UrbanPlan(world));
 }
 BENCHMARK(BM_EveSlotEvaluationsUrbanBatched);
 

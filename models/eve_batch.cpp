@@ -46,9 +46,28 @@ namespace uavsec::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 using eve_batch_detail::Link;
 
-// Lanes a padded tail buffer can hold on the stack (x86 has at most 8
-// doubles per vector; wider scalable vectors take the heap).
-constexpr std::size_t kStackLanes = 16;
+// Scratch for a padded tail: `count` vectors of `lanes` doubles, aligned,
+// on the stack up to 16 lanes (x86 has at most 8 doubles per vector; wider
+// scalable vectors take the heap).
+class TailBuffer {
+ public:
+  TailBuffer(std::size_t lanes, std::size_t count) : lanes_(lanes) {
+    if (lanes * count > kStack) {
+      heap_ = hwy::AllocateAligned<double>(lanes * count);
+      data_ = heap_.get();
+    }
+  }
+  TailBuffer(const TailBuffer&) = delete;  // data_ may point into stack_
+  TailBuffer& operator=(const TailBuffer&) = delete;
+  double* operator[](std::size_t k) { return data_ + k * lanes_; }
+
+ private:
+  static constexpr std::size_t kStack = 5 * 16;
+  std::size_t lanes_;
+  HWY_ALIGN double stack_[kStack];
+  hwy::AlignedFreeUniquePtr<double[]> heap_;
+  double* data_{stack_};
+};
 
 // The power at (x, y, 0); the array gain g^H w (re, im) in gain_r, gain_i.
 template <class D>
@@ -122,14 +141,8 @@ void LinkPowers(const Link& l, const double* HWY_RESTRICT x, const double* HWY_R
   // instructions as every other point, so no value depends on where in a
   // batch it was.
   const std::size_t rest = n - i;
-  hwy::AlignedFreeUniquePtr<double[]> heap;
-  HWY_ALIGN double stack[5 * kStackLanes];
-  double* buf = stack;
-  if (lanes > kStackLanes) {
-    heap = hwy::AllocateAligned<double>(5 * lanes);
-    buf = heap.get();
-  }
-  double *bx = buf, *by = buf + lanes, *bo = buf + 2 * lanes, *br = buf + 3 * lanes, *bi = buf + 4 * lanes;
+  TailBuffer buf(lanes, 5);
+  double *bx = buf[0], *by = buf[1], *bo = buf[2], *br = buf[3], *bi = buf[4];
   for (std::size_t j = 0; j < lanes; ++j) {
     bx[j] = x[i + std::min(j, rest - 1)];
     by[j] = y[i + std::min(j, rest - 1)];
@@ -165,14 +178,8 @@ void SecrecyRates(double rate_user, double noise_w, const double* HWY_RESTRICT s
   if (i == n) return;
   // The tail padded, as in LinkPowers.
   const std::size_t rest = n - i;
-  hwy::AlignedFreeUniquePtr<double[]> heap;
-  HWY_ALIGN double stack[4 * kStackLanes];
-  double* buf = stack;
-  if (lanes > kStackLanes) {
-    heap = hwy::AllocateAligned<double>(4 * lanes);
-    buf = heap.get();
-  }
-  double *bs = buf, *bj = buf + lanes, *bsum = buf + 2 * lanes, *bout = buf + 3 * lanes;
+  TailBuffer buf(lanes, 4);
+  double *bs = buf[0], *bj = buf[1], *bsum = buf[2], *bout = buf[3];
   for (std::size_t k = 0; k < lanes; ++k) {
     const std::size_t at = i + std::min(k, rest - 1);
     bs[k] = s[at];

@@ -24,6 +24,22 @@ SlotScorer::SlotScorer(const World& world)
   w_B_ = MrtBeam(bs_.Response(u.x(), u.y()));
   bs_user_factor_ = Factor(scenario.base_station.position_m, scenario.user.position_m);
   bs_eve_nominal_factor_ = Factor(scenario.base_station.position_m, scenario.eve.nominal_position_m);
+  // The bound's two BS signals: fixed nodes, so the same in every slot.
+  const PathLossParams& a = scenario.path_loss;
+  auto bs_gain = [&](const Eigen::Vector3d& p_WR) {
+    const Eigen::Vector3d from_bs = p_WR - scenario.base_station.position_m;
+    return std::norm(bs_.Gain(from_bs.x() / from_bs.norm(), 0.0, w_B_.data()));
+  };
+  const Eigen::Vector3d& q_u = scenario.user.position_m;
+  const Eigen::Vector3d& q_e = scenario.eve.nominal_position_m;
+  bs_signal_user_w_ = scenario.base_station.power_w *
+                      PathGain(beta0_, (q_u - scenario.base_station.position_m).norm(), a.bs_user) * bs_gain(q_u) *
+                      bs_user_factor_;
+  const double d_bs_e = BoundBsEveDistance_m(scenario.bs_height_m(),
+                                             (q_e - scenario.base_station.position_m).head<2>().norm(),
+                                             scenario.eve.radius_m);
+  bs_signal_eve_bound_w_ =
+      scenario.base_station.power_w * PathGain(beta0_, d_bs_e, a.bs_eve) * bs_gain(q_e) * bs_eve_nominal_factor_;
 }
 
 SlotState SlotScorer::PrepareSlot(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad,
@@ -102,20 +118,13 @@ void SlotScorer::ResponsesToUserAndEve(const Eigen::Vector3d& q_J_m, const Eigen
 BoundLinkBudget SlotScorer::BoundBudget(const Eigen::Vector3d& q_J_m, const Eigen::Vector3d& phi_rad) const {
   const Scenario& s = *scenario_;
   const PathLossParams& a = s.path_loss;
-  auto bs_gain = [&](const Eigen::Vector3d& p_WR) {
-    const Eigen::Vector3d from_bs = p_WR - s.base_station.position_m;
-    return std::norm(bs_.Gain(from_bs.x() / from_bs.norm(), 0.0, w_B_.data()));
-  };
   const Eigen::Vector3d& q_u = s.user.position_m;
   const Eigen::Vector3d& q_e = s.eve.nominal_position_m;
   const double eps = s.eve.radius_m;
   BoundLinkBudget b;
   ResponsesToUserAndEve(q_J_m, phi_rad, b.g_user, b.g_eve);
-  b.bs_signal_user_w = s.base_station.power_w *
-                       PathGain(beta0_, (q_u - s.base_station.position_m).norm(), a.bs_user) * bs_gain(q_u) *
-                       bs_user_factor_;
-  const double d_bs_e = BoundBsEveDistance_m(s.bs_height_m(), (q_e - s.base_station.position_m).head<2>().norm(), eps);
-  b.bs_signal_eve_w = s.base_station.power_w * PathGain(beta0_, d_bs_e, a.bs_eve) * bs_gain(q_e) * bs_eve_nominal_factor_;
+  b.bs_signal_user_w = bs_signal_user_w_;
+  b.bs_signal_eve_w = bs_signal_eve_bound_w_;
   b.jam_user_link_factor = Factor(q_J_m, q_u);
   b.jam_eve_link_factor = Factor(q_J_m, q_e);
   b.jam_user_w_per_gain =

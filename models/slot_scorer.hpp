@@ -132,6 +132,8 @@ class SlotScorer {
   const Environment* env_;  // null over open ground: no factor is ever applied
   double bs_user_factor_{1.0};              // BS -> user, fixed nodes: computed once
   double bs_eve_nominal_factor_{1.0};       // BS -> qe~
+  double bs_signal_user_w_{0.0};            // BoundBudget's, the same in every slot
+  double bs_signal_eve_bound_w_{0.0};
   UniformPlanarArray ma_;
   UniformPlanarArray bs_;
   Eigen::VectorXcd w_B_;
