@@ -162,7 +162,10 @@ HWY_INLINE void SecrecyStep(D d, hn::Vec<D> rate_user, hn::Vec<D> noise, hn::Vec
                             const double* j, double* sum, double* outage) {
   using V = hn::Vec<D>;
   const V sinr = hn::Div(hn::LoadU(d, s), hn::Add(hn::LoadU(d, j), noise));
-  const V r_sec = hn::Max(hn::Zero(d), hn::Sub(rate_user, hn::Mul(hn::Log1p(d, sinr), inv_ln2)));
+  // std::max(0.0, x) of the scalar code, NaN included: (0 < x) ? x : 0
+  // (x86's max instruction would return the NaN).
+  const V diff = hn::Sub(rate_user, hn::Mul(hn::Log1p(d, sinr), inv_ln2));
+  const V r_sec = hn::IfThenElseZero(hn::Lt(hn::Zero(d), diff), diff);
   hn::StoreU(hn::Add(hn::LoadU(d, sum), r_sec), d, sum);
   const V in_outage = hn::IfThenElseZero(hn::Eq(r_sec, hn::Zero(d)), hn::Set(d, 1.0));
   hn::StoreU(hn::Add(hn::LoadU(d, outage), in_outage), d, outage);

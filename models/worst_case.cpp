@@ -137,6 +137,12 @@ void WorstCaseSearch::Jammings(const SlotState& slot, const double* x, const dou
   // across faces: docs/model.md), so it stays on the scalar reference,
   // which is the same on every CPU, whatever its SIMD units.
   for (std::size_t i = 0; i < n; ++i) {
+    if (jam_w == nullptr) {  // the gain alone: no ray to cast
+      const std::complex<double> g = scorer_.JammingArrayGain(slot, x[i], y[i]);
+      gain_re[i] = g.real();
+      gain_im[i] = g.imag();
+      continue;
+    }
     const Jamming j = scorer_.JammingAt(slot, x[i], y[i]);
     jam_w[i] = j.power_w;
     if (gain_re != nullptr) {
@@ -298,7 +304,8 @@ bool WorstCaseSearch::NewtonZero(const SlotState& slot, Point start, double limi
     // The point and its two forward neighbours in one batch.
     const double x[3] = {p.x, p.x + h, p.x}, y[3] = {p.y, p.y, p.y + h};
     double jam_w[3], re[3], im[3];
-    Jammings(slot, x, y, 3, jam_w, re, im);
+    // Gains only: in a city no ray is cast for them (the power is unused).
+    Jammings(slot, x, y, 3, scorer_.environment() == nullptr ? jam_w : nullptr, re, im);
     const std::complex<double> f(re[0], im[0]);
     if (std::abs(f) >= last_abs) return false;
     last_abs = std::abs(f);

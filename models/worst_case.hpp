@@ -92,7 +92,8 @@ class WorstCaseSearch {
   };
   double Sinr(const SlotState& slot, Point p, WorstCaseResult& best) const;
   /// Jamming (and with gain_re/gain_im, the array gain) at n points:
-  /// batched over open ground, the scalar reference in a city.
+  /// batched over open ground, the scalar reference in a city, where a null
+  /// jam_w asks for the gains alone (no ray cast).
   void Jammings(const SlotState& slot, const double* x, const double* y, std::size_t n, double* jam_w,
                 double* gain_re, double* gain_im) const;
   /// gamma_e at n <= 8 points in one batch.

@@ -320,15 +320,20 @@ NlpResult SolveNlp(const NlpProblem& problem, const NlpOptions& options) {
   static Session session;
   const StructureKey key = KeyOf(problem, options);
   Ipopt::ApplicationReturnStatus status;
-  if (Ipopt::IsValid(session.app) && session.key == key) {
-    session.tnlp->Reset(problem, result);
-    status = session.app->ReOptimizeTNLP(Ipopt::GetRawPtr(session.tnlp));
-  } else {
-    session = Session{};
-    session.app = NewApplication(options);
-    session.tnlp = new ProblemTnlp(problem, result);
-    status = session.app->OptimizeTNLP(Ipopt::GetRawPtr(session.tnlp));
-    session.key = key;
+  try {
+    if (Ipopt::IsValid(session.app) && session.key == key) {
+      session.tnlp->Reset(problem, result);
+      status = session.app->ReOptimizeTNLP(Ipopt::GetRawPtr(session.tnlp));
+    } else {
+      session = Session{};
+      session.app = NewApplication(options);
+      session.tnlp = new ProblemTnlp(problem, result);
+      status = session.app->OptimizeTNLP(Ipopt::GetRawPtr(session.tnlp));
+      session.key = key;
+    }
+  } catch (...) {
+    session = Session{};  // never re-solve with an application that threw
+    throw;
   }
   const Ipopt::SmartPtr<Ipopt::IpoptApplication> app = session.app;
   const std::exception_ptr error = session.tnlp->error();

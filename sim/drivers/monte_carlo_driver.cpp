@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "models/eve_batch.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/linked_libraries.hpp"
 
@@ -88,7 +89,10 @@ MonteCarloOutcome RunMonteCarloJob(const MonteCarloJob& job, const MonteCarloRan
       {"host", host},
       {"resumed_trials", out.resumed_trials},
       {"uavsec_version", UAVSEC_VERSION},
-      {"linear_algebra", LinearAlgebraJson()}};
+      {"linear_algebra", LinearAlgebraJson()},
+      // The batched eve evaluation's instruction set: CPUs with other SIMD
+      // units may differ in the last bits (models/eve_batch.hpp).
+      {"simd_instruction_set", EveBatchInstructionSet()}};
   WriteFileAtomically((dir / "run-info.json").string(), info.dump(2) + "\n");
   out.wrote_outputs = true;
   return out;
