@@ -160,7 +160,10 @@ add_library(uavsec_sim
   sim/eve_sampler.cpp
   sim/linked_libraries.cpp
   sim/monte_carlo.cpp
+  sim/monte_carlo_summary.cpp
   sim/ode_integrator.cpp
+  sim/spilled_sort.cpp
+  sim/worker_processes.cpp
 )
 uavsec_layer_library(sim "${UAVSEC_LAYER_ROOT}")
 # eve_sampler.hpp and linked_libraries.hpp expose Random123 and nlohmann_json types.

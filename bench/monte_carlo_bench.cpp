@@ -145,7 +145,7 @@ void BM_EvaluateTrials(benchmark::State& state) {
   MonteCarloOptions o;
   o.samples = 200000;
   o.threads = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(RunTrials(world, planners, o, {}, {}, {}, {}, nullptr).size());
+  for (auto _ : state) benchmark::DoNotOptimize(CollectTrials(world, planners, o).size());
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * o.samples * s.mission.num_slots);
 }
 BENCHMARK(BM_EvaluateTrials)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -5,8 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstring>
 #include <exception>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -15,6 +18,7 @@
 #include "models/see_bound.hpp"
 #include "models/slot_scorer.hpp"
 #include "sim/engine.hpp"
+#include "sim/worker_processes.hpp"
 
 namespace uavsec {
 
@@ -76,6 +80,26 @@ void PointScorer::ScoreBatch(const Eigen::Vector2d* eve, std::size_t n, TrialSco
   }
 }
 
+void AppendTrialDoubles(const Trial& t, std::vector<double>* out) {
+  out->insert(out->end(), {static_cast<double>(t.index), t.eve_m.x(), t.eve_m.y(), t.estimate_m.x(), t.estimate_m.y()});
+  for (const TrialScore& s : t.scores) {
+    out->insert(out->end(),
+                {s.ok ? 1.0 : 0.0, s.see_bit_per_hz_per_j, s.secrecy_bit_per_hz, static_cast<double>(s.outage_slots)});
+  }
+}
+
+Trial TrialFromDoubles(const double* v, std::size_t num_planners) {
+  Trial t;
+  t.index = static_cast<std::int64_t>(v[0]);
+  t.eve_m = {v[1], v[2]};
+  t.estimate_m = {v[3], v[4]};
+  for (std::size_t k = 0; k < num_planners; ++k) {
+    const double* p = v + 5 + 4 * k;
+    t.scores.push_back({p[0] == 1.0, p[1], p[2], static_cast<int>(p[3])});
+  }
+  return t;
+}
+
 void MonteCarloOptions::Check(const FieldChecker& c) const {
   c.Require(samples >= 1, "samples", std::to_string(samples), "must be >= 1");
   c.Require(threads >= 0, "threads", std::to_string(threads), "must be >= 0 (0: every core)");
@@ -106,13 +130,65 @@ Plan PlanWith(const MonteCarloPlanner& p, const World& world, double* bound_see)
   return r.commanded;
 }
 
+// replan mode on several cores: one trial at a time in each of `count`
+// forked workers (the planners' solvers are serialized within a process),
+// handed to the sink in order. A trial that threw in a worker is run again
+// here, so that its exception leaves with its own type (bad input stays bad
+// input); the trials are deterministic, so it throws again.
+template <typename RunTrial>
+void RunInProcesses(int count, std::int64_t window, const TrialRange& range, std::size_t num_planners,
+                    const RunTrial& run_trial, const TrialSink& sink, const MonteCarloProgress& progress) {
+  // A job is a trial index (so that a dead worker's report names the trial).
+  WorkerProcesses workers(count, [&](std::int64_t index) {
+    std::vector<double> v;
+    AppendTrialDoubles(run_trial(index), &v);
+    return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+  }, "trial");
+  std::int64_t next = 0, handed_on = 0;  // positions in the range
+  std::map<std::int64_t, Trial> finished;  // by position
+  auto feed = [&] {
+    for (int w = 0; w < workers.size(); ++w) {
+      if (!workers.busy(w) && next < range.count && next < handed_on + window) workers.Submit(w, range.index(next++));
+    }
+  };
+  feed();
+  while (handed_on < range.count) {
+    const std::optional<WorkerProcesses::Done> d = workers.Wait(-1);
+    if (!d) throw std::logic_error("RunTrials: no worker process busy with trials left");
+    if (!d->ok) {
+      (void)run_trial(d->job);
+      throw std::runtime_error("trial " + std::to_string(d->job) + " failed in a worker process: " + d->bytes);
+    }
+    if (d->bytes.size() != TrialDoubles(num_planners) * sizeof(double)) {
+      throw std::logic_error("RunTrials: a worker process sent " + std::to_string(d->bytes.size()) + " bytes");
+    }
+    std::vector<double> v(TrialDoubles(num_planners));
+    std::memcpy(v.data(), d->bytes.data(), d->bytes.size());
+    finished.emplace((d->job - range.first) / range.stride, TrialFromDoubles(v.data(), num_planners));
+    const std::int64_t before = handed_on;
+    for (auto it = finished.begin(); it != finished.end() && it->first == handed_on; it = finished.erase(it)) {
+      sink(std::move(it->second));
+      ++handed_on;
+    }
+    if (handed_on > before && progress) progress(handed_on, range.count);
+    feed();
+  }
+}
+
 }  // namespace
 
-std::vector<Trial> RunTrials(const World& world, const std::vector<MonteCarloPlanner>& planners,
-                             const MonteCarloOptions& options, const std::vector<std::int64_t>& skip,
-                             const std::function<bool(std::int64_t)>& owns,
-                             const std::function<void(const std::vector<Trial>&)>& on_batch,
-                             const MonteCarloProgress& progress, std::vector<double>* bound_see) {
+TrialRange TrialRange::Share(std::int64_t samples, int rank, int ranks, std::int64_t done) {
+  if (ranks < 1 || rank < 0 || rank >= ranks || samples < 0 || done < 0) {
+    throw std::invalid_argument("TrialRange::Share: rank " + std::to_string(rank) + " of " + std::to_string(ranks) +
+                                ", samples " + std::to_string(samples) + ", done " + std::to_string(done));
+  }
+  const std::int64_t owned = rank < samples ? (samples - 1 - rank) / ranks + 1 : 0;
+  return {rank + static_cast<std::int64_t>(ranks) * done, ranks, std::max<std::int64_t>(0, owned - done)};
+}
+
+void RunTrials(const World& world, const std::vector<MonteCarloPlanner>& planners, const MonteCarloOptions& options,
+               const TrialRange& range, const TrialSink& sink, const MonteCarloProgress& progress,
+               std::vector<double>* bound_see) {
   options.Validate();
   const Scenario& scenario = world.scenario();
   const EveSampler sampler(scenario, options.distribution, options.seed);
@@ -136,12 +212,6 @@ std::vector<Trial> RunTrials(const World& world, const std::vector<MonteCarloPla
     }
   }
 
-  std::vector<std::int64_t> todo;
-  for (std::int64_t i = 0; i < options.samples; ++i) {
-    if ((!owns || owns(i)) && !std::binary_search(skip.begin(), skip.end(), i)) todo.push_back(i);
-  }
-  std::vector<Trial> out(todo.size());
-
   auto run_trial = [&](std::int64_t index) {  // replan mode
     Trial t;
     t.index = index;
@@ -160,167 +230,122 @@ std::vector<Trial> RunTrials(const World& world, const std::vector<MonteCarloPla
     return t;
   };
 
-  // Chunks of trials handed out by an atomic counter; results land at their
-  // own index, so completion order cannot matter.
-  const std::size_t chunk = replan ? 1 : 512;
-  const std::size_t num_chunks = (todo.size() + chunk - 1) / chunk;
+  // Chunks of trials handed out by an atomic counter; the calling thread
+  // hands them to the sink in order. A worker does not start a chunk more
+  // than `window` chunks past the oldest one not yet handed on, so at most
+  // that many chunks are ever held, however many trials there are.
+  const std::int64_t chunk = replan ? 1 : 512;
+  const std::int64_t num_chunks = (range.count + chunk - 1) / chunk;
   int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(num_chunks, 1))));
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
+  threads = static_cast<int>(std::max<std::int64_t>(1, std::min<std::int64_t>(threads, num_chunks)));
+  // replan trials vary in time (a slow one must not stall the others), and are few.
+  const std::int64_t window = replan ? 64 * threads : 4 * threads + 4;
+  std::atomic<std::int64_t> next{0};
   std::mutex mu;
-  std::condition_variable wake;  // a chunk finished, or a worker failed
-  std::vector<std::size_t> finished_chunks;  // not yet handed to on_batch
-  std::size_t chunks_finished = 0;
+  std::condition_variable wake;     // to the calling thread: a chunk finished, or a worker failed
+  std::condition_variable advance;  // to the workers: chunks were handed on, or stop
+  std::map<std::int64_t, std::vector<Trial>> finished;  // by chunk, not yet handed on
+  std::int64_t handed_on = 0;  // chunks [0, handed_on) are with the sink
+  bool stop = false;
   std::exception_ptr error;
+  auto fail = [&](std::exception_ptr e) {
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      if (!error) error = e;
+      stop = true;
+    }
+    wake.notify_one();
+    advance.notify_all();
+  };
   auto worker = [&] {
     for (;;) {
-      const std::size_t c = next.fetch_add(1);
-      if (c >= num_chunks || stop) return;
+      const std::int64_t c = next.fetch_add(1);
+      if (c >= num_chunks) return;
+      {
+        std::unique_lock<std::mutex> lock(mu);
+        advance.wait(lock, [&] { return stop || c < handed_on + window; });
+        if (stop) return;
+      }
+      std::vector<Trial> out;
       try {
-        const std::size_t begin = c * chunk, end = std::min(todo.size(), (c + 1) * chunk);
+        const std::int64_t begin = c * chunk, end = std::min(range.count, (c + 1) * chunk);
+        out.resize(static_cast<std::size_t>(end - begin));
         if (replan) {
-          for (std::size_t j = begin; j < end; ++j) out[j] = run_trial(todo[j]);
+          for (std::int64_t j = begin; j < end; ++j) out[j - begin] = run_trial(range.index(j));
         } else {
           // evaluate mode: the chunk's points through each plan together.
-          std::vector<Eigen::Vector2d> eves(end - begin);
-          std::vector<TrialScore> scores(end - begin);
-          for (std::size_t j = begin; j < end; ++j) {
-            out[j].index = todo[j];
-            out[j].eve_m = eves[j - begin] = sampler.TruePosition(static_cast<std::uint64_t>(todo[j]));
-            out[j].scores.resize(fixed.size());
+          std::vector<Eigen::Vector2d> eves(out.size());
+          std::vector<TrialScore> scores(out.size());
+          for (std::size_t j = 0; j < out.size(); ++j) {
+            Trial& t = out[j];
+            t.index = range.index(begin + static_cast<std::int64_t>(j));
+            t.eve_m = eves[j] = sampler.TruePosition(static_cast<std::uint64_t>(t.index));
+            t.scores.resize(fixed.size());
           }
           for (std::size_t k = 0; k < fixed.size(); ++k) {
             fixed[k].ScoreBatch(eves.data(), eves.size(), scores.data());
-            for (std::size_t j = begin; j < end; ++j) out[j].scores[k] = scores[j - begin];
+            for (std::size_t j = 0; j < out.size(); ++j) out[j].scores[k] = scores[j];
           }
         }
-      } catch (...) {
-        {
-          std::lock_guard<std::mutex> lock(mu);
-          if (!error) error = std::current_exception();
-          stop = true;
-        }
-        wake.notify_one();
-        return;
-      }
-      {
         std::lock_guard<std::mutex> lock(mu);
-        finished_chunks.push_back(c);
-        ++chunks_finished;
+        finished.emplace(c, std::move(out));
+      } catch (...) {
+        fail(std::current_exception());
+        return;
       }
       wake.notify_one();
     }
   };
+  if (replan && threads > 1) {
+    RunInProcesses(threads, window, range, planners.size(), run_trial, sink, progress);
+    return;
+  }
   std::vector<std::thread> pool;
-  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+  for (int i = 0; i < threads && num_chunks > 0; ++i) pool.emplace_back(worker);
 
-  // The calling thread reports progress and hands finished trials to the
-  // checkpoint writer, so neither needs to be thread-safe.
+  // The calling thread reports progress and feeds the sink, so neither
+  // needs to be thread-safe.
   std::int64_t done = 0;
-  auto drain = [&] {
-    std::vector<std::size_t> ready;
-    {
-      std::lock_guard<std::mutex> lock(mu);
-      ready.swap(finished_chunks);
+  try {
+    while (handed_on < num_chunks) {
+      std::vector<std::vector<Trial>> ready;
+      {
+        // Woken by each finished chunk (a fixed sleep here once added up to
+        // 50 ms to every run); the timeout only bounds a missed wake-up.
+        std::unique_lock<std::mutex> lock(mu);
+        wake.wait_for(lock, std::chrono::milliseconds(200),
+                      [&] { return error || (!finished.empty() && finished.begin()->first == handed_on); });
+        if (error) break;
+        std::int64_t c = handed_on;
+        for (auto it = finished.begin(); it != finished.end() && it->first == c; it = finished.erase(it), ++c) {
+          ready.push_back(std::move(it->second));
+        }
+      }
+      for (std::vector<Trial>& batch : ready) {
+        done += static_cast<std::int64_t>(batch.size());
+        for (Trial& t : batch) sink(std::move(t));
+        {
+          std::lock_guard<std::mutex> lock(mu);
+          ++handed_on;
+        }
+        advance.notify_all();
+      }
+      if (!ready.empty() && progress) progress(done, range.count);
     }
-    if (ready.empty()) return;
-    std::vector<Trial> batch;
-    for (std::size_t c : ready) {
-      for (std::size_t j = c * chunk; j < std::min(todo.size(), (c + 1) * chunk); ++j) batch.push_back(out[j]);
-    }
-    done += static_cast<std::int64_t>(batch.size());
-    if (on_batch) on_batch(batch);
-    if (progress) progress(done, static_cast<std::int64_t>(todo.size()));
-  };
-  for (;;) {
-    bool all_done;
-    {
-      // Woken by each finished chunk (a fixed sleep here once added up to
-      // 50 ms to every run); the timeout only bounds a missed wake-up.
-      std::unique_lock<std::mutex> lock(mu);
-      wake.wait_for(lock, std::chrono::milliseconds(200), [&] {
-        return error || chunks_finished == num_chunks || !finished_chunks.empty();
-      });
-      all_done = error || chunks_finished == num_chunks;
-    }
-    drain();
-    if (all_done) break;
+  } catch (...) {
+    fail(std::current_exception());
   }
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
-  drain();
-  return out;
+  if (num_chunks == 0 && progress) progress(0, 0);
 }
 
-namespace {
-
-// Linear interpolation between order statistics (Hyndman-Fan type 7, as
-// numpy's default percentile). `v` sorted, non-empty.
-double Percentile(const std::vector<double>& v, double p) {
-  const double h = (static_cast<double>(v.size()) - 1.0) * p;
-  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-}  // namespace
-
-std::vector<PlannerStatistics> Summarize(const std::vector<std::string>& names, const std::vector<Trial>& trials,
-                                         int num_slots) {
-  std::vector<PlannerStatistics> out;
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    PlannerStatistics s;
-    s.name = names[k];
-    std::vector<double> see, secrecy;
-    double sum = 0.0;
-    std::int64_t outage_slots = 0, outage_missions = 0;
-    for (const Trial& t : trials) {  // index order: the sums are the same for any run
-      const TrialScore& x = t.scores.at(k);
-      if (!x.ok) {
-        ++s.failed_trials;
-        continue;
-      }
-      see.push_back(x.see_bit_per_hz_per_j);
-      secrecy.push_back(x.secrecy_bit_per_hz);
-      sum += x.see_bit_per_hz_per_j;
-      outage_slots += x.outage_slots;
-      if (x.secrecy_bit_per_hz == 0.0) ++outage_missions;
-      if (s.worst_trial < 0 || x.see_bit_per_hz_per_j < s.worst_see) {
-        s.worst_trial = t.index;
-        s.worst_see = x.see_bit_per_hz_per_j;
-        s.worst_eve_m = t.eve_m;
-      }
-    }
-    s.trials = static_cast<std::int64_t>(see.size());
-    if (s.trials == 0) {
-      // Nothing to summarize: NaN (null in the JSON), never a fake 0.
-      const double nan = std::nan("");
-      s.mean_see = s.ci95_low_see = s.ci95_high_see = s.sd_see = nan;
-      s.p5_see = s.p50_see = s.p95_see = s.p5_secrecy = s.p50_secrecy = s.p95_secrecy = nan;
-      s.outage_slot_probability = s.outage_mission_probability = s.worst_see = nan;
-    } else {
-      const double n = static_cast<double>(s.trials);
-      s.mean_see = sum / n;
-      double ss = 0.0;
-      for (double v : see) ss += (v - s.mean_see) * (v - s.mean_see);
-      s.sd_see = s.trials > 1 ? std::sqrt(ss / (n - 1.0)) : 0.0;
-      const double half = 1.959963984540054 * s.sd_see / std::sqrt(n);
-      s.ci95_low_see = s.mean_see - half;
-      s.ci95_high_see = s.mean_see + half;
-      std::sort(see.begin(), see.end());
-      std::sort(secrecy.begin(), secrecy.end());
-      s.p5_see = Percentile(see, 0.05);
-      s.p50_see = Percentile(see, 0.50);
-      s.p95_see = Percentile(see, 0.95);
-      s.p5_secrecy = Percentile(secrecy, 0.05);
-      s.p50_secrecy = Percentile(secrecy, 0.50);
-      s.p95_secrecy = Percentile(secrecy, 0.95);
-      s.outage_slot_probability = static_cast<double>(outage_slots) / (n * num_slots);
-      s.outage_mission_probability = static_cast<double>(outage_missions) / n;
-    }
-    out.push_back(std::move(s));
-  }
+std::vector<Trial> CollectTrials(const World& world, const std::vector<MonteCarloPlanner>& planners,
+                                 const MonteCarloOptions& options, std::vector<double>* bound_see,
+                                 const TrialRange* range) {
+  std::vector<Trial> out;
+  RunTrials(world, planners, options, range ? *range : TrialRange::Share(options.samples),
+            [&](Trial&& t) { out.push_back(std::move(t)); }, {}, bound_see);
   return out;
 }
 

@@ -10,9 +10,10 @@
 /// scenario with the nominal eve moved there) and is scored at the truth.
 ///
 /// Determinism: a trial's result depends only on the seed and its index;
-/// trials are stored by index and the statistics are summed in index order,
-/// so the output is bit-identical for any thread count, rank count or
-/// completion order.
+/// trials reach their sink in index order, the sums run in index order and
+/// the percentiles come from a total sort, so the output is bit-identical
+/// for any thread count, rank count or completion order. Nothing is kept
+/// per trial: memory does not grow with the trial count (issue 15).
 
 #include <cstdint>
 #include <functional>
@@ -44,7 +45,10 @@ struct MonteCarloOptions {
   std::int64_t samples{1000};
   std::uint64_t seed{1};
   EveDistribution distribution;
-  int threads{0};  ///< 0: every core (std::thread::hardware_concurrency)
+  /// 0: every core (std::thread::hardware_concurrency). In replan mode
+  /// with more than one, the trials run in that many forked worker
+  /// processes (sim/worker_processes.hpp: the solvers are not thread-safe).
+  int threads{0};
   /// The rules, for Validate() and for a struct that nests this one.
   void Check(const FieldChecker& c) const;
   void Validate() const;
@@ -65,6 +69,14 @@ struct Trial {
   std::vector<TrialScore> scores;  ///< one per planner, in the planners' order
 };
 
+/// A trial as doubles (MPI blocks, worker processes): index, eve (2),
+/// estimate (2), then per planner ok, SEE, secrecy, outage slots. Doubles
+/// carry every field exactly (indices and counts are far below 2^53).
+constexpr std::size_t TrialDoubles(std::size_t num_planners) { return 5 + 4 * num_planners; }
+void AppendTrialDoubles(const Trial& t, std::vector<double>* out);
+/// The trial at v[0 .. TrialDoubles(num_planners)).
+Trial TrialFromDoubles(const double* v, std::size_t num_planners);
+
 struct PlannerStatistics {
   std::string name;
   std::int64_t trials{0};         ///< trials the planner completed
@@ -82,6 +94,9 @@ struct PlannerStatistics {
   /// evaluate mode: the plan's SEE by the paper's bound (what the planner
   /// believed); NaN in replan mode (one plan per trial).
   double bound_see{std::nan("")};
+  /// The empirical CDF of the SEE, as figures draw it (CdfPositions):
+  /// vertices (cdf_see[i], cdf_fraction[i]), at most kCdfPoints + 1.
+  std::vector<double> cdf_see, cdf_fraction;
 };
 
 /// Scores one fixed plan at eve points, fast (the evaluate mode's hot
@@ -108,19 +123,36 @@ class PointScorer {
 /// Progress callback: (finished trials, total).
 using MonteCarloProgress = std::function<void(std::int64_t done, std::int64_t total)>;
 
-/// Runs trials [0, samples) that `owns(i)` accepts (every one by default;
-/// MPI ranks pass their share) and are not in `done` (a checkpoint's).
-/// Returns the new trials, sorted by index. `on_batch` is called from the
-/// calling thread with each batch of finished trials (for checkpoints).
-/// @throws std::invalid_argument on bad options.
-std::vector<Trial> RunTrials(const World& world, const std::vector<MonteCarloPlanner>& planners,
-                             const MonteCarloOptions& options, const std::vector<std::int64_t>& skip,
-                             const std::function<bool(std::int64_t)>& owns,
-                             const std::function<void(const std::vector<Trial>&)>& on_batch,
-                             const MonteCarloProgress& progress, std::vector<double>* bound_see);
+/// The trials one process runs: indices first, first + stride, ...
+/// (`count` of them). Trial i of a run over R ranks belongs to rank i mod R.
+struct TrialRange {
+  std::int64_t first{0};
+  std::int64_t stride{1};
+  std::int64_t count{0};
+  std::int64_t index(std::int64_t j) const { return first + stride * j; }
+  /// Rank `rank` of `ranks`' share of trials [0, samples), less the first
+  /// `done` of it (a checkpoint's).
+  static TrialRange Share(std::int64_t samples, int rank = 0, int ranks = 1, std::int64_t done = 0);
+};
 
-/// Statistics per planner over `trials` (all trials, sorted by index).
-std::vector<PlannerStatistics> Summarize(const std::vector<std::string>& names, const std::vector<Trial>& trials,
-                                         int num_slots);
+/// Receives finished trials, in index order, on the thread that called RunTrials.
+using TrialSink = std::function<void(Trial&&)>;
+
+/// Runs the trials of `range` and hands each to `sink` in index order.
+/// Workers run ahead of the sink by a bounded window of chunks, so memory
+/// does not grow with the count. A throwing sink stops the run (its
+/// exception leaves RunTrials once the workers have stopped).
+/// `bound_see` (if given): per planner, its plan's SEE by the bound
+/// (evaluate mode; NaN in replan mode), also when `range` is empty.
+/// @throws std::invalid_argument on bad options.
+void RunTrials(const World& world, const std::vector<MonteCarloPlanner>& planners, const MonteCarloOptions& options,
+               const TrialRange& range, const TrialSink& sink, const MonteCarloProgress& progress,
+               std::vector<double>* bound_see);
+
+/// RunTrials of `range` (default: every trial), collected in a vector: for
+/// tests, benchmarks and runs small enough to keep.
+std::vector<Trial> CollectTrials(const World& world, const std::vector<MonteCarloPlanner>& planners,
+                                 const MonteCarloOptions& options, std::vector<double>* bound_see = nullptr,
+                                 const TrialRange* range = nullptr);
 
 }  // namespace uavsec

@@ -44,7 +44,10 @@ add_executable(uavsec_tests
   sim/eve_sampler_test.cpp
   sim/linked_libraries_test.cpp
   sim/monte_carlo_test.cpp
+  sim/monte_carlo_summary_test.cpp
   sim/ode_integrator_test.cpp
+  sim/spilled_sort_test.cpp
+  sim/worker_processes_test.cpp
   sim/io/output_folder_test.cpp
   sim/io/plan_csv_test.cpp
   sim/io/report_json_test.cpp

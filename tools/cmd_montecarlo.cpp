@@ -34,6 +34,7 @@ struct MonteCarloArgs : PlannerListArgs {
   double sigma_m{25.0};
   int threads{0};
   std::string checkpoint;
+  std::string trials{"csv"};
   CLI::Option* sigma_option{nullptr};  ///< --sigma-m: given on the command line?
 };
 
@@ -48,6 +49,10 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
   job.scenario_source = loaded.source;
   job.checkpoint = a.checkpoint;
   job.out_dir = a.out_dir;
+  if (a.trials != "csv" && a.trials != "none") {
+    throw InputError("montecarlo: --trials " + a.trials + " (valid: csv, none)");
+  }
+  job.write_trials_csv = a.trials == "csv";
   MonteCarloOptions& o = job.options;
   if (a.mode == "evaluate") {
     o.mode = MonteCarloOptions::Mode::kEvaluate;
@@ -93,7 +98,8 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
     job.planners.push_back({r.name, [r, scenario_world, seed] { return MakeRequestedPlanner(r, *scenario_world, seed); }});
   }
   MonteCarloRanks ranks{world.rank(), world.size(),
-                        [&world](const std::vector<Trial>& mine, int n) { return world.GatherTrials(mine, n); }};
+                        [&world](const std::vector<Trial>& block, int n) { world.SendTrials(block, n); },
+                        [&world](int from, int n, bool wait) { return world.ReceiveTrials(from, n, wait); }};
   const bool show = !a.quiet && root && ::isatty(STDERR_FILENO);
   auto run_start = steady_clock::now();
   std::optional<OutputFolder> folder;  // claimed by rank 0 only
@@ -117,9 +123,13 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
   if (!a.quiet) {
     std::cout << "montecarlo on " << loaded.source << ": " << a.samples << " trials, mode " << a.mode << ", seed "
               << a.seed << "\n";
-    if (out.resumed_trials) std::cout << out.resumed_trials << " trials resumed from the checkpoint\n";
+    if (out.resumed_trials) {
+      std::cout << out.resumed_trials << " trials resumed from the checkpoint"
+                << (world.size() > 1 ? " (rank 0's; each rank resumes its own file)" : "") << "\n";
+    }
     PrintMonteCarloTable(std::cout, out.stats, a.wide);
-    std::cout << "wrote " << a.out_dir << "/montecarlo.json, trials.csv, run-info.json\n";
+    std::cout << "wrote " << a.out_dir << "/montecarlo.json, " << (job.write_trials_csv ? "trials.csv, " : "")
+              << "run-info.json\n";
   }
   int status = kExitOk;
   for (const PlannerStatistics& s : out.stats) {
@@ -147,8 +157,9 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
   return status;
 }
 
-// Under mpirun: trial i runs on rank i mod R; rank 0 gathers and writes. An
-// error on one rank ends every rank (the others would wait in the gather).
+// Under mpirun: trial i runs on rank i mod R; rank 0 merges every rank's
+// blocks and writes. An error on one rank ends every rank (the others would
+// wait for its trials).
 int RunMonteCarlo(const MonteCarloArgs& a) {
   const MpiWorld world;
   if (world.size() == 1) return RunMonteCarloOn(world, a);
@@ -182,12 +193,17 @@ Command AddMonteCarloCommand(CLI::App& app) {
   mc->add_option("--seed", a->seed, "Seed of every draw (default 1)");
   mc->add_option("--threads", a->threads, "Worker threads (default 0: every core)");
   mc->add_option("--checkpoint", a->checkpoint, "Resume from / keep finished trials in FILE")->option_text("FILE");
+  mc->add_option("--trials", a->trials,
+                 "csv: write every trial to trials.csv (default); none: statistics only (10^7 trials of four "
+                 "planners make 2.1 GB of CSV)");
   mc->footer(
       "Examples:\n"
       "  uavsec montecarlo --samples 100000                      # four planners, paper scenario -> montecarlo/\n"
       "  uavsec montecarlo --planners proposed,direct --distribution gaussian --sigma-m 20 --out mc\n"
       "  uavsec montecarlo --mode replan --planners direct --samples 50 --checkpoint mc.ckpt --out mc_replan\n"
-      "Writes DIR/montecarlo.json and DIR/trials.csv (results only: two runs compare byte for byte),\n"
+      "  uavsec montecarlo --samples 10000000 --trials none --out mc_big   # memory does not grow with --samples\n"
+      "Writes DIR/montecarlo.json and DIR/trials.csv (unless --trials none; results only: two runs compare\n"
+      "byte for byte),\n"
       "DIR/run-info.json (timings, host, BLAS), DIR/see_cdf.png and its data DIR/figures.json (docs/outputs.md).\n"
       "DIR must be new, empty or an earlier montecarlo output; --force writes into another folder, keeping\n"
       "files no uavsec run wrote. Stale files of the earlier run are removed (docs/outputs.md).\n"

@@ -17,9 +17,10 @@ and writes the paper's three figures into OUTDIR (default DIR):
     differ: iteration 0 is the common straight start, far below)
     trajectories.png          x-y trajectories with the nodes and eve disk
 
-If DIR holds montecarlo.json (a `uavsec montecarlo` folder), reads it and
-DIR/trials.csv (column see_bit_per_hz_per_j.<name> for every planner listed
-in montecarlo.json) and writes:
+If DIR holds montecarlo.json (a `uavsec montecarlo` folder), reads it (its
+per-planner see_cdf: the CDF's vertices, below) or, for a montecarlo.json
+without them (uavsec before 2026-12-20), DIR/trials.csv (column
+see_bit_per_hz_per_j.<name> for every planner listed) and writes:
     see_cdf.png               empirical CDF of SEE over the trials, per
                               planner, with its mean (dashed) and, where
                               montecarlo.json gives it, its SEE by the bound
@@ -208,31 +209,50 @@ def finite_number(value):
 
 
 def load_montecarlo(dir_):
-    """The see_cdf figure's input: montecarlo.json and trials.csv."""
+    """The see_cdf figure's input: montecarlo.json, whose see_cdf holds the
+    CDF's vertices (uavsec montecarlo computes them from every trial, also
+    with --trials none); trials.csv only for an older montecarlo.json."""
     mpath = os.path.join(dir_, "montecarlo.json")
     doc = load_json(mpath)
     planners = require(doc, "planners", mpath, list)
     if not planners:
         raise InputError(f"{mpath}: 'planners' is empty")
     names = [str(require(p, "name", mpath)) for p in planners]
-    tpath = os.path.join(dir_, "trials.csv")
-    cols, rows = read_arrays(tpath, [f"see_bit_per_hz_per_j.{n}" for n in names])
+    from_json = all("see_cdf" in p for p in planners)
+    if from_json:
+        rows = int(require(doc, "samples", mpath))
+        source = mpath
+    else:
+        tpath = os.path.join(dir_, "trials.csv")
+        cols, rows = read_arrays(tpath, [f"see_bit_per_hz_per_j.{n}" for n in names])
+        source = tpath
     info = {"trials": rows, "planners": [], "notes": []}
     for index, (p, name) in enumerate(zip(planners, names)):
-        see = cols[f"see_bit_per_hz_per_j.{name}"]
-        see = np.sort(see[np.isfinite(see)])
-        if see.size == 0:
-            info["notes"].append(f"{tpath}: planner '{name}' has no finite SEE; "
+        if from_json:
+            cdf = require(p, "see_cdf", mpath, dict)
+            x = np.asarray(require(cdf, "see_bit_per_hz_per_j", mpath, list), dtype=np.float64)
+            y = np.asarray(require(cdf, "fraction", mpath, list), dtype=np.float64)
+            if x.shape != y.shape or not np.all(np.isfinite(x)) or not np.all(np.isfinite(y)):
+                raise InputError(f"{mpath}: planner '{name}': see_cdf's arrays differ in length or "
+                                 f"hold non-numbers")
+        else:
+            see = cols[f"see_bit_per_hz_per_j.{name}"]
+            see = np.sort(see[np.isfinite(see)])
+            x, y = cdf_vertices(see) if see.size else (see, see)
+        if x.size == 0:
+            info["notes"].append(f"{source}: planner '{name}' has no finite SEE; "
                                  f"left out of see_cdf.png")
             continue
         # The mean montecarlo.json reports (over the completed trials); the
         # trials' own mean if it gives none.
         mean = finite_number(p.get("mean_see_bit_per_hz_per_j"))
         if mean is None:
+            if from_json:
+                raise InputError(f"{mpath}: planner '{name}' has a CDF but no mean")
             mean = float(np.mean(see))
         # The colour follows the planner's place in montecarlo.json.
         info["planners"].append({
-            "name": name, "see": see, "mean": mean,
+            "name": name, "cdf": (x, y), "mean": mean,
             "bound": finite_number(p.get("bound_see_bit_per_hz_per_j")),
             "colour": colour(index)})
     return info
@@ -372,7 +392,7 @@ def figure_data(info):
     if m is not None:
         planners = []
         for p in m["planners"]:
-            x, y = cdf_vertices(p["see"])
+            x, y = p["cdf"]
             planners.append({"name": p["name"], "colour": p["colour"],
                              "mean_see_bit_per_hz_per_j": p["mean"],
                              "bound_see_bit_per_hz_per_j": p["bound"],

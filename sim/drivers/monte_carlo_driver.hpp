@@ -2,9 +2,12 @@
 /// @file
 /// A whole Monte Carlo run as `uavsec montecarlo` makes it, callable from
 /// the CLI and from bindings: resume from a checkpoint, run the trials this
-/// process owns (checkpointing as it goes), gather them from every rank,
+/// process owns (checkpointing as it goes), merge them from every rank,
 /// summarize, and write trials.csv, montecarlo.json and run-info.json
-/// (docs/outputs.md). The CLI only parses its flags and prints.
+/// (docs/outputs.md). The CLI only parses its flags and prints. Nothing
+/// is held per trial: trials stream from the workers (and the other ranks)
+/// through the checkpoint, trials.csv and the statistics, so memory does
+/// not grow with the trial count (issue 15).
 
 #include <chrono>
 #include <cstdint>
@@ -19,14 +22,22 @@
 
 namespace uavsec {
 
-/// The processes a run is split over: trial i runs on rank i mod size, and
-/// `gather` brings every rank's trials to rank 0 (under MPI, MpiWorld's
-/// GatherTrials). The default is one process.
+/// The processes a run is split over: trial i runs on rank i mod size.
+/// Rank 0 merges every rank's trials in index order as they come (it alone
+/// writes): a rank r > 0 `send`s its trials in blocks, in index order, and
+/// rank 0 `receive`s them, looking without waiting while it runs its own
+/// trials and waiting once they are done. Under MPI these are MpiWorld's
+/// SendTrials / ReceiveTrials. The default is one process (neither is
+/// called). Rank 0 holds only the trials that are ahead of the slowest
+/// rank's, so memory does not grow with the trial count either.
 struct MonteCarloRanks {
   int rank{0};
   int size{1};
-  /// (this rank's trials, number of planners) -> every trial on rank 0.
-  std::function<std::vector<Trial>(const std::vector<Trial>&, int)> gather;
+  /// Ranks > 0: (block of this rank's next trials, number of planners).
+  std::function<void(const std::vector<Trial>&, int)> send;
+  /// Rank 0: (rank, number of planners, wait) -> that rank's next block;
+  /// empty if `wait` is false and none has arrived.
+  std::function<std::vector<Trial>(int, int, bool)> receive;
 };
 
 struct MonteCarloJob {
@@ -37,6 +48,7 @@ struct MonteCarloJob {
   MonteCarloOptions options;
   std::string checkpoint;  ///< empty: none; under several ranks each keeps "<path>.rank<r>of<R>"
   std::string out_dir;     ///< written by rank 0
+  bool write_trials_csv{true};  ///< false: no trials.csv (`--trials none`)
   /// When the command started, for run-info.json's wall_time_s (so that it
   /// counts the scenario's loading and the planners' checks too); default:
   /// when RunMonteCarloJob is called.

@@ -18,11 +18,6 @@ void Check(int code, const char* call) {
 }
 #endif
 
-// A trial as doubles: index, eve (2), estimate (2), then per planner ok,
-// SEE, secrecy, outage slots. Doubles carry every field exactly (indices and
-// counts are far below 2^53).
-constexpr int kHeader = 5, kPerPlanner = 4;
-
 }  // namespace
 
 bool MpiWorld::built_with_mpi() {
@@ -56,57 +51,63 @@ MpiWorld::~MpiWorld() {
 #endif
 }
 
-std::vector<Trial> MpiWorld::GatherTrials(const std::vector<Trial>& mine, int num_planners) const {
-  if (size_ == 1) return mine;
 #ifdef UAVSEC_WITH_MPI
-  const int width = kHeader + kPerPlanner * num_planners;
-  std::vector<double> send;
-  send.reserve(mine.size() * width);
-  for (const Trial& t : mine) {
-    send.insert(send.end(), {static_cast<double>(t.index), t.eve_m.x(), t.eve_m.y(), t.estimate_m.x(), t.estimate_m.y()});
-    for (const TrialScore& s : t.scores) {
-      send.insert(send.end(), {s.ok ? 1.0 : 0.0, s.see_bit_per_hz_per_j, s.secrecy_bit_per_hz,
-                               static_cast<double>(s.outage_slots)});
-    }
-  }
-  // MPI counts are ints: a share beyond 2^31 doubles (about 100 M trials
-  // of four planners on one rank) must be split across more ranks.
-  if (send.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-    throw std::runtime_error("MPI_Gatherv: this rank's trials exceed 2^31 values; use more ranks");
-  }
-  int count = static_cast<int>(send.size());
-  std::vector<int> counts(size_), offsets(size_);
-  Check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
-  std::vector<double> all;
-  if (rank_ == 0) {
-    long long total = 0;
-    for (int r = 0; r < size_; ++r) {
-      if (total > std::numeric_limits<int>::max()) throw std::runtime_error("MPI_Gatherv: more than 2^31 values in all");
-      offsets[r] = static_cast<int>(total);
-      total += counts[r];
-    }
-    all.resize(total);
-  }
-  Check(MPI_Gatherv(send.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0,
-                    MPI_COMM_WORLD),
-        "MPI_Gatherv");
-  std::vector<Trial> out;
-  for (std::size_t i = 0; i + width <= all.size(); i += width) {
-    Trial t;
-    t.index = static_cast<std::int64_t>(all[i]);
-    t.eve_m = {all[i + 1], all[i + 2]};
-    t.estimate_m = {all[i + 3], all[i + 4]};
-    for (int k = 0; k < num_planners; ++k) {
-      const double* p = &all[i + kHeader + kPerPlanner * k];
-      t.scores.push_back({p[0] == 1.0, p[1], p[2], static_cast<int>(p[3])});
-    }
-    out.push_back(std::move(t));
-  }
-  return out;
-#else
-  (void)num_planners;
-  return mine;
+namespace {
+constexpr int kTrialsTag = 15;
+}  // namespace
 #endif
+
+void MpiWorld::SendTrials(const std::vector<Trial>& block, int num_planners) const {
+#ifdef UAVSEC_WITH_MPI
+  if (rank_ == 0) throw std::logic_error("MpiWorld::SendTrials on rank 0");
+  std::vector<double> send;
+  send.reserve(block.size() * TrialDoubles(static_cast<std::size_t>(num_planners)));
+  for (const Trial& t : block) {
+    if (static_cast<int>(t.scores.size()) != num_planners) throw std::logic_error("MpiWorld::SendTrials: scores");
+    AppendTrialDoubles(t, &send);
+  }
+  // MPI counts are ints; the driver's blocks are far smaller.
+  if (send.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throw std::logic_error("MpiWorld::SendTrials: a block beyond 2^31 values");
+  }
+  Check(MPI_Send(send.data(), static_cast<int>(send.size()), MPI_DOUBLE, 0, kTrialsTag, MPI_COMM_WORLD), "MPI_Send");
+#else
+  (void)block;
+  (void)num_planners;
+  throw std::logic_error("MpiWorld::SendTrials without MPI");
+#endif
+}
+
+std::vector<Trial> MpiWorld::ReceiveTrials(int from, int num_planners, bool wait) const {
+  std::vector<Trial> out;
+#ifdef UAVSEC_WITH_MPI
+  MPI_Status status;
+  if (wait) {
+    Check(MPI_Probe(from, kTrialsTag, MPI_COMM_WORLD, &status), "MPI_Probe");
+  } else {
+    int arrived = 0;
+    Check(MPI_Iprobe(from, kTrialsTag, MPI_COMM_WORLD, &arrived, &status), "MPI_Iprobe");
+    if (!arrived) return out;
+  }
+  int count = 0;
+  Check(MPI_Get_count(&status, MPI_DOUBLE, &count), "MPI_Get_count");
+  std::vector<double> all(static_cast<std::size_t>(count));
+  Check(MPI_Recv(all.data(), count, MPI_DOUBLE, from, kTrialsTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+  const std::size_t width = TrialDoubles(static_cast<std::size_t>(num_planners));
+  if (all.size() % width != 0) {
+    throw std::runtime_error("MPI_Recv: rank " + std::to_string(from) + " sent a block of " +
+                             std::to_string(all.size()) + " values, not whole trials of " + std::to_string(width));
+  }
+  for (std::size_t i = 0; i + width <= all.size(); i += width) {
+    out.push_back(TrialFromDoubles(&all[i], static_cast<std::size_t>(num_planners)));
+  }
+#else
+  (void)from;
+  (void)num_planners;
+  (void)wait;
+  throw std::logic_error("MpiWorld::ReceiveTrials without MPI");
+#endif
+  return out;
 }
 
 void MpiWorld::Abort(int code) const {

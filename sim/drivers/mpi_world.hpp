@@ -2,8 +2,8 @@
 /// @file
 /// The one adapter around MPI (OpenMPI from Debian; built when CMake finds
 /// MPI, option UAVSEC_WITH_MPI). `uavsec montecarlo` under `mpirun -np R`
-/// splits trials by index (trial i runs on rank i mod R) and gathers them on
-/// rank 0, which alone writes the outputs. Without MPI (or a plain start
+/// splits trials by index (trial i runs on rank i mod R) and sends them to
+/// rank 0 in blocks as they finish; rank 0 alone writes the outputs. Without MPI (or a plain start
 /// without mpirun) the world is one rank. Every MPI call's return code is
 /// checked; a failure throws std::runtime_error naming the call.
 
@@ -28,9 +28,12 @@ class MpiWorld {
   int size() const { return size_; }
   static bool built_with_mpi();
 
-  /// Every rank's trials, concatenated on rank 0 (unsorted); other ranks get
-  /// an empty vector. `num_planners` scores per trial on every rank.
-  std::vector<Trial> GatherTrials(const std::vector<Trial>& mine, int num_planners) const;
+  /// A rank > 0 sends a block of its trials to rank 0 (`num_planners`
+  /// scores per trial); blocks arrive in the order they were sent.
+  void SendTrials(const std::vector<Trial>& block, int num_planners) const;
+  /// Rank 0: the next block rank `from` sent; with `wait` false, empty if
+  /// none has arrived yet.
+  std::vector<Trial> ReceiveTrials(int from, int num_planners, bool wait) const;
 
   /// Ends every rank (after a fatal error on one: the others would wait).
   [[noreturn]] void Abort(int code) const;

@@ -3,7 +3,9 @@
 /// Output files appear whole or not at all.
 
 #include <cstddef>
+#include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace uavsec {
@@ -14,6 +16,32 @@ namespace uavsec {
 /// @throws InputError (a std::runtime_error) naming the path and the
 /// system error.
 void WriteFileAtomically(const std::string& path, const std::string& content);
+
+/// WriteFileAtomically for a file too large to hold in memory (a Monte
+/// Carlo run's trials.csv): pieces are appended to the temporary as they
+/// come, Commit() flushes, syncs and renames it over `path`. Destroyed
+/// without Commit() (an error on the way), it removes the temporary and
+/// leaves `path` as it was.
+class AtomicFileWriter {
+ public:
+  /// @throws InputError naming `path` if the temporary cannot be created.
+  explicit AtomicFileWriter(std::string path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+  /// @throws InputError naming `path` and the system error (ENOSPC, EIO, ...).
+  void Append(std::string_view piece);
+  void Commit();
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* f_{nullptr};
+  bool unnamed_{false};  ///< O_TMPFILE: nothing to remove, named at Commit()
+};
+
+/// Records `path` as written by this process without writing it (a file
+/// continued in place, such as an appended checkpoint), for FilesWrittenSince.
+void RecordFileWritten(const std::string& path);
 
 /// Every path this process has written with WriteFileAtomically, in order
 /// (thread-safe): how an output folder knows which files its run wrote

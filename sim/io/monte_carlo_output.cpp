@@ -1,6 +1,11 @@
 #include "sim/io/monte_carlo_output.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cinttypes>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -30,27 +35,34 @@ std::string Hex(double v) {
 
 }  // namespace
 
-std::string TrialsCsv(const std::vector<std::string>& planners, const std::vector<Trial>& trials, bool replan) {
+std::string TrialsCsvHeader(const std::vector<std::string>& planners) {
   std::string out = "trial,eve_x_m,eve_y_m,est_x_m,est_y_m";
   for (const std::string& p : planners) {
     out += ",see_bit_per_hz_per_j." + p + ",secrecy_bit_per_hz." + p + ",outage_slots." + p;
   }
   out += '\n';
+  return out;
+}
+
+void AppendTrialsCsvRow(std::string& out, const Trial& t, bool replan) {
   const double nan = std::nan("");
-  for (const Trial& t : trials) {
-    out += std::to_string(t.index);
-    AppendCsvCell(out, t.eve_m.x());
-    AppendCsvCell(out, t.eve_m.y());
-    AppendCsvCell(out, replan ? t.estimate_m.x() : nan);
-    AppendCsvCell(out, replan ? t.estimate_m.y() : nan);
-    for (const TrialScore& s : t.scores) {
-      AppendCsvCell(out, s.ok ? s.see_bit_per_hz_per_j : nan);
-      AppendCsvCell(out, s.ok ? s.secrecy_bit_per_hz : nan);
-      out += ',';
-      if (s.ok) out += std::to_string(s.outage_slots);
-    }
-    out += '\n';
+  out += std::to_string(t.index);
+  AppendCsvCell(out, t.eve_m.x());
+  AppendCsvCell(out, t.eve_m.y());
+  AppendCsvCell(out, replan ? t.estimate_m.x() : nan);
+  AppendCsvCell(out, replan ? t.estimate_m.y() : nan);
+  for (const TrialScore& s : t.scores) {
+    AppendCsvCell(out, s.ok ? s.see_bit_per_hz_per_j : nan);
+    AppendCsvCell(out, s.ok ? s.secrecy_bit_per_hz : nan);
+    out += ',';
+    if (s.ok) out += std::to_string(s.outage_slots);
   }
+  out += '\n';
+}
+
+std::string TrialsCsv(const std::vector<std::string>& planners, const std::vector<Trial>& trials, bool replan) {
+  std::string out = TrialsCsvHeader(planners);
+  for (const Trial& t : trials) AppendTrialsCsvRow(out, t, replan);
   return out;
 }
 
@@ -75,7 +87,8 @@ std::string MonteCarloJson(const MonteCarloDescription& d, const std::string& so
                          {{"trial", s.worst_trial},
                           {"see_bit_per_hz_per_j", num(s.worst_see)},
                           {"eve_m", {s.worst_eve_m.x(), s.worst_eve_m.y(), 0.0}}}},
-                        {"bound_see_bit_per_hz_per_j", num(s.bound_see)}});
+                        {"bound_see_bit_per_hz_per_j", num(s.bound_see)},
+                        {"see_cdf", {{"see_bit_per_hz_per_j", s.cdf_see}, {"fraction", s.cdf_fraction}}}});
   }
   const nlohmann::json j = {{"scenario", source},
                             {"scenario_fingerprint", d.scenario_fingerprint},
@@ -88,42 +101,116 @@ std::string MonteCarloJson(const MonteCarloDescription& d, const std::string& so
   return j.dump(2) + "\n";
 }
 
-void WriteCheckpoint(const std::string& path, const MonteCarloDescription& d, const std::vector<Trial>& trials) {
-  std::string out = "uavsec-montecarlo-checkpoint 1\n";
+namespace {
+
+std::string CheckpointHeader(const MonteCarloDescription& d) {
+  std::string out = "uavsec-montecarlo-checkpoint 2\n";
   out += "scenario " + d.scenario_fingerprint + "\n";
   out += "mode " + d.mode + "\n";
   out += "seed " + std::to_string(d.seed) + "\n";
   out += "distribution " + d.distribution + "\n";
   out += "planners " + Join(d.planners) + "\n";
-  for (const Trial& t : trials) {
-    out += std::to_string(t.index) + " " + Hex(t.eve_m.x()) + " " + Hex(t.eve_m.y()) + " " + Hex(t.estimate_m.x()) +
-           " " + Hex(t.estimate_m.y());
-    for (const TrialScore& s : t.scores) {
-      out += " " + std::to_string(s.ok ? 1 : 0) + " " + Hex(s.see_bit_per_hz_per_j) + " " +
-             Hex(s.secrecy_bit_per_hz) + " " + std::to_string(s.outage_slots);
-    }
-    out += "\n";
-  }
-  WriteFileAtomically(path, out);
+  return out;
 }
 
-std::vector<Trial> ReadCheckpoint(const std::string& path, const MonteCarloDescription& d) {
-  std::vector<Trial> trials;
-  if (!std::filesystem::exists(path)) return trials;
-  std::ifstream in(path);
+void AppendCheckpointLine(std::string& out, const Trial& t) {
+  out += std::to_string(t.index) + " " + Hex(t.eve_m.x()) + " " + Hex(t.eve_m.y()) + " " + Hex(t.estimate_m.x()) +
+         " " + Hex(t.estimate_m.y());
+  for (const TrialScore& s : t.scores) {
+    out += " " + std::to_string(s.ok ? 1 : 0) + " " + Hex(s.see_bit_per_hz_per_j) + " " + Hex(s.secrecy_bit_per_hz) +
+           " " + std::to_string(s.outage_slots);
+  }
+  out += "\n";
+}
+
+[[noreturn]] void FailWrite(const std::string& what, const std::string& path, int err) {
+  throw InputError("cannot write checkpoint '" + path + "': " + what + ": " + std::strerror(err));
+}
+
+}  // namespace
+
+std::string CheckpointText(const MonteCarloDescription& d, const std::vector<Trial>& trials) {
+  std::string out = CheckpointHeader(d);
+  for (const Trial& t : trials) AppendCheckpointLine(out, t);
+  return out;
+}
+
+CheckpointWriter::CheckpointWriter(std::string path, const MonteCarloDescription& d, std::uint64_t keep_bytes)
+    : path_(std::move(path)), header_(CheckpointHeader(d)) {
+  if (keep_bytes == 0) return;
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0) FailWrite("open", path_, errno);
+  // A torn last line (a kill in the middle of a write) is cut off.
+  if (::ftruncate(fd_, static_cast<off_t>(keep_bytes)) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    FailWrite("truncate", path_, err);
+  }
+  // Continued by this run: an output folder that holds it keeps it
+  // (sim/io/output_folder.hpp removes what a run did not write).
+  RecordFileWritten(path_);
+}
+
+CheckpointWriter::~CheckpointWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void CheckpointWriter::Append(const Trial& t) { AppendCheckpointLine(buffer_, t); }
+
+void CheckpointWriter::Flush() {
+  if (buffer_.empty()) return;
+  if (fd_ < 0) {
+    // A new file appears whole, header and first trials together.
+    WriteFileAtomically(path_, header_ + buffer_);
+    buffer_.clear();
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    if (fd_ < 0) FailWrite("open", path_, errno);
+    return;
+  }
+  const char* p = buffer_.data();
+  std::size_t left = buffer_.size();
+  while (left > 0) {
+    const ssize_t put = ::write(fd_, p, left);
+    if (put < 0 && errno == EINTR) continue;
+    if (put <= 0) FailWrite("write", path_, put == 0 ? ENOSPC : errno);
+    p += put;
+    left -= static_cast<std::size_t>(put);
+  }
+  if (::fdatasync(fd_) != 0) FailWrite("sync", path_, errno);
+  buffer_.clear();
+}
+
+CheckpointContents ReadCheckpoint(const std::string& path, const MonteCarloDescription& d,
+                                  const std::function<void(Trial&&)>& sink) {
+  CheckpointContents got;
+  if (!std::filesystem::exists(path)) return got;
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("checkpoint " + path + ": cannot be read");
   std::string line;
+  // One line; false at the end or at an unterminated (torn) last line.
+  auto next = [&] {
+    if (!std::getline(in, line)) return false;
+    if (in.eof()) {  // no newline after it: a write the kill cut short
+      got.torn_tail = true;
+      return false;
+    }
+    got.valid_bytes += line.size() + 1;
+    return true;
+  };
   auto expect = [&](const std::string& key, const std::string& want, const std::string& what) {
-    if (!std::getline(in, line) || line.rfind(key + " ", 0) != 0) {
+    if (!next() || line.rfind(key + " ", 0) != 0) {
       throw InputError("checkpoint " + path + ": not a uavsec Monte Carlo checkpoint (no '" + key + "' line)");
     }
-    const std::string got = line.substr(key.size() + 1);
-    if (got != want) {
-      throw InputError("checkpoint " + path + " was written for another " + what + " (" + got + ", now " + want +
+    const std::string value = line.substr(key.size() + 1);
+    if (value != want) {
+      throw InputError("checkpoint " + path + " was written for another " + what + " (" + value + ", now " + want +
                        "); remove it or use another --checkpoint file");
     }
   };
-  if (!std::getline(in, line) || line != "uavsec-montecarlo-checkpoint 1") {
+  // Format 1 (rewritten whole, sorted) has the same lines; the driver
+  // refuses one with gaps in its share.
+  if (!next() || (line != "uavsec-montecarlo-checkpoint 2" && line != "uavsec-montecarlo-checkpoint 1")) {
     throw InputError("checkpoint " + path + ": not a uavsec Monte Carlo checkpoint");
   }
   expect("scenario", d.scenario_fingerprint, "scenario (fingerprint)");
@@ -145,7 +232,7 @@ std::vector<Trial> ReadCheckpoint(const std::string& path, const MonteCarloDescr
     return v;
   };
   std::int64_t previous = -1;
-  while (std::getline(in, line)) {
+  while (next()) {
     ++row;
     std::istringstream ss(line);
     Trial t;
@@ -167,9 +254,11 @@ std::vector<Trial> ReadCheckpoint(const std::string& path, const MonteCarloDescr
     }
     std::string extra;
     if (ss >> extra) throw bad("has more fields than the planners need");
-    trials.push_back(std::move(t));
+    ++got.trials;
+    if (sink) sink(std::move(t));
   }
-  return trials;
+  if (in.bad()) throw InputError("checkpoint " + path + ": read error");
+  return got;
 }
 
 }  // namespace uavsec

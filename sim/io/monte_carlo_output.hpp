@@ -6,6 +6,7 @@
 /// makes a run resumable.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,19 +25,59 @@ struct MonteCarloDescription {
   std::vector<std::string> planners;  ///< "name" or "name{key=value,...}" with options and plugin
 };
 
+/// trials.csv's header line, and one trial's row appended to `out` (both
+/// with their newline): the file is written as the trials stream by.
+std::string TrialsCsvHeader(const std::vector<std::string>& planners);
+void AppendTrialsCsvRow(std::string& out, const Trial& t, bool replan);
+/// The whole trials.csv of `trials` (sorted by index).
 std::string TrialsCsv(const std::vector<std::string>& planners, const std::vector<Trial>& trials, bool replan);
 
-/// montecarlo.json: the description (scenario by source name), per planner statistics.
+/// montecarlo.json: the description (scenario by source name), per planner
+/// statistics and the empirical CDF of its SEE (what see_cdf.png draws).
 std::string MonteCarloJson(const MonteCarloDescription& d, const std::string& scenario_source, std::int64_t samples,
                            const std::vector<PlannerStatistics>& stats, int num_slots);
 
-/// Writes the checkpoint atomically: the description, then every trial in
-/// exact (hexadecimal floating-point) form.
-void WriteCheckpoint(const std::string& path, const MonteCarloDescription& d, const std::vector<Trial>& trials);
+/// A checkpoint is append-only: the description's header, then one line per
+/// trial of this process's share, in index order (a prefix of the share),
+/// every number in exact (hexadecimal floating-point) form. A kill can only
+/// leave a torn last line, which the reader ignores and the next writer cuts
+/// off; the file never has to be held in memory or rewritten.
+class CheckpointWriter {
+ public:
+  /// Continues `path` after its first `keep_bytes` bytes (ReadCheckpoint's
+  /// valid_bytes); with 0, the file is created, with its header, at the
+  /// first Flush() that has trials (by a rename: it appears whole).
+  /// @throws InputError naming the file and the system error.
+  CheckpointWriter(std::string path, const MonteCarloDescription& d, std::uint64_t keep_bytes);
+  ~CheckpointWriter();
+  CheckpointWriter(const CheckpointWriter&) = delete;
+  CheckpointWriter& operator=(const CheckpointWriter&) = delete;
+  void Append(const Trial& t);  ///< buffered
+  /// Writes what was appended and syncs it to disk.
+  /// @throws InputError naming the file and the system error.
+  void Flush();
+  std::size_t buffered_bytes() const { return buffer_.size(); }
 
-/// The trials of an existing checkpoint (empty if `path` does not exist).
+ private:
+  std::string path_, header_;
+  std::string buffer_;
+  int fd_{-1};
+};
+
+struct CheckpointContents {
+  std::int64_t trials{0};         ///< complete trial lines
+  std::uint64_t valid_bytes{0};   ///< up to the end of the last complete line (0: no file)
+  bool torn_tail{false};          ///< an unterminated last line was ignored
+};
+
+/// Reads an existing checkpoint (nothing if `path` does not exist), handing
+/// each trial to `sink` (if any) in file order.
 /// @throws InputError if it was written under another description (naming
 /// what differs) or is malformed.
-std::vector<Trial> ReadCheckpoint(const std::string& path, const MonteCarloDescription& d);
+CheckpointContents ReadCheckpoint(const std::string& path, const MonteCarloDescription& d,
+                                  const std::function<void(Trial&&)>& sink);
+
+/// The header lines and the trials as one string (tests write damaged files from it).
+std::string CheckpointText(const MonteCarloDescription& d, const std::vector<Trial>& trials);
 
 }  // namespace uavsec

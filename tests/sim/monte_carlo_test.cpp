@@ -1,10 +1,12 @@
 #include "sim/monte_carlo.hpp"
+#include "sim/monte_carlo_summary.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <random>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -27,6 +29,12 @@ std::vector<MonteCarloPlanner> Planners(const std::vector<std::pair<std::string,
   for (const auto& [name, options] : list) {
     out.push_back({name, [name = name, options = options] { return MakeBuiltInPlanner(name, options); }});
   }
+  return out;
+}
+
+std::vector<Trial> Read(const std::string& path, const MonteCarloDescription& d) {
+  std::vector<Trial> out;
+  ReadCheckpoint(path, d, [&](Trial&& t) { out.push_back(std::move(t)); });
   return out;
 }
 
@@ -54,7 +62,7 @@ TEST(MonteCarloTest, WithAPointDiskEveryTrialIsTheDeterministicEvaluation) {
   MonteCarloOptions o;
   o.samples = 50;
   std::vector<double> bound;
-  const auto trials = RunTrials(MakeWorld(s), Planners({{"straight", {{"beam", "eve"}}}}), o, {}, {}, {}, {}, &bound);
+  const auto trials = CollectTrials(MakeWorld(s), Planners({{"straight", {{"beam", "eve"}}}}), o, &bound);
   ASSERT_EQ(trials.size(), 50u);
   for (const Trial& t : trials) {
     EXPECT_EQ(t.eve_m, s.eve.nominal_position_m.head<2>());
@@ -71,20 +79,23 @@ TEST(MonteCarloTest, ResultsAreIdenticalForOneAndTwoThreadsAndForASplitRun) {
   MonteCarloOptions o;
   o.samples = 3000;
   o.threads = 1;
-  const auto one = RunTrials(MakeWorld(s), planners, o, {}, {}, {}, {}, nullptr);
+  const auto one = CollectTrials(MakeWorld(s), planners, o);
   o.threads = 2;
-  const auto two = RunTrials(MakeWorld(s), planners, o, {}, {}, {}, {}, nullptr);
+  const auto two = CollectTrials(MakeWorld(s), planners, o);
   EXPECT_TRUE(SameTrials(one, two));
   // Two "ranks" (odd and even trials) merged: the same trials.
-  auto even = RunTrials(MakeWorld(s), planners, o, {}, [](std::int64_t i) { return i % 2 == 0; }, {}, {}, nullptr);
-  const auto odd = RunTrials(MakeWorld(s), planners, o, {}, [](std::int64_t i) { return i % 2 == 1; }, {}, {}, nullptr);
+  const TrialRange evens = TrialRange::Share(3000, 0, 2), odds = TrialRange::Share(3000, 1, 2);
+  auto even = CollectTrials(MakeWorld(s), planners, o, nullptr, &evens);
+  const auto odd = CollectTrials(MakeWorld(s), planners, o, nullptr, &odds);
   even.insert(even.end(), odd.begin(), odd.end());
   std::sort(even.begin(), even.end(), [](const Trial& a, const Trial& b) { return a.index < b.index; });
   EXPECT_TRUE(SameTrials(one, even));
-  // Skipped trials (a checkpoint's) are not run again.
-  const auto rest = RunTrials(MakeWorld(s), planners, o, {0, 1, 2}, {}, {}, {}, nullptr);
+  // The trials a checkpoint holds (a prefix of the share) are not run again.
+  const TrialRange after3 = TrialRange::Share(3000, 0, 1, 3);
+  const auto rest = CollectTrials(MakeWorld(s), planners, o, nullptr, &after3);
   ASSERT_EQ(rest.size(), 2997u);
   EXPECT_EQ(rest.front().index, 3);
+  EXPECT_EQ(rest.back().index, 2999);
   // Without jamming nothing depends on the slot: a trial is in outage in
   // every slot or in none, exactly where the unjammed eve out-hears the user
   // (counted here independently from the scorer's rates).
@@ -108,58 +119,67 @@ TEST(MonteCarloTest, CheckpointRoundTripsExactlyAndRefusesAnotherRun) {
   const Scenario s = PaperScenario();
   MonteCarloOptions o;
   o.samples = 20;
-  const auto trials = RunTrials(MakeWorld(s), Planners({{"straight", {{"beam", "eve"}}}}), o, {}, {}, {}, {}, nullptr);
+  const auto trials = CollectTrials(MakeWorld(s), Planners({{"straight", {{"beam", "eve"}}}}), o);
   MonteCarloDescription d{"fedcba9876543210", "evaluate", 1, "uniform", {"straight beam=eve"}};
   const auto path = (std::filesystem::temp_directory_path() / ("uavsec_mc_checkpoint_test." + std::to_string(::getpid()))).string();
   std::filesystem::remove(path);
-  EXPECT_TRUE(ReadCheckpoint(path, d).empty());
-  WriteCheckpoint(path, d, trials);
-  EXPECT_TRUE(SameTrials(ReadCheckpoint(path, d), trials));
+  EXPECT_EQ(Read(path, d).size(), 0u);
+  {
+    // Appended in two flushes: the file appears at the first (header and
+    // trials together), the second appends.
+    CheckpointWriter w(path, d, 0);
+    for (int i = 0; i < 12; ++i) w.Append(trials[i]);
+    EXPECT_FALSE(std::filesystem::exists(path));
+    w.Flush();
+    EXPECT_EQ(Read(path, d).size(), 12u);
+    for (int i = 12; i < 20; ++i) w.Append(trials[i]);
+    w.Flush();
+  }
+  EXPECT_TRUE(SameTrials(Read(path, d), trials));
   MonteCarloDescription other = d;
   other.seed = 2;
   try {
-    ReadCheckpoint(path, other);
+    Read(path, other);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("another seed (1, now 2)"), std::string::npos) << e.what();
   }
   other = d;
   other.scenario_fingerprint = "0123456789abcdef";
-  EXPECT_THROW(ReadCheckpoint(path, other), InputError);
+  EXPECT_THROW(Read(path, other), InputError);
   std::filesystem::remove(path);
 }
 
-TEST(MonteCarloTest, SummaryConfidenceIntervalHoldsAClosedFormMean) {
-  // Trials whose "SEE" is r^2 of a uniform draw over the disk: the closed
-  // form E[r^2] = eps^2 / 2 must lie in Summarize's own 95% interval, and
-  // the percentiles of r^2 / eps^2 ~ U(0, 1) must be near 0.05, 0.5, 0.95.
-  const Scenario s = PaperScenario();
-  const EveSampler sampler(s, {}, 11);
-  const Eigen::Vector2d c = s.eve.nominal_position_m.head<2>();
-  const double eps2 = s.eve.radius_m * s.eve.radius_m;
-  std::vector<Trial> trials;
-  for (int i = 0; i < 20000; ++i) {
-    Trial t;
-    t.index = i;
-    t.eve_m = sampler.TruePosition(i);
-    const double r2 = (t.eve_m - c).squaredNorm();
-    t.scores.push_back({true, r2, r2, 0});
-    trials.push_back(t);
+// A kill in the middle of a write leaves a torn last line: the reader
+// ignores it and a writer continuing the file cuts it off first.
+TEST(MonteCarloTest, ATornLastCheckpointLineIsIgnoredAndCutOff) {
+  MonteCarloDescription d{"s", "evaluate", 1, "uniform", {"straight"}};
+  const auto path = (std::filesystem::temp_directory_path() / ("uavsec_mc_torn." + std::to_string(::getpid()))).string();
+  std::vector<Trial> trials(3);
+  for (int i = 0; i < 3; ++i) {
+    trials[i].index = i;
+    trials[i].scores.push_back({true, 0.25 * i, 1.0 + i, i});
   }
-  const PlannerStatistics st = Summarize({"r2"}, trials, 40)[0];
-  EXPECT_LE(st.ci95_low_see, eps2 / 2);
-  EXPECT_GE(st.ci95_high_see, eps2 / 2);
-  EXPECT_LT(st.ci95_high_see - st.ci95_low_see, 0.02 * eps2);  // 20000 draws: a narrow interval
-  EXPECT_NEAR(st.p5_see / eps2, 0.05, 0.01);
-  EXPECT_NEAR(st.p50_see / eps2, 0.50, 0.01);
-  EXPECT_NEAR(st.p95_see / eps2, 0.95, 0.01);
-  EXPECT_EQ(st.outage_mission_probability, 0.0);
-  // A planner that failed everywhere has no statistics, not zeros.
-  for (Trial& t : trials) t.scores[0].ok = false;
-  const PlannerStatistics none = Summarize({"r2"}, trials, 40)[0];
-  EXPECT_EQ(none.trials, 0);
-  EXPECT_EQ(none.failed_trials, 20000);
-  EXPECT_TRUE(std::isnan(none.mean_see));
+  const std::string whole = CheckpointText(d, trials);
+  const std::string two = CheckpointText(d, {trials[0], trials[1]});
+  for (std::size_t cut = two.size(); cut < whole.size(); ++cut) {
+    std::ofstream(path, std::ios::binary) << whole.substr(0, cut);
+    std::vector<Trial> got;
+    const CheckpointContents c = ReadCheckpoint(path, d, [&](Trial&& t) { got.push_back(std::move(t)); });
+    ASSERT_EQ(c.trials, 2) << cut;
+    EXPECT_EQ(c.valid_bytes, two.size());
+    EXPECT_EQ(c.torn_tail, cut > two.size());
+    EXPECT_TRUE(SameTrials(got, {trials[0], trials[1]}));
+    {
+      CheckpointWriter w(path, d, c.valid_bytes);
+      w.Append(trials[2]);
+      w.Flush();
+    }
+    std::ifstream in(path, std::ios::binary);
+    const std::string now((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(now, whole) << cut;
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(MonteCarloTest, ReplanWithAPointDiskIsTheDeterministicPlanEveryTrialOnAnyThreadCount) {
@@ -174,17 +194,75 @@ TEST(MonteCarloTest, ReplanWithAPointDiskIsTheDeterministicPlanEveryTrialOnAnyTh
   o.samples = 4;
   o.threads = 1;
   const auto planners = Planners({{"fixed-antenna", {{"max_iterations", "1"}}}});
-  const auto one = RunTrials(MakeWorld(s), planners, o, {}, {}, {}, {}, nullptr);
+  const auto one = CollectTrials(MakeWorld(s), planners, o);
   o.threads = 2;
-  const auto two = RunTrials(MakeWorld(s), planners, o, {}, {}, {}, {}, nullptr);
+  const auto two = CollectTrials(MakeWorld(s), planners, o);
   EXPECT_TRUE(SameTrials(one, two));
   MonteCarloOptions evaluate;
   evaluate.samples = 1;
   std::vector<double> bound;
-  RunTrials(MakeWorld(s), planners, evaluate, {}, {}, {}, {}, &bound);
+  CollectTrials(MakeWorld(s), planners, evaluate, &bound);
   for (const Trial& t : one) {
     ASSERT_TRUE(t.scores[0].ok);
     EXPECT_NEAR(t.scores[0].see_bit_per_hz_per_j, bound[0], 1e-15) << t.index;
+  }
+}
+
+// replan mode on two cores runs trials in forked worker processes: what a
+// planner throws there leaves RunTrials with its own type (the failing
+// trial is run again in this process), and a planner's failure is recorded.
+TEST(MonteCarloTest, ReplanInWorkerProcessesKeepsTheTypeOfWhatAPlannerThrows) {
+  Scenario s = PaperScenario();
+  s.mission.num_slots = 6;
+  const World world = MakeWorld(s);
+  MonteCarloOptions o;
+  o.mode = MonteCarloOptions::Mode::kReplan;
+  o.samples = 6;
+  o.threads = 2;
+  const std::vector<MonteCarloPlanner> bad_input = {
+      {"p", []() -> std::unique_ptr<Planner> { throw InputError("plugin option 'x' is unknown"); }}};
+  try {
+    CollectTrials(world, bad_input, o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("plugin option 'x' is unknown"), std::string::npos) << e.what();
+  }
+  const std::vector<MonteCarloPlanner> bug = {
+      {"p", []() -> std::unique_ptr<Planner> { throw std::out_of_range("index 9 of 3"); }}};
+  EXPECT_THROW(CollectTrials(world, bug, o), std::out_of_range);
+  const auto mixed = Planners({{"straight", {{"beam", "eve"}}}, {"straight", {}}});
+  const auto two = CollectTrials(world, mixed, o);
+  o.threads = 1;
+  EXPECT_TRUE(SameTrials(two, CollectTrials(world, mixed, o)));
+  ASSERT_EQ(two.size(), 6u);
+  for (std::size_t i = 0; i < two.size(); ++i) EXPECT_EQ(two[i].index, static_cast<std::int64_t>(i));
+}
+
+// A sink that throws (a full disk under the checkpoint or trials.csv) ends
+// the run with its error, on worker threads and in worker processes, with
+// nothing left waiting.
+TEST(MonteCarloTest, ASinkThatThrowsEndsTheRun) {
+  Scenario s = PaperScenario();
+  s.mission.num_slots = 6;
+  const World world = MakeWorld(s);
+  for (const auto mode : {MonteCarloOptions::Mode::kEvaluate, MonteCarloOptions::Mode::kReplan}) {
+    MonteCarloOptions o;
+    o.mode = mode;
+    o.samples = mode == MonteCarloOptions::Mode::kEvaluate ? 20000 : 40;
+    o.threads = 2;
+    std::int64_t seen = 0;
+    try {
+      RunTrials(world, Planners({{"straight", {{"beam", "eve"}}}}), o, TrialRange::Share(o.samples),
+                [&](Trial&& t) {
+                  EXPECT_EQ(t.index, seen);
+                  if (++seen == 7) throw std::runtime_error("disk full");
+                },
+                {}, nullptr);
+      FAIL() << "the sink's error was lost";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "disk full");
+    }
+    EXPECT_EQ(seen, 7);
   }
 }
 
@@ -194,15 +272,15 @@ TEST(MonteCarloTest, DamagedCheckpointIsRefused) {
   Trial t;
   t.index = 3;
   t.scores.push_back({true, 0.5, 1.0, 2});
-  WriteCheckpoint(path, d, {t, t});  // trial 3 twice
-  EXPECT_THROW(ReadCheckpoint(path, d), InputError);
-  WriteCheckpoint(path, d, {t});
+  std::ofstream(path) << CheckpointText(d, {t, t});  // trial 3 twice
+  EXPECT_THROW(Read(path, d), InputError);
+  std::ofstream(path) << CheckpointText(d, {t});
   {
     std::ofstream out(path, std::ios::app);
     out << "4 0x0p+0 0x0p+0 nan nan 1 0x1p-1 zero 2\n";  // a word where a number belongs
   }
   try {
-    ReadCheckpoint(path, d);
+    Read(path, d);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("line 8 has 'zero' where a number belongs"), std::string::npos) << e.what();
@@ -219,10 +297,10 @@ TEST(MonteCarloTest, EvaluateModeKeepsTheTypeOfWhatAPlannerThrows) {
   o.samples = 2;
   const std::vector<MonteCarloPlanner> bad_input = {
       {"p", []() -> std::unique_ptr<Planner> { throw InputError("plugin option 'x' is unknown"); }}};
-  EXPECT_THROW(RunTrials(world, bad_input, o, {}, {}, {}, {}, nullptr), InputError);
+  EXPECT_THROW(CollectTrials(world, bad_input, o), InputError);
   const std::vector<MonteCarloPlanner> bug = {
       {"p", []() -> std::unique_ptr<Planner> { throw std::out_of_range("index 9 of 3"); }}};
-  EXPECT_THROW(RunTrials(world, bug, o, {}, {}, {}, {}, nullptr), std::out_of_range);
+  EXPECT_THROW(CollectTrials(world, bug, o), std::out_of_range);
   // A planner that fails (its command throws a runtime_error) is named.
   class Failing final : public Planner {
    public:
@@ -234,7 +312,7 @@ TEST(MonteCarloTest, EvaluateModeKeepsTheTypeOfWhatAPlannerThrows) {
   };
   const std::vector<MonteCarloPlanner> failing = {{"p", [] { return std::make_unique<Failing>(); }}};
   try {
-    (void)RunTrials(world, failing, o, {}, {}, {}, {}, nullptr);
+    (void)CollectTrials(world, failing, o);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()).rfind("planner 'p' failed to plan: ", 0), 0u) << e.what();

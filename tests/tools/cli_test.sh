@@ -401,7 +401,19 @@ PY
     has two/run-info.json '"threads": 2'
     check_blas two/run-info.json
     grep -q wall_time one/montecarlo.json && fail "montecarlo.json holds a timing"
+    # --trials none: the same montecarlo.json, no trials.csv, and the CDF
+    # figure drawn from montecarlo.json's see_cdf to the same data; into the
+    # earlier run's folder, its trials.csv goes (it no longer matches).
+    run 0 "$UAVSEC" montecarlo --planners straight,direct --option straight:beam=eve --option direct:max_iterations=1 \
+        --samples 3000 --threads 2 --out one_none --trials none
+    cmp one/montecarlo.json one_none/montecarlo.json || fail "montecarlo.json differs with --trials none"
+    [ ! -e one_none/trials.csv ] || fail "--trials none wrote trials.csv"
+    cmp one/figures.json one_none/figures.json || fail "the CDF's data differ with --trials none"
+    has out.txt "wrote one_none/montecarlo.json, run-info.json"
+    run 0 "$UAVSEC" montecarlo --planners straight --samples 100 --out two --no-plots --quiet --trials none
+    [ ! -e two/trials.csv ] || fail "the earlier run's trials.csv was left beside new statistics"
     # Bad input: exit 2, nothing written.
+    run 2 "$UAVSEC" montecarlo --trials json --out bad; has err.txt "--trials json (valid: csv, none)"
     run 2 "$UAVSEC" montecarlo --mode sideways --out bad; has err.txt "--mode sideways (valid: evaluate, replan)"
     run 2 "$UAVSEC" montecarlo --distribution flat --out bad; has err.txt "--distribution flat"
     run 2 "$UAVSEC" montecarlo --samples 0 --out bad; has err.txt "samples = 0"
@@ -472,6 +484,17 @@ PY
     cmp whole/montecarlo.json part/montecarlo.json || fail "resumed montecarlo.json differs"
     cmp whole/trials.csv part/trials.csv || fail "resumed trials.csv differs"
     has part/run-info.json "\"resumed_trials\": $done_before"
+    # A checkpoint inside the output folder survives the runs that continue it.
+    short=("${args[@]/12000/300}")
+    run 0 "$UAVSEC" "${short[@]}" --threads 2 --out inside --checkpoint inside/ck.txt
+    short=("${args[@]/12000/600}")
+    run 0 "$UAVSEC" "${short[@]}" --threads 2 --out inside --checkpoint inside/ck.txt
+    [ -s inside/ck.txt ] || fail "a run removed the checkpoint it continued inside its output folder"
+    has inside/run-info.json '"resumed_trials": 300'
+    run 0 "$UAVSEC" "${short[@]}" --threads 2 --out inside --checkpoint inside/ck.txt
+    has inside/run-info.json '"resumed_trials": 600'
+    # A killed run leaves no temporary trials.csv behind (it has no name until complete).
+    ls part | grep -q 'trials.csv.tmp' && fail "a temporary trials.csv was left in the output folder"
     # Another seed or scenario against that checkpoint is refused.
     run 2 "$UAVSEC" "${args[@]}" --seed 2 --out x --checkpoint ck.txt; has err.txt "another seed (1, now 2)"
     sed 's/radius_m: 50.0/radius_m: 40.0/' "$SRC/scenarios/paper.yaml" >small.yaml
@@ -480,7 +503,9 @@ PY
   montecarlo_mpi)
     # Two MPI ranks on this machine (run as root in CI: --allow-run-as-root).
     args=(montecarlo --planners straight,direct --option straight:beam=eve --option direct:max_iterations=1
-          --samples 3000 --no-plots --quiet)
+          --samples 20000 --no-plots --quiet)
+    # 10000 trials a rank: rank 1 sends them in several blocks (of <= 4096)
+    # while rank 0 merges.
     run 0 "$UAVSEC" "${args[@]}" --threads 1 --out single
     mpi=(${UAVSEC_MPIEXEC:-mpirun} --allow-run-as-root --oversubscribe -np 2)
     # In the sanitizer build: OpenMPI never frees some of its own memory
@@ -500,7 +525,15 @@ PY
     [ -s ck.txt.rank0of2 ] && [ -s ck.txt.rank1of2 ] || fail "no per-rank checkpoints"
     run 0 "${mpi[@]}" "$UAVSEC" "${args[@]}" --out ck2 --checkpoint ck.txt
     cmp single/trials.csv ck2/trials.csv || fail "a resumed MPI run differs"
-    has ck2/run-info.json '"resumed_trials": 1500'
+    has ck2/run-info.json '"resumed_trials": 10000'
+    # Replan mode forks worker processes on every rank (--threads 2): the
+    # same files as one process with one thread.
+    replan=(montecarlo --mode replan --planners direct,straight --option direct:max_iterations=1 --samples 12
+            --no-plots --quiet)
+    run 0 "$UAVSEC" "${replan[@]}" --threads 1 --out replan_single
+    run 0 "${mpi[@]}" "$UAVSEC" "${replan[@]}" --threads 2 --out replan_ranks
+    cmp replan_single/trials.csv replan_ranks/trials.csv || fail "replan trials differ between 1 process and 2 ranks x 2 workers"
+    cmp replan_single/montecarlo.json replan_ranks/montecarlo.json || fail "replan montecarlo.json differs under MPI + workers"
     # An error on one rank only (rank 0 cannot write --out) ends every rank, no hang.
     touch afile
     run 2 timeout 60 "${mpi[@]}" "$UAVSEC" "${args[@]}" --out afile

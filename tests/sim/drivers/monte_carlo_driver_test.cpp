@@ -2,6 +2,7 @@
 
 #include <unistd.h>  // getpid: the BLAS variants of a suite run concurrently
 
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -106,28 +107,112 @@ TEST_F(MonteCarloDriverTest, BeforeTrialsRunsOnceAfterTheCheckpointAndBeforeAnyT
   EXPECT_EQ(calls, 0);
 }
 
-// Two ranks in one process, gathered by hand: rank 1 writes nothing, rank 0
-// writes what one rank would.
+// Two ranks in one process, their blocks passed by hand: rank 1 writes
+// nothing, rank 0 merges its own trials with rank 1's blocks and writes what
+// one rank would; with checkpoints, a rerun of both resumes every trial.
 TEST_F(MonteCarloDriverTest, RanksSplitTheTrialsAndRankZeroWritesThemAll) {
-  std::vector<Trial> from_rank1;
-  MonteCarloRanks r1{1, 2, [&](const std::vector<Trial>& mine, int) {
-                       from_rank1 = mine;
+  for (const std::string ckpt : {"", "ranks.ckpt"}) {
+    std::deque<std::vector<Trial>> blocks;
+    std::size_t sent = 0;
+    MonteCarloRanks r1{1, 2, [&](const std::vector<Trial>& block, int) {
+                         blocks.push_back(block);
+                         sent += block.size();
+                       },
+                       {}};
+    const MonteCarloOutcome o1 = RunMonteCarloJob(Job(30, "r1", ckpt), r1, {}, {});
+    EXPECT_FALSE(o1.wrote_outputs);
+    EXPECT_EQ(sent, 15u);
+    for (const auto& b : blocks) {
+      for (const Trial& t : b) EXPECT_EQ(t.index % 2, 1);
+    }
+    MonteCarloRanks r0{0, 2, {}, [&](int from, int, bool wait) {
+                         EXPECT_EQ(from, 1);
+                         if (blocks.empty()) {
+                           EXPECT_FALSE(wait) << "rank 0 waits for a block rank 1 never sent";
+                           return std::vector<Trial>{};
+                         }
+                         std::vector<Trial> b = blocks.front();
+                         blocks.pop_front();
+                         return b;
+                       }};
+    const MonteCarloOutcome o0 = RunMonteCarloJob(Job(30, "r", ckpt), r0, {}, {});
+    ASSERT_TRUE(o0.wrote_outputs);
+    EXPECT_TRUE(blocks.empty());
+    RunMonteCarloJob(Job(30, "one", ""), {}, {}, {});
+    EXPECT_EQ(Slurp(dir_ / "r" / "trials.csv"), Slurp(dir_ / "one" / "trials.csv"));
+    EXPECT_EQ(Slurp(dir_ / "r" / "montecarlo.json"), Slurp(dir_ / "one" / "montecarlo.json"));
+    if (!ckpt.empty()) {
+      EXPECT_TRUE(fs::exists(dir_ / (ckpt + ".rank0of2")) && fs::exists(dir_ / (ckpt + ".rank1of2")));
+      blocks.clear();
+      EXPECT_EQ(RunMonteCarloJob(Job(30, "r1", ckpt), r1, {}, {}).resumed_trials, 15u);
+      EXPECT_EQ(RunMonteCarloJob(Job(30, "r2", ckpt), r0, {}, {}).resumed_trials, 15u);
+      EXPECT_EQ(Slurp(dir_ / "r2" / "trials.csv"), Slurp(dir_ / "one" / "trials.csv"));
+    }
+  }
+}
+
+// Fewer trials than ranks: rank 1 owns none, sends nothing, and rank 0
+// writes the one trial.
+TEST_F(MonteCarloDriverTest, FewerTrialsThanRanks) {
+  bool sent = false;
+  MonteCarloRanks r1{1, 2, [&](const std::vector<Trial>&, int) { sent = true; }, {}};
+  RunMonteCarloJob(Job(1, "r1", ""), r1, {}, {});
+  EXPECT_FALSE(sent);
+  MonteCarloRanks r0{0, 2, {}, [&](int, int, bool wait) {
+                       EXPECT_FALSE(wait) << "rank 0 waits for a rank that owns no trial";
                        return std::vector<Trial>{};
                      }};
-  const MonteCarloOutcome o1 = RunMonteCarloJob(Job(30, "r", ""), r1, {}, {});
-  EXPECT_FALSE(o1.wrote_outputs);
-  EXPECT_EQ(from_rank1.size(), 15u);
-  for (const Trial& t : from_rank1) EXPECT_EQ(t.index % 2, 1);
-  MonteCarloRanks r0{0, 2, [&](const std::vector<Trial>& mine, int) {
-                       std::vector<Trial> all = mine;
-                       all.insert(all.end(), from_rank1.begin(), from_rank1.end());
-                       return all;
-                     }};
-  const MonteCarloOutcome o0 = RunMonteCarloJob(Job(30, "r", ""), r0, {}, {});
+  const MonteCarloOutcome o0 = RunMonteCarloJob(Job(1, "r", ""), r0, {}, {});
   ASSERT_TRUE(o0.wrote_outputs);
-  RunMonteCarloJob(Job(30, "one", ""), {}, {}, {});
+  RunMonteCarloJob(Job(1, "one", ""), {}, {}, {});
   EXPECT_EQ(Slurp(dir_ / "r" / "trials.csv"), Slurp(dir_ / "one" / "trials.csv"));
-  EXPECT_EQ(Slurp(dir_ / "r" / "montecarlo.json"), Slurp(dir_ / "one" / "montecarlo.json"));
+}
+
+// A checkpoint holding more trials than a shorter rerun asks for: the rerun
+// takes its first ones and leaves the file whole, so a longer run after it
+// still resumes them all.
+TEST_F(MonteCarloDriverTest, ACheckpointLongerThanTheRunIsKeptWhole) {
+  RunMonteCarloJob(Job(40, "a", "long.ckpt"), {}, {}, {});
+  const std::string before = Slurp(dir_ / "long.ckpt");
+  const MonteCarloOutcome shorter = RunMonteCarloJob(Job(10, "b", "long.ckpt"), {}, {}, {});
+  EXPECT_EQ(shorter.resumed_trials, 10u);
+  EXPECT_EQ(Slurp(dir_ / "long.ckpt"), before);
+  RunMonteCarloJob(Job(10, "c", ""), {}, {}, {});
+  EXPECT_EQ(Slurp(dir_ / "b" / "montecarlo.json"), Slurp(dir_ / "c" / "montecarlo.json"));
+  const MonteCarloOutcome longer = RunMonteCarloJob(Job(50, "d", "long.ckpt"), {}, {}, {});
+  EXPECT_EQ(longer.resumed_trials, 40u);
+  RunMonteCarloJob(Job(50, "e", ""), {}, {}, {});
+  EXPECT_EQ(Slurp(dir_ / "d" / "trials.csv"), Slurp(dir_ / "e" / "trials.csv"));
+}
+
+// --trials none: no trials.csv, the same statistics (and the CDF a figure
+// draws, in montecarlo.json) as with it.
+TEST_F(MonteCarloDriverTest, WithoutTrialsCsvTheStatisticsAreTheSame) {
+  RunMonteCarloJob(Job(40, "with", ""), {}, {}, {});
+  MonteCarloJob job = Job(40, "without", "");
+  job.write_trials_csv = false;
+  RunMonteCarloJob(job, {}, {}, {});
+  EXPECT_FALSE(fs::exists(dir_ / "without" / "trials.csv"));
+  const std::string json = Slurp(dir_ / "without" / "montecarlo.json");
+  EXPECT_EQ(json, Slurp(dir_ / "with" / "montecarlo.json"));
+  EXPECT_NE(json.find("\"see_cdf\""), std::string::npos);
+}
+
+// A checkpoint whose trials have a gap in this rank's share (a format-1 file
+// rewritten from unordered batches) is refused, naming the line.
+TEST_F(MonteCarloDriverTest, ACheckpointWithAGapIsRefused) {
+  RunMonteCarloJob(Job(6, "a", "gap.ckpt"), {}, {}, {});
+  std::string text = Slurp(dir_ / "gap.ckpt");
+  const std::size_t line8 = text.find('\n', text.find("\n1 ") + 1);  // end of trial 1's line
+  const std::size_t line9 = text.find('\n', line8 + 1);
+  text.erase(line8 + 1, line9 - line8);  // trial 2 removed
+  std::ofstream(dir_ / "gap.ckpt") << text;
+  try {
+    RunMonteCarloJob(Job(6, "a", "gap.ckpt"), {}, {}, {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 9 holds trial 3 where trial 2 belongs"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
