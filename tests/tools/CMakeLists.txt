@@ -59,6 +59,10 @@ set_tests_properties(cli.plugin PROPERTIES ENVIRONMENT
 add_test(NAME plot_compare
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${PROJECT_SOURCE_DIR}/tools/plot_compare.py)
 
+# The growth study's table (tools/growth_study.sh) on two small cases.
+add_test(NAME tools.growth_study
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/growth_study_test.sh $<TARGET_FILE_DIR:uavsec> ${PROJECT_SOURCE_DIR})
+
 # The relaxation's upper bound of the worst-case SEE (bench/robust_relaxation.cpp).
 if(UAVSEC_BUILD_BENCHMARKS)
   add_test(NAME tools.robust_relaxation
