@@ -3,6 +3,7 @@
 #include "models/worst_case.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -195,15 +196,32 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
   double value = log_sinr(p);
   double trust = step_m;
   const double tol = options_.tolerance_m;
+  // The stencil of a point at difference step h, in one batch.
+  auto stencil = [](Point c, double h) {
+    return std::array<Point, 6>{Point{c.x + h, c.y}, Point{c.x - h, c.y},     Point{c.x, c.y + h},
+                                Point{c.x, c.y - h}, Point{c.x + h, c.y + h}, Point{c.x - h, c.y - h}};
+  };
+  const bool speculate = scorer_.environment() == nullptr;
   for (int phase = 0; phase < 4; ++phase) {
     bool hit_boundary = false;
+    // Over open ground each trial point is evaluated in one batch with the
+    // stencil it will need if it is accepted (7 of the batch's 8 lanes; a
+    // point's value is the same in any batch, eve_batch.hpp): one batch per
+    // iteration instead of two, and the same iterates to the bit. In a city
+    // every point costs its rays, so nothing is evaluated ahead there.
+    // `ready_h`: the step of the stencil in f, if it is p's.
+    double f[6];
+    double ready_h = -1.0;
     for (int it = 0; it < 100 && trust >= tol; ++it) {
       // Difference step well below the trust radius: at a needle peak the
       // curvature changes on the scale of the peak itself.
       const double h = std::max(0.1 * tol, 1e-3 * trust);
-      double f[6];  // the stencil in one batch
-      log_sinrs({{p.x + h, p.y}, {p.x - h, p.y}, {p.x, p.y + h}, {p.x, p.y - h}, {p.x + h, p.y + h}, {p.x - h, p.y - h}},
-                f);
+      if (ready_h != h) {
+        const std::array<Point, 6> st = stencil(p, h);
+        Sinrs(slot, st.data(), 6, f, best);
+        for (double& x : f) x = std::log(x + 1e-300);
+      }
+      ready_h = -1.0;
       const double fxp = f[0], fxm = f[1], fyp = f[2], fym = f[3], fpp = f[4], fmm = f[5];
       const double gx = (fxp - fxm) / (2 * h), gy = (fyp - fym) / (2 * h);
       const double hxx = (fxp - 2 * value + fxm) / (h * h), hyy = (fyp - 2 * value + fym) / (h * h);
@@ -229,7 +247,15 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
       }
       const Point raw{p.x + sx, p.y + sy};
       const Point q = ProjectToDisk(raw);
-      const double v = log_sinr(q);
+      const double trust_if_accepted = std::max(trust, 2 * std::min(len, trust));
+      const double next_h = std::max(0.1 * tol, 1e-3 * trust_if_accepted);
+      const std::array<Point, 6> next = stencil(q, next_h);
+      const Point batch[7] = {q, next[0], next[1], next[2], next[3], next[4], next[5]};
+      double fb[7];
+      const int count = speculate ? 7 : 1;
+      Sinrs(slot, batch, count, fb, best);
+      for (int i = 0; i < count; ++i) fb[i] = std::log(fb[i] + 1e-300);
+      const double v = fb[0];
       if (v > value) {
         const bool outside = q.x != raw.x || q.y != raw.y;
         p = q;
@@ -241,7 +267,11 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
         // Converged: the step is tiny, or a full Newton step was predicted
         // to gain < 1e-10 in log(gamma) (< 2e-10 bit/s/Hz) and did.
         if (std::min(len, trust) < tol || (newton && len <= trust && 0.5 * (gx * sx + gy * sy) < 1e-10)) break;
-        trust = std::max(trust, 2 * std::min(len, trust));
+        trust = trust_if_accepted;
+        if (speculate) {
+          std::copy(fb + 1, fb + 7, f);
+          ready_h = next_h;
+        }
       } else {
         trust = 0.25 * std::min(len, trust);
       }
@@ -253,25 +283,39 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
       const double a = t / radius_m_;
       return Point{center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)};
     };
-    auto on_circle = [&](double t) { return log_sinr(circle_point(t)); };
     double arc = radius_m_ * std::atan2(p.y - center_.y(), p.x - center_.x());
     double arc_trust = std::max(trust, 10 * tol);
+    double fa[2];
+    double ready_arc_h = -1.0;  // as in the interior: the trial and its next stencil in one batch
     for (int it = 0; it < 100 && arc_trust >= tol; ++it) {
       const double h = std::max(0.1 * tol, 1e-3 * arc_trust);
-      double f[2];
-      log_sinrs({circle_point(arc + h), circle_point(arc - h)}, f);
-      const double fp = f[0], fm = f[1];
+      if (ready_arc_h != h) log_sinrs({circle_point(arc + h), circle_point(arc - h)}, fa);
+      ready_arc_h = -1.0;
+      const double fp = fa[0], fm = fa[1];
       const double g = (fp - fm) / (2 * h), curv = (fp - 2 * value + fm) / (h * h);
       const bool newton = curv < 0;
       double step = newton ? -g / curv : (g > 0 ? arc_trust : -arc_trust);
       if (!std::isfinite(step) || step == 0) break;
       step = std::clamp(step, -arc_trust, arc_trust);
-      const double v = on_circle(arc + step);
+      const double trust_if_accepted = std::max(arc_trust, 2 * std::abs(step));
+      const double next_h = std::max(0.1 * tol, 1e-3 * trust_if_accepted);
+      double fb[3];
+      if (speculate) {
+        log_sinrs({circle_point(arc + step), circle_point(arc + step + next_h), circle_point(arc + step - next_h)}, fb);
+      } else {
+        log_sinrs({circle_point(arc + step)}, fb);
+      }
+      const double v = fb[0];
       if (v > value) {
         arc += step;
         value = v;
         if (std::abs(step) < tol || (newton && 0.5 * g * step < 1e-10)) break;
-        arc_trust = std::max(arc_trust, 2 * std::abs(step));
+        arc_trust = trust_if_accepted;
+        if (speculate) {
+          fa[0] = fb[1];
+          fa[1] = fb[2];
+          ready_arc_h = next_h;
+        }
       } else {
         arc_trust = 0.25 * std::abs(step);
       }
