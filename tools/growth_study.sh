@@ -17,6 +17,7 @@ set -u
 build=${1:-build}
 u="$build/uavsec"
 [ -x "$u" ] || { echo "growth_study.sh: no $u (build first, or name the build folder)" >&2; exit 2; }
+[ -x /usr/bin/time ] || { echo "growth_study.sh: needs GNU time (/usr/bin/time, Debian package 'time': bash tools/setup.sh)" >&2; exit 2; }
 cases=${GROWTH_CASES:-"40:4 100:4 200:4 500:4 1000:4 40:2 40:8 40:16"}
 planner=${GROWTH_PLANNER:-proposed}
 timeout_s=${GROWTH_TIMEOUT:-900}

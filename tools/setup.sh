@@ -11,6 +11,8 @@ PACKAGES=(
   libopenmpi-dev openmpi-bin liboctomap-dev libhwy-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-yaml python3-matplotlib
+  # GNU time (/usr/bin/time): peak memory in tools/growth_study.sh.
+  time
   # Both BLAS/LAPACK builds Debian offers: the solver tests run under each
   # (tests/CMakeLists.txt, "BLAS variants"), whichever the system selects.
   libblas3 liblapack3 libopenblas0-pthread
