@@ -94,10 +94,10 @@ MonteCarloOutcome RunMonteCarloJob(const MonteCarloJob& job, const MonteCarloRan
     for (Trial& t : block) queue[r].push_back(std::move(t));
   };
   // Merges what can be merged; with `all`, waits for the other ranks until
-  // every trial is in. Rank 0 holds at most kAhead trials of any rank
+  // every trial is in. Rank 0 holds at most max_ahead trials of any rank
   // beyond what the merge has taken: past that it waits for the rank the
   // merge needs (a slower rank slows rank 0, whose memory stays bounded).
-  constexpr std::size_t kAhead = 16384;
+  const std::size_t kAhead = std::max<std::size_t>(ranks.max_ahead, 1);
   auto merge = [&](bool all) {
     // Looks for the other ranks' blocks every 1024 of its own trials, or
     // when 0.2 s have passed (replan trials are slow; the clock is read

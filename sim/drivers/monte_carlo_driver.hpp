@@ -38,6 +38,9 @@ struct MonteCarloRanks {
   /// Rank 0: (rank, number of planners, wait) -> that rank's next block;
   /// empty if `wait` is false and none has arrived.
   std::function<std::vector<Trial>(int, int, bool)> receive;
+  /// Rank 0 holds at most this many trials of any rank ahead of the merge
+  /// before it waits for the rank the merge needs (a test makes it small).
+  std::size_t max_ahead{16384};
 };
 
 struct MonteCarloJob {

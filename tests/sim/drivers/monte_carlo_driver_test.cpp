@@ -151,6 +151,39 @@ TEST_F(MonteCarloDriverTest, RanksSplitTheTrialsAndRankZeroWritesThemAll) {
   }
 }
 
+// Rank 0 runs ahead of a slow rank only so far: with blocks that "arrive"
+// only when it waits, and room for 4 trials ahead, it must stop and wait
+// for rank 1 in the middle of its own trials (not only at the end), and
+// still writes what one rank would.
+TEST_F(MonteCarloDriverTest, RankZeroWaitsForASlowRankOnceItIsFarAhead) {
+  std::deque<std::vector<Trial>> blocks;
+  MonteCarloRanks r1{1, 2, [&](const std::vector<Trial>& block, int) {
+                       // Blocks of one trial, so the merge needs many.
+                       for (const Trial& t : block) blocks.push_back({t});
+                     },
+                     {}};
+  RunMonteCarloJob(Job(60, "r1", ""), r1, {}, {});
+  ASSERT_EQ(blocks.size(), 30u);
+  int waits_before_end = 0;
+  std::int64_t own_done = 0;
+  MonteCarloRanks r0{0, 2, {}, [&](int, int, bool wait) {
+                       if (!wait) return std::vector<Trial>{};  // nothing has arrived
+                       if (own_done < 30) ++waits_before_end;
+                       EXPECT_FALSE(blocks.empty());
+                       std::vector<Trial> b = blocks.front();
+                       blocks.pop_front();
+                       return b;
+                     }};
+  r0.max_ahead = 4;
+  const MonteCarloOutcome o0 =
+      RunMonteCarloJob(Job(60, "r", ""), r0, {}, [&](std::int64_t done, std::int64_t) { own_done = done; });
+  ASSERT_TRUE(o0.wrote_outputs);
+  EXPECT_GT(waits_before_end, 0) << "rank 0 never waited while it still had trials of its own to run";
+  RunMonteCarloJob(Job(60, "one", ""), {}, {}, {});
+  EXPECT_EQ(Slurp(dir_ / "r" / "trials.csv"), Slurp(dir_ / "one" / "trials.csv"));
+  EXPECT_EQ(Slurp(dir_ / "r" / "montecarlo.json"), Slurp(dir_ / "one" / "montecarlo.json"));
+}
+
 // Fewer trials than ranks: rank 1 owns none, sends nothing, and rank 0
 // writes the one trial.
 TEST_F(MonteCarloDriverTest, FewerTrialsThanRanks) {
