@@ -41,18 +41,19 @@ std::string TempDir() {
   throw std::runtime_error("temporary sort file in " + where + ": " + what + ": " + std::strerror(err));
 }
 
-// Reads up to n keys at `offset_values`; throws on a short read.
-void ReadKeys(int fd, std::int64_t offset_values, std::uint64_t* out, std::size_t n) {
-  char* p = reinterpret_cast<char*>(out);
+// All n keys read from (write = false) or written to the file at value
+// offset `offset_values`, across short transfers; a failure throws.
+void Transfer(int fd, std::uint64_t* keys, std::size_t n, std::int64_t offset_values, bool write) {
+  char* p = reinterpret_cast<char*>(keys);
   std::size_t left = n * sizeof(std::uint64_t);
   off_t at = static_cast<off_t>(offset_values) * static_cast<off_t>(sizeof(std::uint64_t));
   while (left > 0) {
-    const ssize_t got = ::pread(fd, p, left, at);
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) Fail("read", TempDir(), got == 0 ? EIO : errno);
-    p += got;
-    at += got;
-    left -= static_cast<std::size_t>(got);
+    const ssize_t done = write ? ::pwrite(fd, p, left, at) : ::pread(fd, p, left, at);
+    if (done < 0 && errno == EINTR) continue;
+    if (done <= 0) Fail(write ? "write" : "read", TempDir(), done == 0 ? (write ? ENOSPC : EIO) : errno);
+    p += done;
+    at += done;
+    left -= static_cast<std::size_t>(done);
   }
 }
 
@@ -107,17 +108,7 @@ void SpilledSort::WriteRun() {
     ::unlink(name.c_str());
   }
   std::sort(buffer_.begin(), buffer_.end());
-  const char* p = reinterpret_cast<const char*>(buffer_.data());
-  std::size_t left = buffer_.size() * sizeof(std::uint64_t);
-  off_t at = static_cast<off_t>(spilled_) * static_cast<off_t>(sizeof(std::uint64_t));
-  while (left > 0) {
-    const ssize_t put = ::pwrite(fd_, p, left, at);
-    if (put < 0 && errno == EINTR) continue;
-    if (put <= 0) Fail("write", TempDir(), put == 0 ? ENOSPC : errno);
-    p += put;
-    at += put;
-    left -= static_cast<std::size_t>(put);
-  }
+  Transfer(fd_, buffer_.data(), buffer_.size(), spilled_, true);
   runs_.push_back({spilled_, static_cast<std::int64_t>(buffer_.size())});
   spilled_ += static_cast<std::int64_t>(buffer_.size());
   buffer_.clear();
@@ -144,7 +135,7 @@ struct SpilledSort::Reader::State {
     if (s.left == 0) return false;
     const std::size_t n = static_cast<std::size_t>(std::min<std::int64_t>(s.left, kBlock));
     s.block.resize(n);
-    ReadKeys(fd, s.next_offset, s.block.data(), n);
+    Transfer(fd, s.block.data(), n, s.next_offset, false);
     s.next_offset += static_cast<std::int64_t>(n);
     s.left -= static_cast<std::int64_t>(n);
     s.at = 0;

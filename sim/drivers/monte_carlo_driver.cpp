@@ -159,7 +159,10 @@ MonteCarloOutcome RunMonteCarloJob(const MonteCarloJob& job, const MonteCarloRan
       merge(false);
     } else {
       block.push_back(std::move(t));
-      if (block.size() >= 4096 || steady_clock::now() - last_send > seconds(1)) send();
+      // The clock only every 16 trials (evaluate mode makes millions).
+      if (block.size() >= 4096 || ((replan || block.size() % 16 == 0) && steady_clock::now() - last_send > seconds(1))) {
+        send();
+      }
     }
   };
   if (resumed > 0) {
@@ -174,6 +177,7 @@ MonteCarloOutcome RunMonteCarloJob(const MonteCarloJob& job, const MonteCarloRan
   std::optional<CheckpointWriter> writer;
   if (!checkpoint.empty()) writer.emplace(checkpoint, job.description, kept.valid_bytes);
   auto last_flush = steady_clock::now();
+  std::int64_t since_clock = 0;
   std::vector<double> bound_see;
   try {
     RunTrials(
@@ -181,7 +185,8 @@ MonteCarloOutcome RunMonteCarloJob(const MonteCarloJob& job, const MonteCarloRan
         [&](Trial&& t) {
           if (writer) {
             writer->Append(t);
-            if (writer->buffered_bytes() >= (std::size_t{4} << 20) || steady_clock::now() - last_flush > seconds(2)) {
+            if (writer->buffered_bytes() >= (std::size_t{4} << 20) ||
+                ((replan || ++since_clock % 16 == 0) && steady_clock::now() - last_flush > seconds(2))) {
               writer->Flush();
               last_flush = steady_clock::now();
             }

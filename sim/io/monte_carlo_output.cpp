@@ -60,12 +60,6 @@ void AppendTrialsCsvRow(std::string& out, const Trial& t, bool replan) {
   out += '\n';
 }
 
-std::string TrialsCsv(const std::vector<std::string>& planners, const std::vector<Trial>& trials, bool replan) {
-  std::string out = TrialsCsvHeader(planners);
-  for (const Trial& t : trials) AppendTrialsCsvRow(out, t, replan);
-  return out;
-}
-
 std::string MonteCarloJson(const MonteCarloDescription& d, const std::string& source, std::int64_t samples,
                            const std::vector<PlannerStatistics>& stats, int num_slots) {
   nlohmann::json planners = nlohmann::json::array();

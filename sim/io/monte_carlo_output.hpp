@@ -29,8 +29,6 @@ struct MonteCarloDescription {
 /// with their newline): the file is written as the trials stream by.
 std::string TrialsCsvHeader(const std::vector<std::string>& planners);
 void AppendTrialsCsvRow(std::string& out, const Trial& t, bool replan);
-/// The whole trials.csv of `trials` (sorted by index).
-std::string TrialsCsv(const std::vector<std::string>& planners, const std::vector<Trial>& trials, bool replan);
 
 /// montecarlo.json: the description (scenario by source name), per planner
 /// statistics and the empirical CDF of its SEE (what see_cdf.png draws).
