@@ -182,6 +182,7 @@ add_library(uavsec_io
   sim/io/plan_csv.cpp
   sim/io/report_json.cpp
   sim/io/run_output.cpp
+  sim/io/scenario_settings.cpp
   sim/io/scenario_yaml.cpp
 )
 uavsec_layer_library(io "${UAVSEC_LAYER_ROOT}")

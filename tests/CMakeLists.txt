@@ -51,6 +51,7 @@ add_executable(uavsec_tests
   sim/io/output_folder_test.cpp
   sim/io/plan_csv_test.cpp
   sim/io/report_json_test.cpp
+  sim/io/scenario_settings_test.cpp
   sim/io/scenario_yaml_test.cpp
 )
 # hwy: eve_batch_test runs every instruction set Highway compiled (SetSupportedTargetsForTest).

@@ -17,13 +17,26 @@
 #include "sim/drivers/plugin_loader.hpp"
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/input_error.hpp"
+#include "sim/io/scenario_settings.hpp"
 #include "sim/io/scenario_yaml.hpp"
 
 namespace uavsec::cli {
 
-LoadedScenario LoadScenarioOrBuiltIn(const std::string& path) {
-  if (path.empty()) return {MakeWorld(PaperScenario()), kBuiltInScenarioName};
-  return {LoadWorld(LoadScenarioFile(path)), path};
+LoadedScenario LoadScenarioOrBuiltIn(const std::string& path, const std::vector<std::string>& sets) {
+  std::vector<ScenarioSetting> settings;
+  for (const std::string& item : sets) settings.push_back(ParseScenarioSetting(item));
+  const std::string name = path.empty() ? std::string(kBuiltInScenarioName) : path;
+  Scenario s = path.empty() ? PaperScenario() : LoadScenarioFile(path);
+  if (settings.empty()) return {path.empty() ? MakeWorld(std::move(s)) : LoadWorld(std::move(s)), name};
+  s = WithScenarioSettings(std::move(s), settings, name + ": --set");
+  return {LoadWorld(std::move(s)), name + " --set " + DescribeSettings(settings)};
+}
+
+void AddSetOption(CLI::App* app, std::vector<std::string>& sets) {
+  app->add_option("--set", sets,
+                  "Change one scenario key, repeatable: its YAML path and a value, e.g. --set jammer.power_w=5 or "
+                  "--set eve.nominal_position_m[0]=120 (docs/scenario.md lists the keys)")
+      ->option_text("KEY=VALUE");
 }
 
 std::vector<std::string> FlagHints(const CLI::App& app, int argc, char** argv) {
@@ -108,6 +121,7 @@ void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string&
                   "Comma-separated planners, built-in or the plugin's (default: " + default_planners + ")")
       ->option_text("A,B,...");
   app->add_option("--option", a.options, "Option for one planner, repeatable")->option_text("PLANNER:KEY=VALUE");
+  AddSetOption(app, a.sets);
   app->add_option("--plugin", a.plugin, "Shared library providing a planner named in --planners")->option_text("LIB.so");
   app->add_flag("--no-plots", a.no_plots, "Do not draw the PNG figures (no Python needed)");
   app->add_flag("--quiet", a.quiet, "No progress and no table on the terminal");

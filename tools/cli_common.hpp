@@ -46,8 +46,13 @@ struct LoadedScenario {
 };
 
 /// The world of the file at `path` (its map file read), or of the built-in
-/// paper scenario when `path` is empty.
-LoadedScenario LoadScenarioOrBuiltIn(const std::string& path);
+/// paper scenario when `path` is empty, with the command's `--set
+/// KEY=VALUE` items applied (sim/io/scenario_settings.hpp); the source then
+/// records them ("scenarios/paper.yaml --set jammer.power_w=5").
+LoadedScenario LoadScenarioOrBuiltIn(const std::string& path, const std::vector<std::string>& sets = {});
+
+/// `--set KEY=VALUE` (repeatable) on a command that takes a scenario.
+void AddSetOption(CLI::App* app, std::vector<std::string>& sets);
 
 /// For a command line CLI11 rejected: "--planner is not an option of
 /// uavsec compare; did you mean --planners?" for each unknown --flag, by
@@ -73,6 +78,7 @@ struct PlannerListArgs {
   std::string out_dir;
   std::string planners;  // set by AddPlannerListOptions: each command has its own default
   std::vector<std::string> options;
+  std::vector<std::string> sets;  ///< --set KEY=VALUE
   std::string plugin;
   bool no_plots = false;
   bool quiet = false;

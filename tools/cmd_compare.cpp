@@ -24,7 +24,7 @@ struct CompareArgs : PlannerListArgs {
 };
 
 int RunCompare(const CompareArgs& a) {
-  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path, a.sets);
   std::vector<CompareEntry> entries;
   for (const PlannerRequest& r : ParsePlannerRequests("compare", a.planners, a.options, a.plugin)) {
     std::unique_ptr<Planner> planner = MakeRequestedPlanner(r, loaded.world, a.seed);

@@ -21,6 +21,7 @@ namespace {
 struct EvalArgs {
   std::vector<std::string> files;  // [SCENARIO.yaml] PLAN.csv
   std::string json_path;
+  std::vector<std::string> sets;
   bool bound_only = false;
   bool certify = false;
   bool wide = false;
@@ -79,7 +80,7 @@ int RunEval(const EvalArgs& a) {
   const std::string scenario_path = a.files.size() == 2 ? a.files[0] : "";
   const std::string plan_path = a.files.back();
   if (!a.json_path.empty()) RequireDistinct(a.json_path, {scenario_path, plan_path});
-  const LoadedScenario loaded = LoadScenarioOrBuiltIn(scenario_path);
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(scenario_path, a.sets);
   const Scenario& s = loaded.scenario();
   // Without a SCENARIO the score is against the built-in one: said first,
   // so that a plan made for another scenario is not scored silently.
@@ -134,6 +135,7 @@ Command AddEvalCommand(CLI::App& app) {
   eval->add_option("--json", a->json_path, "Also write everything as JSON to FILE (atomically)")
       ->option_text("FILE")
       ->check(NonEmptyPath());
+  AddSetOption(eval, a->sets);
   eval->add_flag("--wide", a->wide, "Every column of the per-slot table (lines over 100 characters)");
   eval->add_flag("--bound-only", a->bound_only, "Skip the worst-case search over the eve disk (bound only)");
   CLI::Option* certify_flag = eval->add_flag("--certify", a->certify,

@@ -15,13 +15,14 @@ namespace {
 
 struct MapArgs {
   std::string scenario_path, out_path;
+  std::vector<std::string> sets;
 };
 
 int RunMap(const MapArgs& a) {
   if (std::filesystem::path(a.out_path).extension() != ".bt") {
     throw InputError("map: --out " + a.out_path + ": the file must end in .bt (OctoMap binary tree)");
   }
-  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path, a.sets);
   const EnvironmentParams& params = loaded.scenario().environment;
   // Open ground has no map in its world: the file is then an empty tree.
   EnvironmentParams none;
@@ -40,6 +41,7 @@ Command AddMapCommand(CLI::App& app) {
   auto a = std::make_shared<MapArgs>();
   CLI::App* map = app.add_subcommand("map", "Build the scenario's environment and write it as an OctoMap file");
   map->add_option("scenario", a->scenario_path, "SCENARIO.yaml (default: built-in paper scenario, which has no buildings)");
+  AddSetOption(map, a->sets);
   map->add_option("--out", a->out_path, "OctoMap binary tree to write (.bt)")->required()->option_text("FILE.bt");
   map->footer(
       "Example:\n  uavsec map scenarios/urban.yaml --out city.bt && octovis city.bt\n"

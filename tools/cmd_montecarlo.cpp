@@ -42,7 +42,7 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
   using namespace std::chrono;
   const auto started = steady_clock::now();
   const bool root = world.rank() == 0;
-  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path, a.sets);
   MonteCarloJob job;
   job.started = started;
   job.world = &loaded.world;

@@ -13,11 +13,12 @@ namespace {
 
 struct PlanArgs {
   std::string scenario_path, out_path;
+  std::vector<std::string> sets;
 };
 
 int RunPlanStraight(const PlanArgs& a) {
   RequireDistinct(a.out_path, {a.scenario_path});
-  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path, a.sets);
   const PlanOrigin origin = PlanOriginOf(loaded.scenario());
   WritePlanCsv(a.out_path, DirectPathPlan(loaded.scenario()), &origin);
   std::cout << "wrote " << a.out_path << " (straight line, " << loaded.scenario().mission.num_slots << " slots, "
@@ -33,6 +34,7 @@ Command AddPlanCommand(CLI::App& app) {
   plan->require_subcommand(1);
   CLI::App* straight = plan->add_subcommand("straight", "Straight line q_I -> q_F at constant speed, angles fixed, no jamming");
   straight->add_option("scenario", a->scenario_path, "SCENARIO.yaml (default: built-in paper scenario)");
+  AddSetOption(straight, a->sets);
   straight->add_option("--out", a->out_path, "Plan CSV to write")->required()->option_text("FILE")->check(NonEmptyPath());
   straight->footer("Example:\n  uavsec plan straight --out straight.csv && uavsec eval straight.csv\n");
   return {plan, [a] { return RunPlanStraight(*a); }};

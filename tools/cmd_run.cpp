@@ -22,6 +22,7 @@ struct RunArgs {
   std::string scenario_path;
   std::string planner;
   std::vector<std::string> options;
+  std::vector<std::string> sets;
   std::string plugin;
   std::string out_dir;
   bool quiet = false;
@@ -35,7 +36,7 @@ int RunMission(const RunArgs& a) {
   if (a.list) return ListPlanners(a.plugin);
   if (a.planner.empty()) throw InputError("run: --planner NAME is required (see uavsec run --list)");
   if (a.out_dir.empty()) throw InputError("run: --out DIR is required");
-  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path);
+  const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path, a.sets);
   const PlannerOptions options = ParseOptions(a.options);
   // The planner first: a bad name or option must not leave a folder behind.
   const std::unique_ptr<Planner> planner = MakePlanner(a.planner, options, a.plugin, loaded.world);
@@ -93,6 +94,7 @@ Command AddRunCommand(CLI::App& app) {
   run->add_option("--option", a->options,
                   "Planner option, repeatable (docs/planners.md; e.g. straight: beam=zero|eve, proposed: init=PLAN.csv)")
       ->option_text("KEY=VALUE");
+  AddSetOption(run, a->sets);
   run->add_option("--plugin", a->plugin, "Load a planner from this shared library (docs/planners.md)")
       ->option_text("LIB.so");
   run->add_option("--out", a->out_dir, "Output folder: plan.csv, flown.csv, slots.csv, summary.json")

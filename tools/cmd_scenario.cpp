@@ -13,24 +13,25 @@ namespace {
 
 struct ScenarioArgs {
   std::string show_path, check_path;
+  std::vector<std::string> show_sets, check_sets;
   CLI::App* show{nullptr};
 };
 
 int RunScenario(const ScenarioArgs& a) {
   if (a.show->parsed()) {
-    if (a.show_path.empty()) {
+    if (a.show_path.empty() && a.show_sets.empty()) {
       // The built-in scenario is where users start their own: a copy must
       // not pass for the paper's (outputs and plan files record the name).
       Scenario mine = PaperScenario();
       mine.name = "my-scenario";
       std::cout << ScenarioToYaml(mine);
     } else {
-      std::cout << ScenarioToYaml(LoadScenarioOrBuiltIn(a.show_path).scenario());
+      std::cout << ScenarioToYaml(LoadScenarioOrBuiltIn(a.show_path, a.show_sets).scenario());
     }
     return kExitOk;
   }
   // The world, not only the file: a map file that cannot be read is an error too.
-  const World world = LoadWorld(LoadScenarioFile(a.check_path));
+  const World world = LoadScenarioOrBuiltIn(a.check_path, a.check_sets).world;
   const Scenario& s = world.scenario();
   const Scenario paper = PaperScenario();
   std::cout << a.check_path << ": ok (scenario '" << s.name << "', fingerprint " << ScenarioFingerprint(s) << ")\n";
@@ -50,9 +51,14 @@ Command AddScenarioCommand(CLI::App& app) {
   scen->require_subcommand(1);
   a->show = scen->add_subcommand("show", "Print the scenario as resolved (every key, defaults filled in)");
   a->show->add_option("scenario", a->show_path, "SCENARIO.yaml (default: built-in paper scenario)");
-  a->show->footer("Example:\n  uavsec scenario show > my.yaml    # a complete file to edit\n");
+  AddSetOption(a->show, a->show_sets);
+  a->show->footer(
+      "Examples:\n"
+      "  uavsec scenario show > my.yaml    # a complete file to edit\n"
+      "  uavsec scenario show scenarios/urban.yaml --set jammer.nx=8 --set jammer.ny=8   # the changed scenario\n");
   CLI::App* check = scen->add_subcommand("check", "Validate a scenario file; exit 2 with every problem listed");
   check->add_option("scenario", a->check_path, "SCENARIO.yaml")->required();
+  AddSetOption(check, a->check_sets);
   check->footer("Example:\n  uavsec scenario check scenarios/paper.yaml\n");
   return {scen, [a] { return RunScenario(*a); }};
 }

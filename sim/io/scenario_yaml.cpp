@@ -434,6 +434,113 @@ Scenario LoadScenarioFile(const std::string& path) {
   return s;
 }
 
+std::vector<std::string> ScenarioKeyPaths() {
+  std::vector<std::string> out;
+  for (const Section& sec : Schema()) {
+    for (const Key& key : sec.keys) {
+      const std::string path = *sec.name ? std::string(sec.name) + "." + key.name : std::string(key.name);
+      out.push_back(path);
+      if (key.kind == Kind::kVector3) {
+        for (int i = 0; i < 3; ++i) out.push_back(path + "[" + std::to_string(i) + "]");
+      }
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// The whole of `text` as a finite double (what the YAML reader accepts as a
+// number, less the YAML-only spellings such as ".inf").
+bool ParseFiniteNumber(const std::string& text, double& out) {
+  const std::size_t b = text.find_first_not_of(" \t");
+  const std::size_t e = text.find_last_not_of(" \t");
+  if (b == std::string::npos) return false;
+  const char* first = text.data() + b;
+  const char* last = text.data() + e + 1;
+  if (*first == '+') ++first;  // from_chars takes no '+'
+  const auto r = std::from_chars(first, last, out);
+  return r.ec == std::errc() && r.ptr == last && std::isfinite(out);
+}
+
+}  // namespace
+
+std::string SetScenarioKey(Scenario& scenario, const std::string& key, const std::string& value) {
+  // "section.key" or "section.key[i]".
+  std::string path = key;
+  int coordinate = -1;
+  if (const std::size_t open = key.find('['); open != std::string::npos) {
+    const std::string index = key.substr(open + 1);
+    if (index.size() != 2 || index[1] != ']' || index[0] < '0' || index[0] > '2') {
+      return "'" + key + "': a coordinate is written [0], [1] or [2]";
+    }
+    coordinate = index[0] - '0';
+    path = key.substr(0, open);
+  }
+  for (const Section& sec : Schema()) {
+    for (const Key& k : sec.keys) {
+      const std::string name = *sec.name ? std::string(sec.name) + "." + k.name : std::string(k.name);
+      if (name != path) continue;
+      if (coordinate >= 0 && k.kind != Kind::kVector3) return "'" + path + "' is not a position: it has no [" + std::to_string(coordinate) + "]";
+      void* target = k.field(scenario);
+      switch (k.kind) {
+        case Kind::kNumber: {
+          double v = 0.0;
+          if (!ParseFiniteNumber(value, v)) return "'" + key + "' must be a finite number, found '" + value + "'";
+          *static_cast<double*>(target) = v;
+          return "";
+        }
+        case Kind::kInteger: {
+          int v = 0;
+          const char* first = value.data() + (!value.empty() && value[0] == '+');
+          const auto r = std::from_chars(first, value.data() + value.size(), v);
+          if (value.empty() || r.ec != std::errc() || r.ptr != value.data() + value.size()) {
+            return "'" + key + "' must be an integer, found '" + value + "'";
+          }
+          *static_cast<int*>(target) = v;
+          return "";
+        }
+        case Kind::kVector3: {
+          auto& q = *static_cast<Eigen::Vector3d*>(target);
+          if (coordinate >= 0) {
+            double v = 0.0;
+            if (!ParseFiniteNumber(value, v)) return "'" + key + "' must be a finite number, found '" + value + "'";
+            q[coordinate] = v;
+            return "";
+          }
+          // "[x, y, z]"
+          const std::size_t b = value.find_first_not_of(' '), e = value.find_last_not_of(' ');
+          if (b == std::string::npos || value[b] != '[' || value[e] != ']') {
+            return "'" + key + "' must be a position [x, y, z], found '" + value + "'";
+          }
+          Eigen::Vector3d v;
+          std::size_t start = b + 1;
+          for (int i = 0; i < 3; ++i) {
+            const std::size_t comma = i < 2 ? value.find(',', start) : e;
+            if (comma == std::string::npos || comma > e || !ParseFiniteNumber(value.substr(start, comma - start), v[i])) {
+              return "'" + key + "' must be a position [x, y, z] of 3 finite numbers, found '" + value + "'";
+            }
+            start = comma + 1;
+          }
+          q = v;
+          return "";
+        }
+        case Kind::kString: *static_cast<std::string*>(target) = value; return "";
+      }
+    }
+  }
+  if (path == "environment.boxes" || path == "environment.cylinders") {
+    return "'" + path + "' is a list of obstacles: edit it in the scenario file";
+  }
+  std::string msg = "unknown scenario key '" + key + "'";
+  if (const std::string closest = NearestName(key, ScenarioKeyPaths()); !closest.empty()) {
+    msg += "; did you mean '" + closest + "'?";
+  } else {
+    msg += " (uavsec scenario show lists every key)";
+  }
+  return msg;
+}
+
 void ForEachScenarioKey(const Scenario& scenario,
                         const std::function<void(const char*, const char*, const ScenarioValue&)>& visit) {
   Scenario s = scenario;  // Key::field hands out mutable addresses

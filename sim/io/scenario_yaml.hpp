@@ -47,6 +47,20 @@ using ObstacleFields = std::vector<std::pair<const char*, ObstacleValue>>;
 void ForEachObstacleList(const Scenario& scenario,
                          const std::function<void(const char* list, const std::vector<ObstacleFields>& obstacles)>& visit);
 
+/// The keys SetScenarioKey takes, in schema order: "section.key" for every
+/// schema key ("name" for the top-level one), and "section.key[i]"
+/// (i = 0, 1, 2) for each coordinate of a position.
+std::vector<std::string> ScenarioKeyPaths();
+
+/// Sets one key of `scenario` from text, typed as the schema types it: a
+/// number (finite, the whole text), an integer, a position "[x, y, z]" or
+/// one coordinate of it ("eve.nominal_position_m[0]"), or a string.
+/// Checks the type only; Scenario::Check() has the range rules.
+/// @return "" on success, else what is wrong with the value ("must be an
+///   integer, found '2.5'"), or for a key that is not in the schema that it
+///   is unknown, naming the nearest valid key.
+std::string SetScenarioKey(Scenario& scenario, const std::string& key, const std::string& value);
+
 /// A short fingerprint of what the scenario says (every key but `name`,
 /// the obstacle lists and the map file's path; not the map file's bytes):
 /// 16 hex digits of a 64-bit FNV-1a hash of its keys in schema order, the
