@@ -184,6 +184,8 @@ add_library(uavsec_io
   sim/io/run_output.cpp
   sim/io/scenario_settings.cpp
   sim/io/scenario_yaml.cpp
+  sim/io/sweep_grid.cpp
+  sim/io/sweep_output.cpp
 )
 uavsec_layer_library(io "${UAVSEC_LAYER_ROOT}")
 target_link_libraries(uavsec_io PUBLIC uavsec_sim PRIVATE yaml-cpp)
@@ -195,6 +197,7 @@ add_library(uavsec_drivers
   sim/drivers/monte_carlo_driver.cpp
   sim/drivers/planner_factory.cpp
   sim/drivers/plugin_loader.cpp
+  sim/drivers/sweep.cpp
 )
 uavsec_layer_library(drivers "${UAVSEC_LAYER_ROOT}")
 target_link_libraries(uavsec_drivers PUBLIC uavsec_io PRIVATE ${CMAKE_DL_LIBS})
@@ -222,6 +225,7 @@ add_executable(uavsec
   tools/cmd_eval.cpp
   tools/cmd_map.cpp
   tools/cmd_montecarlo.cpp
+  tools/cmd_sweep.cpp
   tools/cmd_plan.cpp
   tools/cmd_run.cpp
   tools/cmd_scenario.cpp

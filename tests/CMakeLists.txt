@@ -39,6 +39,7 @@ add_executable(uavsec_tests
   sim/io/atomic_file_test.cpp
   sim/drivers/compare_test.cpp
   sim/drivers/monte_carlo_driver_test.cpp
+  sim/drivers/sweep_test.cpp
   sim/engine_test.cpp
   sim/evaluator_test.cpp
   sim/eve_sampler_test.cpp
@@ -53,6 +54,7 @@ add_executable(uavsec_tests
   sim/io/report_json_test.cpp
   sim/io/scenario_settings_test.cpp
   sim/io/scenario_yaml_test.cpp
+  sim/io/sweep_grid_test.cpp
 )
 # hwy: eve_batch_test runs every instruction set Highway compiled (SetSupportedTargetsForTest).
 target_link_libraries(uavsec_tests PRIVATE uavsec::core GTest::gtest_main nlohmann_json::nlohmann_json uavsec_warnings hwy::hwy)
@@ -111,7 +113,7 @@ endforeach()
 # really loaded that variant's BLAS (UAVSEC_EXPECT_BLAS_DIR).
 set(UAVSEC_SOLVER_SUITES
     AoPlannerTest AoPlannerCityTest PaperAo BeamBlock BeamSurrogate CsdpSdp IpoptNlp ObjectiveTest RobustBlock TrajectoryBlock CompareTest
-    MonteCarloTest
+    MonteCarloTest SweepTest
     LinkedLibrariesTest)
 list(TRANSFORM UAVSEC_SOLVER_SUITES APPEND ".*" OUTPUT_VARIABLE _suites)
 list(JOIN _suites ":" _solver_filter)

@@ -36,6 +36,7 @@ Command AddPlanCommand(CLI::App& app);
 Command AddRunCommand(CLI::App& app);
 Command AddCompareCommand(CLI::App& app);
 Command AddMonteCarloCommand(CLI::App& app);
+Command AddSweepCommand(CLI::App& app);
 Command AddMapCommand(CLI::App& app);
 Command AddScenarioCommand(CLI::App& app);
 

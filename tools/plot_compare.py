@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 # Over 500 lines: one script so that a compare or montecarlo folder can be
 # redrawn with nothing but this file and matplotlib (README, "Using it").
-"""Plot the output folder of `uavsec compare` or `uavsec montecarlo`.
+"""Plot the output folder of `uavsec compare`, `uavsec montecarlo` or `uavsec sweep`.
 
 Usage:
     plot_compare.py DIR [--out OUTDIR]
@@ -28,8 +28,16 @@ see_bit_per_hz_per_j.<name> for every planner listed) and writes:
 Empty cells (failed trials) are left out of the CDF; a planner without any
 finite SEE is left out of the figure with a note on stderr.
 
-A folder with both files gets all four figures; one with neither is an
-error.
+If DIR holds sweep.json (a `uavsec sweep` folder), writes per varied key
+(each --vary) sweep_<key>.png: SEE by the bound (dashed), by the worst case
+(solid) and the Monte Carlo mean with its 95 % interval (dotted, with
+--mc-samples) against the key, one colour per planner, the ceiling in
+black, and the total energy below; for a grid, one column of panels per
+value of the other key(s). A log x axis where the values are positive and
+span 30x or more.
+
+A folder with several of these files gets all their figures; one with none
+is an error.
 
 Next to the PNGs it writes figures.json: every number, name and colour the
 figures show (for see_cdf.png the CDF's step vertices, at most 1001 per
@@ -193,11 +201,55 @@ def load(dir_):
         raise InputError(f"{dir_}: no such folder")
     cpath = os.path.join(dir_, "compare.json")
     mpath = os.path.join(dir_, "montecarlo.json")
-    has_compare, has_mc = os.path.exists(cpath), os.path.exists(mpath)
-    if not has_compare and not has_mc:
-        raise InputError(f"{dir_}: neither compare.json nor montecarlo.json found")
+    spath = os.path.join(dir_, "sweep.json")
+    has_compare, has_mc, has_sweep = os.path.exists(cpath), os.path.exists(mpath), os.path.exists(spath)
+    if not has_compare and not has_mc and not has_sweep:
+        raise InputError(f"{dir_}: none of compare.json, montecarlo.json, sweep.json found")
     return {"compare": load_compare(dir_) if has_compare else None,
-            "montecarlo": load_montecarlo(dir_) if has_mc else None}
+            "montecarlo": load_montecarlo(dir_) if has_mc else None,
+            "sweep": load_sweep(spath) if has_sweep else None}
+
+
+def sweep_figure_name(keys):
+    """sweep_<first key>.png, as uavsec names it (SweepFigureName)."""
+    name = "".join(c if (c.isascii() and (c.isalnum() or c in ".-_")) else "_" for c in "sweep_" + keys[0])
+    return name.rstrip("_") + ".png"
+
+
+def load_sweep(path):
+    """sweep.json: the axes and, per point and planner, what the sweep
+    figures draw (SEE by the bound and the worst case, the Monte Carlo mean
+    and its 95 % interval, the total energy, the ceiling)."""
+    doc = load_json(path)
+    axes = require(doc, "axes", path, list)
+    points = require(doc, "points", path, list)
+    out_axes = []
+    for a in axes:
+        keys = require(a, "keys", path, list)
+        values = require(a, "values", path, list)
+        if not keys or not values:
+            raise InputError(f"{path}: an axis without keys or values")
+        out_axes.append({"keys": keys, "values": [v[0] for v in values], "figure": sweep_figure_name(keys)})
+    names = []
+    rows = []
+    for pt in points:
+        settings = require(pt, "settings", path, dict)
+        row = {"settings": settings, "ceiling": json_number(require(pt, "ceiling_bit_per_hz_per_j", path)),
+               "planners": {}}
+        for q in require(pt, "planners", path, list):
+            name = require(q, "name", path, str)
+            if name not in names:
+                names.append(name)
+            mc = q.get("mc")
+            row["planners"][name] = {
+                "see_bound": json_number(q.get("see_bound_bit_per_hz_per_j")),
+                "see_worst": json_number(q.get("see_worst_bit_per_hz_per_j")),
+                "total_energy": json_number(q.get("total_energy_j")),
+                "mc_mean": json_number(mc.get("mean_see")) if mc else None,
+                "mc_low": json_number(mc.get("ci95_low_see")) if mc else None,
+                "mc_high": json_number(mc.get("ci95_high_see")) if mc else None}
+        rows.append(row)
+    return {"axes": out_axes, "planners": names, "points": rows}
 
 
 def finite_number(value):
@@ -388,6 +440,16 @@ def figure_data(info):
                     "total_energy_j": json_list(p["it"]["total_energy_j"])},
                 "x_m": json_list(p["plan"]["x"]), "y_m": json_list(p["plan"]["y"]),
             } for p in c["planners"]]}
+    sw = info.get("sweep")
+    if sw is not None:
+        data["sweep"] = {
+            "axes": sw["axes"],
+            "planners": [{"name": n, "colour": colour(i)} for i, n in enumerate(sw["planners"])],
+            "points": [{"settings": r["settings"], "ceiling_bit_per_hz_per_j": r["ceiling"],
+                        "planners": {n: {k + ("_see_bit_per_hz_per_j" if k.startswith("mc") else
+                                              "_bit_per_hz_per_j" if k.startswith("see") else "_j"): v
+                                         for k, v in q.items()} for n, q in r["planners"].items()}}
+                       for r in sw["points"]]}
     m = info["montecarlo"]
     if m is not None:
         planners = []
@@ -409,8 +471,8 @@ def load_figure_data(path):
     data = load_json(path)
     if data.get("format") != FIGURE_DATA_FORMAT:
         raise InputError(f"{path}: not a figures.json of this tool (format is not '{FIGURE_DATA_FORMAT}')")
-    if "compare" not in data and "montecarlo" not in data:
-        raise InputError(f"{path}: holds neither 'compare' nor 'montecarlo' figures")
+    if "compare" not in data and "montecarlo" not in data and "sweep" not in data:
+        raise InputError(f"{path}: holds no 'compare', 'montecarlo' or 'sweep' figures")
     return data
 
 
@@ -570,6 +632,96 @@ def fig_see_cdf(data):
     return fig
 
 
+def fig_sweep(data, axis_index):
+    """SEE (by the bound, the worst case, the Monte Carlo mean with its 95 %
+    interval) and total energy against one varied key, one line per planner;
+    for a grid, one column of panels per combination of the other keys."""
+    sw = data["sweep"]
+    axes = sw["axes"]
+    axis = axes[axis_index]
+    key = axis["keys"][0]
+    others = [a["keys"][0] for i, a in enumerate(axes) if i != axis_index]
+    # Panels: each combination of the other keys' values, in point order.
+    panels = []
+    for pt in sw["points"]:
+        combo = tuple(json.dumps(pt["settings"][k]) for k in others)
+        if combo not in panels:
+            panels.append(combo)
+    numeric = all(isinstance(v, (int, float)) for v in axis["values"])
+    xs_all = [float(v) for v in axis["values"]] if numeric else list(range(len(axis["values"])))
+    log_x = numeric and min(xs_all) > 0 and max(xs_all) / min(xs_all) >= 30
+    has_mc = any(q.get("mc_mean_see_bit_per_hz_per_j") is not None
+                 for pt in sw["points"] for q in pt["planners"].values())
+    ncol = len(panels)
+    fig, grid = plt.subplots(2, ncol, figsize=(FIGSIZE[0] * (0.75 + 0.45 * ncol), FIGSIZE[1] * 1.3),
+                             sharex=True, squeeze=False)
+    for c, combo in enumerate(panels):
+        ax_see, ax_e = grid[0][c], grid[1][c]
+        pts = [pt for pt in sw["points"]
+               if tuple(json.dumps(pt["settings"][k]) for k in others) == combo]
+        def x_of(pt):
+            v = pt["settings"][key]
+            return float(v) if numeric else axis["values"].index(v)
+        pts.sort(key=x_of)
+        x = [x_of(pt) for pt in pts]
+        ceiling = [math.nan if pt["ceiling_bit_per_hz_per_j"] is None else pt["ceiling_bit_per_hz_per_j"] for pt in pts]
+        ax_see.plot(x, ceiling, color="black", linewidth=1.0, label="ceiling")
+        for p in sw["planners"]:
+            q = [pt["planners"].get(p["name"], {}) for pt in pts]
+            get = lambda k: [math.nan if r.get(k) is None else r[k] for r in q]  # noqa: E731
+            ax_see.plot(x, get("see_bound_bit_per_hz_per_j"), linestyle="--", marker=".", color=p["colour"])
+            ax_see.plot(x, get("see_worst_bit_per_hz_per_j"), linestyle="-", marker="o", markersize=3,
+                        color=p["colour"])
+            if has_mc:
+                mean = np.array(get("mc_mean_see_bit_per_hz_per_j"))
+                low = np.array(get("mc_low_see_bit_per_hz_per_j"))
+                high = np.array(get("mc_high_see_bit_per_hz_per_j"))
+                ax_see.errorbar(x, mean, yerr=[mean - low, high - mean], linestyle=":", color=p["colour"],
+                                capsize=2)
+            ax_e.plot(x, get("total_energy_j"), marker="o", markersize=3, color=p["colour"])
+        for ax in (ax_see, ax_e):
+            ax.grid(True, alpha=0.3)
+            if log_x:
+                ax.set_xscale("log")
+            if not numeric:
+                ax.set_xticks(range(len(axis["values"])))
+                ax.set_xticklabels([str(v) for v in axis["values"]], rotation=30)
+        if others:
+            ax_see.set_title(", ".join(f"{k} = {json.loads(v)}" for k, v in zip(others, combo)), fontsize="small")
+        ax_e.set_xlabel(key_label(axis["keys"]))
+        if c == 0:
+            ax_see.set_ylabel("SEE [bit/Hz/J]")
+            ax_e.set_ylabel("total energy [J]")
+    fig.suptitle(f"Planners against {', '.join(axis['keys'])}")
+    handles = [Line2D([], [], color=p["colour"], label=p["name"]) for p in sw["planners"]]
+    handles += [Line2D([], [], color="black", linewidth=1.0, label="ceiling (no eve, least energy)"),
+                Line2D([], [], color="0.3", linestyle="--", marker=".", label="SEE by the bound"),
+                Line2D([], [], color="0.3", linestyle="-", marker="o", markersize=3, label="SEE, worst case")]
+    if has_mc:
+        handles.append(Line2D([], [], color="0.3", linestyle=":", label="Monte Carlo mean, 95 % CI"))
+    legend_outside(grid[0][ncol - 1], handles)
+    return fig
+
+
+UNIT_SUFFIXES = [("_mps", "m/s"), ("_m2_per_s2", "m^2/s^2"), ("_kg_per_m3", "kg/m^3"), ("_w_per_rad", "W/rad"),
+                 ("_rad_per_s", "rad/s"), ("_dbm", "dBm"), ("_db_per_m", "dB/m"), ("_db", "dB"), ("_hz", "Hz"),
+                 ("_kg", "kg"), ("_mps2", "m/s^2"), ("_rad", "rad"), ("_w", "W"), ("_m", "m"), ("_s", "s")]
+
+
+def key_label(keys):
+    """'jammer.power_w [W]': the unit from the key's suffix (docs/scenario.md
+    names every key with its unit), [-] for counts and ratios."""
+    k = keys[0].split("[")[0]
+    unit = next((u for suffix, u in UNIT_SUFFIXES if k.endswith(suffix)), "-")
+    return f"{', '.join(keys)} [{unit}]"
+
+
+def sweep_figures(data):
+    if "sweep" not in data:
+        return []
+    return [(a["figure"], (lambda d, i=i: fig_sweep(d, i))) for i, a in enumerate(data["sweep"]["axes"])]
+
+
 COMPARE_FIGURES = [("energy_per_iteration.png", fig_energy),
                    ("see_per_iteration.png", fig_see),
                    ("trajectories.png", fig_trajectories)]
@@ -609,7 +761,7 @@ def main(argv=None):
             info = load(args.dir)
             data, notes = figure_data(info), (info["montecarlo"] or {}).get("notes", [])
         figures = ((COMPARE_FIGURES if "compare" in data else []) +
-                   (MONTECARLO_FIGURES if "montecarlo" in data else []))
+                   (MONTECARLO_FIGURES if "montecarlo" in data else []) + sweep_figures(data))
         os.makedirs(out, exist_ok=True)
         # Write every figure (and figures.json) under a temporary name first
         # and rename only once all are drawn, so bad input or a drawing

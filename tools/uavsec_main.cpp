@@ -36,12 +36,14 @@ int main(int argc, char** argv) {
       "  uavsec plan straight --out straight.csv    # straight-line plan on the paper scenario\n"
       "  uavsec eval straight.csv                   # score a plan file: secrecy, energy, SEE\n"
       "  uavsec eval scenarios/paper.yaml my.csv --json my.json\n"
+      "  uavsec sweep --vary jammer.power_w=0.1:30:log7 --out sweep_pj   # SEE against P_J, four planners\n"
       "  uavsec scenario check my_scenario.yaml\n"
       "Exit status: 0 ok, 1 internal error, 2 bad input, 3 plan violates constraints.\n");
   // In the order of `uavsec --help`.
   const std::vector<Command> commands = {AddEvalCommand(app),       AddPlanCommand(app),
                                          AddRunCommand(app),        AddCompareCommand(app),
-                                         AddMonteCarloCommand(app), AddMapCommand(app),
+                                         AddMonteCarloCommand(app), AddSweepCommand(app),
+                                         AddMapCommand(app),
                                          AddScenarioCommand(app)};
   try {
     app.parse(argc, argv);

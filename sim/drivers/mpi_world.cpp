@@ -54,6 +54,7 @@ MpiWorld::~MpiWorld() {
 #ifdef UAVSEC_WITH_MPI
 namespace {
 constexpr int kTrialsTag = 15;
+constexpr int kTextTag = 16;
 }  // namespace
 #endif
 
@@ -106,6 +107,35 @@ std::vector<Trial> MpiWorld::ReceiveTrials(int from, int num_planners, bool wait
   (void)num_planners;
   (void)wait;
   throw std::logic_error("MpiWorld::ReceiveTrials without MPI");
+#endif
+  return out;
+}
+
+void MpiWorld::SendText(const std::string& text) const {
+#ifdef UAVSEC_WITH_MPI
+  if (rank_ == 0) throw std::logic_error("MpiWorld::SendText on rank 0");
+  if (text.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throw std::logic_error("MpiWorld::SendText: a text beyond 2^31 bytes");
+  }
+  Check(MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, kTextTag, MPI_COMM_WORLD), "MPI_Send");
+#else
+  (void)text;
+  throw std::logic_error("MpiWorld::SendText without MPI");
+#endif
+}
+
+std::string MpiWorld::ReceiveText(int from) const {
+  std::string out;
+#ifdef UAVSEC_WITH_MPI
+  MPI_Status status;
+  Check(MPI_Probe(from, kTextTag, MPI_COMM_WORLD, &status), "MPI_Probe");
+  int count = 0;
+  Check(MPI_Get_count(&status, MPI_CHAR, &count), "MPI_Get_count");
+  out.resize(static_cast<std::size_t>(count));
+  Check(MPI_Recv(out.data(), count, MPI_CHAR, from, kTextTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "MPI_Recv");
+#else
+  (void)from;
+  throw std::logic_error("MpiWorld::ReceiveText without MPI");
 #endif
   return out;
 }

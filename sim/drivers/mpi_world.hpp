@@ -7,6 +7,7 @@
 /// without mpirun) the world is one rank. Every MPI call's return code is
 /// checked; a failure throws std::runtime_error naming the call.
 
+#include <string>
 #include <vector>
 
 #include "sim/monte_carlo.hpp"
@@ -34,6 +35,12 @@ class MpiWorld {
   /// Rank 0: the next block rank `from` sent; with `wait` false, empty if
   /// none has arrived yet.
   std::vector<Trial> ReceiveTrials(int from, int num_planners, bool wait) const;
+
+  /// A rank > 0 sends a text to rank 0 (`uavsec sweep`'s point results);
+  /// texts arrive in the order they were sent.
+  void SendText(const std::string& text) const;
+  /// Rank 0: the next text rank `from` sent, waiting for it.
+  std::string ReceiveText(int from) const;
 
   /// Ends every rank (after a fatal error on one: the others would wait).
   [[noreturn]] void Abort(int code) const;

@@ -12,6 +12,13 @@ foreach(case plan_knows_its_scenario worst_case_words out_folder_holds_one_run n
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/first_hour_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
 endforeach()
 
+# uavsec sweep and --set (issue 16). The cases that plan run once under
+# each BLAS, as the solver cases of cli_test.sh below.
+foreach(case set_everywhere bad_vary)
+  add_test(NAME sweep.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
+endforeach()
+
 # cmake --install, then the out-of-tree plugin of docs/examples/plugin
 # built against the installed package (issue 14).
 add_test(NAME install.out_of_tree_plugin
@@ -20,9 +27,12 @@ add_test(NAME install.out_of_tree_plugin
 # The cases that plan with IPOPT and CSDP run once under each BLAS
 # (tests/CMakeLists.txt): <variant>.cli.<case>, e.g. openblas.cli.compare.
 set(solver_cases compare compare_bad compare_urban montecarlo montecarlo_paper robust)
+set(sweep_cases sweep_matches_compare sweep_threads sweep_resume)
 if(UAVSEC_WITH_MPI)
   list(APPEND solver_cases montecarlo_mpi)
+  list(APPEND sweep_cases sweep_mpi)
 endif()
+list(APPEND solver_cases ${sweep_cases})
 set(variants ${UAVSEC_BLAS_VARIANTS})
 if(NOT variants)
   set(variants none)  # no known BLAS folder: once, under the system's libblas.so.3
@@ -34,10 +44,16 @@ foreach(v IN LISTS variants)
     else()
       set(name ${v}.cli.${case})
     endif()
-    add_test(NAME ${name}
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
+    if(case MATCHES "^sweep_(.*)$")
+      add_test(NAME ${name}
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR}
+                       ${CMAKE_MATCH_1})
+    else()
+      add_test(NAME ${name}
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
+    endif()
     set(env "")
-    if(case STREQUAL "montecarlo_mpi")
+    if(case STREQUAL "montecarlo_mpi" OR case STREQUAL "sweep_mpi")
       list(APPEND env "UAVSEC_MPIEXEC=${MPIEXEC_EXECUTABLE}")
     endif()
     if(NOT v STREQUAL "none")

@@ -55,7 +55,7 @@ case "$CASE" in
     ;;
   help)
     run 0 "$UAVSEC" --help; has out.txt "Examples:"; has out.txt "eval"
-    for sub in eval "plan straight" run compare montecarlo "scenario show" "scenario check"; do
+    for sub in eval "plan straight" run compare montecarlo sweep "scenario show" "scenario check"; do
       run 0 "$UAVSEC" $sub --help; has out.txt "Example"
     done
     run 0 "$UAVSEC" --version; has out.txt "uavsec 0."
