@@ -1,5 +1,6 @@
 find_package(benchmark REQUIRED)
-add_executable(uavsec_bench ao_bench.cpp environment_bench.cpp evaluator_bench.cpp engine_bench.cpp monte_carlo_bench.cpp)
+add_executable(uavsec_bench ao_bench.cpp environment_bench.cpp evaluator_bench.cpp engine_bench.cpp monte_carlo_bench.cpp
+               sweep_bench.cpp)
 target_link_libraries(uavsec_bench PRIVATE uavsec::core benchmark::benchmark uavsec_warnings)
 
 add_executable(uavsec_worst_case_accuracy worst_case_accuracy.cpp)

@@ -191,7 +191,7 @@ Command AddSweepCommand(CLI::App& app) {
       "  mpirun -np 4 uavsec sweep --vary jammer.power_w=1:30:n12 --checkpoint pj.ckpt --out sweep_pj\n"
       "Every point's scenario is checked before anything runs (all bad points listed, exit 2, nothing\n"
       "written). Range values are rounded to 12 significant digits (0.1:0.5:0.1 gives 0.3, not\n"
-      "0.30000000000000004). Writes DIR/sweep.csv (one row per point and planner: the varied keys, every\n"
+      "0.30000000000000004), and the rounded value is what runs. Writes DIR/sweep.csv (one row per point and planner: the varied keys, every\n"
       "compare.csv column but the timings, the ceiling, and the mc_ columns with --mc-samples),\n"
       "DIR/sweep.json, DIR/run-info.json (timings) and one figure per --vary, DIR/sweep_<key>.png, with its\n"
       "data in DIR/figures.json (docs/outputs.md). sweep.csv and sweep.json are the same byte for byte\n"

@@ -39,16 +39,15 @@ bool ParseNumber(const std::string& text, double& out) {
   return r.ec == std::errc() && r.ptr == t.data() + t.size();
 }
 
-// A range's value as text: 12 significant digits when they hold the value
-// to 1e-12 of the range's scale (0.1:0.5:0.1 gives 0.3, not
-// 0.30000000000000004), else the shortest exact form.
+// A range's value as text, rounded to 12 significant digits: the float
+// noise of start + i step goes (0.1:0.5:0.1 gives 0.3, not
+// 0.30000000000000004, and -1:1:0.5 gives 0, not 1.1e-16), and the point's
+// scenario is built from this text, so the rounding is what is run.
 std::string RangeValue(double v, double scale) {
+  if (std::abs(v) <= 1e-12 * scale) return "0";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.12g", v);
-  double back = 0.0;
-  if (ParseNumber(buf, back) && std::abs(back - v) <= 1e-12 * scale) return buf;
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
+  return buf;
 }
 
 std::vector<std::string> RangeValues(const std::string& text, const std::string& list) {

@@ -35,12 +35,14 @@ TEST(SweepGridTest, AxisForms) {
   EXPECT_EQ(ParseSweepAxis("eve.radius_m=5:20:5").values, Single({"5", "10", "15", "20"}));
   EXPECT_EQ(ParseSweepAxis("eve.radius_m=5:19:5").values, Single({"5", "10", "15"}));
   EXPECT_EQ(ParseSweepAxis("eve.radius_m=5:5:1").values, Single({"5"}));
+  EXPECT_EQ(ParseSweepAxis("eve.nominal_position_m[0]=-1:1:0.5").values, Single({"-1", "-0.5", "0", "0.5", "1"}));
   // nK: K evenly spaced values; logK: geometric (by hand: 0.1 * 300^(1/3) = 0.669433...).
   EXPECT_EQ(ParseSweepAxis("mission.flight_time_s=30:90:n4").values, Single({"30", "50", "70", "90"}));
   EXPECT_EQ(ParseSweepAxis("jammer.power_w=1:1000:log4").values, Single({"1", "10", "100", "1000"}));
   const Values pj = ParseSweepAxis("jammer.power_w=0.1:30:log4").values;
   ASSERT_EQ(pj.size(), 4u);
-  EXPECT_NEAR(std::stod(pj[1][0]), 0.1 * std::cbrt(300.0), 1e-12);
+  EXPECT_EQ(pj[1][0], "0.669432950082");  // 0.1 * 300^(1/3) = 0.66943295008216..., 12 digits
+  EXPECT_EQ(ParseSweepAxis("jammer.power_w=0.1:30:log7").values[5][0], "11.594918818");
   EXPECT_EQ(pj[3][0], "30");
   // A tie: one value for both keys, or a tuple each.
   const SweepAxis tie = ParseSweepAxis("jammer.nx,jammer.ny=2,(3,4)");
