@@ -95,6 +95,17 @@ PY
         fail "sweep point jammer.power_w=$pj differs from compare/montecarlo there"
       i=$((i + 1))
     done
+    # tools/sweep_table.py: the table of a sweep folder, the gains computed from sweep.csv.
+    run 0 /usr/bin/python3 "$SRC/tools/sweep_table.py" sw --reference proposed
+    has out.txt "| jammer.power_w | proposed | direct | vs direct | ceiling |"
+    /usr/bin/python3 - sw/sweep.csv out.txt <<'PY' || fail "sweep_table.py's gain differs from sweep.csv's numbers"
+import csv, sys
+rows = {(r["point"], r["planner"]): r for r in csv.DictReader(open(sys.argv[1]))}
+p, d = (float(rows[("0", n)]["see_worst_bit_per_hz_per_j"]) for n in ("proposed", "direct"))
+line = f"| 2 | {p:.6f} | {d:.6f} | {100 * (p - d) / d:+.1f} |"
+assert line in open(sys.argv[2]).read(), line
+PY
+    run 2 /usr/bin/python3 "$SRC/tools/sweep_table.py" sw --reference robust; has err.txt "planner 'robust' is not in"
     # The figure and its data.
     run 0 "$UAVSEC" sweep --vary jammer.power_w=2,8 --vary eve.radius_m=30,50 --planners direct --out fig --quiet
     [ -s fig/sweep_jammer.power_w.png ] && [ -s fig/sweep_eve.radius_m.png ] || fail "sweep figures missing"
