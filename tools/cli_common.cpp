@@ -112,7 +112,7 @@ int ListPlanners(const std::string& plugin) {
 }
 
 void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string& default_out,
-                           const std::string& default_planners) {
+                           const std::string& default_planners, bool table) {
   a.out_dir = default_out;
   a.planners = default_planners;
   app->add_option("scenario", a.scenario_path, "SCENARIO.yaml (default: built-in paper scenario)");
@@ -125,10 +125,24 @@ void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string&
   app->add_option("--plugin", a.plugin, "Shared library providing a planner named in --planners")->option_text("LIB.so");
   app->add_flag("--no-plots", a.no_plots, "Do not draw the PNG figures (no Python needed)");
   app->add_flag("--quiet", a.quiet, "No progress and no table on the terminal");
-  app->add_flag("--wide", a.wide, "Every column of the terminal table (lines over 100 characters)");
+  if (table) app->add_flag("--wide", a.wide, "Every column of the terminal table (lines over 100 characters)");
   app->add_flag("--force", a.force,
                 "Write into DIR even if it is not empty and not an earlier output of this command (the files of "
                 "an earlier uavsec run there are replaced, other files kept)");
+}
+
+void AddEvaluationOptions(CLI::App* app, EvaluationArgs& a, const std::string& seed_help) {
+  app->add_option("--seed", a.seed, seed_help);
+  app->add_flag("--bound-only", a.bound_only, "Skip the worst-case search over the eve disk");
+  app->add_flag("--certify", a.certify,
+                "Also certify every evaluation's worst case (columns see_certified_bit_per_hz_per_j and "
+                "uncertified_slots; seconds per plan in a city)")
+      ->excludes("--bound-only");
+}
+
+void AddWorkerOptions(CLI::App* app, WorkerArgs& a, const std::string& threads_help, const std::string& unit) {
+  app->add_option("--threads", a.threads, threads_help);
+  app->add_option("--checkpoint", a.checkpoint, "Resume from / keep finished " + unit + " in FILE")->option_text("FILE");
 }
 
 std::vector<PlannerRequest> ParsePlannerRequests(const std::string& command, const std::string& list,

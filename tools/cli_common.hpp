@@ -86,8 +86,26 @@ struct PlannerListArgs {
   bool wide = false;   ///< every column of the terminal table
   bool force = false;  ///< write into a non-empty folder that is not an earlier output (OutputFolder)
 };
+/// `table`: the command prints a table (--wide applies).
 void AddPlannerListOptions(CLI::App* app, PlannerListArgs& a, const std::string& default_out,
-                           const std::string& default_planners);
+                           const std::string& default_planners, bool table = true);
+
+/// How compare and sweep evaluate each planner: --seed (the planners'
+/// randomization), --bound-only, --certify.
+struct EvaluationArgs {
+  std::uint64_t seed{1};
+  bool bound_only = false;
+  bool certify = false;
+};
+void AddEvaluationOptions(CLI::App* app, EvaluationArgs& a, const std::string& seed_help);
+
+/// How montecarlo and sweep spread their work and keep it: --threads and
+/// --checkpoint; `unit` names what is kept ("trials", "points").
+struct WorkerArgs {
+  int threads{0};
+  std::string checkpoint;
+};
+void AddWorkerOptions(CLI::App* app, WorkerArgs& a, const std::string& threads_help, const std::string& unit);
 
 /// One planner of a --planners list, with its --option PLANNER:KEY=VALUE items.
 struct PlannerRequest {

@@ -17,11 +17,7 @@
 namespace uavsec::cli {
 namespace {
 
-struct CompareArgs : PlannerListArgs {
-  std::uint64_t seed{1};
-  bool bound_only = false;
-  bool certify = false;
-};
+struct CompareArgs : PlannerListArgs, EvaluationArgs {};
 
 int RunCompare(const CompareArgs& a) {
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path, a.sets);
@@ -76,12 +72,7 @@ Command AddCompareCommand(CLI::App& app) {
   // compare shows the robust planner beside the paper's four (it plans for
   // about a minute); montecarlo keeps the four cheap ones by default.
   AddPlannerListOptions(compare, *a, "compare", "proposed,eve-oriented,direct,fixed-antenna,robust");
-  compare->add_option("--seed", a->seed, "Seed of the beam block's Gaussian randomization (default 1)");
-  compare->add_flag("--bound-only", a->bound_only, "Skip the worst-case search over the eve disk");
-  compare->add_flag("--certify", a->certify,
-                    "Also certify every evaluation's worst case (columns see_certified_bit_per_hz_per_j and "
-                    "uncertified_slots; seconds per plan in a city)")
-      ->excludes("--bound-only");
+  AddEvaluationOptions(compare, *a, "Seed of the beam block's Gaussian randomization (default 1)");
   compare->footer(
       "Examples:\n"
       "  uavsec compare                                  # paper scenario, five planners -> compare/ (minutes: robust)\n"

@@ -26,14 +26,12 @@
 namespace uavsec::cli {
 namespace {
 
-struct MonteCarloArgs : PlannerListArgs {
+struct MonteCarloArgs : PlannerListArgs, WorkerArgs {
   std::int64_t samples{1000};
   std::uint64_t seed{1};
   std::string mode{"evaluate"};
   std::string distribution{"uniform"};
   double sigma_m{25.0};
-  int threads{0};
-  std::string checkpoint;
   std::string trials{"csv"};
   CLI::Option* sigma_option{nullptr};  ///< --sigma-m: given on the command line?
 };
@@ -191,8 +189,7 @@ Command AddMonteCarloCommand(CLI::App& app) {
   a->sigma_option = mc->add_option("--sigma-m", a->sigma_m,
                                    "Standard deviation per axis of the gaussian, truncated to the disk (default 25)");
   mc->add_option("--seed", a->seed, "Seed of every draw (default 1)");
-  mc->add_option("--threads", a->threads, "Worker threads (default 0: every core)");
-  mc->add_option("--checkpoint", a->checkpoint, "Resume from / keep finished trials in FILE")->option_text("FILE");
+  AddWorkerOptions(mc, *a, "Worker threads (default 0: every core)", "trials");
   mc->add_option("--trials", a->trials,
                  "csv: write every trial to trials.csv (default); none: statistics only (10^7 trials of four "
                  "planners make 2.1 GB of CSV)");

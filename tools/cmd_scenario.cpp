@@ -1,5 +1,6 @@
 // uavsec scenario show | check.
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -19,15 +20,14 @@ struct ScenarioArgs {
 
 int RunScenario(const ScenarioArgs& a) {
   if (a.show->parsed()) {
-    if (a.show_path.empty() && a.show_sets.empty()) {
-      // The built-in scenario is where users start their own: a copy must
-      // not pass for the paper's (outputs and plan files record the name).
-      Scenario mine = PaperScenario();
-      mine.name = "my-scenario";
-      std::cout << ScenarioToYaml(mine);
-    } else {
-      std::cout << ScenarioToYaml(LoadScenarioOrBuiltIn(a.show_path, a.show_sets).scenario());
-    }
+    Scenario shown = LoadScenarioOrBuiltIn(a.show_path, a.show_sets).scenario();
+    // The built-in scenario is where users start their own: a copy (changed
+    // or not) must not pass for the paper's (outputs and plan files record
+    // the name), unless --set name=... says otherwise.
+    const bool named = std::any_of(a.show_sets.begin(), a.show_sets.end(),
+                                   [](const std::string& s) { return s.rfind("name=", 0) == 0; });
+    if (a.show_path.empty() && !named) shown.name = "my-scenario";
+    std::cout << ScenarioToYaml(shown);
     return kExitOk;
   }
   // The world, not only the file: a map file that cannot be read is an error too.

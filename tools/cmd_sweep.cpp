@@ -27,15 +27,10 @@
 namespace uavsec::cli {
 namespace {
 
-struct SweepArgs : PlannerListArgs {
+struct SweepArgs : PlannerListArgs, EvaluationArgs, WorkerArgs {
   std::vector<std::string> vary;
   std::int64_t mc_samples{0};
-  std::uint64_t seed{1};
-  int threads{0};
-  std::string checkpoint;
   bool keep_runs = false;
-  bool bound_only = false;
-  bool certify = false;
 };
 
 int RunSweepOn(const MpiWorld& mpi, const SweepArgs& a) {
@@ -72,7 +67,8 @@ int RunSweepOn(const MpiWorld& mpi, const SweepArgs& a) {
   const bool show = !a.quiet && root && ::isatty(STDERR_FILENO);
   auto run_start = steady_clock::now();
   SweepRanks ranks{mpi.rank(), mpi.size(), [&mpi](const std::string& t) { mpi.SendText(t); },
-                   [&mpi](int from) { return mpi.ReceiveText(from); }};
+                   [&mpi](int from) { return mpi.ReceiveText(from); }, [&mpi](bool ok) { return mpi.AllTrue(ok); }};
+  std::int64_t resumed = -1;  // the first progress call's count: what the checkpoint held
   const SweepResults results =
       RunSweep(points, worlds, planners, o, description, loaded.source, ranks,
                [&] {
@@ -82,13 +78,18 @@ int RunSweepOn(const MpiWorld& mpi, const SweepArgs& a) {
                },
                [&](std::int64_t done, std::int64_t total) {
         if (!show) return;
+        if (resumed < 0) resumed = done;
+        // The ETA from the points run here: the resumed ones cost nothing.
         const double elapsed = duration<double>(steady_clock::now() - run_start).count();
-        const std::int64_t fresh = done;  // resumed points cost nothing: the ETA is still an estimate
-        const double left = fresh > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(fresh) : 0.0;
+        const std::int64_t fresh = done - resumed;
+        const std::string left =
+            fresh > 0 ? std::to_string(static_cast<long long>(elapsed * static_cast<double>(total - done) /
+                                                              static_cast<double>(fresh) + 0.5)) + " s left"
+                      : "time left after the first point";
         const int width = 30, filled = total > 0 ? static_cast<int>(width * done / total) : width;
-        std::fprintf(stderr, "\rsweep [%s%s] %lld/%lld points%s, %.0f s left   ", std::string(filled, '#').c_str(),
+        std::fprintf(stderr, "\rsweep [%s%s] %lld/%lld points%s, %s   ", std::string(filled, '#').c_str(),
                      std::string(width - filled, '.').c_str(), static_cast<long long>(done),
-                     static_cast<long long>(total), mpi.size() > 1 ? " (rank 0)" : "", left);
+                     static_cast<long long>(total), mpi.size() > 1 ? " (rank 0)" : "", left.c_str());
       });
   if (show) std::fprintf(stderr, "\n");
   if (!root) return kExitOk;
@@ -96,10 +97,9 @@ int RunSweepOn(const MpiWorld& mpi, const SweepArgs& a) {
   const std::filesystem::path dir(a.out_dir);
   WriteFileAtomically((dir / "sweep.csv").string(), SweepCsv(axes, results.points));
   WriteFileAtomically((dir / "sweep.json").string(), SweepJson(axes, results.points, loaded.source, SweepRunJson(o)));
-  const int workers = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   WriteFileAtomically((dir / "run-info.json").string(),
-                      SweepRunInfo(results.points, duration<double>(steady_clock::now() - started).count(), workers,
-                                   mpi.size(), results.resumed_points));
+                      SweepRunInfo(results.points, duration<double>(steady_clock::now() - started).count(),
+                                   results.workers, mpi.size(), results.resumed_points));
   std::vector<std::string> also;
   for (const std::string& f : results.kept_files) {
     also.push_back(std::filesystem::path(f).lexically_relative(dir).string());
@@ -145,16 +145,21 @@ int RunSweepCommand(const SweepArgs& a) {
   const MpiWorld mpi;
   if (mpi.size() == 1) return RunSweepOn(mpi, a);
   int code = kExitFailed;
+  // Each message in one write, so that the ranks' lines do not interleave.
+  const std::string rank = "uavsec: rank " + std::to_string(mpi.rank()) + ": ";
   try {
     return RunSweepOn(mpi, a);
+  } catch (const SweepInputErrorOnEveryRank& e) {
+    std::cerr << (rank + e.what() + "\n") << std::flush;
+    return kExitBadInput;  // every rank ends so: nothing to abort
   } catch (const InputError& e) {
-    std::cerr << "uavsec: rank " << mpi.rank() << ": " << e.what() << "\n";
+    std::cerr << (rank + e.what() + "\n") << std::flush;
     code = kExitBadInput;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "uavsec: rank " << mpi.rank() << ": error: " << e.what() << "\n";
+    std::cerr << (rank + "error: " + e.what() + "\n") << std::flush;
     code = kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "uavsec: rank " << mpi.rank() << ": error: " << e.what() << "\n";
+    std::cerr << (rank + "error: " + e.what() + "\n") << std::flush;
   }
   mpi.Abort(code);
 }
@@ -164,7 +169,7 @@ int RunSweepCommand(const SweepArgs& a) {
 Command AddSweepCommand(CLI::App& app) {
   auto a = std::make_shared<SweepArgs>();
   CLI::App* sweep = app.add_subcommand("sweep", "Run the planners head to head at every point of a parameter range");
-  AddPlannerListOptions(sweep, *a, "sweep", "proposed,eve-oriented,direct,fixed-antenna");
+  AddPlannerListOptions(sweep, *a, "sweep", "proposed,eve-oriented,direct,fixed-antenna", /*table=*/false);
   sweep->add_option("--vary", a->vary,
                     "A scenario key (or keys moved together) and its values, repeatable (two give a grid): "
                     "KEY=v1,v2,...  KEY=start:stop:step  KEY=start:stop:nCOUNT  KEY=start:stop:logCOUNT  "
@@ -173,13 +178,9 @@ Command AddSweepCommand(CLI::App& app) {
       ->required();
   sweep->add_option("--mc-samples", a->mc_samples,
                     "Also score each plan at this many true eve positions, as montecarlo does (default 0: none)");
-  sweep->add_option("--seed", a->seed, "Seed of the planners' randomization and of the Monte Carlo draws (default 1)");
-  sweep->add_option("--threads", a->threads, "Points run at once, each in its own process (default 0: every core)");
-  sweep->add_option("--checkpoint", a->checkpoint, "Resume from / keep finished points in FILE")->option_text("FILE");
+  AddEvaluationOptions(sweep, *a, "Seed of the planners' randomization and of the Monte Carlo draws (default 1)");
+  AddWorkerOptions(sweep, *a, "Points run at once, each in its own process (default 0: every core)", "points");
   sweep->add_flag("--keep-runs", a->keep_runs, "Also keep each point's compare folder, DIR/runs/point<i>/");
-  sweep->add_flag("--bound-only", a->bound_only, "Skip the worst-case search over the eve disk");
-  sweep->add_flag("--certify", a->certify, "Also certify every plan's worst case (as compare --certify)")
-      ->excludes("--bound-only");
   sweep->footer(
       "Examples:\n"
       "  uavsec sweep --vary jammer.power_w=0.1:30:log7 --out sweep_pj     # SEE vs P_J, four planners\n"

@@ -703,16 +703,18 @@ def fig_sweep(data, axis_index):
     return fig
 
 
-UNIT_SUFFIXES = [("_mps", "m/s"), ("_m2_per_s2", "m^2/s^2"), ("_kg_per_m3", "kg/m^3"), ("_w_per_rad", "W/rad"),
-                 ("_rad_per_s", "rad/s"), ("_dbm", "dBm"), ("_db_per_m", "dB/m"), ("_db", "dB"), ("_hz", "Hz"),
-                 ("_kg", "kg"), ("_mps2", "m/s^2"), ("_rad", "rad"), ("_w", "W"), ("_m", "m"), ("_s", "s")]
+UNIT_SUFFIXES = {"_mps": "m/s", "_mps2": "m/s^2", "_m2_per_s2": "m^2/s^2", "_kg_per_m3": "kg/m^3",
+                 "_w_per_rad": "W/rad", "_rad_per_s": "rad/s", "_per_s2": "1/s^2", "_per_s": "1/s",
+                 "_dbm": "dBm", "_db_per_m": "dB/m", "_db": "dB", "_hz": "Hz", "_kg": "kg", "_rad": "rad",
+                 "_w": "W", "_m2": "m^2", "_m": "m", "_s": "s"}
 
 
 def key_label(keys):
     """'jammer.power_w [W]': the unit from the key's suffix (docs/scenario.md
     names every key with its unit), [-] for counts and ratios."""
     k = keys[0].split("[")[0]
-    unit = next((u for suffix, u in UNIT_SUFFIXES if k.endswith(suffix)), "-")
+    # The longest suffix that matches: "_per_s" before "_s".
+    unit = next((UNIT_SUFFIXES[x] for x in sorted(UNIT_SUFFIXES, key=len, reverse=True) if k.endswith(x)), "-")
     return f"{', '.join(keys)} [{unit}]"
 
 

@@ -140,6 +140,17 @@ std::string MpiWorld::ReceiveText(int from) const {
   return out;
 }
 
+bool MpiWorld::AllTrue(bool ok) const {
+  if (size_ == 1) return ok;
+#ifdef UAVSEC_WITH_MPI
+  int mine = ok ? 1 : 0, all = 0;
+  Check(MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD), "MPI_Allreduce");
+  return all != 0;
+#else
+  return ok;
+#endif
+}
+
 void MpiWorld::Abort(int code) const {
 #ifdef UAVSEC_WITH_MPI
   if (size_ > 1) MPI_Abort(MPI_COMM_WORLD, code);

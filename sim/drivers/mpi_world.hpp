@@ -42,6 +42,9 @@ class MpiWorld {
   /// Rank 0: the next text rank `from` sent, waiting for it.
   std::string ReceiveText(int from) const;
 
+  /// Every rank: whether `ok` is true on every rank (MPI_Allreduce).
+  bool AllTrue(bool ok) const;
+
   /// Ends every rank (after a fatal error on one: the others would wait).
   [[noreturn]] void Abort(int code) const;
 

@@ -44,7 +44,10 @@ std::string SweepDescription(const Scenario& base, const std::vector<SweepAxis>&
                       {"seed", options.seed},
                       {"worst_case", options.engine.evaluator.worst_case},
                       {"certify", options.engine.evaluator.certify},
-                      {"keep_runs", !options.keep_runs_dir.empty()}};
+                      // Where the kept runs go: a resume into another folder would leave them split.
+                      {"keep_runs", options.keep_runs_dir.empty()
+                                        ? std::string()
+                                        : std::filesystem::absolute(options.keep_runs_dir).lexically_normal().string()}};
   for (const SweepAxis& a : axes) d["axes"].push_back({{"keys", a.keys}, {"values", a.values}});
   for (const SweepPlanner& p : planners) {
     d["planners"].push_back({{"name", p.name}, {"options", p.options}, {"plugin", p.plugin}});
@@ -154,7 +157,7 @@ SweepResults RunSweep(const std::vector<SweepPoint>& points, const std::vector<W
                       const std::function<void()>& before_points,
                       const std::function<void(std::int64_t, std::int64_t)>& progress) {
   options.Validate();
-  if (ranks.size > 1 && (ranks.rank == 0 ? !ranks.receive : !ranks.send)) {
+  if (ranks.size > 1 && (!ranks.all_true || (ranks.rank == 0 ? !ranks.receive : !ranks.send))) {
     throw std::logic_error("RunSweep: several ranks and no way to send or receive results");
   }
   if (worlds.size() != points.size()) throw std::logic_error("RunSweep: one world per point");
@@ -163,7 +166,19 @@ SweepResults RunSweep(const std::vector<SweepPoint>& points, const std::vector<W
                                      : options.checkpoint + ".rank" + std::to_string(ranks.rank) + "of" +
                                            std::to_string(ranks.size);
   SweepCheckpointContents kept;
-  if (!checkpoint.empty()) kept = ReadSweepCheckpoint(checkpoint, description, ranks.rank, ranks.size, points.size());
+  std::optional<std::string> refused;
+  try {
+    if (!checkpoint.empty()) kept = ReadSweepCheckpoint(checkpoint, description, ranks.rank, ranks.size, points.size());
+  } catch (const InputError& e) {
+    if (ranks.size == 1) throw;
+    refused = e.what();
+  }
+  // Every rank's checkpoint is good before rank 0 claims the output folder;
+  // if one is not, every rank knows it and ends by itself.
+  if (ranks.size > 1 && !ranks.all_true(!refused)) {
+    throw SweepInputErrorOnEveryRank(
+        refused.value_or("sweep: another rank refused its checkpoint (its message names the file); nothing was run"));
+  }
   SweepResults out;
   out.resumed_points = static_cast<std::int64_t>(kept.done.size());
   if (ranks.rank == 0 && before_points) before_points();
@@ -190,6 +205,7 @@ SweepResults RunSweep(const std::vector<SweepPoint>& points, const std::vector<W
 
   int workers = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   workers = std::max(1, std::min<int>(workers, static_cast<int>(todo.size())));
+  out.workers = todo.empty() ? 0 : workers;
   if (workers == 1) {
     for (int index : todo) finish(index, run(index));
   } else {
@@ -209,11 +225,12 @@ SweepResults RunSweep(const std::vector<SweepPoint>& points, const std::vector<W
       if (!d) throw std::logic_error("RunSweep: no worker busy with points left");
       if (!d->ok) {
         // Deterministic: run here again, so that its exception leaves with
-        // its own type (bad input stays bad input).
-        (void)run(static_cast<int>(d->job));
-        throw std::runtime_error("sweep point " + std::to_string(d->job) + " failed in a worker process: " + d->bytes);
+        // its own type (bad input stays bad input); should it pass here,
+        // its result is as good as the worker's would have been.
+        finish(static_cast<int>(d->job), run(static_cast<int>(d->job)));
+      } else {
+        finish(static_cast<int>(d->job), d->bytes);
       }
-      finish(static_cast<int>(d->job), d->bytes);
       ++finished;
       feed();
     }

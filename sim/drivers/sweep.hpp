@@ -25,6 +25,7 @@
 #include "models/world.hpp"
 #include "planners/planner.hpp"
 #include "sim/engine.hpp"
+#include "sim/io/input_error.hpp"
 #include "sim/io/sweep_grid.hpp"
 
 namespace uavsec {
@@ -56,12 +57,24 @@ struct SweepRanks {
   int size{1};
   std::function<void(const std::string&)> send;
   std::function<std::string(int from)> receive;
+  /// Every rank: true if `ok` is true on every rank (checked before rank 0
+  /// claims the output folder, so that one rank's bad checkpoint stops all).
+  std::function<bool(bool ok)> all_true;
+};
+
+/// Bad input that every rank knows of (a checkpoint refused on one rank,
+/// agreed by all before anything ran): each rank ends by itself, without
+/// aborting the others (which could cut the refusing rank's message off).
+class SweepInputErrorOnEveryRank : public InputError {
+ public:
+  using InputError::InputError;
 };
 
 /// What the outputs are made of: per point, in point order, its result text.
 struct SweepResults {
   std::vector<std::string> points;  ///< rank 0: every point's; other ranks: empty
   std::int64_t resumed_points{0};   ///< taken from this rank's checkpoint
+  int workers{0};                   ///< worker processes (or 1: in-process) this rank ran points in
   std::int64_t failed_runs{0};      ///< (point, planner) runs that failed (rank 0)
   /// --keep-runs: the files the points' compare folders got (paths as
   /// written, by whichever process ran the point), for the output folder's record.

@@ -450,20 +450,25 @@ std::vector<std::string> ScenarioKeyPaths() {
 
 namespace {
 
-// The whole of `text` as a finite double (what the YAML reader accepts as a
-// number, less the YAML-only spellings such as ".inf").
-bool ParseFiniteNumber(const std::string& text, double& out) {
+// The whole of `text` (spaces around it aside) as a number of type T, with
+// one optional '+' (from_chars takes none; "+-5" is not a number).
+template <typename T>
+bool ParseWhole(const std::string& text, T& out) {
   const std::size_t b = text.find_first_not_of(" \t");
   const std::size_t e = text.find_last_not_of(" \t");
   if (b == std::string::npos) return false;
   const char* first = text.data() + b;
   const char* last = text.data() + e + 1;
-  if (*first == '+') ++first;  // from_chars takes no '+'
+  if (*first == '+' && last - first > 1 && first[1] != '-' && first[1] != '+') ++first;
   const auto r = std::from_chars(first, last, out);
-  return r.ec == std::errc() && r.ptr == last && std::isfinite(out);
+  return r.ec == std::errc() && r.ptr == last;
 }
 
+bool ParseFiniteNumber(const std::string& text, double& out) { return ParseNumberText(text, out) && std::isfinite(out); }
+
 }  // namespace
+
+bool ParseNumberText(const std::string& text, double& out) { return ParseWhole(text, out); }
 
 std::string SetScenarioKey(Scenario& scenario, const std::string& key, const std::string& value) {
   // "section.key" or "section.key[i]".
@@ -492,9 +497,7 @@ std::string SetScenarioKey(Scenario& scenario, const std::string& key, const std
         }
         case Kind::kInteger: {
           int v = 0;
-          const char* first = value.data() + (!value.empty() && value[0] == '+');
-          const auto r = std::from_chars(first, value.data() + value.size(), v);
-          if (value.empty() || r.ec != std::errc() || r.ptr != value.data() + value.size()) {
+          if (!ParseWhole(value, v)) {
             return "'" + key + "' must be an integer, found '" + value + "'";
           }
           *static_cast<int*>(target) = v;

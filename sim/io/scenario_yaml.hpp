@@ -61,6 +61,11 @@ std::vector<std::string> ScenarioKeyPaths();
 ///   is unknown, naming the nearest valid key.
 std::string SetScenarioKey(Scenario& scenario, const std::string& key, const std::string& value);
 
+/// The whole of `text` (spaces around it aside) as a double, as --set and
+/// --vary read numbers: std::from_chars' general format with one optional
+/// '+'; "nan" and "inf" are numbers here (callers check finiteness).
+bool ParseNumberText(const std::string& text, double& out);
+
 /// A short fingerprint of what the scenario says (every key but `name`,
 /// the obstacle lists and the map file's path; not the map file's bytes):
 /// 16 hex digits of a 64-bit FNV-1a hash of its keys in schema order, the

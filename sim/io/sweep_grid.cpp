@@ -31,14 +31,6 @@ std::vector<std::string> Split(const std::string& s, char sep) {
   }
 }
 
-bool ParseNumber(const std::string& text, double& out) {
-  const std::string t = Trim(text);
-  if (t.empty()) return false;
-  const char* first = t.data() + (t[0] == '+');
-  const auto r = std::from_chars(first, t.data() + t.size(), out);
-  return r.ec == std::errc() && r.ptr == t.data() + t.size();
-}
-
 // A range's value as text, rounded to 12 significant digits: the float
 // noise of start + i step goes (0.1:0.5:0.1 gives 0.3, not
 // 0.30000000000000004, and -1:1:0.5 gives 0, not 1.1e-16), and the point's
@@ -56,7 +48,7 @@ std::vector<std::string> RangeValues(const std::string& text, const std::string&
   if (f.size() != 3) throw bad("a range is start:stop:step, start:stop:nCOUNT or start:stop:logCOUNT");
   double start = 0.0, stop = 0.0;
   for (auto [part, value] : {std::pair{&f[0], &start}, std::pair{&f[1], &stop}}) {
-    if (!ParseNumber(*part, *value)) throw bad("'" + Trim(*part) + "' is not a number");
+    if (!ParseNumberText(*part, *value)) throw bad("'" + Trim(*part) + "' is not a number");
     if (!std::isfinite(*value)) throw bad("'" + Trim(*part) + "' is not a finite number");
   }
   if (stop < start) throw bad("reversed range: stop " + Trim(f[1]) + " < start " + Trim(f[0]) + " (list the values to go down)");
@@ -67,7 +59,7 @@ std::vector<std::string> RangeValues(const std::string& text, const std::string&
   auto counted = [&](const char* prefix) {
     const std::size_t n = std::strlen(prefix);
     return third.size() > n && third.compare(0, n, prefix) == 0 &&
-           (std::isdigit(static_cast<unsigned char>(third[n])) || third[n] == '-' || third[n] == '+');
+           (std::isdigit(static_cast<unsigned char>(third[n])) || third[n] == '-');
   };
   if (counted("log") || counted("n")) {
     const bool log = counted("log");
@@ -91,7 +83,7 @@ std::vector<std::string> RangeValues(const std::string& text, const std::string&
     return out;
   }
   double step = 0.0;
-  if (!ParseNumber(third, step)) throw bad("step '" + third + "' is not a number (or nCOUNT, logCOUNT)");
+  if (!ParseNumberText(third, step)) throw bad("step '" + third + "' is not a number (or nCOUNT, logCOUNT)");
   if (!std::isfinite(step)) throw bad("step '" + third + "' is not a finite number");
   if (step == 0.0) throw bad("a step of 0");
   if (step < 0.0) throw bad("step " + third + " < 0 (ranges go up; list the values to go down)");
@@ -105,22 +97,28 @@ std::vector<std::string> RangeValues(const std::string& text, const std::string&
   return out;
 }
 
-// Top-level items of "a,b,(c,d)".
-std::vector<std::string> ListItems(const std::string& text, const std::string& list) {
+// The items of `list` at its top level, split at commas outside (...) and
+// [...]: "a,(b,c),[x,y,z]" is three items. `inner`: a tuple's inside, where
+// '(' may not nest but positions may.
+std::vector<std::string> TopLevelItems(const std::string& text, const std::string& list, bool inner = false) {
   std::vector<std::string> out;
   std::string item;
-  int depth = 0;
+  int round = 0, square = 0;
+  auto bad = [&](const std::string& why) { return InputError("--vary " + text + ": " + why); };
   for (char c : list) {
-    if (c == '(' && ++depth > 1) throw InputError("--vary " + text + ": nested parentheses");
-    if (c == ')' && --depth < 0) throw InputError("--vary " + text + ": ')' without '('");
-    if (c == ',' && depth == 0) {
+    if (c == '(' && (inner || ++round > 1)) throw bad("nested parentheses");
+    if (c == ')' && --round < 0) throw bad("')' without '('");
+    if (c == '[' && ++square > 1) throw bad("nested brackets");
+    if (c == ']' && --square < 0) throw bad("']' without '['");
+    if (c == ',' && round == 0 && square == 0) {
       out.push_back(Trim(item));
       item.clear();
     } else {
       item += c;
     }
   }
-  if (depth != 0) throw InputError("--vary " + text + ": '(' without ')'");
+  if (round != 0) throw bad("'(' without ')'");
+  if (square != 0) throw bad("'[' without ']'");
   out.push_back(Trim(item));
   return out;
 }
@@ -169,12 +167,11 @@ SweepAxis ParseSweepAxis(const std::string& text) {
     for (const std::string& v : RangeValues(text, list)) axis.values.push_back(std::vector<std::string>(axis.keys.size(), v));
     return axis;
   }
-  for (const std::string& item : ListItems(text, list)) {
+  for (const std::string& item : TopLevelItems(text, list)) {
     if (item.empty()) throw InputError("--vary " + text + ": an empty value in the list");
     if (item.front() == '(') {
       if (item.back() != ')') throw InputError("--vary " + text + ": '" + item + "' is not a tuple (a,b)");
-      std::vector<std::string> parts = Split(item.substr(1, item.size() - 2), ',');
-      for (std::string& p : parts) p = Trim(p);
+      const std::vector<std::string> parts = TopLevelItems(text, item.substr(1, item.size() - 2), true);
       if (parts.size() != axis.keys.size()) {
         throw InputError("--vary " + text + ": tuple " + item + " has " + std::to_string(parts.size()) +
                          " values for " + std::to_string(axis.keys.size()) + " keys");

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -170,41 +171,64 @@ void SweepCheckpointWriter::Fail() const {
   throw InputError("checkpoint " + path_ + ": cannot be written: " + std::strerror(errno));
 }
 
+namespace {
+
+// A CSV cell for a setting's value: quoted if it holds a comma or a quote
+// (a whole position, "[100,50,0]").
+std::string CsvText(const std::string& v) {
+  if (v.find_first_of(",\"") == std::string::npos) return v;
+  std::string out = "\"";
+  for (char c : v) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
 std::string SweepCsv(const std::vector<SweepAxis>& axes, const std::vector<std::string>& points) {
-  std::string out;
-  bool header = false;
+  // The columns: the widest compare.csv header of all points (compare adds
+  // the certificate's two columns only where a planner was certified), by name.
+  std::vector<nlohmann::json> parsed;
+  std::vector<CsvTable> tables;
+  std::vector<std::string> columns;
+  bool mc = false;
   for (const std::string& text : points) {
-    const nlohmann::json p = nlohmann::json::parse(text);
-    const CsvTable t = ParseCsv(p.at("csv").get<std::string>());
+    parsed.push_back(nlohmann::json::parse(text));
+    tables.push_back(ParseCsv(parsed.back().at("csv").get<std::string>()));
+    if (tables.back().header.size() > columns.size()) columns = tables.back().header;
+    for (const nlohmann::json& r : parsed.back().at("planners")) mc = mc || r.contains("mc");
+  }
+  std::string out;
+  for (const SweepAxis& a : axes) {
+    for (const std::string& k : a.keys) out += CsvText(k) + ",";
+  }
+  out += "point";
+  for (const std::string& h : columns) {
+    if (!kTimingColumns.count(h)) out += "," + h;
+  }
+  out += ",ceiling_bit_per_hz_per_j";
+  if (mc) {
+    for (const auto& [name, key] : McColumns()) out += std::string(",") + name;
+  }
+  out += "\n";
+  for (std::size_t i = 0; i < parsed.size(); ++i) {
+    const nlohmann::json& p = parsed[i];
+    const CsvTable& t = tables[i];
     const nlohmann::json& runs = p.at("planners");
-    const bool mc = !runs.empty() && runs[0].contains("mc");
-    if (!header) {
-      for (const SweepAxis& a : axes) {
-        for (const std::string& k : a.keys) out += k + ",";
-      }
-      out += "point";
-      for (const std::string& h : t.header) {
-        if (!kTimingColumns.count(h)) out += "," + h;
-      }
-      out += ",ceiling_bit_per_hz_per_j";
-      if (mc) {
-        for (const auto& [name, key] : McColumns()) out += std::string(",") + name;
-      }
-      out += "\n";
-      header = true;
-    }
     // The point's values, as given (axis order = the settings' order).
     std::string values;
     const int index = p.at("index").get<int>();
-    for (const ScenarioSetting& v : SweepPointSettings(axes, static_cast<std::size_t>(index))) values += v.value + ",";
+    for (const ScenarioSetting& v : SweepPointSettings(axes, static_cast<std::size_t>(index))) values += CsvText(v.value) + ",";
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
       out += values + std::to_string(index);
-      for (std::size_t c = 0; c < t.header.size() && c < t.rows[r].size(); ++c) {
-        if (!kTimingColumns.count(t.header[c])) out += "," + t.rows[r][c];
+      for (const std::string& h : columns) {
+        if (kTimingColumns.count(h)) continue;
+        const auto at = std::find(t.header.begin(), t.header.end(), h);
+        const std::size_t c = static_cast<std::size_t>(at - t.header.begin());
+        out += "," + (at != t.header.end() && c < t.rows[r].size() ? t.rows[r][c] : std::string());
       }
       AppendCsvCell(out, p.at("ceiling_bit_per_hz_per_j").get<double>());
       if (mc) {
-        const nlohmann::json& m = runs.at(r).at("mc");
+        const nlohmann::json& m = runs.at(r).contains("mc") ? runs.at(r).at("mc") : nlohmann::json();
         for (const auto& [name, key] : McColumns()) {
           if (m.is_null()) {
             out += ",";

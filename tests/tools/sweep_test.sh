@@ -28,6 +28,9 @@ case "$CASE" in
     run 0 "$UAVSEC" scenario show pj5.yaml
     diff set.txt out.txt || fail "scenario show --set differs from the edited file"
     run 0 "$UAVSEC" scenario check "$SRC/scenarios/paper.yaml" --set jammer.power_w=5
+    # The built-in scenario changed is not the paper's: shown as my-scenario, unless named.
+    run 0 "$UAVSEC" scenario show --set jammer.power_w=5; has out.txt 'name: "my-scenario"'
+    run 0 "$UAVSEC" scenario show --set jammer.power_w=5 --set name=pj5; has out.txt 'name: "pj5"'
     run 0 "$UAVSEC" plan straight --set jammer.nx=2 --out s2.csv
     run 0 "$UAVSEC" eval s2.csv --set jammer.nx=2 --bound-only
     run 2 "$UAVSEC" eval s2.csv --bound-only; has err.txt "was made for scenario"
@@ -152,6 +155,17 @@ PY
     run 0 "$UAVSEC" "${args[@]}" --out again --checkpoint ck.txt
     has again/run-info.json '"resumed_points": 12'
     cmp whole/sweep.csv again/sweep.csv || fail "a sweep wholly from its checkpoint differs"
+    # --keep-runs across a kill: every point's compare folder is there after the resume.
+    "$UAVSEC" "${args[@]}" --threads 1 --out kept --checkpoint kept.ckpt --keep-runs &
+    pid=$!
+    for _ in $(seq 600); do [ "$(cat kept.ckpt 2>/dev/null | wc -l)" -ge 3 ] && break; sleep 0.05; done
+    kill -KILL "$pid" 2>/dev/null || fail "the --keep-runs sweep ended before it could be killed"
+    wait "$pid" 2>/dev/null
+    run 0 "$UAVSEC" "${args[@]}" --threads 2 --out kept --checkpoint kept.ckpt --keep-runs
+    for i in $(seq 0 11); do [ -s kept/runs/point$i/compare.csv ] || fail "kept/runs/point$i lost across the resume"; done
+    cmp whole/sweep.csv kept/sweep.csv || fail "the --keep-runs sweep's sweep.csv differs"
+    # Resumed into another folder, the kept runs would be split: refused.
+    run 2 "$UAVSEC" "${args[@]}" --out kept2 --checkpoint kept.ckpt --keep-runs; has err.txt "written by another sweep"
     # Another sweep against that checkpoint is refused.
     run 2 "$UAVSEC" sweep --vary jammer.power_w=1:12:1 --planners direct --out x --checkpoint ck.txt --quiet
     has err.txt "written by another sweep"
@@ -160,7 +174,8 @@ PY
     run 2 "$UAVSEC" "${args[@]}" --out y --checkpoint bad.ckpt; has err.txt "not a uavsec sweep checkpoint"
     ;;
   mpi)
-    args=(sweep --vary jammer.power_w=1,4,16 --planners proposed,direct --mc-samples 200 --no-plots --quiet)
+    # Five points on two ranks: rank 1 sends two, merged in point order.
+    args=(sweep --vary jammer.power_w=1,2,4,8,16 --planners proposed,direct --mc-samples 200 --no-plots --quiet)
     run 0 "$UAVSEC" "${args[@]}" --threads 1 --out single
     mpi=(${UAVSEC_MPIEXEC:-mpirun} --allow-run-as-root --oversubscribe -np 2)
     export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"  # as cli_test.sh's montecarlo_mpi
@@ -173,6 +188,12 @@ PY
     [ -s ck.txt.rank0of2 ] && [ -s ck.txt.rank1of2 ] || fail "no per-rank checkpoints"
     run 0 "${mpi[@]}" "$UAVSEC" "${args[@]}" --out ck2 --checkpoint ck.txt
     cmp single/sweep.csv ck2/sweep.csv || fail "a resumed MPI sweep differs"
+    has ck2/run-info.json '"resumed_points": 3'  # rank 0's share: points 0, 2, 4
+    # A bad checkpoint on rank 1 only stops every rank before the output folder exists.
+    echo garbage >ck.txt.rank1of2
+    run 2 timeout 60 "${mpi[@]}" "$UAVSEC" "${args[@]}" --out bad --checkpoint ck.txt
+    has err.txt "rank 1: checkpoint ck.txt.rank1of2: not a uavsec sweep checkpoint"
+    [ ! -e bad ] || fail "a bad checkpoint on rank 1 left an output folder"
     ;;
   bad_vary)
     # Every bad --vary: exit 2, the key and value named, nothing written.
@@ -197,6 +218,9 @@ PY
     check "tuple (1,2,3) has 3 values for 2 keys" --vary 'jammer.nx,jammer.ny=(1,2,3)'
     check "expected KEY=LIST" --vary jammer.power_w
     check "key 'jammer.nx' is varied twice" --vary jammer.nx=2,4 --vary jammer.nx=8
+    check "'eve.nominal_position_m' must be a position [x, y, z] of 3 finite numbers, found '[1,2]'" \
+      --vary 'eve.nominal_position_m=[1,2],[3,4,0]'
+    check "'jammer.power_w' must be a finite number, found '+-5'" --vary jammer.power_w=+-5
     # Every bad point is listed, not only the first.
     run 2 "$UAVSEC" sweep --planners direct --out out --vary jammer.nx=0,4,-1
     has err.txt "sweep point 0 (jammer.nx=0): jammer.nx = 0: must be >= 1"
@@ -212,6 +236,16 @@ PY
       --out r3 --no-plots --quiet --bound-only
     [ "$(cut -d, -f1-4 r3/sweep.csv | tr '\n' ' ')" = \
       "jammer.nx,jammer.ny,eve.radius_m,point 2,2,10,0 2,2,20,1 3,4,10,2 3,4,20,3 " ] || fail "tie x grid order"
+    # Whole positions as values, alone and in a tuple: quoted in sweep.csv.
+    run 0 "$UAVSEC" sweep --planners straight --vary 'eve.nominal_position_m,eve.radius_m=([140,90,0],30),([150,100,0],40)' \
+      --out r4 --no-plots --quiet --bound-only
+    has r4/sweep.csv '"[140,90,0]",30,0,straight'
+    has r4/sweep.csv '"[150,100,0]",40,1,straight'
+    /usr/bin/python3 - r4/sweep.json <<'PY' || fail "sweep.json's settings of a whole position"
+import json, sys
+p = json.load(open(sys.argv[1]))["points"]
+assert p[0]["settings"] == {"eve.nominal_position_m": "[140,90,0]", "eve.radius_m": 30.0}, p[0]["settings"]
+PY
     ;;
   *)
     fail "unknown case $CASE"

@@ -43,6 +43,7 @@ TEST(ScenarioSettingsTest, EqualsTheEditedFile) {
   const Case cases[] = {
       {{"jammer.power_w", "5"}, "power_w: 10.0", "power_w: 5"},
       {{"jammer.nx", "2"}, "nx: 4", "nx: 2"},
+      {{"jammer.ny", " +2 "}, "ny: 4", "ny: 2"},
       {{"eve.nominal_position_m[0]", "120.5"}, "[150.0, 100.0, 0.0]", "[120.5, 100.0, 0.0]"},
       {{"eve.nominal_position_m", "[140, 90, 0]"}, "[150.0, 100.0, 0.0]", "[140, 90, 0]"},
       {{"mission.flight_time_s", "+6.0e1"}, "flight_time_s: 40.0", "flight_time_s: 60"},
@@ -90,6 +91,8 @@ TEST(ScenarioSettingsTest, BadValuesNamed) {
   EXPECT_EQ(OneProblem({{"jammer.power_w", "inf"}}), "'jammer.power_w' must be a finite number, found 'inf'");
   EXPECT_EQ(OneProblem({{"jammer.power_w", ""}}), "'jammer.power_w' must be a finite number, found ''");
   EXPECT_EQ(OneProblem({{"jammer.power_w", "5W"}}), "'jammer.power_w' must be a finite number, found '5W'");
+  EXPECT_EQ(OneProblem({{"jammer.power_w", "+-5"}}), "'jammer.power_w' must be a finite number, found '+-5'");
+  EXPECT_EQ(OneProblem({{"jammer.nx", "+-4"}}), "'jammer.nx' must be an integer, found '+-4'");
   EXPECT_EQ(OneProblem({{"jammer.power_w[0]", "5"}}), "'jammer.power_w' is not a position: it has no [0]");
   EXPECT_EQ(OneProblem({{"eve.nominal_position_m[3]", "5"}}),
             "'eve.nominal_position_m[3]': a coordinate is written [0], [1] or [2]");

@@ -49,6 +49,11 @@ TEST(SweepGridTest, AxisForms) {
   EXPECT_EQ(tie.keys, (std::vector<std::string>{"jammer.nx", "jammer.ny"}));
   EXPECT_EQ(tie.values, (Values{{"2", "2"}, {"3", "4"}}));
   EXPECT_EQ(tie.label(), "jammer.nx,jammer.ny");
+  // Positions are values: their commas do not split the list or a tuple.
+  EXPECT_EQ(ParseSweepAxis("eve.nominal_position_m=[100,50,0], [120, 50, 0]").values,
+            Single({"[100,50,0]", "[120, 50, 0]"}));
+  EXPECT_EQ(ParseSweepAxis("eve.nominal_position_m,eve.radius_m=([100,50,0],5)").values,
+            (Values{{"[100,50,0]", "5"}}));
 }
 
 TEST(SweepGridTest, AxisErrorsNameTheTextAndTheRule) {
@@ -70,6 +75,10 @@ TEST(SweepGridTest, AxisErrorsNameTheTextAndTheRule) {
   EXPECT_NE(err("jammer.nx,jammer.ny=(1,2,3)").find("has 3 values for 2 keys"), std::string::npos);
   EXPECT_NE(err("jammer.nx,jammer.ny=(1,2").find("'(' without ')'"), std::string::npos);
   EXPECT_NE(err("jammer.power_w=0:1e9:1").find("more than 10000 values"), std::string::npos);
+  EXPECT_NE(err("jammer.power_w=+-1:5:1").find("'+-1' is not a number"), std::string::npos);
+  EXPECT_NE(err("jammer.power_w=1:5:n+3").find("step 'n+3' is not a number"), std::string::npos);
+  EXPECT_NE(err("eve.nominal_position_m=[1,[2],3]").find("nested brackets"), std::string::npos);
+  EXPECT_NE(err("eve.nominal_position_m=[1,2,3").find("'[' without ']'"), std::string::npos);
 }
 
 TEST(SweepGridTest, PointsAreTheGridFirstAxisOutermostAndEveryBadPointIsListed) {
