@@ -19,6 +19,7 @@ option(UAVSEC_WITH_MPI "uavsec montecarlo across MPI ranks (when MPI is found)" 
 option(UAVSEC_REQUIRE_MPI "Fail the configuration when MPI is not found" OFF)
 # CI sets this too: the solver tests must run under both BLAS libraries
 # Debian offers (tests/CMakeLists.txt), not only under those present.
+option(UAVSEC_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
 option(UAVSEC_REQUIRE_BOTH_BLAS "Fail the configuration unless the reference BLAS and OpenBLAS are both installed" OFF)
 add_feature_info(UAVSEC_BUILD_TESTS UAVSEC_BUILD_TESTS "unit and command-line tests")
 add_feature_info(UAVSEC_BUILD_BENCHMARKS UAVSEC_BUILD_BENCHMARKS "Google Benchmark timings")

@@ -55,11 +55,13 @@ add_executable(uavsec_tests
   sim/io/scenario_settings_test.cpp
   sim/io/scenario_yaml_test.cpp
   sim/io/sweep_grid_test.cpp
+  fuzz/fuzz_regressions_test.cpp
+  fuzz/fuzz_targets.cpp
 )
 # hwy: eve_batch_test runs every instruction set Highway compiled (SetSupportedTargetsForTest).
 target_link_libraries(uavsec_tests PRIVATE uavsec::core GTest::gtest_main nlohmann_json::nlohmann_json uavsec_warnings hwy::hwy)
 # The tests' shared helpers (tests/models/eve_disk_helpers.hpp, ...).
-uavsec_layer_root(tests tests/models tests/planners)
+uavsec_layer_root(tests tests/models tests/planners tests/fuzz)
 target_include_directories(uavsec_tests PRIVATE "${UAVSEC_LAYER_ROOT}")
 target_compile_definitions(uavsec_tests PRIVATE UAVSEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -136,6 +138,11 @@ target_link_libraries(uavsec_example_plugin PRIVATE uavsec::core uavsec_warnings
 add_library(uavsec_not_a_plugin MODULE planners/not_a_plugin.cpp)
 
 add_subdirectory(tools)
+
+# libFuzzer targets (preset `fuzz`, clang-16; issue 17): one per input format.
+if(UAVSEC_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Cross-check against the independent Python implementation of the
 # conventions (tests/reference/README.md): rates and energies to 1e-9

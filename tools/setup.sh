@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what uavsec needs to build, test and run, from Debian's packages,
 # and only what is missing (idempotent: a second run installs nothing).
-# Runs as root, or through sudo when not root.
+# Runs as root, or through sudo when not root. `tools/setup.sh fuzz` adds the
+# fuzzing toolchain (clang-16, libFuzzer; tests/fuzz).
 set -euo pipefail
 
 PACKAGES=(
@@ -17,6 +18,13 @@ PACKAGES=(
   # (tests/CMakeLists.txt, "BLAS variants"), whichever the system selects.
   libblas3 liblapack3 libopenblas0-pthread
 )
+
+# `tools/setup.sh fuzz`: also the fuzzing toolchain (the fuzz preset,
+# tests/fuzz): clang-16 with libFuzzer and its sanitizers, and LLVM's OpenMP
+# runtime, which SUNDIALS' CMake config asks for under clang.
+if [ "${1:-}" = fuzz ]; then
+  PACKAGES+=(clang-16 libclang-rt-16-dev libomp-16-dev)
+fi
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do
