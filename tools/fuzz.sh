@@ -2,7 +2,8 @@
 # Runs every libFuzzer target of tests/fuzz for SECONDS each (default 60) on
 # its committed corpus (tests/fuzz/corpus/<target>, read only) plus a
 # working corpus under OUTDIR (default /tmp/uavsec-fuzz), and reports the
-# executions, the coverage and any crash, leak, timeout (> 2 s per input) or
+# executions, the coverage and any crash, leak, timeout (> 10 s per input:
+# the urban scenario's map takes ~2 s to build under ASan on a loaded VM) or
 # out-of-memory input (kept in OUTDIR/<target>/crashes/; commit one to
 # tests/fuzz/corpus/<target>/ once fixed, and the normal suite replays it:
 # FuzzRegressions). Exit 1 if any target found something.
@@ -24,7 +25,7 @@ for t in "${targets[@]}"; do
   dict=()
   [ "$t" = scenario_yaml ] && dict=(-dict=tests/fuzz/scenario.dict)
   ./build-fuzz/tests/fuzz/fuzz_"$t" "$out/$t/corpus" "tests/fuzz/corpus/$t" "${dict[@]}" \
-    -max_total_time="$seconds" -timeout=2 -rss_limit_mb=2048 -print_final_stats=1 \
+    -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$out/$t/crashes/" >"$out/$t/log.txt" 2>&1
   code=$?
   runs=$(grep -a -o 'stat::number_of_executed_units: *[0-9]*' "$out/$t/log.txt" | grep -o '[0-9]*$')
