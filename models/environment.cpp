@@ -246,6 +246,21 @@ void EnvironmentParams::Check(const FieldChecker& c) const {
 
 void EnvironmentParams::Validate() const { ValidateByCheck("EnvironmentParams", *this); }
 
+double EnvironmentParams::EstimatedVoxels() const {
+  if (!(resolution_m > 0.0)) return 0.0;
+  // Voxel centers in [lo, hi] along one axis (at most; Environment's fill walks them).
+  auto along = [this](double lo, double hi) { return std::max(0.0, std::floor((hi - lo) / resolution_m) + 1.0); };
+  double n = 0.0;
+  for (const BoxObstacle& b : boxes) {
+    n += along(b.min_xy_m.x(), b.max_xy_m.x()) * along(b.min_xy_m.y(), b.max_xy_m.y()) * along(0.0, b.height_m);
+  }
+  for (const CylinderObstacle& c : cylinders) {
+    const double side = along(-c.radius_m, c.radius_m);
+    n += side * side * along(0.0, c.height_m);
+  }
+  return n;
+}
+
 bool EnvironmentParams::operator==(const EnvironmentParams& o) const {
   auto same_box = [](const BoxObstacle& a, const BoxObstacle& b) {
     return a.min_xy_m == b.min_xy_m && a.max_xy_m == b.max_xy_m && a.height_m == b.height_m;

@@ -81,7 +81,17 @@ struct EnvironmentParams {
   void Validate() const;
   /// Every field equal (the obstacles exactly): the same map is built.
   bool operator==(const EnvironmentParams& other) const;
+  /// How many voxels the boxes and cylinders fill at resolution_m, from
+  /// above (each solid's bounding box in voxel centers; overlaps counted
+  /// twice), before anything is built: the map's size and time grow with it
+  /// (kMapBytesPerVoxel, about a microsecond per voxel to build).
+  double EstimatedVoxels() const;
 };
+
+/// OctoMap's memory per voxel of a built map (leaf and inner nodes, before
+/// pruning), measured on urban.yaml at 1, 0.5 and 0.25 m (1e5 - 6.5e6
+/// voxels: 50 - 52 bytes each), rounded up.
+inline constexpr double kMapBytesPerVoxel = 56.0;
 
 class Environment {
  public:

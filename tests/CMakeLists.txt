@@ -49,6 +49,7 @@ add_executable(uavsec_tests
   sim/ode_integrator_test.cpp
   sim/spilled_sort_test.cpp
   sim/worker_processes_test.cpp
+  sim/io/map_io_test.cpp
   sim/io/output_folder_test.cpp
   sim/io/plan_csv_test.cpp
   sim/io/report_json_test.cpp

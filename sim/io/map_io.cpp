@@ -1,5 +1,8 @@
 #include "sim/io/map_io.hpp"
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -44,7 +47,32 @@ std::unique_ptr<octomap::OcTree> ReadMap(const std::string& path) {
 
 }  // namespace
 
+void CheckMapFits(const EnvironmentParams& environment, double budget_bytes) {
+  const double voxels = environment.EstimatedVoxels();
+  const double bytes = voxels * kMapBytesPerVoxel;
+  if (bytes <= budget_bytes) return;
+  char msg[512];
+  std::snprintf(msg, sizeof msg,
+                "environment: the boxes and cylinders fill up to %.3g voxels at resolution_m = %g m, about %.3g GB "
+                "of map (and %.0f s to build); %.3g GB are available: raise environment.resolution_m (the voxel "
+                "count falls with its cube) or make the solids smaller",
+                voxels, environment.resolution_m, bytes / 1e9, voxels * 1e-6, budget_bytes / 1e9);
+  throw InputError(msg);
+}
+
+double AvailableMemoryBytes() {
+  std::ifstream in("/proc/meminfo");
+  for (std::string line; std::getline(in, line);) {
+    double kb = 0.0;
+    if (std::sscanf(line.c_str(), "MemAvailable: %lf kB", &kb) == 1) return kb * 1024.0;
+  }
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 1e18;
+}
+
 World LoadWorld(Scenario scenario) {
+  // Before anything is built: a map that cannot fit is said, not killed halfway.
+  CheckMapFits(scenario.environment, AvailableMemoryBytes());
   if (scenario.environment.map_file.empty()) return MakeWorld(std::move(scenario));
   const std::unique_ptr<octomap::OcTree> loaded = ReadMap(scenario.environment.map_file);
   return MakeWorld(std::move(scenario), loaded.get());

@@ -16,9 +16,21 @@ namespace uavsec {
 /// The scenario's world (models/world.hpp): its map file (if any) read and
 /// handed to MakeWorld, which merges it with the boxes and cylinders.
 /// @throws InputError if the map file is missing, unreadable, corrupt or not
-/// an occupancy OcTree (naming the file and what is wrong);
+/// an occupancy OcTree (naming the file and what is wrong), or the solids'
+/// map would not fit in the memory available (CheckMapFits);
 /// std::invalid_argument if the scenario breaks a rule.
 World LoadWorld(Scenario scenario);
+
+/// Refuses a map that would not fit: the boxes' and cylinders' voxels
+/// (EnvironmentParams::EstimatedVoxels) at kMapBytesPerVoxel against
+/// `budget_bytes`, before anything is built, naming the estimate and what to
+/// change. LoadWorld calls it with AvailableMemoryBytes().
+/// @throws InputError
+void CheckMapFits(const EnvironmentParams& environment, double budget_bytes);
+
+/// The memory this machine has available now (/proc/meminfo's MemAvailable;
+/// else the physical memory), in bytes.
+double AvailableMemoryBytes();
 
 /// Writes the map as an OctoMap binary tree (.bt), atomically.
 /// @throws std::runtime_error if it cannot be written.

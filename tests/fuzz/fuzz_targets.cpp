@@ -73,6 +73,9 @@ void ScenarioYaml(const std::uint8_t* data, std::size_t size) {
   // another file; the map readers have their own target).
   s.environment.map_file.clear();
   try {
+    // As LoadWorld refuses a map beyond the memory available, with a budget
+    // that keeps one input within the fuzzer's time limit (~1e6 voxels).
+    CheckMapFits(s.environment, 64e6);
     (void)MakeWorld(std::move(s));
   } catch (const InputError&) {
   } catch (const std::invalid_argument&) {
