@@ -62,7 +62,7 @@ add_executable(uavsec_tests
 # hwy: eve_batch_test runs every instruction set Highway compiled (SetSupportedTargetsForTest).
 target_link_libraries(uavsec_tests PRIVATE uavsec::core GTest::gtest_main nlohmann_json::nlohmann_json uavsec_warnings hwy::hwy)
 # The tests' shared helpers (tests/models/eve_disk_helpers.hpp, ...).
-uavsec_layer_root(tests tests/models tests/planners tests/fuzz)
+uavsec_layer_root(tests tests/models tests/planners tests/fuzz tests/sim/io)
 target_include_directories(uavsec_tests PRIVATE "${UAVSEC_LAYER_ROOT}")
 target_compile_definitions(uavsec_tests PRIVATE UAVSEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -13,19 +13,12 @@
 #include "sim/drivers/compare.hpp"
 #include "sim/io/input_error.hpp"
 #include "sim/io/sweep_output.hpp"
+#include "tests/sim/io/io_test_helpers.hpp"
 
 namespace uavsec {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return "";
-}
+std::string ErrorOf(const std::function<void()>& f) { return testing::InputErrorOf(f); }
 
 std::string Read(const std::string& path) {
   std::ifstream in(path);

@@ -7,16 +7,12 @@
 
 #include "sim/io/input_error.hpp"
 #include "sim/io/scenario_yaml.hpp"
+#include "tests/sim/io/io_test_helpers.hpp"
 
 namespace uavsec {
 namespace {
 
-std::string PaperText() {
-  std::ifstream in(std::string(UAVSEC_SOURCE_DIR) + "/scenarios/paper.yaml");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+std::string PaperText() { return testing::SourceText("scenarios/paper.yaml"); }
 
 std::string Replace(std::string text, const std::string& from, const std::string& to) {
   const auto pos = text.find(from);

@@ -11,16 +11,12 @@
 
 #include "sim/io/input_error.hpp"
 #include "sim/io/report_json.hpp"
+#include "tests/sim/io/io_test_helpers.hpp"
 
 namespace uavsec {
 namespace {
 
-std::string PaperText() {
-  std::ifstream in(std::string(UAVSEC_SOURCE_DIR) + "/scenarios/paper.yaml");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+std::string PaperText() { return testing::SourceText("scenarios/paper.yaml"); }
 
 // Loads `text` and returns the error message (fails the test if it loads).
 std::string ErrorOf(const std::string& text) {

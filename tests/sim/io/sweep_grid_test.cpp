@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/io/input_error.hpp"
+#include "tests/sim/io/io_test_helpers.hpp"
 
 namespace uavsec {
 namespace {
@@ -18,15 +19,7 @@ Values Single(std::initializer_list<const char*> v) {
   return out;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return "";
-}
+std::string ErrorOf(const std::function<void()>& f) { return testing::InputErrorOf(f); }
 
 TEST(SweepGridTest, AxisForms) {
   EXPECT_EQ(ParseSweepAxis("jammer.power_w=1,5,10").values, Single({"1", "5", "10"}));
