@@ -8,6 +8,7 @@
 #include <cmath>
 #include <complex>
 #include <optional>
+#include <string>
 #include <stdexcept>
 
 #include "models/see_bound.hpp"
@@ -23,6 +24,10 @@ class ExamplePlanner final : public uavsec::Planner {
   explicit ExamplePlanner(double beam_norm) : Planner("example"), beam_norm_(beam_norm) {}
 
   int fail_at_ = 0;
+  // What goes wrong at slot fail_at_ (issue 17: a plugin's bad command is
+  // that plugin's error, naming the slot): throw, a NaN position, a command
+  // out of range (a gimbal angle past its limit), a beam of the wrong size.
+  std::string fault_ = "throw";
 
   void SetSeed(std::uint64_t seed) override { seed_ = seed; }
   bool TakesInitialPlan() const override { return true; }
@@ -45,9 +50,15 @@ class ExamplePlanner final : public uavsec::Planner {
     iterations_[1].beam_status.outcome = uavsec::BlockOutcome::kAccepted;
   }
   uavsec::SlotCommand DoCommand(const uavsec::Observation& obs) override {
-    if (fail_at_ == obs.slot) throw std::runtime_error("example failure");
     const uavsec::PlanRow& row = plan_.rows.at(obs.slot);
-    return {row.q_m, row.phi_rad, row.w};
+    uavsec::SlotCommand c{row.q_m, row.phi_rad, row.w};
+    if (fail_at_ == obs.slot) {
+      if (fault_ == "throw") throw std::runtime_error("example failure");
+      if (fault_ == "nan") c.q_m.z() = std::nan("");
+      if (fault_ == "out_of_range") c.phi_rad.x() = 10.0;
+      if (fault_ == "beam_size") c.w.resize(c.w.size() + 1);
+    }
+    return c;
   }
 
   double beam_norm_;
@@ -60,17 +71,24 @@ class ExamplePlanner final : public uavsec::Planner {
 uavsec::Planner* Create(const uavsec::PlannerOptions* options) {
   double norm = 0.5;
   int fail_at = 0;
+  std::string fault = "throw";
   for (const auto& [key, value] : *options) {
     if (key == "beam_norm") {
       norm = std::stod(value);
     } else if (key == "fail_at") {
       fail_at = std::stoi(value);
+    } else if (key == "fault") {
+      if (value != "throw" && value != "nan" && value != "out_of_range" && value != "beam_size") {
+        throw std::invalid_argument("option fault: '" + value + "' is not one of throw, nan, out_of_range, beam_size");
+      }
+      fault = value;
     } else {
-      throw std::invalid_argument("unknown option '" + key + "' (valid: beam_norm, fail_at)");
+      throw std::invalid_argument("unknown option '" + key + "' (valid: beam_norm, fail_at, fault)");
     }
   }
   auto* p = new ExamplePlanner(norm);
   p->fail_at_ = fail_at;
+  p->fault_ = fault;
   return p;
 }
 
@@ -78,7 +96,7 @@ void Destroy(uavsec::Planner* planner) { delete planner; }
 
 const UavsecPluginV1 kPlugin = {UAVSEC_PLUGIN_ABI_VERSION, "example",
                                 "direct path (or init=PLAN.csv's), MRT beam toward the nominal eve, its phase by "
-                                "--seed; options beam_norm, fail_at",
+                                "--seed; options beam_norm, fail_at, fault",
                                 &Create, &Destroy};
 
 }  // namespace
