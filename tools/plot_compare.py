@@ -59,6 +59,7 @@ one machine: the rasterizer's rounding is not part of the data).
 
 import argparse
 import csv
+import io
 import json
 import math
 import os
@@ -730,6 +731,49 @@ COMPARE_FIGURES = [("energy_per_iteration.png", fig_energy),
 MONTECARLO_FIGURES = [("see_cdf.png", fig_see_cdf)]
 
 
+
+def write_atomically(path, content):
+    """Writes bytes `content` to `path` as uavsec's own outputs are written
+    (sim/io/atomic_file.cpp): into an unnamed file (O_TMPFILE) in the same
+    folder, synced, then named next to `path` and renamed over it, so a kill
+    at any moment leaves the previous file or the new one, and no
+    temporary. Without O_TMPFILE, a named temporary, removed on error."""
+    folder = os.path.dirname(path) or "."
+    tmp = f"{path}.tmp.{os.getpid()}"
+    try:
+        fd, unnamed = os.open(folder, os.O_TMPFILE | os.O_WRONLY, 0o666), True
+    except (AttributeError, OSError):
+        try:
+            fd, unnamed = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o666), False
+        except OSError as e:
+            raise OSError(e.errno, e.strerror, path) from None
+    try:
+        view = memoryview(content)
+        while view:
+            view = view[os.write(fd, view):]
+        os.fsync(fd)
+        if unnamed:
+            # A folder fd makes Python call linkat(AT_SYMLINK_FOLLOW) (it
+            # calls link(), which would link the /proc symlink, otherwise).
+            dfd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+            try:
+                os.link(f"/proc/self/fd/{fd}", os.path.basename(tmp), dst_dir_fd=dfd, follow_symlinks=True)
+            finally:
+                os.close(dfd)
+        os.replace(tmp, path)
+    except OSError as e:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        # os.write's error names no file: name the one being written.
+        raise OSError(e.errno, e.strerror, path) from None
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+    finally:
+        os.close(fd)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -765,9 +809,10 @@ def main(argv=None):
         figures = ((COMPARE_FIGURES if "compare" in data else []) +
                    (MONTECARLO_FIGURES if "montecarlo" in data else []) + sweep_figures(data))
         os.makedirs(out, exist_ok=True)
-        # Write every figure (and figures.json) under a temporary name first
-        # and rename only once all are drawn, so bad input or a drawing
-        # error never leaves a partial set.
+        # Draw every figure (and figures.json) in memory first and write
+        # them only once all are drawn, so bad input or a drawing error never
+        # leaves a partial set; each file then appears whole or not at all,
+        # even when the run is killed (write_atomically).
         for name, make in figures:
             try:
                 fig = make(data)
@@ -776,19 +821,16 @@ def main(argv=None):
                     raise  # figure_data() made it: a bug here, not bad input
                 raise InputError(f"{args.dir}: malformed figure data for {name} "
                                  f"({type(e).__name__}: {e})") from None
-            tmp = os.path.join(out, f".{name}.tmp")
-            temps.append((tmp, os.path.join(out, name)))
-            fig.savefig(tmp, format="png", dpi=DPI, metadata=PNG_METADATA, bbox_inches="tight")
+            png = io.BytesIO()
+            fig.savefig(png, format="png", dpi=DPI, metadata=PNG_METADATA, bbox_inches="tight")
             plt.close(fig)
+            temps.append((os.path.join(out, name), png.getvalue()))
         if not from_data:
-            tmp = os.path.join(out, ".figures.json.tmp")
-            temps.append((tmp, os.path.join(out, FIGURE_DATA_FILE)))
-            with open(tmp, "w", encoding="utf-8") as f:
-                # Floats as repr: the shortest text that reads back the same double.
-                json.dump(data, f, indent=1, sort_keys=True, allow_nan=False)
-                f.write("\n")
-        for tmp, final in temps:
-            os.replace(tmp, final)
+            # Floats as repr: the shortest text that reads back the same double.
+            text = json.dumps(data, indent=1, sort_keys=True, allow_nan=False) + "\n"
+            temps.append((os.path.join(out, FIGURE_DATA_FILE), text.encode("utf-8")))
+        for final, content in temps:
+            write_atomically(final, content)
         # Notes (not errors) only once the figures are written, so an error
         # stays the one line on stderr.
         for note in notes:
@@ -797,11 +839,6 @@ def main(argv=None):
         msg = str(e) if isinstance(e, InputError) else f"{e.filename}: {e.strerror}"
         print(f"{prog}: error: {msg}", file=sys.stderr)
         return 2
-    finally:
-        # Whatever went wrong, leave no temporary PNG behind.
-        for tmp, _ in temps:
-            if os.path.exists(tmp):
-                os.remove(tmp)
     return 0
 
 
