@@ -179,6 +179,7 @@ add_library(uavsec_io
   sim/io/atomic_file.cpp
   sim/io/map_io.cpp
   sim/io/monte_carlo_output.cpp
+  sim/io/output_error.cpp
   sim/io/output_folder.cpp
   sim/io/plan_csv.cpp
   sim/io/report_json.cpp

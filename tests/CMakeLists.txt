@@ -37,6 +37,7 @@ add_executable(uavsec_tests
   planners/ao/robust_block_test.cpp
   planners/ao/trajectory_block_test.cpp
   sim/io/atomic_file_test.cpp
+  sim/io/output_error_test.cpp
   sim/drivers/compare_test.cpp
   sim/drivers/monte_carlo_driver_test.cpp
   sim/drivers/sweep_test.cpp
@@ -137,6 +138,23 @@ endif()
 add_library(uavsec_example_plugin MODULE planners/example_plugin.cpp)
 target_link_libraries(uavsec_example_plugin PRIVATE uavsec::core uavsec_warnings)
 add_library(uavsec_not_a_plugin MODULE planners/not_a_plugin.cpp)
+
+# In a build with AddressSanitizer, the MPI tests keep Open MPI's components
+# loaded to the end (tests/sanitizers/keep_libraries_loaded.cpp).
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  set(UAVSEC_ADDRESS_SANITIZER ON)
+  add_library(uavsec_keep_libraries_loaded MODULE sanitizers/keep_libraries_loaded.cpp)
+  target_compile_options(uavsec_keep_libraries_loaded PRIVATE -fno-sanitize=all)
+  target_link_options(uavsec_keep_libraries_loaded PRIVATE -fno-sanitize=all)
+endif()
+
+# A full disk, a failing disk or a read-only folder for one folder
+# (LD_PRELOAD; tests/tools/fault_test.sh). Without sanitizers: the plotting
+# tool (Python) loads it too.
+add_library(uavsec_write_faults MODULE tools/write_faults.cpp)
+target_compile_options(uavsec_write_faults PRIVATE -fno-sanitize=all)
+target_link_options(uavsec_write_faults PRIVATE -fno-sanitize=all)
+target_link_libraries(uavsec_write_faults PRIVATE uavsec_warnings ${CMAKE_DL_LIBS})
 
 add_subdirectory(tools)
 

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "sim/io/input_error.hpp"
+#include "sim/io/output_error.hpp"
 
 namespace uavsec {
 namespace {
@@ -21,9 +22,10 @@ std::vector<std::string>& Written() {
   return written;
 }
 
-// An output path that cannot be written is bad input (exit status 2).
+// A path that does not exist is bad input (exit status 2); a full disk, an
+// I/O error or a folder the run may not write is the run's failure (1).
 [[noreturn]] void Fail(const std::string& what, const std::string& path, int err) {
-  throw InputError("cannot write '" + path + "': " + what + ": " + std::strerror(err));
+  ThrowCannotWrite(path, what, err);
 }
 
 }  // namespace

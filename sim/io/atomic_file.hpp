@@ -13,8 +13,9 @@ namespace uavsec {
 /// Writes `content` to a temporary file next to `path`, flushes it, then
 /// renames it over `path`, so a reader (or an interrupted run) never sees a
 /// half-written file and an existing file is kept if anything fails.
-/// @throws InputError (a std::runtime_error) naming the path and the
-/// system error.
+/// @throws OutputError naming the path and the system error (a full disk,
+///   an I/O error, a folder it may not write), or InputError when the path
+///   does not exist (sim/io/output_error.hpp).
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
 /// WriteFileAtomically for a file too large to hold in memory (a Monte
@@ -24,12 +25,13 @@ void WriteFileAtomically(const std::string& path, const std::string& content);
 /// leaves `path` as it was.
 class AtomicFileWriter {
  public:
-  /// @throws InputError naming `path` if the temporary cannot be created.
+  /// @throws OutputError or InputError (as WriteFileAtomically) naming
+  ///   `path` if the temporary cannot be created.
   explicit AtomicFileWriter(std::string path);
   ~AtomicFileWriter();
   AtomicFileWriter(const AtomicFileWriter&) = delete;
   AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
-  /// @throws InputError naming `path` and the system error (ENOSPC, EIO, ...).
+  /// @throws OutputError naming `path` and the system error (ENOSPC, EIO, ...).
   void Append(std::string_view piece);
   void Commit();
 

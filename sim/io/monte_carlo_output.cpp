@@ -16,6 +16,7 @@
 
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/input_error.hpp"
+#include "sim/io/output_error.hpp"
 #include "sim/io/plan_csv.hpp"
 
 namespace uavsec {
@@ -118,7 +119,7 @@ void AppendCheckpointLine(std::string& out, const Trial& t) {
 }
 
 [[noreturn]] void FailWrite(const std::string& what, const std::string& path, int err) {
-  throw InputError("cannot write checkpoint '" + path + "': " + what + ": " + std::strerror(err));
+  ThrowCannotWrite(path, what, err, "checkpoint ");
 }
 
 }  // namespace

@@ -45,14 +45,16 @@ class CheckpointWriter {
   /// Continues `path` after its first `keep_bytes` bytes (ReadCheckpoint's
   /// valid_bytes); with 0, the file is created, with its header, at the
   /// first Flush() that has trials (by a rename: it appears whole).
-  /// @throws InputError naming the file and the system error.
+  /// @throws OutputError (InputError for a path that does not exist)
+  ///   naming the file and the system error.
   CheckpointWriter(std::string path, const MonteCarloDescription& d, std::uint64_t keep_bytes);
   ~CheckpointWriter();
   CheckpointWriter(const CheckpointWriter&) = delete;
   CheckpointWriter& operator=(const CheckpointWriter&) = delete;
   void Append(const Trial& t);  ///< buffered
   /// Writes what was appended and syncs it to disk.
-  /// @throws InputError naming the file and the system error.
+  /// @throws OutputError (InputError for a path that does not exist)
+  ///   naming the file and the system error.
   void Flush();
   std::size_t buffered_bytes() const { return buffer_.size(); }
 

@@ -11,6 +11,7 @@
 
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/input_error.hpp"
+#include "sim/io/output_error.hpp"
 
 namespace uavsec {
 namespace fs = std::filesystem;
@@ -77,8 +78,12 @@ OutputFolder OutputFolder::Claim(const std::string& command, const std::string& 
   }
   fs::create_directories(d, ec);
   if (ec || !fs::is_directory(d)) {
-    throw InputError(command + ": cannot use '" + dir + "' as the output folder" +
-                     (ec ? ": " + ec.message() : ": it is not a folder"));
+    const std::string message =
+        command + ": cannot use '" + dir + "' as the output folder" + (ec ? ": " + ec.message() : ": it is not a folder");
+    // A folder the run may not create (read-only, no permission) fails the
+    // run (exit 1); a path through a file is the user's mistake (exit 2).
+    if (ec && !IsPathMistake(ec.value())) throw OutputError(message);
+    throw InputError(message);
   }
   // Written now (which also proves the folder writable): an interrupted run
   // leaves a folder that the next run of this command takes, and that run

@@ -25,7 +25,8 @@ class OutputFolder {
  public:
   /// Claims `dir` for `command` (compare, montecarlo, run), before any work.
   /// @throws InputError if `dir` is not empty and not an earlier output of
-  ///   `command` (unless `force`), or cannot be created or written.
+  ///   `command` (unless `force`), or lies under a file; OutputError if it
+  ///   cannot be created or written (read-only, full disk).
   static OutputFolder Claim(const std::string& command, const std::string& dir, bool force);
 
   /// The run is complete: removes the earlier run's files that this run did

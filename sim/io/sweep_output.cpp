@@ -15,6 +15,7 @@
 
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/input_error.hpp"
+#include "sim/io/output_error.hpp"
 #include "sim/io/plan_csv.hpp"
 #include "sim/linked_libraries.hpp"
 
@@ -140,7 +141,9 @@ SweepCheckpointWriter::SweepCheckpointWriter(std::string path, const std::string
     : path_(std::move(path)), header_(std::string(kCheckpointMagic) + "\n" + description + "\n") {
   if (path_.empty() || keep_bytes == 0) return;
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
-  if (fd_ < 0 || ::ftruncate(fd_, static_cast<off_t>(keep_bytes)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0) Fail();
+  if (fd_ < 0) Fail("open", errno);
+  if (::ftruncate(fd_, static_cast<off_t>(keep_bytes)) != 0) Fail("truncate", errno);
+  if (::lseek(fd_, 0, SEEK_END) < 0) Fail("seek", errno);
   RecordFileWritten(path_);
 }
 
@@ -154,21 +157,21 @@ void SweepCheckpointWriter::Append(const std::string& line) {
     // A new file appears whole, with its first point.
     WriteFileAtomically(path_, header_ + line + "\n");
     fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-    if (fd_ < 0) Fail();
+    if (fd_ < 0) Fail("open", errno);
     return;
   }
   const std::string piece = line + "\n";
   for (std::size_t off = 0; off < piece.size();) {
     const ssize_t n = ::write(fd_, piece.data() + off, piece.size() - off);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) Fail();
+    if (n <= 0) Fail("write", n == 0 ? ENOSPC : errno);
     off += static_cast<std::size_t>(n);
   }
-  if (::fdatasync(fd_) != 0) Fail();
+  if (::fdatasync(fd_) != 0) Fail("sync", errno);
 }
 
-void SweepCheckpointWriter::Fail() const {
-  throw InputError("checkpoint " + path_ + ": cannot be written: " + std::strerror(errno));
+void SweepCheckpointWriter::Fail(const char* operation, int err) const {
+  ThrowCannotWrite(path_, operation, err, "checkpoint ");
 }
 
 namespace {

@@ -42,7 +42,8 @@ class SweepCheckpointWriter {
   /// Continues `path` after its first `keep_bytes` bytes (ReadSweepCheckpoint's
   /// valid_bytes; the torn tail is cut off); with 0 the file is created at
   /// the first Append. An empty `path` writes nothing.
-  /// @throws InputError naming the file and the system error.
+  /// @throws OutputError (a full disk, an I/O error; InputError for a
+  ///   path that does not exist) naming the file and the system error.
   SweepCheckpointWriter(std::string path, const std::string& description, std::uint64_t keep_bytes);
   ~SweepCheckpointWriter();
   SweepCheckpointWriter(const SweepCheckpointWriter&) = delete;
@@ -50,7 +51,7 @@ class SweepCheckpointWriter {
   void Append(const std::string& line);
 
  private:
-  [[noreturn]] void Fail() const;
+  [[noreturn]] void Fail(const char* operation, int err) const;
   std::string path_, header_;
   int fd_{-1};
 };

@@ -19,6 +19,19 @@ foreach(case set_everywhere bad_vary)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
 endforeach()
 
+# Outputs that survive SIGKILL at 50 moments of each command (issue 17).
+foreach(case compare montecarlo sweep)
+  add_test(NAME kill.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} ${case})
+endforeach()
+
+# A full disk, a failing disk, a read-only folder (issue 17).
+foreach(case full_disk disk_fills io_error read_only)
+  add_test(NAME fault.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE:uavsec_write_faults> ${case})
+endforeach()
+
 # cmake --install, then the out-of-tree plugin of docs/examples/plugin
 # built against the installed package (issue 14).
 add_test(NAME install.out_of_tree_plugin
@@ -55,6 +68,15 @@ foreach(v IN LISTS variants)
     set(env "")
     if(case STREQUAL "montecarlo_mpi" OR case STREQUAL "sweep_mpi")
       list(APPEND env "UAVSEC_MPIEXEC=${MPIEXEC_EXECUTABLE}")
+      if(UAVSEC_ADDRESS_SANITIZER)
+        # Open MPI's components stay loaded, so LeakSanitizer names them
+        # (tests/sanitizers/keep_libraries_loaded.cpp, lsan.supp).
+        list(APPEND env "LD_PRELOAD=$<TARGET_FILE:uavsec_keep_libraries_loaded>")
+        if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+          # GCC's shared ASan runtime would insist on coming first.
+          list(APPEND env "ASAN_OPTIONS=verify_asan_link_order=0")
+        endif()
+      endif()
     endif()
     if(NOT v STREQUAL "none")
       # cli_test.sh checks that the run's output files name this BLAS.

@@ -508,13 +508,11 @@ PY
     # while rank 0 merges.
     run 0 "$UAVSEC" "${args[@]}" --threads 1 --out single
     mpi=(${UAVSEC_MPIEXEC:-mpirun} --allow-run-as-root --oversubscribe -np 2)
-    # In the sanitizer build: OpenMPI never frees some of its own memory
-    # (libmpi, libopen-pal, libopen-rte, libevent and its mca_* plugins), in
-    # components it dlcloses
-    # before exit, so LeakSanitizer cannot even name them to suppress. Leak
-    # checks of uavsec's own code run in every other test; here, with MPI,
-    # they are off (ASAN_OPTIONS means nothing to the Release build).
-    export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
+    # In a sanitizer build: LeakSanitizer reports Open MPI's own unfreed memory
+    # unless it can name the library (tests/sanitizers/lsan.supp), and some of
+    # it comes through libc frames built without frame pointers: unwind
+    # precisely (ASAN_OPTIONS means nothing to the Release build).
+    export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}fast_unwind_on_malloc=0"
     run 0 "${mpi[@]}" "$UAVSEC" "${args[@]}" --threads 1 --out ranks
     cmp single/montecarlo.json ranks/montecarlo.json || fail "montecarlo.json differs between 1 and 2 ranks"
     cmp single/trials.csv ranks/trials.csv || fail "trials.csv differs between 1 and 2 ranks"
@@ -597,9 +595,22 @@ YAML
     has bad/summary.json '"status": "failed"'
     has bad/summary.json '"failure": "planner failed"'
     [ "$(grep -vc '^#' bad/plan.csv)" = 6 ] || fail "plan.csv should keep rows 0..4"
+    # A NaN, an out-of-range angle or a beam of the wrong size from a plugin
+    # is that plugin's error at that slot; the 4 completed slots are kept.
+    for f in "nan:command has a NaN or infinite value" \
+      "out_of_range:infeasible command: row 5: angle_range: phi_x = 10 rad outside [-pi/2, pi/2]" \
+      "beam_size:beam has 17 entries, the array has 16"; do
+      run 1 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --option fail_at=5 \
+        --option "fault=${f%%:*}" --out "bad_${f%%:*}" --quiet
+      has err.txt "planner 'example', slot 5: ${f#*:}"
+      has err.txt "kept the 4 completed slots in bad_${f%%:*}/"
+      has "bad_${f%%:*}/summary.json" '"status": "failed"'
+      [ "$(grep -vc '^#' "bad_${f%%:*}/plan.csv")" = 6 ] || fail "${f%%:*}: plan.csv should keep rows 0..4"
+      [ "$(grep -vc '^#' "bad_${f%%:*}/flown.csv")" = 6 ] || fail "${f%%:*}: flown.csv should keep rows 0..4"
+    done
     run 2 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner other --out x; has err.txt "provides planner 'example', not 'other'"
     run 2 "$UAVSEC" run --plugin "$UAVSEC_EXAMPLE_PLUGIN" --planner example --option bogus=1 --out x
-    has err.txt "unknown option 'bogus' (valid: beam_norm, fail_at)"
+    has err.txt "unknown option 'bogus' (valid: beam_norm, fail_at, fault)"
     run 2 "$UAVSEC" run --plugin "$UAVSEC_NOT_A_PLUGIN" --planner example --out x
     has err.txt "is not a uavsec planner plugin: it does not export uavsec_plugin_v1"
     # compare takes the plugin's planner alongside built-in ones.

@@ -1,0 +1,240 @@
+// A full disk, a failing disk or a read-only folder for one folder only, for
+// the fault tests (tests/tools/fault_test.sh; issue 17): LD_PRELOADed into
+// uavsec (and so into the plotting tool it starts), it makes the C library's
+// file calls fail for the files under UAVSEC_WRITE_FAULT_DIR (an absolute
+// path) as the kernel would, and leaves every other file alone:
+//   UAVSEC_WRITE_FAULT=enospc  write/fwrite fail with ENOSPC once
+//                              UAVSEC_WRITE_FAULT_AFTER bytes (default 0)
+//                              went to files there (a disk that fills up)
+//   UAVSEC_WRITE_FAULT=eio     fsync/fdatasync fail with EIO (the writes
+//                              seemed to work; the disk lost them)
+//   UAVSEC_WRITE_FAULT=erofs   opening for writing, creating, renaming,
+//                              linking or removing there fails with EROFS
+// Why a preload rather than a small tmpfs or chmod: mounting needs
+// privileges the suite should not, and root writes through chmod a-w.
+// Built without sanitizers: it is loaded into Python too.
+#include <dlfcn.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+namespace {
+
+enum class Fault { kNone, kEnospc, kEio, kErofs };
+
+struct Config {
+  Fault fault{Fault::kNone};
+  std::string dir;  // with a trailing '/'
+  long long after{0};
+  long long written{0};
+};
+
+Config& Get() {
+  static Config c = [] {
+    Config k;
+    const char* f = std::getenv("UAVSEC_WRITE_FAULT");
+    const char* d = std::getenv("UAVSEC_WRITE_FAULT_DIR");
+    const char* a = std::getenv("UAVSEC_WRITE_FAULT_AFTER");
+    if (f == nullptr || d == nullptr || d[0] != '/') return k;
+    if (std::strcmp(f, "enospc") == 0) k.fault = Fault::kEnospc;
+    if (std::strcmp(f, "eio") == 0) k.fault = Fault::kEio;
+    if (std::strcmp(f, "erofs") == 0) k.fault = Fault::kErofs;
+    k.dir = d;
+    if (k.dir.back() != '/') k.dir += '/';
+    if (a != nullptr) k.after = std::atoll(a);
+    return k;
+  }();
+  return c;
+}
+
+template <typename F>
+F Next(const char* name) {
+  return reinterpret_cast<F>(dlsym(RTLD_NEXT, name));
+}
+
+bool Under(const std::string& path) {
+  const std::string& dir = Get().dir;
+  return path.compare(0, dir.size(), dir) == 0 || path + "/" == dir;
+}
+
+// A path as the process names it, made absolute (not resolved: the tests
+// name their folders plainly).
+bool PathUnder(const char* path) {
+  if (Get().fault == Fault::kNone || path == nullptr) return false;
+  if (path[0] == '/') return Under(path);
+  char cwd[4096];
+  if (::getcwd(cwd, sizeof cwd) == nullptr) return false;
+  return Under(std::string(cwd) + "/" + path);
+}
+
+// The file an fd is open on ("/dir/#123 (deleted)" for an O_TMPFILE file).
+bool FdUnder(int fd) {
+  if (Get().fault == Fault::kNone || fd < 0) return false;
+  char link[64], target[4096];
+  std::snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
+  const ssize_t n = ::readlink(link, target, sizeof target - 1);
+  if (n <= 0) return false;
+  target[n] = '\0';
+  return Under(target);
+}
+
+bool FailWrite(int fd, std::size_t n) {
+  Config& c = Get();
+  if (c.fault != Fault::kEnospc || !FdUnder(fd)) return false;
+  if (c.written + static_cast<long long>(n) <= c.after) {
+    c.written += static_cast<long long>(n);
+    return false;
+  }
+  return true;
+}
+
+bool ReadOnly(const char* path) { return Get().fault == Fault::kErofs && PathUnder(path); }
+
+bool Writes(int flags) { return (flags & (O_WRONLY | O_RDWR | O_CREAT | O_TRUNC | O_APPEND)) != 0; }
+
+}  // namespace
+
+extern "C" {
+
+ssize_t write(int fd, const void* buf, size_t n) {
+  if (FailWrite(fd, n)) {
+    errno = ENOSPC;
+    return -1;
+  }
+  static auto real = Next<ssize_t (*)(int, const void*, size_t)>("write");
+  return real(fd, buf, n);
+}
+
+size_t fwrite(const void* buf, size_t size, size_t count, FILE* f) {
+  if (FailWrite(::fileno(f), size * count)) {
+    errno = ENOSPC;
+    return 0;
+  }
+  static auto real = Next<size_t (*)(const void*, size_t, size_t, FILE*)>("fwrite");
+  return real(buf, size, count, f);
+}
+
+int fsync(int fd) {
+  if (Get().fault == Fault::kEio && FdUnder(fd)) {
+    errno = EIO;
+    return -1;
+  }
+  static auto real = Next<int (*)(int)>("fsync");
+  return real(fd);
+}
+
+int fdatasync(int fd) {
+  if (Get().fault == Fault::kEio && FdUnder(fd)) {
+    errno = EIO;
+    return -1;
+  }
+  static auto real = Next<int (*)(int)>("fdatasync");
+  return real(fd);
+}
+
+#define UAVSEC_OPEN(name)                                                  \
+  int name(const char* path, int flags, ...) {                             \
+    mode_t mode = 0;                                                       \
+    if ((flags & O_CREAT) != 0 || (flags & O_TMPFILE) == O_TMPFILE) {      \
+      va_list ap;                                                          \
+      va_start(ap, flags);                                                 \
+      mode = static_cast<mode_t>(va_arg(ap, unsigned));                    \
+      va_end(ap);                                                          \
+    }                                                                      \
+    if (Writes(flags) && ReadOnly(path)) {                                 \
+      errno = EROFS;                                                       \
+      return -1;                                                           \
+    }                                                                      \
+    static auto real = Next<int (*)(const char*, int, ...)>(#name);        \
+    return real(path, flags, mode);                                        \
+  }
+UAVSEC_OPEN(open)
+UAVSEC_OPEN(open64)
+#undef UAVSEC_OPEN
+
+#define UAVSEC_OPENAT(name)                                                \
+  int name(int dirfd, const char* path, int flags, ...) {                  \
+    mode_t mode = 0;                                                       \
+    if ((flags & O_CREAT) != 0 || (flags & O_TMPFILE) == O_TMPFILE) {      \
+      va_list ap;                                                          \
+      va_start(ap, flags);                                                 \
+      mode = static_cast<mode_t>(va_arg(ap, unsigned));                    \
+      va_end(ap);                                                          \
+    }                                                                      \
+    if (Writes(flags) && (dirfd == AT_FDCWD || path[0] == '/') && ReadOnly(path)) { \
+      errno = EROFS;                                                       \
+      return -1;                                                           \
+    }                                                                      \
+    static auto real = Next<int (*)(int, const char*, int, ...)>(#name);   \
+    return real(dirfd, path, flags, mode);                                 \
+  }
+UAVSEC_OPENAT(openat)
+UAVSEC_OPENAT(openat64)
+#undef UAVSEC_OPENAT
+
+#define UAVSEC_FOPEN(name)                                                 \
+  FILE* name(const char* path, const char* how) {                          \
+    if (std::strpbrk(how, "wa+") != nullptr && ReadOnly(path)) {                   \
+      errno = EROFS;                                                       \
+      return nullptr;                                                      \
+    }                                                                      \
+    static auto real = Next<FILE* (*)(const char*, const char*)>(#name);   \
+    return real(path, how);                                                \
+  }
+UAVSEC_FOPEN(fopen)
+UAVSEC_FOPEN(fopen64)
+#undef UAVSEC_FOPEN
+
+int mkdir(const char* path, mode_t mode) {
+  if (ReadOnly(path)) {
+    errno = EROFS;
+    return -1;
+  }
+  static auto real = Next<int (*)(const char*, mode_t)>("mkdir");
+  return real(path, mode);
+}
+
+int rename(const char* from, const char* to) {
+  if (ReadOnly(from) || ReadOnly(to)) {
+    errno = EROFS;
+    return -1;
+  }
+  static auto real = Next<int (*)(const char*, const char*)>("rename");
+  return real(from, to);
+}
+
+int linkat(int olddirfd, const char* from, int newdirfd, const char* to, int flags) {
+  if ((newdirfd == AT_FDCWD || to[0] == '/') && ReadOnly(to)) {
+    errno = EROFS;
+    return -1;
+  }
+  static auto real = Next<int (*)(int, const char*, int, const char*, int)>("linkat");
+  return real(olddirfd, from, newdirfd, to, flags);
+}
+
+int unlink(const char* path) {
+  if (ReadOnly(path)) {
+    errno = EROFS;
+    return -1;
+  }
+  static auto real = Next<int (*)(const char*)>("unlink");
+  return real(path);
+}
+
+int remove(const char* path) {
+  if (ReadOnly(path)) {
+    errno = EROFS;
+    return -1;
+  }
+  static auto real = Next<int (*)(const char*)>("remove");
+  return real(path);
+}
+
+}  // extern "C"
