@@ -7,11 +7,11 @@
 # Usage: tools/paper_sweeps.sh [OUTDIR (default docs/figures/sweeps)] [NAME...]
 #   NAME: jamming_power eve_radius flight_time array_size distance_ratio (default: all),
 #   or array_size_four (the array sweep without robust, whose 8 x 8 point
-#   takes hours: issue 12's speed)
+#   takes an hour: issue 12's speed)
 # Measured on the 2-vCPU VM, the sweeps sharing the cores: jamming_power
 # 13 min, eve_radius 4 min, flight_time 85 min, distance_ratio 31 min,
-# array_size_four 12 s; array_size's robust 8 x 8 point takes hours (it was
-# stopped after 52 min; docs/results.md, "Sweeps"). Uses the Release build
+# array_size_four 12 s; array_size's robust took 15 s to 28 min a point to
+# 6 x 6 and 54 min at 8 x 8 (docs/results.md, "Sweeps"). Uses the Release build
 # (preset default; UAVSEC_PRESET=ci for build-ci).
 set -euo pipefail
 cd "$(dirname "$0")/.."
