@@ -8,6 +8,9 @@
 # tests/fuzz/corpus/<target>/ once fixed, and the normal suite replays it:
 # FuzzRegressions). Exit 1 if any target found something.
 # Usage: tools/fuzz.sh [SECONDS] [OUTDIR] [TARGET...]
+# UAVSEC_FUZZ_PRESET=asan uses the asan preset's build (build-asan: the same
+# harnesses, -O1; tools/test.sh's short runs) instead of the fuzz preset's
+# (build-fuzz, -O2: the long runs of docs/reliability.md).
 # Needs the fuzzing toolchain: tools/setup.sh fuzz.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -17,14 +20,20 @@ shift 2 2>/dev/null || shift $#
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] ||
   targets=(scenario_yaml plan_csv monte_carlo_checkpoint sweep_checkpoint map_file planner_options vary_and_set)
-cmake --preset fuzz >/dev/null || exit 2
-cmake --build --preset fuzz -j "$(nproc)" --target "${targets[@]/#/fuzz_}" >/dev/null || exit 2
+preset=${UAVSEC_FUZZ_PRESET:-fuzz}
+case "$preset" in
+  fuzz) bindir=build-fuzz ;;
+  asan) bindir=build-asan ;;
+  *) echo "fuzz.sh: UAVSEC_FUZZ_PRESET must be fuzz or asan" >&2; exit 2 ;;
+esac
+cmake --preset "$preset" >/dev/null || exit 2
+cmake --build --preset "$preset" -j "$(nproc)" --target "${targets[@]/#/fuzz_}" >/dev/null || exit 2
 found=0
 for t in "${targets[@]}"; do
   mkdir -p "$out/$t/corpus" "$out/$t/crashes"
   dict=()
   [ "$t" = scenario_yaml ] && dict=(-dict=tests/fuzz/scenario.dict)
-  ./build-fuzz/tests/fuzz/fuzz_"$t" "$out/$t/corpus" "tests/fuzz/corpus/$t" "${dict[@]}" \
+  ./"$bindir"/tests/fuzz/fuzz_"$t" "$out/$t/corpus" "tests/fuzz/corpus/$t" "${dict[@]}" \
     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$out/$t/crashes/" >"$out/$t/log.txt" 2>&1
   code=$?

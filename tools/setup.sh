@@ -22,9 +22,14 @@ PACKAGES=(
 # `tools/setup.sh fuzz`: also the fuzzing toolchain (the fuzz preset,
 # tests/fuzz): clang-16 with libFuzzer and its sanitizers, and LLVM's OpenMP
 # runtime, which SUNDIALS' CMake config asks for under clang.
-if [ "${1:-}" = fuzz ]; then
-  PACKAGES+=(clang-16 libclang-rt-16-dev libomp-16-dev)
-fi
+# `tools/setup.sh coverage` adds LLVM's coverage tools too (llvm-cov-16,
+# llvm-profdata-16: tools/fuzz_coverage.sh).
+case "${1:-}" in
+  fuzz) PACKAGES+=(clang-16 libclang-rt-16-dev libomp-16-dev) ;;
+  coverage) PACKAGES+=(clang-16 libclang-rt-16-dev libomp-16-dev llvm-16) ;;
+  "") ;;
+  *) echo "setup.sh: unknown argument '$1' (fuzz, coverage or nothing)" >&2; exit 2 ;;
+esac
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The line coverage each fuzz harness reaches in the parser it tests: every
+# input of its corpora (the committed one, tests/fuzz/corpus/<harness>, and
+# the working corpus a long tools/fuzz.sh run grew, CORPUS_ROOT/<harness>/corpus)
+# replayed once by the harness built with clang's source-based coverage (the
+# fuzz-coverage preset), then llvm-cov's line counts for the parser's files.
+# Usage: tools/fuzz_coverage.sh [CORPUS_ROOT (default /tmp/uavsec-fuzz)] [HARNESS...]
+# Needs tools/setup.sh coverage (clang-16, llvm-16).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=${1:-/tmp/uavsec-fuzz}
+shift || true
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] ||
+  targets=(scenario_yaml plan_csv monte_carlo_checkpoint sweep_checkpoint map_file planner_options vary_and_set)
+# The files that parse each harness's input (what its coverage is of).
+declare -A files=(
+  [scenario_yaml]="sim/io/scenario_yaml.cpp models/scenario.cpp"
+  [plan_csv]="sim/io/plan_csv.cpp"
+  [monte_carlo_checkpoint]="sim/io/monte_carlo_output.cpp"
+  [sweep_checkpoint]="sim/io/sweep_output.cpp"
+  [map_file]="sim/io/map_io.cpp"
+  [planner_options]="planners/registry.cpp"
+  [vary_and_set]="sim/io/sweep_grid.cpp sim/io/scenario_settings.cpp"
+)
+cmake --preset fuzz-coverage >/dev/null
+cmake --build --preset fuzz-coverage -j "$(nproc)" --target "${targets[@]/#/fuzz_}" >/dev/null
+out=$(mktemp -d)
+for t in "${targets[@]}"; do
+  bin=build-fuzz-coverage/tests/fuzz/fuzz_$t
+  corpora=("tests/fuzz/corpus/$t")
+  [ -d "$root/$t/corpus" ] && corpora+=("$root/$t/corpus")
+  dict=()
+  [ "$t" = scenario_yaml ] && dict=(-dict=tests/fuzz/scenario.dict)
+  LLVM_PROFILE_FILE="$out/$t.profraw" "$bin" -runs=0 "${dict[@]}" "${corpora[@]}" >"$out/$t.log" 2>&1 ||
+    { echo "$t: the replay failed (log $out/$t.log)"; exit 1; }
+  llvm-profdata-16 merge -sparse "$out/$t.profraw" -o "$out/$t.profdata"
+  inputs=$(find "${corpora[@]}" -type f | wc -l)
+  # shellcheck disable=SC2086
+  llvm-cov-16 report "$bin" -instr-profile="$out/$t.profdata" ${files[$t]} |
+    awk -v t="$t" -v n="$inputs" '/^TOTAL|\.cpp/ { lines = $8; missed = $9; cover = $10;
+      printf "%-24s %-40s lines %6s, missed %5s: %s  (%d inputs)\n", t, ($1 == "TOTAL" ? "all" : $1), lines, missed, cover, n }'
+done
+echo "profiles and logs: $out"
