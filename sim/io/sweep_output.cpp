@@ -84,6 +84,41 @@ const std::vector<std::pair<const char*, const char*>>& McColumns() {
   return cols;
 }
 
+// What is wrong with a point's record, or "" if every field the outputs
+// read (SweepCsv, SweepJson) is there with its type: a checkpoint line is
+// read back by code that trusts it. An integer must be a JSON integer: a
+// float such as 1e110 read as int is undefined behaviour (found by
+// fuzz_sweep_checkpoint).
+std::string PointRecordProblem(const nlohmann::json& j, std::size_t num_points) {
+  if (!j.is_object()) return "not a JSON object";
+  if (!j.contains("index") || !j["index"].is_number_integer()) return "no integer \"index\"";
+  if (!j.contains("csv") || !j["csv"].is_string()) return "no \"csv\" text";
+  if (!j.contains("ceiling_bit_per_hz_per_j") || !j["ceiling_bit_per_hz_per_j"].is_number()) {
+    return "no number \"ceiling_bit_per_hz_per_j\"";
+  }
+  if (!j.contains("planners") || !j["planners"].is_array()) return "no \"planners\" list";
+  // nlohmann reads a non-negative integer as unsigned, a negative one as signed.
+  const nlohmann::json& index = j["index"];
+  if (!index.is_number_unsigned() || index.get<std::uint64_t>() >= num_points) {
+    return "point " + index.dump() + " out of range";
+  }
+  const CsvTable t = ParseCsv(j["csv"].get<std::string>());
+  if (t.rows.size() != j["planners"].size()) return "the csv's rows and the planners differ in number";
+  for (const nlohmann::json& q : j["planners"]) {
+    if (!q.is_object()) return "a planner entry that is not an object";
+    if (q.contains("error") && !q["error"].is_string()) return "a planner's \"error\" that is not text";
+    if (!q.contains("mc") || q["mc"].is_null()) continue;
+    const nlohmann::json& m = q["mc"];
+    if (!m.is_object()) return "a planner's \"mc\" that is not an object";
+    for (const auto& [name, key] : McColumns()) {
+      if (!m.contains(key)) return std::string("a planner's \"mc\" without \"") + key + "\"";
+      const bool ok = std::string(key) == "trials" ? m[key].is_number_integer() : m[key].is_number() || m[key].is_null();
+      if (!ok) return std::string("a planner's \"mc\" \"") + key + "\" of the wrong type";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 SweepCheckpointContents ReadSweepCheckpoint(const std::string& path, const std::string& description, int rank,
@@ -118,16 +153,19 @@ SweepCheckpointContents ReadSweepCheckpoint(const std::string& path, const std::
   st.valid_bytes = pos;
   while (next_line(line)) {
     nlohmann::json j;
-    int index = -1;
+    std::string problem;
     try {
       j = nlohmann::json::parse(line);
-      index = j.at("index").get<int>();
-      (void)j.at("csv").get<std::string>();
+      problem = PointRecordProblem(j, num_points);
     } catch (const nlohmann::json::exception& e) {
-      throw InputError("checkpoint " + path + ":" + std::to_string(line_no) + ": not a point's result (" + e.what() +
+      problem = e.what();
+    }
+    if (!problem.empty()) {
+      throw InputError("checkpoint " + path + ":" + std::to_string(line_no) + ": not a point's result (" + problem +
                        "); remove the file to start over");
     }
-    if (index < 0 || static_cast<std::size_t>(index) >= num_points || index % ranks != rank || st.done.count(index)) {
+    const int index = j["index"].get<int>();  // in [0, num_points): PointRecordProblem
+    if (index % ranks != rank || st.done.count(index)) {
       throw InputError("checkpoint " + path + ":" + std::to_string(line_no) + ": point " + std::to_string(index) +
                        " does not belong here (or twice); remove the file to start over");
     }

@@ -141,8 +141,19 @@ void SweepCheckpoint(const std::uint8_t* data, std::size_t size) {
   try {
     const SweepCheckpointContents c = ReadSweepCheckpoint(path, description, 0, 1, 3);
     if (c.valid_bytes > size) Broken("ReadSweepCheckpoint's valid_bytes beyond the file");
+    std::vector<std::string> points;
     for (const auto& [index, line] : c.done) {
       if (index < 0 || index >= 3) Broken("a sweep checkpoint point out of range");
+      points.push_back(line);
+    }
+    // What the outputs make of the points the reader accepted: they must
+    // not fail on a record it let through.
+    static const std::vector<SweepAxis> axes = {ParseSweepAxis("jammer.power_w=1,2,4")};
+    try {
+      (void)SweepCsv(axes, points);
+      (void)SweepJson(axes, points, "fuzz", nlohmann::json::object());
+    } catch (const std::exception& e) {
+      Broken(std::string("sweep outputs failed on an accepted checkpoint: ") + e.what());
     }
   } catch (const InputError&) {
   }
