@@ -97,7 +97,20 @@ bool FailWrite(int fd, std::size_t n) {
 
 bool ReadOnly(const char* path) { return Get().fault == Fault::kErofs && PathUnder(path); }
 
+// Sets errno to `err` when `fail`: the call then returns its error value.
+bool Fails(bool fail, int err) {
+  if (fail) errno = err;
+  return fail;
+}
+
 bool Writes(int flags) { return (flags & (O_WRONLY | O_RDWR | O_CREAT | O_TRUNC | O_APPEND)) != 0; }
+
+// An open for writing of a path under the folder (a path relative to
+// another folder's fd is not followed: uavsec and the plotting tool name
+// theirs from the working folder).
+bool OpenFails(int dirfd, const char* path, int flags) {
+  return Writes(flags) && (dirfd == AT_FDCWD || path[0] == '/') && ReadOnly(path);
+}
 
 }  // namespace
 
@@ -122,62 +135,46 @@ size_t fwrite(const void* buf, size_t size, size_t count, FILE* f) {
 }
 
 int fsync(int fd) {
-  if (Get().fault == Fault::kEio && FdUnder(fd)) {
-    errno = EIO;
-    return -1;
-  }
   static auto real = Next<int (*)(int)>("fsync");
-  return real(fd);
+  return Fails(Get().fault == Fault::kEio && FdUnder(fd), EIO) ? -1 : real(fd);
 }
 
 int fdatasync(int fd) {
-  if (Get().fault == Fault::kEio && FdUnder(fd)) {
-    errno = EIO;
-    return -1;
-  }
   static auto real = Next<int (*)(int)>("fdatasync");
-  return real(fd);
+  return Fails(Get().fault == Fault::kEio && FdUnder(fd), EIO) ? -1 : real(fd);
 }
 
-#define UAVSEC_OPEN(name)                                                  \
-  int name(const char* path, int flags, ...) {                             \
-    mode_t mode = 0;                                                       \
-    if ((flags & O_CREAT) != 0 || (flags & O_TMPFILE) == O_TMPFILE) {      \
-      va_list ap;                                                          \
-      va_start(ap, flags);                                                 \
-      mode = static_cast<mode_t>(va_arg(ap, unsigned));                    \
-      va_end(ap);                                                          \
-    }                                                                      \
-    if (Writes(flags) && ReadOnly(path)) {                                 \
-      errno = EROFS;                                                       \
-      return -1;                                                           \
-    }                                                                      \
-    static auto real = Next<int (*)(const char*, int, ...)>(#name);        \
-    return real(path, flags, mode);                                        \
+// open's and openat's optional mode argument: there only with O_CREAT or
+// O_TMPFILE.
+#define UAVSEC_MODE_ARGUMENT(flags)                                   \
+  mode_t mode = 0;                                                    \
+  if (((flags) & O_CREAT) != 0 || ((flags) & O_TMPFILE) == O_TMPFILE) { \
+    va_list ap;                                                       \
+    va_start(ap, flags);                                              \
+    mode = static_cast<mode_t>(va_arg(ap, unsigned));                 \
+    va_end(ap);                                                       \
+  }
+
+#define UAVSEC_OPEN(name)                                                       \
+  int name(const char* path, int flags, ...) {                                  \
+    UAVSEC_MODE_ARGUMENT(flags)                                                 \
+    static auto real = Next<int (*)(const char*, int, ...)>(#name);             \
+    return Fails(OpenFails(AT_FDCWD, path, flags), EROFS) ? -1 : real(path, flags, mode); \
   }
 UAVSEC_OPEN(open)
 UAVSEC_OPEN(open64)
 #undef UAVSEC_OPEN
 
-#define UAVSEC_OPENAT(name)                                                \
-  int name(int dirfd, const char* path, int flags, ...) {                  \
-    mode_t mode = 0;                                                       \
-    if ((flags & O_CREAT) != 0 || (flags & O_TMPFILE) == O_TMPFILE) {      \
-      va_list ap;                                                          \
-      va_start(ap, flags);                                                 \
-      mode = static_cast<mode_t>(va_arg(ap, unsigned));                    \
-      va_end(ap);                                                          \
-    }                                                                      \
-    if (Writes(flags) && (dirfd == AT_FDCWD || path[0] == '/') && ReadOnly(path)) { \
-      errno = EROFS;                                                       \
-      return -1;                                                           \
-    }                                                                      \
-    static auto real = Next<int (*)(int, const char*, int, ...)>(#name);   \
-    return real(dirfd, path, flags, mode);                                 \
+#define UAVSEC_OPENAT(name)                                                            \
+  int name(int dirfd, const char* path, int flags, ...) {                              \
+    UAVSEC_MODE_ARGUMENT(flags)                                                        \
+    static auto real = Next<int (*)(int, const char*, int, ...)>(#name);               \
+    return Fails(OpenFails(dirfd, path, flags), EROFS) ? -1 : real(dirfd, path, flags, mode); \
   }
 UAVSEC_OPENAT(openat)
 UAVSEC_OPENAT(openat64)
 #undef UAVSEC_OPENAT
+#undef UAVSEC_MODE_ARGUMENT
 
 #define UAVSEC_FOPEN(name)                                                 \
   FILE* name(const char* path, const char* how) {                          \
@@ -193,48 +190,29 @@ UAVSEC_FOPEN(fopen64)
 #undef UAVSEC_FOPEN
 
 int mkdir(const char* path, mode_t mode) {
-  if (ReadOnly(path)) {
-    errno = EROFS;
-    return -1;
-  }
   static auto real = Next<int (*)(const char*, mode_t)>("mkdir");
-  return real(path, mode);
+  return Fails(ReadOnly(path), EROFS) ? -1 : real(path, mode);
 }
 
 int rename(const char* from, const char* to) {
-  if (ReadOnly(from) || ReadOnly(to)) {
-    errno = EROFS;
-    return -1;
-  }
   static auto real = Next<int (*)(const char*, const char*)>("rename");
-  return real(from, to);
+  return Fails(ReadOnly(from) || ReadOnly(to), EROFS) ? -1 : real(from, to);
 }
 
 int linkat(int olddirfd, const char* from, int newdirfd, const char* to, int flags) {
-  if ((newdirfd == AT_FDCWD || to[0] == '/') && ReadOnly(to)) {
-    errno = EROFS;
-    return -1;
-  }
   static auto real = Next<int (*)(int, const char*, int, const char*, int)>("linkat");
-  return real(olddirfd, from, newdirfd, to, flags);
+  return Fails((newdirfd == AT_FDCWD || to[0] == '/') && ReadOnly(to), EROFS) ? -1
+                                                                              : real(olddirfd, from, newdirfd, to, flags);
 }
 
 int unlink(const char* path) {
-  if (ReadOnly(path)) {
-    errno = EROFS;
-    return -1;
-  }
   static auto real = Next<int (*)(const char*)>("unlink");
-  return real(path);
+  return Fails(ReadOnly(path), EROFS) ? -1 : real(path);
 }
 
 int remove(const char* path) {
-  if (ReadOnly(path)) {
-    errno = EROFS;
-    return -1;
-  }
   static auto real = Next<int (*)(const char*)>("remove");
-  return real(path);
+  return Fails(ReadOnly(path), EROFS) ? -1 : real(path);
 }
 
 }  // extern "C"
