@@ -761,14 +761,12 @@ def write_atomically(path, content):
             finally:
                 os.close(dfd)
         os.replace(tmp, path)
-    except OSError as e:
+    except BaseException as e:
         if os.path.exists(tmp):
             os.remove(tmp)
-        # os.write's error names no file: name the one being written.
-        raise OSError(e.errno, e.strerror, path) from None
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+        if isinstance(e, OSError):
+            # os.write's error names no file: name the one being written.
+            raise OSError(e.errno, e.strerror, path) from None
         raise
     finally:
         os.close(fd)

@@ -117,21 +117,13 @@ bool OpenFails(int dirfd, const char* path, int flags) {
 extern "C" {
 
 ssize_t write(int fd, const void* buf, size_t n) {
-  if (FailWrite(fd, n)) {
-    errno = ENOSPC;
-    return -1;
-  }
   static auto real = Next<ssize_t (*)(int, const void*, size_t)>("write");
-  return real(fd, buf, n);
+  return Fails(FailWrite(fd, n), ENOSPC) ? -1 : real(fd, buf, n);
 }
 
 size_t fwrite(const void* buf, size_t size, size_t count, FILE* f) {
-  if (FailWrite(::fileno(f), size * count)) {
-    errno = ENOSPC;
-    return 0;
-  }
   static auto real = Next<size_t (*)(const void*, size_t, size_t, FILE*)>("fwrite");
-  return real(buf, size, count, f);
+  return Fails(FailWrite(::fileno(f), size * count), ENOSPC) ? 0 : real(buf, size, count, f);
 }
 
 int fsync(int fd) {
@@ -178,12 +170,8 @@ UAVSEC_OPENAT(openat64)
 
 #define UAVSEC_FOPEN(name)                                                 \
   FILE* name(const char* path, const char* how) {                          \
-    if (std::strpbrk(how, "wa+") != nullptr && ReadOnly(path)) {                   \
-      errno = EROFS;                                                       \
-      return nullptr;                                                      \
-    }                                                                      \
     static auto real = Next<FILE* (*)(const char*, const char*)>(#name);   \
-    return real(path, how);                                                \
+    return Fails(std::strpbrk(how, "wa+") != nullptr && ReadOnly(path), EROFS) ? nullptr : real(path, how); \
   }
 UAVSEC_FOPEN(fopen)
 UAVSEC_FOPEN(fopen64)
