@@ -196,6 +196,7 @@ target_link_libraries(uavsec_io PUBLIC uavsec_sim PRIVATE yaml-cpp)
 uavsec_layer_root(drivers sim/drivers)
 add_library(uavsec_drivers
   sim/drivers/compare.cpp
+  sim/drivers/memory_estimate.cpp
   sim/drivers/monte_carlo_driver.cpp
   sim/drivers/planner_factory.cpp
   sim/drivers/plugin_loader.cpp

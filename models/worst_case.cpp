@@ -76,13 +76,9 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
         std::to_string(options_.max_points_per_radius) + " (use the bound only: uavsec eval --bound-only)");
   }
   cell_m_ = step_m_ / kCellsPerStep;
-
-  // The square grid covers the disk plus a ring of cells, so zeros just
-  // outside (which push the maximum onto the boundary) are seen too; the
-  // ring is wide enough for the coarsest stride.
-  constexpr int kMaxStrideCells = kCellsPerStep * kMaxStride;
-  half_ = static_cast<int>(std::ceil(radius_m_ / cell_m_)) + 2 * kMaxStrideCells;
+  half_ = HalfCells(radius_m_, cell_m_);
   side_ = 2 * half_ + 1;
+  constexpr int kMaxStrideCells = kCellsPerStep * kMaxStride;
   auto cache = std::make_shared<Cache>();
   cache->distance_m.assign(side_ * side_, std::numeric_limits<double>::infinity());
   cache->grid_signal_w.assign(side_ * side_, 0.0);
@@ -98,15 +94,36 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
 }
 
 double WorstCaseSearch::GridStep(double uav_distance_m) const {
-  const Scenario& s = scorer_.scenario();
+  return GridStepFor(scorer_.scenario(), options_, uav_distance_m);
+}
+
+double WorstCaseSearch::GridStepFor(const Scenario& s, const WorstCaseOptions& options, double uav_distance_m) {
+  const Eigen::Vector2d center = s.eve.nominal_position_m.head<2>();
+  const double radius_m = s.eve.radius_m;
   const Eigen::Vector3d& q_B = s.base_station.position_m;
-  const double d_bs = std::hypot(q_B.z(), std::max((center_ - q_B.head<2>()).norm() - radius_m_, 0.0));
+  const double d_bs = std::hypot(q_B.z(), std::max((center - q_B.head<2>()).norm() - radius_m, 0.0));
   const int span_uav = (s.jammer.nx - 1) + (s.jammer.ny - 1);
   const int span_bs = s.base_station.num_antennas - 1;
-  double step = radius_m_ / options_.min_points_per_radius;
-  if (span_uav > 0) step = std::min(step, options_.phase_step_rad * uav_distance_m / (kPi * span_uav));
-  if (span_bs > 0) step = std::min(step, options_.phase_step_rad * d_bs / (kPi * span_bs));
+  double step = radius_m / options.min_points_per_radius;
+  if (span_uav > 0) step = std::min(step, options.phase_step_rad * uav_distance_m / (kPi * span_uav));
+  if (span_bs > 0) step = std::min(step, options.phase_step_rad * d_bs / (kPi * span_bs));
   return step;
+}
+
+int WorstCaseSearch::HalfCells(double radius_m, double cell_m) {
+  // The square grid covers the disk plus a ring of cells, so zeros just
+  // outside (which push the maximum onto the boundary) are seen too; the
+  // ring is wide enough for the coarsest stride.
+  return static_cast<int>(std::ceil(radius_m / cell_m)) + 2 * kCellsPerStep * kMaxStride;
+}
+
+double WorstCaseSearch::GridCells(const Scenario& s, const WorstCaseOptions& options) {
+  if (s.eve.radius_m == 0.0) return 0.0;
+  const double step_m = GridStepFor(s, options, s.mission.altitude_m);
+  // Refused by the constructor above this; the estimate stops there too.
+  if (s.eve.radius_m / step_m > options.max_points_per_radius) return 0.0;
+  const double side = 2.0 * HalfCells(s.eve.radius_m, step_m / kCellsPerStep) + 1.0;
+  return side * side;
 }
 
 WorstCaseSearch::Point WorstCaseSearch::GridPoint(int idx) const {

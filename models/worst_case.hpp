@@ -81,6 +81,19 @@ class WorstCaseSearch {
   static constexpr int kMaxStride = 4;
   static constexpr int kCellsPerStep = 2;  // the cache's resolution: half steps
 
+  /// Cells of the grid a search of scenario `s` holds (the shared cache and
+  /// each instance's workspace have one entry per cell, the sizes below);
+  /// 0 without a disk or when the constructor would refuse the grid. For
+  /// memory estimates before anything is built.
+  static double GridCells(const Scenario& s, const WorstCaseOptions& options = {});
+  /// Bytes per cell: the cache (distance, signal: 16) and one instance's
+  /// workspace: state, SINR, complex gain, quadrant, |gain|^2 (34), the
+  /// memoized lattices of strides 2..8 (20 B per point, sum of 1/k^2 ~ 0.52,
+  /// up to twice that after push_back's growth: 21) and the batch buffers
+  /// (24 B per point of the finest stride: 6).
+  static constexpr double kCacheBytesPerCell = 16.0;
+  static constexpr double kWorkspaceBytesPerCell = 61.0;
+
  private:
   struct Point {
     double x, y;
@@ -105,6 +118,8 @@ class WorstCaseSearch {
   Point GridPoint(int idx) const;
   /// Grid step the phase rule allows with the UAV `uav_distance_m` from the disk.
   double GridStep(double uav_distance_m) const;
+  static double GridStepFor(const Scenario& s, const WorstCaseOptions& options, double uav_distance_m);
+  static int HalfCells(double radius_m, double cell_m);
 
   const SlotScorer& scorer_;
   WorstCaseOptions options_;

@@ -39,6 +39,7 @@ add_executable(uavsec_tests
   sim/io/atomic_file_test.cpp
   sim/io/output_error_test.cpp
   sim/drivers/compare_test.cpp
+  sim/drivers/memory_estimate_test.cpp
   sim/drivers/monte_carlo_driver_test.cpp
   sim/drivers/sweep_test.cpp
   sim/engine_test.cpp

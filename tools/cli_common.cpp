@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <thread>
 
 #include "models/nearest_name.hpp"
 #include "planners/registry.hpp"
@@ -30,6 +32,21 @@ LoadedScenario LoadScenarioOrBuiltIn(const std::string& path, const std::vector<
   if (settings.empty()) return {path.empty() ? MakeWorld(std::move(s)) : LoadWorld(std::move(s)), name};
   s = WithScenarioSettings(std::move(s), settings, name + ": --set");
   return {LoadWorld(std::move(s)), name + " --set " + DescribeSettings(settings)};
+}
+
+void RequireMemory(const Scenario& scenario, MemoryUse use, const std::string& command) {
+  // UAVSEC_SHOW_MEMORY=1: the estimate on stderr (docs/reliability.md; the
+  // test that holds it to the measured peak RSS reads it).
+  const char* show = std::getenv("UAVSEC_SHOW_MEMORY");
+  if (show && std::string(show) == "1") {
+    std::fprintf(stderr, "uavsec: %s: memory estimate %.0f bytes: %s\n", command.c_str(),
+                 EstimateMemory(scenario, use).total_bytes(), EstimateMemory(scenario, use).Describe().c_str());
+  }
+  CheckMemoryFits(scenario, use, command, AvailableMemoryBytes());
+}
+
+int ResolvedThreads(int threads) {
+  return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 void AddSetOption(CLI::App* app, std::vector<std::string>& sets) {

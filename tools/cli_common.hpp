@@ -16,6 +16,7 @@
 #include "models/scenario.hpp"
 #include "models/world.hpp"
 #include "planners/planner.hpp"
+#include "sim/drivers/memory_estimate.hpp"
 
 namespace uavsec::cli {
 
@@ -51,6 +52,15 @@ struct LoadedScenario {
 /// KEY=VALUE` items applied (sim/io/scenario_settings.hpp); the source then
 /// records them ("scenarios/paper.yaml --set jammer.power_w=5").
 LoadedScenario LoadScenarioOrBuiltIn(const std::string& path, const std::vector<std::string>& sets = {});
+
+/// Before any work: refuses `command` on `scenario` if what it would hold
+/// (`use`) is estimated to need more memory than this machine has
+/// available (sim/drivers/memory_estimate.hpp), with the estimate.
+/// `threads` 0 means every core, as --threads.
+/// @throws InputError
+void RequireMemory(const Scenario& scenario, MemoryUse use, const std::string& command);
+/// The worker count --threads N means (0: every core).
+int ResolvedThreads(int threads);
 
 /// `--set KEY=VALUE` (repeatable) on a command that takes a scenario.
 void AddSetOption(CLI::App* app, std::vector<std::string>& sets);

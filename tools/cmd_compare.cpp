@@ -26,6 +26,12 @@ int RunCompare(const CompareArgs& a) {
     std::unique_ptr<Planner> planner = MakeRequestedPlanner(r, loaded.world, a.seed);
     entries.push_back({std::move(planner), r.options, r.plugin});
   }
+  // The planners run one after the other; the last runs while the others'
+  // results are held.
+  RequireMemory(loaded.scenario(),
+                {.runs_at_once = 1, .plans_kept = static_cast<int>(entries.size()) - 1,
+                 .worst_case_searches = a.bound_only ? 0 : 1},
+                "compare");
   // Only now, with every planner built and every option accepted, touch the disk.
   const OutputFolder folder = OutputFolder::Claim("compare", a.out_dir, a.force);
   EngineOptions engine_options;

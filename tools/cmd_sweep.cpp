@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include "sim/io/atomic_file.hpp"
 #include "sim/io/input_error.hpp"
 #include "sim/io/output_folder.hpp"
+#include "sim/io/scenario_settings.hpp"
 #include "sim/io/scenario_yaml.hpp"
 #include "sim/io/sweep_output.hpp"
 #include "tools/cli_common.hpp"
@@ -59,6 +61,18 @@ int RunSweepOn(const MpiWorld& mpi, const SweepArgs& a) {
     o.Validate();
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
+  }
+  {
+    // Each worker process runs one point's compare at a time (and its Monte
+    // Carlo columns): the largest point, on every worker at once.
+    const int workers = std::min<int>(ResolvedThreads(a.threads), static_cast<int>(points.size()));
+    const int n = static_cast<int>(planners.size());
+    for (const SweepPoint& p : points) {
+      RequireMemory(p.scenario,
+                    {.runs_at_once = workers, .plans_kept = workers * (n - 1), .worst_case_searches = a.bound_only ? 0 : workers,
+                     .trial_threads = a.mc_samples > 0 ? workers : 0, .trial_planners = n},
+                    "sweep point " + std::to_string(p.index) + " (" + DescribeSettings(p.settings) + ")");
+    }
   }
   const std::vector<World> worlds = BuildSweepWorlds(points, planners);
   std::optional<OutputFolder> folder;

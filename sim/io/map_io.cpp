@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -45,6 +47,28 @@ std::unique_ptr<octomap::OcTree> ReadMap(const std::string& path) {
   throw InputError("map file " + path + ": unknown extension '" + ext + "' (an OctoMap .bt or .ot file)");
 }
 
+// The voxels of ours that a loaded map's occupied leaves fill: Environment's
+// constructor (models/environment.cpp) marks every voxel center within
+// half a leaf plus half a voxel (less eps) of the leaf's center. Counted
+// leaf by leaf, so voxels that two leaves share count twice: an upper
+// bound, in O(leaves) before anything is filled.
+double LoadedMapVoxels(const octomap::OcTree& loaded, double res) {
+  const double eps = 1e-9 * res;
+  auto centers = [res](double lo, double hi) {
+    const double first = std::ceil(lo / res - 0.5), last = std::floor(hi / res - 0.5);
+    return std::max(0.0, last - first + 1.0);
+  };
+  double voxels = 0.0;
+  for (auto it = loaded.begin_leafs(); it != loaded.end_leafs(); ++it) {
+    if (!loaded.isNodeOccupied(*it)) continue;
+    const double reach = it.getSize() / 2.0 + res / 2.0 - eps;
+    const octomap::point3d c = it.getCoordinate();
+    voxels += centers(c.x() - reach, c.x() + reach) * centers(c.y() - reach, c.y() + reach) *
+              centers(c.z() - reach, c.z() + reach);
+  }
+  return voxels;
+}
+
 }  // namespace
 
 void CheckMapFits(const EnvironmentParams& environment, double budget_bytes) {
@@ -70,11 +94,29 @@ double AvailableMemoryBytes() {
   return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 1e18;
 }
 
-World LoadWorld(Scenario scenario) {
+World LoadWorld(Scenario scenario) { return LoadWorld(std::move(scenario), AvailableMemoryBytes()); }
+
+World LoadWorld(Scenario scenario, double budget_bytes) {
   // Before anything is built: a map that cannot fit is said, not killed halfway.
-  CheckMapFits(scenario.environment, AvailableMemoryBytes());
-  if (scenario.environment.map_file.empty()) return MakeWorld(std::move(scenario));
-  const std::unique_ptr<octomap::OcTree> loaded = ReadMap(scenario.environment.map_file);
+  const EnvironmentParams& e = scenario.environment;
+  CheckMapFits(e, budget_bytes);
+  if (e.map_file.empty()) return MakeWorld(std::move(scenario));
+  const std::unique_ptr<octomap::OcTree> loaded = ReadMap(e.map_file);
+  // A coarse map expands into many of our voxels (a 10 m leaf at 1 m is
+  // 1 000 of them, filled at about a microsecond each): estimated too.
+  const double file_voxels = LoadedMapVoxels(*loaded, e.resolution_m);
+  const double voxels = e.EstimatedVoxels() + file_voxels;
+  if (voxels * kMapBytesPerVoxel > budget_bytes) {
+    char msg[640];
+    std::snprintf(msg, sizeof msg,
+                  "map file %s: its occupied leaves (resolution %g m) fill up to %.3g voxels at "
+                  "environment.resolution_m = %g m (%.3g with the boxes and cylinders), about %.3g GB of map (and "
+                  "%.0f s to build); %.3g GB are available: raise environment.resolution_m (the voxel count falls "
+                  "with its cube) or use a smaller map",
+                  e.map_file.c_str(), loaded->getResolution(), file_voxels, e.resolution_m, voxels,
+                  voxels * kMapBytesPerVoxel / 1e9, voxels * 1e-6, budget_bytes / 1e9);
+    throw InputError(msg);
+  }
   return MakeWorld(std::move(scenario), loaded.get());
 }
 

@@ -21,6 +21,12 @@ namespace uavsec {
 /// std::invalid_argument if the scenario breaks a rule.
 World LoadWorld(Scenario scenario);
 
+/// As above against `budget_bytes` instead of the memory available: the
+/// solids' voxels, and then a map file's occupied leaves expanded to the
+/// scenario's resolution (an upper bound), are refused above it before
+/// anything is built.
+World LoadWorld(Scenario scenario, double budget_bytes);
+
 /// Refuses a map that would not fit: the boxes' and cylinders' voxels
 /// (EnvironmentParams::EstimatedVoxels) at kMapBytesPerVoxel against
 /// `budget_bytes`, before anything is built, naming the estimate and what to

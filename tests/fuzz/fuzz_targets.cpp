@@ -164,7 +164,10 @@ void MapFile(const std::uint8_t* data, std::size_t size) {
   Scenario s = PaperScenario();
   s.environment.map_file = TempFile(data[0] % 2 == 0 ? ".bt" : ".ot", data + 1, size - 1);
   try {
-    (void)LoadWorld(std::move(s));
+    // A fixed budget, as scenario_yaml's (64 MB: ~1.1 M voxels, ~1 s under
+    // ASan): the same verdict on every machine, and no input may take
+    // longer than the map it is allowed to build.
+    (void)LoadWorld(std::move(s), 64e6);
   } catch (const InputError&) {
   } catch (const std::invalid_argument&) {
   }

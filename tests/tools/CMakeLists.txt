@@ -32,6 +32,15 @@ foreach(case full_disk disk_fills io_error read_only)
                    $<TARGET_FILE:uavsec_write_faults> ${case})
 endforeach()
 
+# Resource limits (issue 17): refused up front; the estimate against the
+# peak RSS, which only the plain builds measure (a sanitizer's shadow
+# memory and quarantine are not uavsec's).
+add_test(NAME memory.refused COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} refused)
+if(NOT UAVSEC_ADDRESS_SANITIZER AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME memory.bounds_peak_rss
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR} bounds_peak_rss)
+endif()
+
 # cmake --install, then the out-of-tree plugin of docs/examples/plugin
 # built against the installed package (issue 14).
 add_test(NAME install.out_of_tree_plugin

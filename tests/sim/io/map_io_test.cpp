@@ -1,6 +1,13 @@
 #include "sim/io/map_io.hpp"
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 #include "sim/io/input_error.hpp"
 
@@ -48,6 +55,33 @@ TEST(MapIoTest, AMapThatCannotFitIsRefusedUpFront) {
     EXPECT_THROW(LoadWorld(s), InputError);
   }
   EXPECT_GT(AvailableMemoryBytes(), 1e6);
+}
+
+// A map file counts too (fuzz_map_file found one whose leaves, coarsened
+// by a changed byte, took minutes to fill): one occupied 8 m leaf, centred
+// at (-100, -100, 4), at the scenario's 1 m is 8 x 8 x 8 = 512 voxels, so
+// 512 x 56 B = 28 672 B of map. Estimated from the leaves before filling.
+TEST(MapIoTest, AMapFileIsEstimatedBeforeItIsFilled) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("uavsec_coarse_" + std::to_string(::getpid()) + ".bt")).string();
+  octomap::OcTree coarse(8.0);
+  coarse.updateNode(octomap::point3d(-100.0f, -100.0f, 4.0f), true);
+  ASSERT_TRUE(coarse.writeBinary(path));
+  Scenario s = PaperScenario();
+  s.environment.resolution_m = 1.0;
+  s.environment.map_file = path;
+  EXPECT_EQ(LoadWorld(s, 28672.0).environment()->occupied_voxels(), 512);
+  try {
+    (void)LoadWorld(s, 28671.0);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& err) {
+    const std::string msg = err.what();
+    EXPECT_NE(msg.find("map file " + path + ": its occupied leaves (resolution 8 m) fill up to 512 voxels at "
+                       "environment.resolution_m = 1 m"),
+              std::string::npos)
+        << msg;
+  }
+  std::filesystem::remove(path);
 }
 
 }  // namespace
