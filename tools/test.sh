@@ -9,15 +9,15 @@
 #         ThreadSanitizer (preset tsan);
 #   fuzz  each libFuzzer harness for FUZZ_SECONDS (default 20) on its
 #         committed corpus (tools/fuzz.sh, the asan build's harnesses).
-# Any sanitizer report fails its test. Without arguments: ci, README's test
-# command and what .ci/run calls; `all` = ci asan tsan fuzz (issue 17 moves
-# .ci/run to `all` once its time on CI's 2 cores is measured within the
-# 90-minute limit: docs/reliability.md).
-# Usage: tools/test.sh [STAGE... | all]   (default: ci)
+# Any sanitizer report fails its test. Without arguments: all = ci asan
+# tsan fuzz, README's test command and what .ci/run calls (its time on 2
+# cores: README and docs/reliability.md); `bash tools/test.sh ci` for the
+# plain build's suite alone.
+# Usage: tools/test.sh [STAGE... | all]   (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 stages=("$@")
-[ ${#stages[@]} -gt 0 ] || stages=(ci)
+[ ${#stages[@]} -gt 0 ] || stages=(all)
 [ "${stages[*]}" != all ] || stages=(ci asan tsan fuzz)
 for s in "${stages[@]}"; do
   case "$s" in

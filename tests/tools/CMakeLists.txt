@@ -99,6 +99,30 @@ foreach(v IN LISTS variants)
     endif()
   endforeach()
 endforeach()
+# The longest tests first under ctest -j, so that a stage does not end on
+# one long test running alone (ctest starts tests in decreasing COST until
+# it has measured them; a fresh build has not). Seconds in the asan stage
+# (session 15; about 4.6 x the ci stage's).
+set(solver_costs compare_urban 950 compare 730 sweep_mpi 175 sweep_resume 150 robust 70 sweep_threads 70
+                 sweep_matches_compare 40 montecarlo_mpi 25)
+foreach(v IN LISTS variants)
+  set(prefix "${v}.")
+  if(v STREQUAL "none")
+    set(prefix "")
+  endif()
+  set(pairs ${solver_costs})
+  while(pairs)
+    list(POP_FRONT pairs case cost)
+    if(TEST ${prefix}cli.${case})
+      set_tests_properties(${prefix}cli.${case} PROPERTIES COST ${cost})
+    endif()
+  endwhile()
+endforeach()
+set_tests_properties(kill.sweep PROPERTIES COST 175)
+set_tests_properties(kill.compare PROPERTIES COST 90)
+set_tests_properties(kill.montecarlo PROPERTIES COST 31)
+set_tests_properties(fault.disk_fills PROPERTIES COST 230)
+set_tests_properties(cli.montecarlo_resume PROPERTIES COST 110)
 set_tests_properties(cli.plugin PROPERTIES ENVIRONMENT
   "UAVSEC_EXAMPLE_PLUGIN=$<TARGET_FILE:uavsec_example_plugin>;UAVSEC_NOT_A_PLUGIN=$<TARGET_FILE:uavsec_not_a_plugin>")
 
