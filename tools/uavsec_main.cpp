@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
       "  uavsec sweep --vary jammer.power_w=0.1:30:log7 --out sweep_pj   # SEE against P_J, four planners\n"
       "  uavsec scenario check my_scenario.yaml\n"
       "Exit status: 0 ok, 1 failed (a solver, a full disk, an output folder it may not write, an internal error),\n"
-      "2 bad input, 3 plan violates constraints.\n");
+      "2 bad input (or a run estimated to need more memory than the machine has: refused before any work),\n"
+      "3 plan violates constraints.\n");
   // In the order of `uavsec --help`.
   const std::vector<Command> commands = {AddEvalCommand(app),       AddPlanCommand(app),
                                          AddRunCommand(app),        AddCompareCommand(app),
