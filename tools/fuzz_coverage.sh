@@ -23,6 +23,13 @@ declare -A files=(
   [planner_options]="planners/registry.cpp"
   [vary_and_set]="sim/io/sweep_grid.cpp sim/io/scenario_settings.cpp"
 )
+# Where a file also holds writers the harness never calls (the checkpoint
+# files write the run's outputs too), the reader's own functions as well: a
+# regular expression over their (mangled) names.
+declare -A readers=(
+  [monte_carlo_checkpoint]="ReadCheckpoint|Join"
+  [sweep_checkpoint]="ReadSweepCheckpoint|PointRecordProblem|ParseCsv|CsvCells|CellNumber|SweepCsv|SweepJson|CsvText|ValueJson|McColumns"
+)
 cmake --preset fuzz-coverage >/dev/null
 cmake --build --preset fuzz-coverage -j "$(nproc)" --target "${targets[@]/#/fuzz_}" >/dev/null
 out=$(mktemp -d)
@@ -40,5 +47,12 @@ for t in "${targets[@]}"; do
   llvm-cov-16 report "$bin" -instr-profile="$out/$t.profdata" ${files[$t]} |
     awk -v t="$t" -v n="$inputs" '/^TOTAL|\.cpp/ { lines = $8; missed = $9; cover = $10;
       printf "%-24s %-40s lines %6s, missed %5s: %s  (%d inputs)\n", t, ($1 == "TOTAL" ? "all" : $1), lines, missed, cover, n }'
+  if [ -n "${readers[$t]:-}" ]; then
+    # shellcheck disable=SC2086
+    llvm-cov-16 report "$bin" -instr-profile="$out/$t.profdata" -show-functions ${files[$t]} |
+      awk -v t="$t" -v pat="${readers[$t]}" 'NF >= 10 && $1 ~ pat { lines += $5; missed += $6 }
+        END { printf "%-24s %-40s lines %6d, missed %5d: %.2f%%\n", t, "the reader'"'"'s functions", lines, missed,
+              100 * (lines - missed) / lines }'
+  fi
 done
 echo "profiles and logs: $out"

@@ -40,7 +40,7 @@ struct MemoryEstimate {
 // 32 x 32, 1 000 - 5 000 slots), and each plan a compare has finished
 // holds ~200 B more (its results, and what the allocator keeps); these are
 // at or above every measurement.
-inline constexpr double kBaseBytes = 16e6;
+inline constexpr double kBaseBytes = 24e6;
 inline constexpr double kRunBytesPerSlot = 2e3;
 inline constexpr double kRunBytesPerSlotElement = 600.0;
 inline constexpr double kKeptBytesPerSlot = 1e3;

@@ -41,7 +41,7 @@ TEST(MemoryEstimateTest, PartsByHand) {
   const Scenario s = PaperScenario();
   const MemoryEstimate e = EstimateMemory(s, {.runs_at_once = 1, .plans_kept = 3, .worst_case_searches = 2,
                                               .trial_threads = 2, .trial_planners = 2});
-  EXPECT_EQ(e.base_bytes, 16e6);
+  EXPECT_EQ(e.base_bytes, 24e6);
   EXPECT_EQ(e.runs_bytes, 464000.0);
   EXPECT_EQ(e.kept_bytes, 696000.0);
   EXPECT_EQ(e.trials_bytes, 40960.0);
