@@ -23,10 +23,13 @@ declare -A files=(
   [planner_options]="planners/registry.cpp"
   [vary_and_set]="sim/io/sweep_grid.cpp sim/io/scenario_settings.cpp"
 )
-# Where a file also holds writers the harness never calls (the checkpoint
-# files write the run's outputs too), the reader's own functions as well: a
-# regular expression over their (mangled) names.
+# Where a file also holds code the harness never calls (the checkpoint files
+# write the run's outputs too; scenario_yaml.cpp holds --set's key setter,
+# map_io.cpp the map writer and the memory probe), the reader's own
+# functions as well: a regular expression over their (mangled) names.
 declare -A readers=(
+  [scenario_yaml]="Loader|ScenarioToYaml"
+  [map_file]="ReadMap|LoadedMapVoxels|LoadWorldENS_8ScenarioEd"
   [monte_carlo_checkpoint]="ReadCheckpoint|Join"
   [sweep_checkpoint]="ReadSweepCheckpoint|PointRecordProblem|ParseCsv|CsvCells|CellNumber|SweepCsv|SweepJson|CsvText|ValueJson|McColumns"
 )
