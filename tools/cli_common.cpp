@@ -34,15 +34,35 @@ LoadedScenario LoadScenarioOrBuiltIn(const std::string& path, const std::vector<
   return {LoadWorld(std::move(s)), name + " --set " + DescribeSettings(settings)};
 }
 
-void RequireMemory(const Scenario& scenario, MemoryUse use, const std::string& command) {
+double MemoryForThisRun() {
+  // UAVSEC_MEMORY_BYTES=N: as if this much were available (a share of a
+  // machine that others use too; the tests of the limits).
+  if (const char* set = std::getenv("UAVSEC_MEMORY_BYTES")) {
+    char* end = nullptr;
+    const double bytes = std::strtod(set, &end);
+    if (end == set || *end != '\0' || !(bytes > 0.0)) {
+      throw InputError(std::string("UAVSEC_MEMORY_BYTES=") + set + ": not a number of bytes > 0");
+    }
+    return bytes;
+  }
+  // The estimate counts what this process already holds (the program, a
+  // built map), so what it holds is added to what is still available.
+  return AvailableMemoryBytes() + ResidentBytes();
+}
+
+void RequireMemory(const MemoryEstimate& estimate, const MemoryUse& use, const std::string& command) {
   // UAVSEC_SHOW_MEMORY=1: the estimate on stderr (docs/reliability.md; the
   // test that holds it to the measured peak RSS reads it).
   const char* show = std::getenv("UAVSEC_SHOW_MEMORY");
   if (show && std::string(show) == "1") {
-    std::fprintf(stderr, "uavsec: %s: memory estimate %.0f bytes: %s\n", command.c_str(),
-                 EstimateMemory(scenario, use).total_bytes(), EstimateMemory(scenario, use).Describe().c_str());
+    std::fprintf(stderr, "uavsec: %s: memory estimate %.0f bytes: %s\n", command.c_str(), estimate.total_bytes(),
+                 estimate.Describe().c_str());
   }
-  CheckMemoryFits(scenario, use, command, AvailableMemoryBytes());
+  CheckMemoryFits(estimate, use, command, MemoryForThisRun());
+}
+
+void RequireMemory(const World& world, const MemoryUse& use, const std::string& command) {
+  RequireMemory(EstimateMemory(world, use), use, command);
 }
 
 int ResolvedThreads(int threads) {

@@ -53,12 +53,17 @@ struct LoadedScenario {
 /// records them ("scenarios/paper.yaml --set jammer.power_w=5").
 LoadedScenario LoadScenarioOrBuiltIn(const std::string& path, const std::vector<std::string>& sets = {});
 
-/// Before any work: refuses `command` on `scenario` if what it would hold
-/// (`use`) is estimated to need more memory than this machine has
-/// available (sim/drivers/memory_estimate.hpp), with the estimate.
-/// `threads` 0 means every core, as --threads.
+/// Before the command's work (the world is built, nothing planned or
+/// written): refuses `command` if what it would hold (`use`) is estimated
+/// to need more memory than this process can get
+/// (sim/drivers/memory_estimate.hpp; MemoryForThisRun), with the estimate.
 /// @throws InputError
-void RequireMemory(const Scenario& scenario, MemoryUse use, const std::string& command);
+void RequireMemory(const World& world, const MemoryUse& use, const std::string& command);
+void RequireMemory(const MemoryEstimate& estimate, const MemoryUse& use, const std::string& command);
+/// The memory a command may use: UAVSEC_MEMORY_BYTES if set, else what is
+/// available (AvailableMemoryBytes) plus what this process already holds.
+/// @throws InputError if UAVSEC_MEMORY_BYTES is not a positive number
+double MemoryForThisRun();
 /// The worker count --threads N means (0: every core).
 int ResolvedThreads(int threads);
 

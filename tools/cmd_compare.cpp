@@ -28,7 +28,7 @@ int RunCompare(const CompareArgs& a) {
   }
   // The planners run one after the other; the last runs while the others'
   // results are held.
-  RequireMemory(loaded.scenario(),
+  RequireMemory(loaded.world,
                 {.runs_at_once = 1, .plans_kept = static_cast<int>(entries.size()) - 1,
                  .worst_case_searches = a.bound_only ? 0 : 1},
                 "compare");

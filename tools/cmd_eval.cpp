@@ -88,7 +88,7 @@ int RunEval(const EvalArgs& a) {
     std::cout << "scenario: " << loaded.source << " (none given; for yours: uavsec eval SCENARIO.yaml PLAN.csv)\n";
   }
   // The plan is read whole, then scored slot by slot: as a run's peak.
-  RequireMemory(s, {.runs_at_once = 1, .worst_case_searches = a.bound_only ? 0 : 1}, "eval");
+  RequireMemory(loaded.world, {.runs_at_once = 1, .worst_case_searches = a.bound_only ? 0 : 1}, "eval");
   PlanOrigin origin;
   const Plan plan = [&] {
     try {

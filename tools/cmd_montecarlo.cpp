@@ -96,15 +96,14 @@ int RunMonteCarloOn(const MpiWorld& world, const MonteCarloArgs& a) {
     job.planners.push_back({r.name, [r, scenario_world, seed] { return MakeRequestedPlanner(r, *scenario_world, seed); }});
   }
   {
-    // Each planner plans once and keeps its plan; the trial threads then
-    // evaluate every planner's plan. In replan mode every worker process
+    // Each planner plans once and keeps its plan, prepared for the trials
+    // once and shared by the threads. In replan mode every worker process
     // plans at once. Per process: ranks sharing a machine share its memory.
-    const int threads = ResolvedThreads(a.threads);
     const int planners = static_cast<int>(job.planners.size());
     const bool replan = o.mode == MonteCarloOptions::Mode::kReplan;
-    RequireMemory(loaded.scenario(),
-                  {.runs_at_once = replan ? threads : 1, .plans_kept = planners - 1, .worst_case_searches = 0,
-                   .trial_threads = threads, .trial_planners = planners},
+    RequireMemory(loaded.world,
+                  {.runs_at_once = replan ? ResolvedThreads(a.threads) : 1, .plans_kept = planners - 1,
+                   .worst_case_searches = 0, .trial_planners = planners},
                   "montecarlo");
   }
   MonteCarloRanks ranks{world.rank(), world.size(),

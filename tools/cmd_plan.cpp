@@ -19,7 +19,8 @@ struct PlanArgs {
 int RunPlanStraight(const PlanArgs& a) {
   RequireDistinct(a.out_path, {a.scenario_path});
   const LoadedScenario loaded = LoadScenarioOrBuiltIn(a.scenario_path, a.sets);
-  RequireMemory(loaded.scenario(), {.runs_at_once = 1, .worst_case_searches = 0}, "plan straight");
+  // No planning, no scoring: the plan alone, as a finished one.
+  RequireMemory(loaded.world, {.runs_at_once = 0, .plans_kept = 1, .worst_case_searches = 0}, "plan straight");
   const PlanOrigin origin = PlanOriginOf(loaded.scenario());
   WritePlanCsv(a.out_path, DirectPathPlan(loaded.scenario()), &origin);
   std::cout << "wrote " << a.out_path << " (straight line, " << loaded.scenario().mission.num_slots << " slots, "

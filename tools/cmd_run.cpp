@@ -40,7 +40,7 @@ int RunMission(const RunArgs& a) {
   const PlannerOptions options = ParseOptions(a.options);
   // The planner first: a bad name or option must not leave a folder behind.
   const std::unique_ptr<Planner> planner = MakePlanner(a.planner, options, a.plugin, loaded.world);
-  RequireMemory(loaded.scenario(), {.runs_at_once = 1, .worst_case_searches = a.bound_only ? 0 : 1},
+  RequireMemory(loaded.world, {.runs_at_once = 1, .worst_case_searches = a.bound_only ? 0 : 1},
                 "run");
   // Make sure the outputs can be written before flying the mission.
   const OutputFolder folder = OutputFolder::Claim("run", a.out_dir, a.force);

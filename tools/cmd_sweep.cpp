@@ -62,19 +62,35 @@ int RunSweepOn(const MpiWorld& mpi, const SweepArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
+  const std::vector<World> worlds = BuildSweepWorlds(points, planners);
   {
-    // Each worker process runs one point's compare at a time (and its Monte
-    // Carlo columns): the largest point, on every worker at once.
+    // Every point's world (its map) is held from here on; each worker
+    // process runs one point's compare at a time (and its Monte Carlo
+    // columns): the largest point's, on every worker at once.
     const int workers = std::min<int>(ResolvedThreads(a.threads), static_cast<int>(points.size()));
     const int n = static_cast<int>(planners.size());
-    for (const SweepPoint& p : points) {
-      RequireMemory(p.scenario,
-                    {.runs_at_once = workers, .plans_kept = workers * (n - 1), .worst_case_searches = a.bound_only ? 0 : workers,
-                     .trial_threads = a.mc_samples > 0 ? workers : 0, .trial_planners = n},
-                    "sweep point " + std::to_string(p.index) + " (" + DescribeSettings(p.settings) + ")");
+    const MemoryUse use{.runs_at_once = workers, .plans_kept = workers * (n - 1),
+                        .worst_case_searches = a.bound_only ? 0 : workers,
+                        .trial_planners = a.mc_samples > 0 ? workers * n : 0};
+    MemoryEstimate total;
+    double largest = -1.0;
+    std::string largest_point;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const MemoryEstimate e = EstimateMemory(worlds[i], use);
+      total.base_bytes = e.base_bytes;
+      total.map_bytes += e.map_bytes;
+      const double work = e.total_bytes() - e.base_bytes - e.map_bytes;
+      if (work <= largest) continue;
+      largest = work;
+      largest_point = "point " + std::to_string(points[i].index) + " (" + DescribeSettings(points[i].settings) + ")";
+      total.runs_bytes = e.runs_bytes;
+      total.kept_bytes = e.kept_bytes;
+      total.worst_case_bytes = e.worst_case_bytes;
+      total.trials_bytes = e.trials_bytes;
     }
+    RequireMemory(total, use, "sweep (all points' maps, and " + largest_point + " on each of " +
+                                  std::to_string(workers) + " worker(s))");
   }
-  const std::vector<World> worlds = BuildSweepWorlds(points, planners);
   std::optional<OutputFolder> folder;
   const std::string description = SweepDescription(loaded.scenario(), axes, planners, o);
 

@@ -1,6 +1,9 @@
 #include "sim/drivers/memory_estimate.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <fstream>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -26,7 +29,6 @@ void MemoryUse::Validate() const {
   const std::pair<const char*, int> fields[] = {{"runs_at_once", runs_at_once},
                                                 {"plans_kept", plans_kept},
                                                 {"worst_case_searches", worst_case_searches},
-                                                {"trial_threads", trial_threads},
                                                 {"trial_planners", trial_planners}};
   for (const auto& [name, value] : fields) {
     if (value < 0) throw std::invalid_argument(std::string("MemoryUse::") + name + " = " + std::to_string(value) + ": must be >= 0");
@@ -54,6 +56,21 @@ std::string MemoryEstimate::Describe() const {
   return list.empty() ? s : s + " (" + list + ")";
 }
 
+MemoryEstimate EstimateMemory(const World& world, const MemoryUse& use) {
+  MemoryEstimate e = EstimateMemory(world.scenario(), use);
+  const Environment* map = world.environment();
+  e.map_bytes = map ? static_cast<double>(map->occupied_voxels()) * kMapBytesPerVoxel : 0.0;
+  return e;
+}
+
+double ResidentBytes() {
+  std::ifstream in("/proc/self/statm");
+  double size = 0.0, resident = 0.0;
+  if (!(in >> size >> resident)) return 0.0;
+  const long page = ::sysconf(_SC_PAGE_SIZE);
+  return resident * static_cast<double>(page > 0 ? page : 4096);
+}
+
 MemoryEstimate EstimateMemory(const Scenario& scenario, const MemoryUse& use) {
   use.Validate();
   const double slots = scenario.mission.num_slots;
@@ -67,16 +84,16 @@ MemoryEstimate EstimateMemory(const Scenario& scenario, const MemoryUse& use) {
     e.worst_case_bytes = cells * (WorstCaseSearch::kCacheBytesPerCell +
                                   use.worst_case_searches * WorstCaseSearch::kWorkspaceBytesPerCell);
   }
-  e.trials_bytes = static_cast<double>(use.trial_threads) * use.trial_planners * slots * kTrialBytesPerSlotElement * elements;
+  e.trials_bytes = use.trial_planners * slots * kTrialBytesPerSlotElement * elements;
   e.map_bytes = scenario.environment.EstimatedVoxels() * kMapBytesPerVoxel;
   return e;
 }
 
-void CheckMemoryFits(const Scenario& scenario, const MemoryUse& use, const std::string& what, double available_bytes) {
-  const MemoryEstimate e = EstimateMemory(scenario, use);
+void CheckMemoryFits(const MemoryEstimate& e, const MemoryUse& use, const std::string& what,
+                     double available_bytes) {
   if (e.total_bytes() <= available_bytes) return;
   std::string change = "fewer slots (mission.num_slots), a smaller array (jammer.nx, jammer.ny)";
-  if (use.runs_at_once > 1 || use.trial_threads > 1) change += ", fewer --threads";
+  if (use.runs_at_once > 1) change += ", fewer --threads";
   if (use.plans_kept > 0) change += ", fewer --planners";
   if (e.map_bytes > 0.1 * e.total_bytes()) change += ", a coarser map (environment.resolution_m)";
   throw InputError(what + ": this run needs about " + e.Describe() + " of memory; " + FormatBytes(available_bytes) +

@@ -84,14 +84,42 @@ void CheckMapFits(const EnvironmentParams& environment, double budget_bytes) {
   throw InputError(msg);
 }
 
+namespace {
+
+// The room left under this process's cgroup (v2) memory limit, if it has
+// one: in a container or a batch job's slice that limit, not the machine's
+// memory, is where the kernel kills.
+double CgroupRoomBytes() {
+  std::ifstream self("/proc/self/cgroup");
+  std::string dir;
+  for (std::string line; std::getline(self, line);) {
+    if (line.rfind("0::", 0) == 0) dir = line.substr(3);
+  }
+  double room = 1e300;
+  // The limits of the process's own group and of each group above it.
+  for (std::filesystem::path p = "/sys/fs/cgroup" + dir;; p = p.parent_path()) {
+    std::ifstream max_file(p / "memory.max"), current_file(p / "memory.current");
+    double max = 0.0, current = 0.0;
+    if (max_file >> max && current_file >> current) room = std::min(room, std::max(0.0, max - current));
+    if (p == "/sys/fs/cgroup" || !p.has_parent_path() || p.parent_path() == p) break;
+  }
+  return room;
+}
+
+}  // namespace
+
 double AvailableMemoryBytes() {
+  double available = 0.0;
   std::ifstream in("/proc/meminfo");
   for (std::string line; std::getline(in, line);) {
     double kb = 0.0;
-    if (std::sscanf(line.c_str(), "MemAvailable: %lf kB", &kb) == 1) return kb * 1024.0;
+    if (std::sscanf(line.c_str(), "MemAvailable: %lf kB", &kb) == 1) available = kb * 1024.0;
   }
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 1e18;
+  if (available == 0.0) {
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+    available = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 1e18;
+  }
+  return std::min(available, CgroupRoomBytes());
 }
 
 World LoadWorld(Scenario scenario) { return LoadWorld(std::move(scenario), AvailableMemoryBytes()); }

@@ -34,8 +34,10 @@ World LoadWorld(Scenario scenario, double budget_bytes);
 /// @throws InputError
 void CheckMapFits(const EnvironmentParams& environment, double budget_bytes);
 
-/// The memory this machine has available now (/proc/meminfo's MemAvailable;
-/// else the physical memory), in bytes.
+/// The memory this process can still get now, in bytes: the machine's
+/// (/proc/meminfo's MemAvailable; else the physical memory), or less if the
+/// process's cgroup (and those above it) has a memory limit
+/// (memory.max - memory.current, cgroup v2).
 double AvailableMemoryBytes();
 
 /// Writes the map as an OctoMap binary tree (.bt), atomically.

@@ -34,11 +34,38 @@ case "$CASE" in
     refused compare "$UAVSEC" compare "${huge[@]}" --planners direct,fixed-antenna --out out
     has err.txt "finished plans"
     has err.txt "fewer --planners"
-    refused montecarlo "$UAVSEC" montecarlo "${huge[@]}" --planners direct --threads 2 --out out
+    refused montecarlo "$UAVSEC" montecarlo "${huge[@]}" --planners direct --mode replan --threads 2 --out out
     has err.txt "fewer --threads"
-    # A sweep names its point: the first is small, the second is not.
-    refused "sweep point 1 (mission.num_slots=1000000)" "$UAVSEC" sweep --vary mission.num_slots=40,1000000 \
-      --set jammer.nx=32 --set jammer.ny=32 --planners direct --threads 1 --out out
+    # A sweep names its largest point: the first is small, the second is not.
+    refused "sweep (all points' maps, and point 1 (mission.num_slots=1000000) on each of 1 worker(s))" \
+      "$UAVSEC" sweep --vary mission.num_slots=40,1000000 --set jammer.nx=32 --set jammer.ny=32 --planners direct \
+      --threads 1 --out out
+    # What each command holds at once, against a budget (UAVSEC_MEMORY_BYTES):
+    # 1 000 slots, 16 x 16, the bound only. By hand, one run is
+    # 1 000 x (2 000 + 600 x 256) = 155.6 MB, a finished plan held
+    # 1 000 x (1 000 + 300 x 256) = 77.8 MB, the program 24 MB:
+    mid=(--set mission.num_slots=1000 --set jammer.nx=16 --set jammer.ny=16)
+    export UAVSEC_MEMORY_BYTES=250e6
+    # a compare of three holds two finished plans: 24 + 155.6 + 2 x 77.8 = 335 MB;
+    refused compare "$UAVSEC" compare "${mid[@]}" --bound-only --planners direct,fixed-antenna,eve-oriented --out out
+    has err.txt "needs about 335 MB"
+    has err.txt "250 MB are available"
+    has err.txt "fewer --planners"
+    # replan mode plans on every worker at once: 4 x 155.6 + 24 + the trials'
+    # prepared plan 1 000 x 16 x 256 = 4.1 MB: 650 MB;
+    refused montecarlo "$UAVSEC" montecarlo "${mid[@]}" --planners direct --mode replan --threads 4 --samples 4 --out out
+    has err.txt "needs about 650 MB"
+    has err.txt "fewer --threads"
+    # a sweep of two points on two workers: 24 + 2 x 155.6 = 335 MB;
+    refused "sweep (all points' maps, and point 0 (jammer.power_w=1) on each of 2 worker(s))" \
+      "$UAVSEC" sweep "${mid[@]}" --vary jammer.power_w=1,2 --bound-only --planners direct --threads 2 --out out
+    has err.txt "needs about 335 MB"
+    # ... and one run (180 MB) fits and runs.
+    run 0 "$UAVSEC" run --planner direct "${mid[@]}" --bound-only --out out
+    [ -s out/summary.json ] || fail "run within the budget wrote no summary"
+    UAVSEC_MEMORY_BYTES=lots run 2 "$UAVSEC" run --planner direct --out out2
+    has err.txt "UAVSEC_MEMORY_BYTES=lots: not a number of bytes > 0"
+    unset UAVSEC_MEMORY_BYTES
     # scenario check says what a run will need.
     run 0 "$UAVSEC" scenario check "$SRC/scenarios/paper.yaml"
     has out.txt "memory: about "
@@ -54,6 +81,9 @@ cases = [
     ("run direct, 1000 slots, 4x4", "mission.num_slots=1000", "run --planner direct --out o"),
     ("run direct --bound-only, 1000 slots, 16x16", "mission.num_slots=1000 jammer.nx=16 jammer.ny=16",
      "run --planner direct --bound-only --out o"),
+    # the worst-case grid the largest part: eps = 100 m at 16 x 16, 619 369 cells
+    ("run direct, 40 slots, 16x16, eps 100 m", "jammer.nx=16 jammer.ny=16 eve.radius_m=100",
+     "run --planner direct --out o"),
     ("run proposed --bound-only, 500 slots, 8x8", "mission.num_slots=500 jammer.nx=8 jammer.ny=8",
      "run --planner proposed --bound-only --out o"),
     ("compare of three --bound-only, 1000 slots, 8x8", "mission.num_slots=1000 jammer.nx=8 jammer.ny=8",
