@@ -37,11 +37,11 @@ int RunScenario(const ScenarioArgs& a) {
   std::cout << a.check_path << ": ok (scenario '" << s.name << "', fingerprint " << ScenarioFingerprint(s) << ")\n";
   // What the commands will need (sim/drivers/memory_estimate.hpp), so that
   // a large mission can be sized before it is started.
-  const MemoryEstimate one = EstimateMemory(s, {.runs_at_once = 1, .plans_kept = 0, .worst_case_searches = 1});
-  const MemoryEstimate five = EstimateMemory(s, {.runs_at_once = 1, .plans_kept = 4, .worst_case_searches = 1});
+  const MemoryEstimate one = EstimateMemory(world, {.runs_at_once = 1, .plans_kept = 0, .worst_case_searches = 1});
+  const MemoryEstimate five = EstimateMemory(world, {.runs_at_once = 1, .plans_kept = 4, .worst_case_searches = 1});
   std::cout << "memory: about " << FormatBytes(one.total_bytes()) << " for uavsec run or eval, "
             << FormatBytes(five.total_bytes()) << " for a compare of five planners; "
-            << FormatBytes(AvailableMemoryBytes()) << " available now\n";
+            << FormatBytes(MemoryForThisRun()) << " available now\n";
   if (s.name == paper.name && ScenarioFingerprint(s) != ScenarioFingerprint(paper)) {
     std::cerr << "uavsec scenario check: warning: " << a.check_path << " is named '" << paper.name
               << "' but is not the paper's scenario (its fingerprint " << ScenarioFingerprint(paper)
