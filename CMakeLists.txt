@@ -20,6 +20,10 @@ option(UAVSEC_REQUIRE_MPI "Fail the configuration when MPI is not found" OFF)
 # CI sets this too: the solver tests must run under both BLAS libraries
 # Debian offers (tests/CMakeLists.txt), not only under those present.
 option(UAVSEC_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
+# The Python module (python/, docs/python.md): on when pybind11 is found;
+# CI requires it (tools/setup.sh installs pybind11-dev).
+option(UAVSEC_PYTHON "Build the Python module uavsec (pybind11; python/)" ON)
+option(UAVSEC_REQUIRE_PYTHON "Fail the configuration when the Python module cannot be built" OFF)
 option(UAVSEC_REQUIRE_BOTH_BLAS "Fail the configuration unless the reference BLAS and OpenBLAS are both installed" OFF)
 add_feature_info(UAVSEC_BUILD_TESTS UAVSEC_BUILD_TESTS "unit and command-line tests")
 add_feature_info(UAVSEC_BUILD_BENCHMARKS UAVSEC_BUILD_BENCHMARKS "Google Benchmark timings")
@@ -40,6 +44,21 @@ if(UAVSEC_WITH_MPI)
   endif()
 endif()
 add_feature_info(UAVSEC_WITH_MPI UAVSEC_WITH_MPI "montecarlo across MPI ranks (OpenMPI)")
+if(UAVSEC_PYTHON)
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 2.10 CONFIG)
+  endif()
+  if(NOT Python_FOUND OR NOT pybind11_FOUND)
+    if(UAVSEC_REQUIRE_PYTHON)
+      message(FATAL_ERROR "UAVSEC_REQUIRE_PYTHON is on but Python's headers or pybind11 were not found "
+                          "(tools/setup.sh installs python3-dev and pybind11-dev)")
+    endif()
+    message(STATUS "Python headers or pybind11 not found: no Python module (tools/setup.sh installs them)")
+    set(UAVSEC_PYTHON OFF)
+  endif()
+endif()
+add_feature_info(UAVSEC_PYTHON UAVSEC_PYTHON "the Python module uavsec (pybind11)")
 # OctoMap 1.9: targets `octomap` and `octomath` (no namespace).
 find_package(octomap REQUIRED)
 # Google Highway 1.0: SIMD with run-time dispatch and vector math (models/eve_batch).
@@ -253,6 +272,10 @@ write_basic_package_version_file("${PROJECT_BINARY_DIR}/uavsecConfigVersion.cmak
                                  COMPATIBILITY SameMinorVersion)
 install(FILES "${PROJECT_BINARY_DIR}/uavsecConfig.cmake" "${PROJECT_BINARY_DIR}/uavsecConfigVersion.cmake"
         DESTINATION lib/cmake/uavsec)
+
+if(UAVSEC_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(UAVSEC_BUILD_TESTS)
   enable_testing()

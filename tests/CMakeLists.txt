@@ -190,3 +190,19 @@ foreach(arrow "models;models/scenario.hpp;planners/planner.hpp"
                    ${allowed} ${forbidden} "-I$<JOIN:$<TARGET_PROPERTY:uavsec_${layer},INCLUDE_DIRECTORIES>,;-I>"
            COMMAND_EXPAND_LISTS)
 endforeach()
+
+# The Python module (python/, issue 18): each pytest file of tests/python is
+# one test, run by the interpreter the module was built for, against this
+# build's module and CLI (the tests compare the two).
+if(UAVSEC_PYTHON)
+  file(GLOB UAVSEC_PYTEST_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py")
+  foreach(f IN LISTS UAVSEC_PYTEST_FILES)
+    get_filename_component(name "${f}" NAME_WE)
+    add_test(NAME python.${name}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${f}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${name} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;UAVSEC_CLI=$<TARGET_FILE:uavsec>;UAVSEC_SOURCE=${PROJECT_SOURCE_DIR}"
+      TIMEOUT 600)
+  endforeach()
+endif()

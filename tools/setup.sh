@@ -12,6 +12,8 @@ PACKAGES=(
   libopenmpi-dev openmpi-bin liboctomap-dev libhwy-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-yaml python3-matplotlib
+  # The Python module (python/, docs/python.md) and its tests.
+  python3-dev pybind11-dev python3-pytest
   # GNU time (/usr/bin/time): peak memory in tools/growth_study.sh.
   time
   # Both BLAS/LAPACK builds Debian offers: the solver tests run under each

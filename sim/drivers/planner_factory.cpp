@@ -8,6 +8,15 @@
 #include "sim/io/plan_csv.hpp"
 
 namespace uavsec {
+namespace {
+
+void RequireTakesInitialPlan(const Planner& planner) {
+  if (!planner.TakesInitialPlan()) {
+    throw InputError("planner '" + planner.name() + "' has no option 'init' (it does not start from a plan)");
+  }
+}
+
+}  // namespace
 
 std::unique_ptr<Planner> MakePlanner(const std::string& name, PlannerOptions options, const std::string& plugin_path,
                                      const World& world) {
@@ -25,18 +34,21 @@ std::unique_ptr<Planner> MakePlanner(const std::string& name, PlannerOptions opt
     throw InputError(e.what());
   }
   if (!init_path.empty()) {
-    if (!planner->TakesInitialPlan()) {
-      throw InputError("planner '" + name + "' has no option 'init' (it does not start from a plan)");
-    }
-    Plan plan = ReadPlanCsv(init_path, scenario.num_ma_elements(), scenario.mission.num_slots);
-    const std::vector<PlanViolation> bad = FindPlanViolations(world, plan);
-    if (!bad.empty()) {
-      throw InputError("planner '" + name + "': init plan " + init_path + " violates the scenario's constraints:\n" +
-                       FormatViolations(bad));
-    }
-    planner->SetInitialPlan(std::move(plan));
+    RequireTakesInitialPlan(*planner);  // before the file is read: that error first
+    SetCheckedInitialPlan(*planner, ReadPlanCsv(init_path, scenario.num_ma_elements(), scenario.mission.num_slots),
+                          world, "init plan " + init_path);
   }
   return planner;
+}
+
+void SetCheckedInitialPlan(Planner& planner, Plan plan, const World& world, const std::string& what) {
+  RequireTakesInitialPlan(planner);
+  const std::vector<PlanViolation> bad = FindPlanViolations(world, plan);
+  if (!bad.empty()) {
+    throw InputError("planner '" + planner.name() + "': " + what + " violates the scenario's constraints:\n" +
+                     FormatViolations(bad));
+  }
+  planner.SetInitialPlan(std::move(plan));
 }
 
 }  // namespace uavsec

@@ -18,4 +18,10 @@ namespace uavsec {
 std::unique_ptr<Planner> MakePlanner(const std::string& name, PlannerOptions options, const std::string& plugin_path,
                                      const World& world);
 
+/// Hands `plan` (`what` names it in messages: "init plan a.csv") to a
+/// planner that starts from one, after checking it against `world`.
+/// @throws InputError if the planner takes no initial plan or the plan
+/// violates the scenario's constraints (every violation listed).
+void SetCheckedInitialPlan(Planner& planner, Plan plan, const World& world, const std::string& what);
+
 }  // namespace uavsec

@@ -15,6 +15,10 @@
 namespace uavsec {
 namespace {
 
+nlohmann::json Totals(const Evaluation& ev) { return EvaluationToJson(ev)["totals"]; }
+
+}  // namespace
+
 std::string SlotsCsv(const RunResult& r, double dt) {
   std::string out =
       "n,t_s,speed_planned_mps,speed_flown_mps,propulsion_energy_planned_j,propulsion_energy_flown_j,"
@@ -77,22 +81,7 @@ std::string IterationsCsv(const RunResult& r) {
   return out;
 }
 
-nlohmann::json Totals(const Evaluation& ev) { return EvaluationToJson(ev)["totals"]; }
-
-}  // namespace
-
-void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario& scenario,
-                     const RunDescription& d) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create output folder '" + dir + "': " + ec.message());
-  const std::filesystem::path base(dir);
-  const PlanOrigin origin = PlanOriginOf(scenario);
-  WriteFileAtomically((base / "plan.csv").string(), FormatPlanCsv(r.commanded, &origin));
-  WriteFileAtomically((base / "flown.csv").string(), FormatPlanCsv(r.flown, &origin));
-  WriteFileAtomically((base / "slots.csv").string(), SlotsCsv(r, scenario.dt_s()));
-  if (!r.iterations.empty()) WriteFileAtomically((base / "iterations.csv").string(), IterationsCsv(r));
-
+nlohmann::json RunSummaryJson(const RunResult& r, const Scenario& scenario, const RunDescription& d) {
   nlohmann::json j;
   j["uavsec_version"] = UAVSEC_VERSION;
   j["linear_algebra"] = LinearAlgebraJson();
@@ -134,7 +123,21 @@ void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario&
     for (const FlownSlot& f : r.slots) level += f.propulsion_energy_level_j;
     j["flown"]["propulsion_energy_level_j"] = level;
   }
-  WriteFileAtomically((base / "summary.json").string(), j.dump(2) + "\n");
+  return j;
+}
+
+void WriteRunOutputs(const std::string& dir, const RunResult& r, const Scenario& scenario,
+                     const RunDescription& d) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create output folder '" + dir + "': " + ec.message());
+  const std::filesystem::path base(dir);
+  const PlanOrigin origin = PlanOriginOf(scenario);
+  WriteFileAtomically((base / "plan.csv").string(), FormatPlanCsv(r.commanded, &origin));
+  WriteFileAtomically((base / "flown.csv").string(), FormatPlanCsv(r.flown, &origin));
+  WriteFileAtomically((base / "slots.csv").string(), SlotsCsv(r, scenario.dt_s()));
+  if (!r.iterations.empty()) WriteFileAtomically((base / "iterations.csv").string(), IterationsCsv(r));
+  WriteFileAtomically((base / "summary.json").string(), RunSummaryJson(r, scenario, d).dump(2) + "\n");
 }
 
 }  // namespace uavsec

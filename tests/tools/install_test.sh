@@ -30,6 +30,20 @@ assert abs(t - 100.0) < 1e-9, t
 PY
 run 2 "$WORK/prefix/bin/uavsec" run --plugin ./plugin/libnudge.so --planner nudge --option power_share=2 --out bad
 has err.txt "power_share=2: must be in [0, 1]"
+# The Python package (docs/python.md), where the README says, when this
+# build has it (not the sanitizer builds): importable from there alone.
+if [ -e "$BUILD/python/uavsec/__init__.py" ]; then
+  pyver=$(/usr/bin/python3 -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+  site="$WORK/prefix/lib/python$pyver/dist-packages"
+  [ -e "$site/uavsec/__init__.py" ] && ls "$site"/uavsec/_core.*.so >/dev/null 2>&1 ||
+    fail "cmake --install did not put the Python package into lib/python$pyver/dist-packages/uavsec"
+  (cd "$WORK" && env -u PYTHONPATH PYTHONPATH="$site" /usr/bin/python3 -c '
+import sys, uavsec
+assert uavsec.__file__.startswith(sys.argv[1]), uavsec.__file__
+s = uavsec.Scenario.paper()
+print(uavsec.evaluate(s, uavsec.plan(s, "direct")["plan"])["totals"]["see_worst_bit_per_hz_per_j"])' "$site" \
+    >py.txt 2>&1) || { cat "$WORK/py.txt"; fail "the installed Python package does not import and evaluate"; }
+fi
 # docs/planners.md shows exactly these two files.
 /usr/bin/python3 - "$SRC/docs/planners.md" "$SRC/docs/examples/plugin" <<'PY' || fail "docs/planners.md does not show the example as it is"
 import sys, re, pathlib

@@ -1,0 +1,234 @@
+// montecarlo and sweep: RunMonteCarloJob and RunSweep, as `uavsec
+// montecarlo` and `uavsec sweep` run them (one process; the same files).
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <pybind11/stl.h>
+
+#include "python/bind_common.hpp"
+#include "python/bind_planner.hpp"
+#include "python/bind_runs.hpp"
+#include "sim/drivers/monte_carlo_driver.hpp"
+#include "sim/drivers/sweep.hpp"
+#include "sim/drivers/planner_factory.hpp"
+#include "sim/io/input_error.hpp"
+#include "sim/io/output_folder.hpp"
+#include "sim/io/scenario_yaml.hpp"
+#include "sim/io/sweep_grid.hpp"
+#include "sim/io/sweep_output.hpp"
+
+namespace uavsec::python {
+namespace {
+
+std::string ReadText(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A planner for the trials, made again for every replanned trial: a
+// built-in one from its name and options (no Python object, so that the
+// worker threads need no GIL), a Python one through its object.
+struct TrialPlanner {
+  std::string name;
+  PlannerOptions options;
+  std::optional<Plan> init;
+  py::handle python;  // kept alive by the caller's planners= list
+};
+
+py::dict MonteCarlo(const PyScenario& s, const py::list& planners, const py::object& options, std::int64_t samples,
+                    std::uint64_t seed, const std::string& mode, const std::string& distribution, double sigma_m,
+                    int threads, const std::string& trials, const std::string& out_dir, bool force) {
+  if (planners.empty()) throw std::invalid_argument("montecarlo: planners= is empty: give at least one");
+  if (!options.is_none() && !py::isinstance<py::dict>(options)) {
+    throw std::invalid_argument("montecarlo: options must be a dict {planner name: {key: value}}");
+  }
+  const py::dict per_planner = options.is_none() ? py::dict() : options.cast<py::dict>();
+  const World& world = s.world();
+  MonteCarloJob job;
+  job.world = &world;
+  job.scenario_source = s.source();
+  if (trials != "csv" && trials != "none") throw InputError("montecarlo: trials=" + trials + " (valid: csv, none)");
+  job.write_trials_csv = trials == "csv";
+  MonteCarloOptions& o = job.options;
+  if (mode == "evaluate") {
+    o.mode = MonteCarloOptions::Mode::kEvaluate;
+  } else if (mode == "replan") {
+    o.mode = MonteCarloOptions::Mode::kReplan;
+  } else {
+    throw InputError("montecarlo: mode=" + mode + " (valid: evaluate, replan)");
+  }
+  if (distribution == "uniform") {
+    o.distribution.kind = EveDistribution::Kind::kUniform;
+  } else if (distribution == "gaussian") {
+    o.distribution.kind = EveDistribution::Kind::kGaussian;
+  } else {
+    throw InputError("montecarlo: distribution=" + distribution + " (valid: uniform, gaussian)");
+  }
+  o.distribution.sigma_m = sigma_m;
+  o.samples = samples;
+  o.seed = seed;
+  o.threads = threads;
+
+  MonteCarloDescription& d = job.description;
+  d.scenario_fingerprint = ScenarioFingerprint(s.scenario());
+  d.mode = mode;
+  d.seed = seed;
+  d.distribution = distribution == "uniform" ? "uniform" : "gaussian sigma_m=" + FieldChecker::Format(sigma_m);
+  bool any_python = false;
+  for (const py::handle spec : planners) {
+    // Made once here so that a bad name or option is bad input before any trial.
+    const bool python = IsPythonPlanner(spec);
+    const std::string name = python ? PythonPlannerName(spec) : py::str(spec).cast<std::string>();
+    const py::object opts = per_planner.contains(name) ? py::object(per_planner[py::str(name)]) : py::object(py::none());
+    MadePlanner made = MakeAnyPlanner(s, spec, opts, seed);
+    TrialPlanner t{made.name, made.options, std::nullopt, python ? spec : py::handle()};
+    if (made.options.count("init") && made.options.at("init") == "<uavsec.Plan>") {
+      t.init = WithTimes(py::dict(opts)["init"].cast<Plan>(), s.scenario());
+      t.options.erase("init");
+    }
+    any_python = any_python || python;
+    std::string id = made.name;
+    for (const auto& [k, v] : made.options) id += " " + k + "=" + v;
+    if (python) id += " plugin=<python>";
+    d.planners.push_back(id);
+    job.planners.push_back({made.name, [t, &world, seed]() -> std::unique_ptr<Planner> {
+                              if (t.python) return MakePythonPlanner(t.python);
+                              std::unique_ptr<Planner> p = MakePlanner(t.name, t.options, "", world);
+                              if (t.init) SetCheckedInitialPlan(*p, *t.init, world, "init plan (a uavsec.Plan)");
+                              p->SetSeed(seed);
+                              return p;
+                            }});
+  }
+  for (const auto& [k, v] : per_planner) {
+    const std::string name = py::str(k).cast<std::string>();
+    bool found = false;
+    for (const MonteCarloPlanner& p : job.planners) found = found || p.name == name;
+    if (!found) throw std::invalid_argument("montecarlo: options for '" + name + "', which is not in planners=");
+  }
+  // Replanned trials on several cores run in forked processes, where a
+  // Python planner cannot run: its trials run here, one at a time.
+  if (any_python && o.mode == MonteCarloOptions::Mode::kReplan) {
+    if (threads > 1) {
+      throw std::invalid_argument("montecarlo: a Python planner replans in this process: threads=" +
+                                  std::to_string(threads) + " is not possible with it (use threads=1)");
+    }
+    o.threads = 1;
+  }
+  try {
+    o.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("montecarlo: ") + e.what());
+  }
+
+  // Without out=, the files go to a folder of our own, read back, removed.
+  std::optional<std::filesystem::path> temporary;
+  if (out_dir.empty()) {
+    char name[] = "/tmp/uavsec-montecarlo-XXXXXX";
+    if (!::mkdtemp(name)) throw std::runtime_error("montecarlo: cannot make a temporary folder in /tmp");
+    temporary = name;
+  }
+  job.out_dir = temporary ? temporary->string() : out_dir;
+  std::optional<OutputFolder> folder;
+  py::dict result;
+  try {
+    MonteCarloOutcome outcome;
+    {
+      py::gil_scoped_release release;
+      outcome = RunMonteCarloJob(
+          job, MonteCarloRanks{}, [&] { folder.emplace(OutputFolder::Claim("montecarlo", job.out_dir, force)); }, {});
+    }
+    folder->Finish();
+    const std::filesystem::path dir(job.out_dir);
+    result["summary"] = LoadsJson(ReadText(dir / "montecarlo.json"));
+    result["trials"] = job.write_trials_csv ? py::object(py::str(ReadText(dir / "trials.csv"))) : py::object(py::none());
+  } catch (...) {
+    if (temporary) std::filesystem::remove_all(*temporary);
+    throw;
+  }
+  if (temporary) std::filesystem::remove_all(*temporary);
+  return result;
+}
+
+py::dict Sweep(const PyScenario& s, const std::vector<std::string>& vary, const py::list& planners,
+              const py::object& options, std::uint64_t seed, std::int64_t mc_samples, int threads, bool worst_case,
+              bool certify) {
+  if (vary.empty()) throw std::invalid_argument("sweep: vary= is empty: give at least one KEY=FROM:TO:STEPS axis");
+  if (planners.empty()) throw std::invalid_argument("sweep: planners= is empty: give at least one");
+  if (!options.is_none() && !py::isinstance<py::dict>(options)) {
+    throw std::invalid_argument("sweep: options must be a dict {planner name: {key: value}}");
+  }
+  const py::dict per_planner = options.is_none() ? py::dict() : options.cast<py::dict>();
+  std::vector<SweepAxis> axes;
+  for (const std::string& v : vary) axes.push_back(ParseSweepAxis(v));
+  const std::vector<SweepPoint> points = BuildSweepPoints(s.scenario(), axes);
+  std::vector<SweepPlanner> list;
+  bool any_python = false;
+  for (const py::handle spec : planners) {
+    const bool python = IsPythonPlanner(spec);
+    const std::string name = python ? PythonPlannerName(spec) : py::str(spec).cast<std::string>();
+    const py::object opts = per_planner.contains(name) ? py::object(per_planner[py::str(name)]) : py::object(py::none());
+    const MadePlanner made = MakeAnyPlanner(s, spec, opts, seed);  // bad input before any point
+    if (made.options.count("init")) throw std::invalid_argument("sweep: init= differs per point's scenario: not in a sweep");
+    any_python = any_python || python;
+    const py::handle handle = python ? spec : py::handle();
+    list.push_back({made.name, made.options, python ? "<python>" : "",
+                    [handle, name = made.name, o = made.options, seed](const World& w) -> std::unique_ptr<Planner> {
+                      if (handle) return MakePythonPlanner(handle);
+                      std::unique_ptr<Planner> p = MakePlanner(name, o, "", w);
+                      p->SetSeed(seed);
+                      return p;
+                    }});
+  }
+  SweepOptions o;
+  if (certify && !worst_case) throw std::invalid_argument("sweep: certify=True needs worst_case=True");
+  o.engine.evaluator.worst_case = worst_case;
+  o.engine.evaluator.certify = certify;
+  o.mc_samples = mc_samples;
+  o.seed = seed;
+  o.threads = threads;
+  // Points on several cores run in forked processes, where a Python planner cannot run.
+  if (any_python) {
+    if (threads > 1) {
+      throw std::invalid_argument("sweep: a Python planner runs in this process: threads=" + std::to_string(threads) +
+                                  " is not possible with it (use threads=1)");
+    }
+    o.threads = 1;
+  }
+  o.Validate();
+  SweepResults results;
+  std::vector<World> worlds;
+  std::string description;
+  {
+    py::gil_scoped_release release;
+    worlds = BuildSweepWorlds(points, list);
+    description = SweepDescription(s.scenario(), axes, list, o);
+    results = RunSweep(points, worlds, list, o, description, s.source(), SweepRanks{}, {}, {});
+  }
+  py::dict out;
+  out["table"] = SweepCsv(axes, results.points);
+  out["json"] = LoadsJson(SweepJson(axes, results.points, s.source(), SweepRunJson(o)));
+  out["failed_runs"] = results.failed_runs;
+  return out;
+}
+
+}  // namespace
+
+void BindBatch(py::module_& m) {
+  m.def("_montecarlo", &MonteCarlo, py::arg("scenario"), py::arg("planners"), py::arg("options") = py::none(),
+        py::arg("samples") = 1000, py::arg("seed") = 1, py::arg("mode") = "evaluate",
+        py::arg("distribution") = "uniform", py::arg("sigma_m") = 25.0, py::arg("threads") = 0,
+        py::arg("trials") = "csv", py::arg("out") = "", py::arg("force") = false);
+  m.def("_sweep", &Sweep, py::arg("scenario"), py::arg("vary"), py::arg("planners"), py::arg("options") = py::none(),
+        py::arg("seed") = 1, py::arg("mc_samples") = 0, py::arg("threads") = 0, py::arg("worst_case") = true,
+        py::arg("certify") = false);
+}
+
+}  // namespace uavsec::python

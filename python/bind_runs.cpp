@@ -1,0 +1,272 @@
+// evaluate, plan, fly and compare: what `uavsec eval`, `plan`, `run` and
+// `compare` compute, with the GIL released while they do.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <pybind11/stl.h>
+
+#include "planners/registry.hpp"
+#include "python/bind_common.hpp"
+#include "python/bind_planner.hpp"
+#include "python/bind_runs.hpp"
+#include "sim/drivers/compare.hpp"
+#include "sim/drivers/planner_factory.hpp"
+#include "sim/engine.hpp"
+#include "sim/evaluator.hpp"
+#include "sim/io/output_folder.hpp"
+#include "sim/io/plan_csv.hpp"
+#include "sim/io/report_json.hpp"
+#include "sim/io/run_output.hpp"
+
+namespace uavsec::python {
+namespace {
+
+// A planner option's value as --option would spell it.
+std::string OptionText(const std::string& planner, const std::string& key, const py::handle& value) {
+  if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value)) return py::repr(value).cast<std::string>();
+  if (py::hasattr(value, "__fspath__")) return py::str(value.attr("__fspath__")()).cast<std::string>();
+  throw std::invalid_argument("planner '" + planner + "': option " + key + "=" + py::repr(value).cast<std::string>() +
+                              ": a string, a number" + (key == "init" ? ", a path or a uavsec.Plan" : " or a path") +
+                              " is expected");
+}
+
+struct OptionsAndInit {
+  PlannerOptions options;
+  std::optional<Plan> init;  // init=uavsec.Plan
+};
+
+OptionsAndInit ReadOptions(const std::string& planner, const py::handle& options) {
+  OptionsAndInit out;
+  if (options.is_none()) return out;
+  if (!py::isinstance<py::dict>(options)) {
+    throw std::invalid_argument("planner '" + planner + "': options must be a dict {\"max_iterations\": 5, ...}, got " +
+                                py::repr(options).cast<std::string>());
+  }
+  for (const auto& [k, v] : options.cast<py::dict>()) {
+    const std::string key = py::str(k).cast<std::string>();
+    if (key == "init" && py::isinstance<Plan>(v)) {
+      out.init = v.cast<Plan>();
+    } else {
+      out.options[key] = OptionText(planner, key, v);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+MadePlanner MakeAnyPlanner(const PyScenario& s, const py::handle& spec, const py::handle& options, std::uint64_t seed) {
+  MadePlanner made;
+  if (IsPythonPlanner(spec)) {
+    const std::string name = PythonPlannerName(spec);
+    if (!options.is_none() && py::len(options) > 0) {
+      throw std::invalid_argument("planner '" + name + "' is a Python planner: give it its options yourself, not options=");
+    }
+    made.planner = MakePythonPlanner(spec);
+    made.name = name;
+    made.python = true;
+    return made;
+  }
+  if (!py::isinstance<py::str>(spec)) {
+    throw std::invalid_argument("a planner is a registered planner's name (uavsec.planners()) or an object with start() "
+                                "and command() (a uavsec.Planner), got " + py::repr(spec).cast<std::string>());
+  }
+  made.name = spec.cast<std::string>();
+  OptionsAndInit o = ReadOptions(made.name, options);
+  made.options = o.options;
+  made.planner = MakePlanner(made.name, o.options, "", s.world());
+  if (o.init) {
+    SetCheckedInitialPlan(*made.planner, WithTimes(*o.init, s.scenario()), s.world(), "init plan (a uavsec.Plan)");
+    made.options["init"] = "<uavsec.Plan>";
+  }
+  made.planner->SetSeed(seed);
+  return made;
+}
+
+py::dict RunToPython(const RunResult& r, const PyScenario& s, const MadePlanner& made, const EngineOptions& engine) {
+  RunDescription d{s.source(), made.name, made.options, made.python ? "<python>" : "", engine};
+  py::dict out;
+  out["name"] = made.name;
+  out["status"] = ToString(r.status);
+  out["error"] = r.error;
+  out["failed_slot"] = r.failed_slot;
+  out["commanded"] = r.commanded;
+  out["flown"] = r.flown;
+  out["slots"] = SlotsCsv(r, s.scenario().dt_s());
+  out["iterations"] = IterationsCsv(r);
+  out["summary"] = LoadsJson(RunSummaryJson(r, s.scenario(), d).dump());
+  out["planning_time_s"] = r.planning_time_s;
+  return out;
+}
+
+namespace {
+
+py::object Evaluate(const PyScenario& s, const Plan& plan, bool worst_case, bool certify, double gap, long budget) {
+  EvaluatorOptions o;
+  o.worst_case = worst_case;
+  if (certify && !worst_case) throw std::invalid_argument("evaluate: certify=True needs worst_case=True");
+  o.certify = certify;
+  o.certificate.gap_bps_per_hz = gap;
+  o.certificate.max_cells = budget;
+  o.Validate();
+  const World& world = s.world();
+  const Plan p = WithTimes(plan, s.scenario());
+  Evaluation ev;
+  {
+    py::gil_scoped_release release;
+    const Evaluator evaluator(world, o);
+    ev = evaluator.Evaluate(p);
+  }
+  if (!ev.valid) {
+    ThrowInvalidPlan("evaluate: the plan is not a valid plan for " + s.source() + " (" +
+                         std::to_string(ev.violations.size()) + " violated constraint" +
+                         (ev.violations.size() == 1 ? "" : "s") + "); it is not scored:",
+                     ev.violations);
+  }
+  return LoadsJson(EvaluationToJson(ev).dump());
+}
+
+RunResult Fly(const World& world, Planner& planner, const EngineOptions& o) {
+  py::gil_scoped_release release;
+  const Engine engine(world, o);
+  return engine.Run(planner);
+}
+
+EngineOptions Options(bool worst_case, bool certify, bool from_hover) {
+  if (certify && !worst_case) throw std::invalid_argument("certify=True needs worst_case=True");
+  EngineOptions o;
+  o.evaluator.worst_case = worst_case;
+  o.evaluator.certify = certify;
+  o.start_at_first_slot_velocity = !from_hover;
+  o.Validate();
+  return o;
+}
+
+[[noreturn]] void ThrowRunFailed(const RunResult& r, py::dict result) {
+  py::module_ core = py::module_::import("uavsec._core");
+  py::object type = r.status == RunStatus::kPlannerFailed ? core.attr("PlannerError")
+                                                          : py::reinterpret_borrow<py::object>(PyExc_RuntimeError);
+  py::object error = type(r.error);
+  error.attr("result") = result;
+  PyErr_SetObject(type.ptr(), error.ptr());
+  throw py::error_already_set();
+}
+
+py::dict PlanWithPlanner(const PyScenario& s, const py::object& planner, const py::object& options, std::uint64_t seed,
+                         bool worst_case) {
+  MadePlanner made = MakeAnyPlanner(s, planner, options, seed);
+  const EngineOptions o = Options(worst_case, false, false);
+  const RunResult r = Fly(s.world(), *made.planner, o);
+  py::dict out = RunToPython(r, s, made, o);
+  if (!r.ok()) ThrowRunFailed(r, out);
+  py::dict result;
+  result["name"] = made.name;
+  result["plan"] = r.commanded;
+  result["iterations"] = out["iterations"];
+  result["planning_time_s"] = r.planning_time_s;
+  result["totals"] = out["summary"]["planned"];
+  return result;
+}
+
+py::dict FlyAny(const PyScenario& s, const py::object& what, const py::object& options, std::uint64_t seed,
+                bool worst_case, bool certify, bool from_hover) {
+  MadePlanner made;
+  if (py::isinstance<Plan>(what)) {
+    if (!options.is_none() && py::len(options) > 0) throw std::invalid_argument("fly: options= is for a planner, not a plan");
+    const Plan plan = WithTimes(what.cast<Plan>(), s.scenario());
+    const std::vector<PlanViolation> bad = FindPlanViolations(s.world(), plan);
+    if (!bad.empty()) {
+      ThrowInvalidPlan("fly: the plan is not a valid plan for " + s.source() + " (" + std::to_string(bad.size()) +
+                           " violated constraint" + (bad.size() == 1 ? "" : "s") + "); it is not flown:",
+                       bad);
+    }
+    made.planner = MakeReplayPlanner(plan);
+    made.name = "plan";
+  } else {
+    made = MakeAnyPlanner(s, what, options, seed);
+  }
+  const EngineOptions o = Options(worst_case, certify, from_hover);
+  const RunResult r = Fly(s.world(), *made.planner, o);
+  py::dict out = RunToPython(r, s, made, o);
+  if (!r.ok()) ThrowRunFailed(r, out);
+  return out;
+}
+
+py::dict Compare(const PyScenario& s, const py::list& planners, const py::object& options, std::uint64_t seed,
+                 bool worst_case, bool certify, const std::string& out_dir, bool force) {
+  if (planners.empty()) throw std::invalid_argument("compare: planners= is empty: give at least one");
+  if (!options.is_none() && !py::isinstance<py::dict>(options)) {
+    throw std::invalid_argument("compare: options must be a dict {planner name: {key: value}}");
+  }
+  const py::dict per_planner = options.is_none() ? py::dict() : options.cast<py::dict>();
+  std::vector<MadePlanner> made;
+  std::vector<std::string> names;
+  for (const py::handle spec : planners) {
+    made.push_back(MakeAnyPlanner(s, spec, py::none(), seed));
+    names.push_back(made.back().name);
+  }
+  for (const auto& [k, v] : per_planner) {
+    const std::string name = py::str(k).cast<std::string>();
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw std::invalid_argument("compare: options for '" + name + "', which is not in planners=");
+    MadePlanner& m = made[static_cast<std::size_t>(it - names.begin())];
+    if (m.python) throw std::invalid_argument("compare: '" + name + "' is a Python planner: options= is for built-in ones");
+    m = MakeAnyPlanner(s, py::str(name), v, seed);
+  }
+  const EngineOptions o = Options(worst_case, certify, false);
+  std::optional<OutputFolder> folder;
+  if (!out_dir.empty()) folder.emplace(OutputFolder::Claim("compare", out_dir, force));
+  std::vector<CompareEntry> entries;
+  for (MadePlanner& m : made) entries.push_back({std::move(m.planner), m.options, m.python ? "<python>" : ""});
+  Comparison c;
+  {
+    py::gil_scoped_release release;
+    c = RunComparison(s.world(), entries, o);
+  }
+  if (folder) {
+    WriteComparison(out_dir, c, s.scenario(), s.source(), o);
+    folder->Finish();
+  }
+  py::dict runs;
+  for (std::size_t i = 0; i < c.planners.size(); ++i) {
+    MadePlanner m;
+    m.name = c.planners[i].name;
+    m.options = c.planners[i].options;
+    m.python = made[i].python;
+    runs[py::str(m.name)] = RunToPython(c.planners[i].run, s, m, o);
+  }
+  py::dict result;
+  result["table"] = ComparisonCsv(c);
+  result["runs"] = runs;
+  result["ceiling_see_bit_per_hz_per_j"] = c.ceiling.see_bit_per_hz_per_j;
+  result["all_ok"] = c.all_ok();
+  return result;
+}
+
+}  // namespace
+
+void BindRuns(py::module_& m) {
+  m.def("planners", [] {
+    py::dict out;
+    for (const PlannerEntry& e : BuiltInPlanners()) out[py::str(std::string(e.name))] = std::string(e.description);
+    return out;
+  }, "The registered planners, {name: description}, sorted by name (uavsec run --list).");
+  m.def("_evaluate", &Evaluate, py::arg("scenario"), py::arg("plan"), py::arg("worst_case") = true,
+        py::arg("certify") = false, py::arg("certify_gap") = CertificateOptions{}.gap_bps_per_hz,
+        py::arg("certify_budget") = CertificateOptions{}.max_cells);
+  m.def("_plan", &PlanWithPlanner, py::arg("scenario"), py::arg("planner"), py::arg("options") = py::none(),
+        py::arg("seed") = 1, py::arg("worst_case") = false);
+  m.def("_fly", &FlyAny, py::arg("scenario"), py::arg("what"), py::arg("options") = py::none(), py::arg("seed") = 1,
+        py::arg("worst_case") = true, py::arg("certify") = false, py::arg("from_hover") = false);
+  m.def("_compare", &Compare, py::arg("scenario"), py::arg("planners"), py::arg("options") = py::none(),
+        py::arg("seed") = 1, py::arg("worst_case") = true, py::arg("certify") = false, py::arg("out") = "",
+        py::arg("force") = false);
+}
+
+}  // namespace uavsec::python
