@@ -114,6 +114,21 @@ void BM_EvaluateBoundOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateBoundOnly)->Unit(benchmark::kMicrosecond);
 
+// The same with the Evaluator made for each plan, as one evaluate() from
+// Python does (bench/python_overhead.py compares the two; docs/performance.md).
+void BM_EvaluateBoundOnlyNewEvaluator(benchmark::State& state) {
+  const Scenario s = PaperScenario();
+  const Plan plan = JammingPlan(s, 1);
+  EvaluatorOptions o;
+  o.worst_case = false;
+  const World world = MakeWorld(s);
+  for (auto _ : state) {
+    const Evaluator evaluator(world, o);
+    benchmark::DoNotOptimize(evaluator.Evaluate(plan).totals.see_bound_bit_per_hz_per_j);
+  }
+}
+BENCHMARK(BM_EvaluateBoundOnlyNewEvaluator)->Unit(benchmark::kMicrosecond);
+
 // The Monte Carlo hot path: one eve position on one prepared slot.
 void BM_EveRateOnePoint(benchmark::State& state) {
   const Scenario s = BenchScenario(40, static_cast<int>(state.range(0)));

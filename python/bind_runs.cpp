@@ -1,12 +1,14 @@
 // evaluate, plan, fly and compare: what `uavsec eval`, `plan`, `run` and
 // `compare` compute, with the GIL released while they do.
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include "planners/registry.hpp"
@@ -107,6 +109,100 @@ py::dict RunToPython(const RunResult& r, const PyScenario& s, const MadePlanner&
 
 namespace {
 
+// A float of the totals as the JSON file has it: null (None) where not computed.
+py::object Number(double v) { return std::isnan(v) ? py::object(py::none()) : py::object(py::float_(v)); }
+
+// What EvaluationToJson writes (sim/io/report_json.cpp), the same keys, built
+// directly: the per-slot values as numpy columns, no JSON text in between
+// (it cost 20 x the evaluation itself). tests/python/test_evaluate.py holds
+// the two to the last digit.
+py::dict EvaluationToPython(const Evaluation& ev) {
+  py::dict out;
+  out["valid"] = ev.valid;
+  py::list violations;
+  for (const PlanViolation& v : ev.violations) {
+    py::dict d;
+    d["row"] = v.row;
+    d["constraint"] = v.constraint;
+    d["detail"] = v.detail;
+    violations.append(d);
+  }
+  out["violations"] = violations;
+  if (!ev.valid) return out;
+  const auto n = static_cast<py::ssize_t>(ev.slots.size());
+  py::dict slots;
+  auto real = [&](const char* key, auto field) {
+    py::array_t<double> a(n);
+    auto m = a.mutable_unchecked<1>();
+    for (py::ssize_t i = 0; i < n; ++i) m(i) = field(ev.slots[i]);
+    slots[key] = a;
+  };
+  auto integer = [&](const char* key, auto field) {
+    py::array_t<std::int64_t> a(n);
+    auto m = a.mutable_unchecked<1>();
+    for (py::ssize_t i = 0; i < n; ++i) m(i) = field(ev.slots[i]);
+    slots[key] = a;
+  };
+  using M = const SlotMetrics&;
+  integer("n", [](M m) { return m.n; });
+  real("t_s", [](M m) { return m.t_s; });
+  real("speed_mps", [](M m) { return m.speed_mps; });
+  real("propulsion_power_w", [](M m) { return m.propulsion_power_w; });
+  real("propulsion_energy_j", [](M m) { return m.propulsion_energy_j; });
+  real("rate_user_bps_per_hz", [](M m) { return m.rate_user_bps_per_hz; });
+  real("rate_eve_bound_bps_per_hz", [](M m) { return m.rate_eve_bound_bps_per_hz; });
+  real("rate_eve_worst_bps_per_hz", [](M m) { return m.rate_eve_worst_bps_per_hz; });
+  {
+    py::array_t<double> a({n, py::ssize_t{3}});
+    auto m = a.mutable_unchecked<2>();
+    for (py::ssize_t i = 0; i < n; ++i) {
+      m(i, 0) = ev.slots[i].worst_eve_position_m.x();
+      m(i, 1) = ev.slots[i].worst_eve_position_m.y();
+      m(i, 2) = 0.0;
+    }
+    slots["worst_eve_position_m"] = a;
+  }
+  real("secrecy_rate_bound_bps_per_hz", [](M m) { return m.secrecy_rate_bound_bps_per_hz; });
+  real("secrecy_rate_worst_bps_per_hz", [](M m) { return m.secrecy_rate_worst_bps_per_hz; });
+  real("dphi_x_rad", [](M m) { return m.rotation.dphi_x_rad; });
+  real("dphi_z_rad", [](M m) { return m.rotation.dphi_z_rad; });
+  real("ma_rotation_time_s", [](M m) { return m.rotation.time_s; });
+  real("ma_power_w", [](M m) { return m.rotation.power_w; });
+  real("ma_energy_j", [](M m) { return m.rotation.energy_j; });
+  real("transmit_energy_j", [](M m) { return m.transmit_energy_j; });
+  integer("worst_case_evaluations", [](M m) { return m.worst_case_evaluations; });
+  integer("jamming_zeros", [](M m) { return m.jamming_zeros; });
+  if (n > 0 && !std::isnan(ev.slots[0].rate_eve_certified_bps_per_hz)) {  // with certify only, as in the file
+    real("rate_eve_certified_bps_per_hz", [](M m) { return m.rate_eve_certified_bps_per_hz; });
+    real("secrecy_rate_certified_bps_per_hz", [](M m) { return m.secrecy_rate_certified_bps_per_hz; });
+    py::array_t<bool> a(n);
+    auto c = a.mutable_unchecked<1>();
+    for (py::ssize_t i = 0; i < n; ++i) c(i) = ev.slots[i].certified;
+    slots["certified"] = a;
+    integer("certificate_cells", [](M m) { return m.certificate_cells; });
+  }
+  out["slots"] = slots;
+  const EvaluationTotals& t = ev.totals;
+  py::dict totals;
+  totals["propulsion_energy_j"] = Number(t.propulsion_energy_j);
+  totals["ma_energy_j"] = Number(t.ma_energy_j);
+  totals["transmit_energy_j"] = Number(t.transmit_energy_j);
+  totals["total_energy_j"] = Number(t.total_energy_j);
+  totals["secrecy_bound_bit_per_hz"] = Number(t.secrecy_bound_bit_per_hz);
+  totals["secrecy_worst_bit_per_hz"] = Number(t.secrecy_worst_bit_per_hz);
+  totals["see_bound_bit_per_hz_per_j"] = Number(t.see_bound_bit_per_hz_per_j);
+  totals["see_worst_bit_per_hz_per_j"] = Number(t.see_worst_bit_per_hz_per_j);
+  totals["max_worst_minus_bound_bps_per_hz"] = Number(t.max_worst_minus_bound_bps_per_hz);
+  totals["max_worst_minus_bound_slot"] = t.max_worst_minus_bound_slot;
+  if (!std::isnan(t.see_certified_bit_per_hz_per_j)) {
+    totals["secrecy_certified_bit_per_hz"] = Number(t.secrecy_certified_bit_per_hz);
+    totals["see_certified_bit_per_hz_per_j"] = Number(t.see_certified_bit_per_hz_per_j);
+    totals["uncertified_slots"] = t.uncertified_slots;
+  }
+  out["totals"] = totals;
+  return out;
+}
+
 py::object Evaluate(const PyScenario& s, const Plan& plan, bool worst_case, bool certify, double gap, long budget) {
   EvaluatorOptions o;
   o.worst_case = worst_case;
@@ -129,7 +225,7 @@ py::object Evaluate(const PyScenario& s, const Plan& plan, bool worst_case, bool
                          (ev.violations.size() == 1 ? "" : "s") + "); it is not scored:",
                      ev.violations);
   }
-  return LoadsJson(EvaluationToJson(ev).dump());
+  return EvaluationToPython(ev);
 }
 
 RunResult Fly(const World& world, Planner& planner, const EngineOptions& o) {

@@ -96,22 +96,6 @@ def columns(csv_text):
     return out
 
 
-def _records_to_columns(records):
-    """[{key: value}, ...] (the JSON files' per-slot lists) -> {key: array}."""
-    if not records:
-        return {}
-    out = {}
-    for key in records[0]:
-        values = [r.get(key) for r in records]
-        if all(isinstance(v, bool) for v in values):
-            out[key] = _np.array(values, dtype=bool)
-        elif all(isinstance(v, int) and not isinstance(v, bool) for v in values):
-            out[key] = _np.array(values, dtype=_np.int64)
-        else:
-            out[key] = _np.array([_np.nan if v is None else v for v in values], dtype=_np.float64)
-    return out
-
-
 def _jsonable(value):
     if isinstance(value, _np.ndarray):
         return value.tolist()
@@ -140,13 +124,10 @@ def evaluate(scenario, plan, worst_case=True, certify=False, certify_gap=1e-3, c
     the bound and in the worst case over the disk (with worst_case=True),
     where the worst eve stands (worst_eve_position_m, N x 3), the energies;
     certify=True adds a proven upper bound of each slot's eve rate and a
-    certified lower bound of the worst-case SEE (totals). An invalid plan
-    raises InvalidPlanError."""
-    r = _core._evaluate(scenario, plan, worst_case, certify, certify_gap, certify_budget)
-    r["slots"] = _records_to_columns(r["slots"])
-    if "worst_eve_position_m" in r["slots"]:
-        r["slots"]["worst_eve_position_m"] = r["slots"]["worst_eve_position_m"].reshape(-1, 3)
-    return r
+    certified lower bound of the worst-case SEE (totals). A value not
+    computed is NaN in slots and None in totals (null in the file). An
+    invalid plan raises InvalidPlanError."""
+    return _core._evaluate(scenario, plan, worst_case, certify, certify_gap, certify_budget)
 
 
 def plan(scenario, planner, options=None, seed=1, worst_case=False):

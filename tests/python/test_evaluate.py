@@ -13,7 +13,7 @@ def assert_same_as_cli(ours, cli):
     assert ours["valid"] == cli["valid"] and ours["violations"] == cli["violations"]
     assert ours["totals"] == cli["totals"]  # dict equality of floats: exact
     slots = ours["slots"]
-    assert len(slots["n"]) == len(cli["slots"])
+    assert len(slots["n"]) == len(cli["slots"]) and set(slots) == set(cli["slots"][0])
     for key in cli["slots"][0]:
         column = slots[key]
         want = [s[key] for s in cli["slots"]]
