@@ -166,6 +166,7 @@ add_library(uavsec_planners
   planners/ao/trajectory_block.cpp
   planners/solvers/csdp_sdp.cpp
   planners/solvers/ipopt_nlp.cpp
+  planners/solvers/solver_lock.cpp
 )
 uavsec_layer_library(planners "${UAVSEC_LAYER_ROOT}")
 target_link_libraries(uavsec_planners PUBLIC uavsec_models PRIVATE PkgConfig::IPOPT ${CSDP_LIBRARY})

@@ -44,7 +44,7 @@ struct TrialPlanner {
 };
 
 py::dict MonteCarlo(const PyScenario& s, const py::list& planners, const py::object& options, std::int64_t samples,
-                    std::uint64_t seed, const std::string& mode, const std::string& distribution, double sigma_m,
+                    std::uint64_t seed, const std::string& mode, const std::string& distribution, const py::object& sigma,
                     int threads, const std::string& trials, const std::string& out_dir, bool force) {
   if (planners.empty()) throw std::invalid_argument("montecarlo: planners= is empty: give at least one");
   if (!options.is_none() && !py::isinstance<py::dict>(options)) {
@@ -72,6 +72,10 @@ py::dict MonteCarlo(const PyScenario& s, const py::list& planners, const py::obj
   } else {
     throw InputError("montecarlo: distribution=" + distribution + " (valid: uniform, gaussian)");
   }
+  if (!sigma.is_none() && o.distribution.kind != EveDistribution::Kind::kGaussian) {
+    throw InputError("montecarlo: sigma_m applies to distribution=\"gaussian\" only");
+  }
+  const double sigma_m = sigma.is_none() ? EveDistribution{}.sigma_m : sigma.cast<double>();
   o.distribution.sigma_m = sigma_m;
   o.samples = samples;
   o.seed = seed;
@@ -83,12 +87,15 @@ py::dict MonteCarlo(const PyScenario& s, const py::list& planners, const py::obj
   d.seed = seed;
   d.distribution = distribution == "uniform" ? "uniform" : "gaussian sigma_m=" + FieldChecker::Format(sigma_m);
   bool any_python = false;
+  std::vector<std::string> names;
   for (const py::handle spec : planners) {
     // Made once here so that a bad name or option is bad input before any trial.
     const bool python = IsPythonPlanner(spec);
     const std::string name = python ? PythonPlannerName(spec) : py::str(spec).cast<std::string>();
     const py::object opts = per_planner.contains(name) ? py::object(per_planner[py::str(name)]) : py::object(py::none());
     MadePlanner made = MakeAnyPlanner(s, spec, opts, seed);
+    RequireNewName(names, made.name, "montecarlo");
+    names.push_back(made.name);
     TrialPlanner t{made.name, made.options, std::nullopt, python ? spec : py::handle()};
     if (made.options.count("init") && made.options.at("init") == "<uavsec.Plan>") {
       t.init = WithTimes(py::dict(opts)["init"].cast<Plan>(), s.scenario());
@@ -139,12 +146,11 @@ py::dict MonteCarlo(const PyScenario& s, const py::list& planners, const py::obj
   std::optional<OutputFolder> folder;
   py::dict result;
   try {
-    MonteCarloOutcome outcome;
-    {
+    RunInterruptible([&] {
       py::gil_scoped_release release;
-      outcome = RunMonteCarloJob(
+      return RunMonteCarloJob(
           job, MonteCarloRanks{}, [&] { folder.emplace(OutputFolder::Claim("montecarlo", job.out_dir, force)); }, {});
-    }
+    });
     folder->Finish();
     const std::filesystem::path dir(job.out_dir);
     result["summary"] = LoadsJson(ReadText(dir / "montecarlo.json"));
@@ -170,12 +176,15 @@ py::dict Sweep(const PyScenario& s, const std::vector<std::string>& vary, const 
   for (const std::string& v : vary) axes.push_back(ParseSweepAxis(v));
   const std::vector<SweepPoint> points = BuildSweepPoints(s.scenario(), axes);
   std::vector<SweepPlanner> list;
+  std::vector<std::string> names;
   bool any_python = false;
   for (const py::handle spec : planners) {
     const bool python = IsPythonPlanner(spec);
     const std::string name = python ? PythonPlannerName(spec) : py::str(spec).cast<std::string>();
     const py::object opts = per_planner.contains(name) ? py::object(per_planner[py::str(name)]) : py::object(py::none());
     const MadePlanner made = MakeAnyPlanner(s, spec, opts, seed);  // bad input before any point
+    RequireNewName(names, made.name, "sweep");
+    names.push_back(made.name);
     if (made.options.count("init")) throw std::invalid_argument("sweep: init= differs per point's scenario: not in a sweep");
     any_python = any_python || python;
     const py::handle handle = python ? spec : py::handle();
@@ -203,15 +212,12 @@ py::dict Sweep(const PyScenario& s, const std::vector<std::string>& vary, const 
     o.threads = 1;
   }
   o.Validate();
-  SweepResults results;
-  std::vector<World> worlds;
-  std::string description;
-  {
+  const SweepResults results = RunInterruptible([&] {
     py::gil_scoped_release release;
-    worlds = BuildSweepWorlds(points, list);
-    description = SweepDescription(s.scenario(), axes, list, o);
-    results = RunSweep(points, worlds, list, o, description, s.source(), SweepRanks{}, {}, {});
-  }
+    const std::vector<World> worlds = BuildSweepWorlds(points, list);
+    const std::string description = SweepDescription(s.scenario(), axes, list, o);
+    return RunSweep(points, worlds, list, o, description, s.source(), SweepRanks{}, {}, {});
+  });
   py::dict out;
   out["table"] = SweepCsv(axes, results.points);
   out["json"] = LoadsJson(SweepJson(axes, results.points, s.source(), SweepRunJson(o)));
@@ -224,7 +230,7 @@ py::dict Sweep(const PyScenario& s, const std::vector<std::string>& vary, const 
 void BindBatch(py::module_& m) {
   m.def("_montecarlo", &MonteCarlo, py::arg("scenario"), py::arg("planners"), py::arg("options") = py::none(),
         py::arg("samples") = 1000, py::arg("seed") = 1, py::arg("mode") = "evaluate",
-        py::arg("distribution") = "uniform", py::arg("sigma_m") = 25.0, py::arg("threads") = 0,
+        py::arg("distribution") = "uniform", py::arg("sigma_m") = py::none(), py::arg("threads") = 0,
         py::arg("trials") = "csv", py::arg("out") = "", py::arg("force") = false);
   m.def("_sweep", &Sweep, py::arg("scenario"), py::arg("vary"), py::arg("planners"), py::arg("options") = py::none(),
         py::arg("seed") = 1, py::arg("mc_samples") = 0, py::arg("threads") = 0, py::arg("worst_case") = true,

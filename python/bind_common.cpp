@@ -69,7 +69,14 @@ Plan PlanFromArrays(const py::object& q_in, const py::object& phi_in, const py::
       throw std::invalid_argument("Plan: t must have N+1 = " + std::to_string(rows) + " entries like q's rows, got shape " +
                                   Shape(tb));
     }
-    for (py::ssize_t n = 0; n < rows; ++n) times[n] = t.at(n);
+    for (py::ssize_t n = 0; n < rows; ++n) {
+      times[n] = t.at(n);
+      // NaN stands for "not given" (n dt later): a time given must be a number.
+      if (!std::isfinite(times[n])) {
+        throw std::invalid_argument("Plan: t[" + std::to_string(n) + "] = " + std::to_string(times[n]) +
+                                    ": times must be finite (or t=None: n dt)");
+      }
+    }
   }
   const py::ssize_t k = wb.shape[1];
   Plan plan;

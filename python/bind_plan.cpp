@@ -1,11 +1,12 @@
 // uavsec.Plan: numpy in and out, and the plan file (docs/outputs.md).
 
+#include <cmath>
 #include <complex>
-#include <fstream>
-#include <sstream>
+#include <filesystem>
 #include <string>
 
 #include <pybind11/numpy.h>
+#include <pybind11/stl/filesystem.h>
 
 #include "python/bind_common.hpp"
 #include "sim/io/atomic_file.hpp"
@@ -35,47 +36,10 @@ py::array_t<std::complex<double>> BeamArray(const Plan& p) {
   return a;
 }
 
-// The beam length and slot count of a plan file, from its header and rows
-// (for Plan.from_csv without a scenario); ParsePlanCsv then checks all.
-void PlanFileShape(const std::string& path, int& num_elements, int& num_slots) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open plan file");
-  std::string line;
-  bool header = false;
-  int rows = 0;
-  num_elements = 0;
-  while (std::getline(in, line)) {
-    if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
-    if (line.rfind('#', 0) == 0 || line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    if (!header) {
-      header = true;
-      std::stringstream cells(line);
-      std::string cell;
-      while (std::getline(cells, cell, ',')) {
-        if (cell.size() > 4 && cell[0] == 'w' && cell.rfind("_re") == cell.size() - 3) ++num_elements;
-      }
-      continue;
-    }
-    ++rows;
-  }
-  num_slots = rows - 1;
-  if (!header) throw InputError(path + ": the plan file has no header (n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,...)");
-  if (num_elements < 1 || num_slots < 1) {
-    throw InputError(path + ": a plan needs beam columns w0_re, w0_im, ... and rows n = 0..N with N >= 1 (found " +
-                     std::to_string(num_elements) + " beam columns and " + std::to_string(rows) + " rows)");
-  }
-}
-
-Plan ReadPlan(const std::string& path, const py::object& scenario) {
-  int k = 0, n = 0;
-  if (scenario.is_none()) {
-    PlanFileShape(path, k, n);
-  } else {
-    const Scenario& s = scenario.cast<const PyScenario&>().scenario();
-    k = s.num_ma_elements();
-    n = s.mission.num_slots;
-  }
-  return ReadPlanCsv(path, k, n);
+Plan ReadPlan(const std::filesystem::path& path, const py::object& scenario) {
+  if (scenario.is_none()) return ReadPlanCsv(path.string());
+  const Scenario& s = scenario.cast<const PyScenario&>().scenario();
+  return ReadPlanCsv(path.string(), s.num_ma_elements(), s.mission.num_slots);
 }
 
 std::string PlanText(const Plan& plan, const py::object& scenario) {
@@ -127,8 +91,8 @@ The arrays are copied in; .q, .phi, .w, .t return copies.)")
                   "Reads a plan file; with a scenario, its N and K are required (as uavsec eval reads it).")
       .def(
           "to_csv",
-          [](const Plan& p, const std::string& path, const py::object& scenario) {
-            WriteFileAtomically(path, PlanText(p, scenario));
+          [](const Plan& p, const std::filesystem::path& path, const py::object& scenario) {
+            WriteFileAtomically(path.string(), PlanText(p, scenario));
           },
           py::arg("path"), py::arg("scenario") = py::none(),
           "Writes the plan file atomically; with a scenario, its origin line first (as uavsec writes).")

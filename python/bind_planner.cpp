@@ -1,5 +1,6 @@
 #include "python/bind_planner.hpp"
 
+#include <atomic>
 #include <complex>
 #include <stdexcept>
 #include <string>
@@ -8,6 +9,10 @@
 
 namespace uavsec::python {
 namespace {
+
+// The exception type (PyExc_KeyboardInterrupt or PyExc_SystemExit: never
+// freed) that a Python planner met during the current call, or null.
+std::atomic<PyObject*> g_interrupt{nullptr};
 
 py::array_t<double> Vec3(const Eigen::Vector3d& v) {
   py::array_t<double> a(3);
@@ -18,7 +23,10 @@ py::array_t<double> Vec3(const Eigen::Vector3d& v) {
 
 // "ValueError: the message": what a Python exception says, without the
 // traceback pybind11 appends (the engine adds the planner and the slot).
+// A KeyboardInterrupt or SystemExit is recorded to end the whole call.
 std::string Describe(const py::error_already_set& e) {
+  if (e.matches(PyExc_KeyboardInterrupt)) g_interrupt = PyExc_KeyboardInterrupt;
+  if (e.matches(PyExc_SystemExit)) g_interrupt = PyExc_SystemExit;
   std::string type = "exception";
   try {
     type = py::str(e.type().attr("__name__")).cast<std::string>();
@@ -47,6 +55,7 @@ class PythonPlanner final : public Planner {
  private:
   void DoStart(const World& world) override {
     py::gil_scoped_acquire gil;
+    if (g_interrupt) throw std::runtime_error("interrupted");
     try {
       obj_.attr("start")(PyScenario(world, world.scenario().name));
     } catch (const py::error_already_set& e) {
@@ -56,6 +65,7 @@ class PythonPlanner final : public Planner {
 
   SlotCommand DoCommand(const Observation& o) override {
     py::gil_scoped_acquire gil;
+    if (g_interrupt) throw std::runtime_error("interrupted");
     try {
       const py::object out = obj_.attr("command")(o);
       py::object q, phi, w;
@@ -102,6 +112,15 @@ class ReplayPlanner final : public Planner {
 };
 
 }  // namespace
+
+void ResetInterrupt() { g_interrupt = nullptr; }
+
+void RaiseIfInterrupted() {
+  PyObject* type = g_interrupt.exchange(nullptr);
+  if (!type) return;
+  PyErr_SetString(type, "in a Python planner");
+  throw py::error_already_set();
+}
 
 bool IsPythonPlanner(const py::handle& obj) {
   return !py::isinstance<py::str>(obj) && py::hasattr(obj, "start") && py::hasattr(obj, "command");

@@ -20,6 +20,28 @@ std::string PythonPlannerName(const py::handle& obj);
 /// object must outlive it: the caller's arguments hold it). Call with the
 /// GIL held or not.
 std::unique_ptr<Planner> MakePythonPlanner(py::handle obj);
+/// Ctrl-C (KeyboardInterrupt) or SystemExit raised in a Python planner ends
+/// the whole call, not only that planner's run: the planner's later calls
+/// fail at once, and the call re-raises it when the C++ returns. `work`
+/// releases the GIL itself; this is called with the GIL held.
+void ResetInterrupt();
+/// Raises the KeyboardInterrupt or SystemExit a Python planner met, if any.
+void RaiseIfInterrupted();
+template <typename Work>
+auto RunInterruptible(Work&& work) {
+  ResetInterrupt();
+  try {
+    auto result = work();
+    RaiseIfInterrupted();
+    return result;
+  } catch (const py::error_already_set&) {
+    throw;
+  } catch (...) {
+    RaiseIfInterrupted();  // a failure caused by the interrupt is the interrupt
+    throw;
+  }
+}
+
 /// A planner that commands `plan`'s rows (an offline plan, flown).
 std::unique_ptr<Planner> MakeReplayPlanner(Plan plan, std::string name = "plan");
 

@@ -1,9 +1,11 @@
 // evaluate, plan, fly and compare: what `uavsec eval`, `plan`, `run` and
 // `compare` compute, with the GIL released while they do.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include "models/validation.hpp"
 #include "planners/registry.hpp"
 #include "python/bind_common.hpp"
 #include "python/bind_planner.hpp"
@@ -19,6 +22,7 @@
 #include "sim/drivers/planner_factory.hpp"
 #include "sim/engine.hpp"
 #include "sim/evaluator.hpp"
+#include "sim/io/input_error.hpp"
 #include "sim/io/output_folder.hpp"
 #include "sim/io/plan_csv.hpp"
 #include "sim/io/report_json.hpp"
@@ -62,6 +66,13 @@ OptionsAndInit ReadOptions(const std::string& planner, const py::handle& options
 }
 
 }  // namespace
+
+void RequireNewName(const std::vector<std::string>& names, const std::string& name, const std::string& call) {
+  if (std::find(names.begin(), names.end(), name) != names.end()) {
+    throw InputError(call + ": planner '" + name + "' listed twice in planners= (a Python planner's name is its "
+                     "`name`, else its class's: give each one its own)");
+  }
+}
 
 MadePlanner MakeAnyPlanner(const PyScenario& s, const py::handle& spec, const py::handle& options, std::uint64_t seed) {
   MadePlanner made;
@@ -207,6 +218,11 @@ py::object Evaluate(const PyScenario& s, const Plan& plan, bool worst_case, bool
   EvaluatorOptions o;
   o.worst_case = worst_case;
   if (certify && !worst_case) throw std::invalid_argument("evaluate: certify=True needs worst_case=True");
+  // Named as the caller wrote them (the CLI's --certify-gap and --certify-budget check the same).
+  if (!(gap > 0.0) || !std::isfinite(gap)) {
+    throw std::invalid_argument("evaluate: certify_gap = " + FieldChecker::Format(gap) + ": must be a number > 0 [bit/s/Hz]");
+  }
+  if (budget < 1) throw std::invalid_argument("evaluate: certify_budget = " + std::to_string(budget) + ": must be >= 1 cells");
   o.certify = certify;
   o.certificate.gap_bps_per_hz = gap;
   o.certificate.max_cells = budget;
@@ -229,9 +245,11 @@ py::object Evaluate(const PyScenario& s, const Plan& plan, bool worst_case, bool
 }
 
 RunResult Fly(const World& world, Planner& planner, const EngineOptions& o) {
-  py::gil_scoped_release release;
-  const Engine engine(world, o);
-  return engine.Run(planner);
+  return RunInterruptible([&] {
+    py::gil_scoped_release release;
+    const Engine engine(world, o);
+    return engine.Run(planner);
+  });
 }
 
 EngineOptions Options(bool worst_case, bool certify, bool from_hover) {
@@ -246,8 +264,10 @@ EngineOptions Options(bool worst_case, bool certify, bool from_hover) {
 
 [[noreturn]] void ThrowRunFailed(const RunResult& r, py::dict result) {
   py::module_ core = py::module_::import("uavsec._core");
-  py::object type = r.status == RunStatus::kPlannerFailed ? core.attr("PlannerError")
-                                                          : py::reinterpret_borrow<py::object>(PyExc_RuntimeError);
+  // The planner threw or commanded a row that breaks the rules: its failure.
+  // The integrator's failure is not the planner's: RuntimeError.
+  const bool planner = r.status == RunStatus::kPlannerFailed || r.status == RunStatus::kInfeasibleCommand;
+  py::object type = planner ? core.attr("PlannerError") : py::reinterpret_borrow<py::object>(PyExc_RuntimeError);
   py::object error = type(r.error);
   error.attr("result") = result;
   PyErr_SetObject(type.ptr(), error.ptr());
@@ -305,6 +325,7 @@ py::dict Compare(const PyScenario& s, const py::list& planners, const py::object
   std::vector<std::string> names;
   for (const py::handle spec : planners) {
     made.push_back(MakeAnyPlanner(s, spec, py::none(), seed));
+    RequireNewName(names, made.back().name, "compare");
     names.push_back(made.back().name);
   }
   for (const auto& [k, v] : per_planner) {
@@ -320,11 +341,11 @@ py::dict Compare(const PyScenario& s, const py::list& planners, const py::object
   if (!out_dir.empty()) folder.emplace(OutputFolder::Claim("compare", out_dir, force));
   std::vector<CompareEntry> entries;
   for (MadePlanner& m : made) entries.push_back({std::move(m.planner), m.options, m.python ? "<python>" : ""});
-  Comparison c;
-  {
+  const World& world = s.world();  // built (a map file read) with the GIL held
+  const Comparison c = RunInterruptible([&] {
     py::gil_scoped_release release;
-    c = RunComparison(s.world(), entries, o);
-  }
+    return RunComparison(world, entries, o);
+  });
   if (folder) {
     WriteComparison(out_dir, c, s.scenario(), s.source(), o);
     folder->Finish();

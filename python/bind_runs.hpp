@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "planners/planner.hpp"
 #include "python/bind_common.hpp"
@@ -26,6 +27,10 @@ struct MadePlanner {
 /// planner (no options). The seed goes to a built-in planner.
 /// @throws InputError / std::invalid_argument (ValueError) for bad input
 MadePlanner MakeAnyPlanner(const PyScenario& s, const py::handle& spec, const py::handle& options, std::uint64_t seed);
+
+/// @throws InputError (ValueError) if `name` is in `names` already, as the
+/// CLI refuses a planner listed twice (`call`: "compare", "montecarlo", ...).
+void RequireNewName(const std::vector<std::string>& names, const std::string& name, const std::string& call);
 
 /// A run as uavsec run writes it: commanded and flown plans, slots.csv and
 /// iterations.csv as text (uavsec/__init__.py makes them columns), summary.json.

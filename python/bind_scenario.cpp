@@ -2,11 +2,13 @@
 // _from_text), to_dict, to_yaml, replace; the same validation and messages
 // as the CLI's scenario files and --set.
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include "python/bind_common.hpp"
 #include "sim/io/report_json.hpp"
@@ -71,7 +73,8 @@ it is never changed: replace() returns a new one. Every key is validated
 as a scenario file's: bad input raises ValueError with the CLI's message.)")
       .def_static("paper", [] { return PyScenario(PaperScenario(), kBuiltInScenarioName); },
                   "The built-in paper scenario (Table I of the paper; scenarios/paper.yaml).")
-      .def_static("load", [](const std::string& path) { return PyScenario(LoadScenarioFile(path), path); },
+      .def_static("load",
+                  [](const std::filesystem::path& path) { return PyScenario(LoadScenarioFile(path.string()), path.string()); },
                   py::arg("path"), "A scenario file (YAML); a relative map_file is relative to it.")
       .def_static("_from_text",
                   [](const std::string& text, const std::string& source) {

@@ -32,6 +32,7 @@ add_executable(uavsec_tests
   planners/direct_path_test.cpp
   planners/planner_test.cpp
   planners/solvers/ipopt_nlp_test.cpp
+  planners/solvers/solver_lock_test.cpp
   planners/ao/objective_test.cpp
   planners/registry_test.cpp
   planners/ao/robust_block_test.cpp

@@ -11,6 +11,8 @@
 // out of this file.
 #include <csdp/declarations.h>
 
+#include "planners/solvers/solver_lock.hpp"
+
 namespace uavsec {
 
 namespace {
@@ -295,8 +297,7 @@ SdpSolution SolveSdp(const SdpProblem& problem, const SdpOptions& options) {
   options.Validate();
   // CSDP 6.2 is a C library written for one solve at a time (its sources
   // keep timing statistics in globals); serialize the calls of a process.
-  static std::mutex csdp_mutex;
-  const std::lock_guard<std::mutex> lock(csdp_mutex);
+  const std::lock_guard<std::mutex> lock(SolverMutex(SolverLibrary::kCsdp));
   const int p = static_cast<int>(problem.shapes.size());
   const int k = static_cast<int>(problem.constraints.size());
   if (p == 0) Malformed("no blocks");

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "models/validation.hpp"
+#include "planners/solvers/solver_lock.hpp"
 
 namespace uavsec {
 namespace {
@@ -306,8 +307,7 @@ NlpResult SolveNlp(const NlpProblem& problem, const NlpOptions& options) {
   options.Validate();
   CheckProblem(problem, options.exact_hessian);
   // MUMPS (inside IPOPT) is not thread-safe: one solve at a time per process.
-  static std::mutex mumps_mutex;
-  const std::lock_guard<std::mutex> lock(mumps_mutex);
+  const std::lock_guard<std::mutex> lock(SolverMutex(SolverLibrary::kIpopt));
 
   NlpResult result;
   result.x = problem.x_start;

@@ -152,8 +152,9 @@ def fly(scenario, what, options=None, seed=1, worst_case=True, certify=False, fr
     """Flies a Plan, or a planner's commands, through the rotor dynamics as
     ``uavsec run`` does: {"commanded": Plan, "flown": Plan, "slots": slots.csv
     as columns, "iterations", "summary": summary.json, "status", ...}. A
-    failed run raises PlannerError (or RuntimeError for the integrator) with
-    what was completed in the exception's ``result``."""
+    failed run raises PlannerError (RuntimeError if the integrator failed) with
+    what was completed in the exception's ``result`` (a command that breaks
+    the scenario's rules is the planner's failure too)."""
     return _run_tables(_core._fly(scenario, what, options, seed, worst_case, certify, from_hover))
 
 
@@ -172,14 +173,21 @@ def compare(scenario, planners=DEFAULT_COMPARE_PLANNERS, options=None, seed=1, w
     return r
 
 
-def montecarlo(scenario, planners=("proposed",), options=None, samples=1000, seed=1, mode="evaluate",
-               distribution="uniform", sigma_m=25.0, threads=0, trials="csv", out=None, force=False):
+DEFAULT_MONTECARLO_PLANNERS = ("proposed", "eve-oriented", "direct", "fixed-antenna")
+
+
+def montecarlo(scenario, planners=DEFAULT_MONTECARLO_PLANNERS, options=None, samples=1000, seed=1, mode="evaluate",
+               distribution="uniform", sigma_m=None, threads=0, trials="csv", out=None, force=False):
     """Monte Carlo over where the eve really is, as ``uavsec montecarlo``
     (one process): {"summary": montecarlo.json, "trials": trials.csv as
     columns (None with trials="none")}. mode "evaluate" scores each plan at
     every drawn eve; "replan" plans again per trial against a drawn estimate
-    (a Python planner then runs in this process: threads=1). ``out``: keep the
-    CLI's files there. Results are identical for every thread count."""
+    (a Python planner then runs in this process: threads=1). sigma_m: the
+    gaussian's standard deviation [m] (default 25; only with
+    distribution="gaussian"). ``out``: keep the CLI's files there. Results
+    are identical for every thread count. In evaluate mode a planner that
+    fails to plan raises (RuntimeError); in replan mode its failed trials
+    are recorded."""
     r = _core._montecarlo(scenario, list(planners), options, samples, seed, mode, distribution, sigma_m, threads,
                           trials, "" if out is None else str(out), force)
     if r["trials"] is not None:

@@ -212,6 +212,37 @@ Plan ReadPlanCsv(const std::string& path, int num_elements, int num_slots, PlanO
   return ParsePlanCsv(in, path, num_elements, num_slots, origin);
 }
 
+Plan ReadPlanCsv(const std::string& path, PlanOrigin* origin) {
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": is a directory, not a plan file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open plan file: " + std::strerror(errno));
+  // The shape from the file: beam columns w<i>_re in the header, rows after it.
+  std::string line;
+  bool header = false;
+  int rows = 0, num_elements = 0;
+  for (bool first = true; std::getline(in, line); first = false) {
+    if (first && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
+    if (line.rfind('#', 0) == 0 || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (header) {
+      ++rows;
+      continue;
+    }
+    header = true;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) {
+      while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+      if (cell.size() > 4 && cell[0] == 'w' && cell.compare(cell.size() - 3, 3, "_re") == 0) ++num_elements;
+    }
+  }
+  if (!header) throw InputError(path + ": the plan file has no header (n,t,x,y,z,phi_x,phi_y,phi_z,w0_re,w0_im,...)");
+  if (num_elements < 1 || rows < 2) {
+    throw InputError(path + ": a plan needs beam columns w0_re, w0_im, ... and rows n = 0..N with N >= 1 (found " +
+                     std::to_string(num_elements) + " beam columns and " + std::to_string(rows) + " rows)");
+  }
+  return ReadPlanCsv(path, num_elements, rows - 1, origin);
+}
+
 PlanOrigin PlanOriginOf(const Scenario& scenario) { return {scenario.name, ScenarioFingerprint(scenario)}; }
 
 std::string FormatPlanCsv(const Plan& plan, const PlanOrigin* origin) {

@@ -47,6 +47,10 @@ Plan ParsePlanCsv(std::istream& in, const std::string& source, int num_elements,
 /// Reads a plan file; @throws InputError if unreadable or malformed.
 Plan ReadPlanCsv(const std::string& path, int num_elements, int num_slots, PlanOrigin* origin = nullptr);
 
+/// Reads a plan file of any shape: K from its beam columns, N from its rows
+/// (for a reader without a scenario, such as Plan.from_csv in Python).
+/// @throws InputError if unreadable or malformed.
+Plan ReadPlanCsv(const std::string& path, PlanOrigin* origin = nullptr);
 /// The plan as CSV text, with the origin line first if `origin` is given.
 /// Every row must have the same beam size.
 std::string FormatPlanCsv(const Plan& plan, const PlanOrigin* origin = nullptr);

@@ -1,6 +1,7 @@
 """compare, montecarlo and sweep: the same tables as the CLI's files."""
 
 import numpy as np
+import pytest
 
 import uavsec
 from conftest import cli_json, run_cli
@@ -40,13 +41,26 @@ def test_montecarlo_equals_cli_and_threads_do_not_matter(tmp_path, paper):
 
 
 def test_montecarlo_bad_input(paper):
-    import pytest
     with pytest.raises(ValueError, match="valid: evaluate, replan"):
         uavsec.montecarlo(paper, ["direct"], mode="again")
-    with pytest.raises(ValueError, match="samples"):
+    with pytest.raises(ValueError) as e:
         uavsec.montecarlo(paper, ["direct"], samples=0)
+    p = run_cli("montecarlo", "--planners", "direct", "--samples", "0", "--out", "/nonexistent/x", check=False)
+    assert p.returncode == 2 and str(e.value) in p.stderr and "samples" in str(e.value)
     with pytest.raises(ValueError, match="not in planners="):
         uavsec.montecarlo(paper, ["direct"], options={"proposed": {"max_iterations": 2}})
+    with pytest.raises(ValueError, match="sigma_m applies to distribution=\"gaussian\" only"):
+        uavsec.montecarlo(paper, ["direct"], sigma_m=10.0)
+    g = uavsec.montecarlo(paper, ["direct"], samples=5, distribution="gaussian", sigma_m=10.0)
+    assert g["summary"]["distribution"] == "gaussian sigma_m=10"
+
+
+def test_a_planner_listed_twice_is_refused(paper):
+    for call in (lambda: uavsec.compare(paper, ["direct", "direct"]),
+                 lambda: uavsec.montecarlo(paper, ["direct", "direct"], samples=5),
+                 lambda: uavsec.sweep(paper, "jammer.power_w=1,5", planners=["direct", "direct"])):
+        with pytest.raises(ValueError, match="planner 'direct' listed twice"):
+            call()
 
 
 def test_sweep_equals_cli_sweep_csv(tmp_path, paper):

@@ -73,7 +73,9 @@ def test_an_invalid_plan_raises_with_its_violations(tmp_path, paper, direct_plan
 def test_bad_options_raise(paper, direct_plan):
     with pytest.raises(ValueError, match="certify=True needs worst_case=True"):
         uavsec.evaluate(paper, direct_plan, worst_case=False, certify=True)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match=r"certify_gap = -1: must be a number > 0"):
         uavsec.evaluate(paper, direct_plan, certify=True, certify_gap=-1.0)
+    with pytest.raises(ValueError, match=r"certify_budget = 0: must be >= 1"):
+        uavsec.evaluate(paper, direct_plan, certify=True, certify_budget=0)
     with pytest.raises(TypeError):
         uavsec.evaluate(paper, "not a plan")

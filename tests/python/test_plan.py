@@ -67,6 +67,20 @@ def test_shapes_are_checked(q, phi, w, message):
         uavsec.Plan(q, phi, w)
 
 
+def test_times_given_must_be_numbers(direct_plan):
+    t = np.arange(41.0)
+    t[7] = np.nan  # NaN is not "no time": it is refused, not replaced by n dt
+    with pytest.raises(ValueError, match=r"t\[7\] = nan: times must be finite"):
+        uavsec.Plan(direct_plan.q, direct_plan.phi, direct_plan.w, t)
+
+
+def test_paths_may_be_pathlib(tmp_path, paper, direct_plan):
+    direct_plan.to_csv(tmp_path / "p.csv", paper)
+    assert uavsec.Plan.from_csv(tmp_path / "p.csv", paper) == direct_plan
+    (tmp_path / "s.yaml").write_text(paper.to_yaml())
+    assert uavsec.Scenario.load(tmp_path / "s.yaml") == paper
+
+
 def test_bad_plan_files_raise_the_cli_message(tmp_path, paper, direct_plan):
     text = direct_plan.to_csv_text(paper).replace("phi_x", "phix")
     (tmp_path / "bad.csv").write_text(text)

@@ -125,3 +125,32 @@ def test_a_python_planner_replans_in_montecarlo(paper):
     assert np.array_equal(trials["see_bit_per_hz_per_j.direct"], trials["see_bit_per_hz_per_j.nudge"])
     with pytest.raises(ValueError, match="threads=1"):
         uavsec.montecarlo(paper, [Nudge(1.0)], samples=4, mode="replan", threads=2)
+
+
+def test_an_infeasible_command_is_the_planners_failure(paper, direct_plan):
+    class TooFar(uavsec.Planner):
+        def command(self, obs):  # 100 m off the line in slot 1: over V_max dt
+            return direct_plan.q[obs.slot] + [0.0, 100.0, 0.0], direct_plan.phi[obs.slot], direct_plan.w[obs.slot - 1]
+
+    with pytest.raises(uavsec.PlannerError) as e:
+        uavsec.fly(paper, TooFar())
+    assert e.value.result["status"] == "infeasible command" and e.value.result["failed_slot"] == 1
+    assert "speed" in str(e.value)
+
+
+def test_ctrl_c_in_a_python_planner_ends_the_whole_call(paper):
+    class Interrupted(uavsec.Planner):
+        calls = 0
+
+        def command(self, obs):
+            Interrupted.calls += 1
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        uavsec.fly(paper, Interrupted())
+    # 50 replanned trials: the first one's interrupt ends them all.
+    with pytest.raises(KeyboardInterrupt):
+        uavsec.montecarlo(paper, [Interrupted()], samples=50, mode="replan")
+    with pytest.raises(KeyboardInterrupt):
+        uavsec.compare(paper, [Interrupted(), "straight"])
+    assert Interrupted.calls == 3

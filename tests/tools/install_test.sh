@@ -43,6 +43,10 @@ assert uavsec.__file__.startswith(sys.argv[1]), uavsec.__file__
 s = uavsec.Scenario.paper()
 print(uavsec.evaluate(s, uavsec.plan(s, "direct")["plan"])["totals"]["see_worst_bit_per_hz_per_j"])' "$site" \
     >py.txt 2>&1) || { cat "$WORK/py.txt"; fail "the installed Python package does not import and evaluate"; }
+  # Installed with the default prefix it needs no PYTHONPATH: that folder is
+  # on Debian's python3 path (README, docs/python.md).
+  env -u PYTHONPATH /usr/bin/python3 -c "import sys; assert '/usr/local/lib/python$pyver/dist-packages' in sys.path" ||
+    fail "/usr/local/lib/python$pyver/dist-packages is not on python3's sys.path: README's install path is wrong"
 fi
 # docs/planners.md shows exactly these two files.
 /usr/bin/python3 - "$SRC/docs/planners.md" "$SRC/docs/examples/plugin" <<'PY' || fail "docs/planners.md does not show the example as it is"

@@ -1,5 +1,5 @@
-"""Score a plan made in numpy: the straight line, the panel fixed, the jammer
-beam aimed at the nominal eve at full power (docs/python.md)."""
+"""Score a plan made in numpy: the straight line, the panel fixed, a
+broadside jamming beam at full power (docs/python.md)."""
 
 import numpy as np
 
@@ -16,5 +16,5 @@ r = uavsec.evaluate(s, uavsec.Plan(q, phi, w))
 print("SEE by the bound %.6f, worst case %.6f bit/Hz/J" % (r["totals"]["see_bound_bit_per_hz_per_j"],
                                                           r["totals"]["see_worst_bit_per_hz_per_j"]))
 worst = r["slots"]["rate_eve_worst_bps_per_hz"]
-print("the eve hears most in slot %d: %.3f bit/s/Hz at %s" % (worst.argmax() + 1, worst.max(),
-                                                            r["slots"]["worst_eve_position_m"][worst.argmax()]))
+x, y, _ = r["slots"]["worst_eve_position_m"][worst.argmax()]
+print("the eve hears most in slot %d: %.3f bit/s/Hz at (%.1f, %.1f)" % (worst.argmax() + 1, worst.max(), x, y))

@@ -109,6 +109,38 @@ TEST(PlanCsvTest, WriteIsAtomicAndReadable) {
   EXPECT_THROW(WritePlanCsv("/nonexistent/dir/p.csv", p), std::runtime_error);
 }
 
+// Without a scenario the shape comes from the file: K beam columns, N + 1 rows.
+TEST(PlanCsvTest, AnyShapeIsReadFromTheFile) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("uavsec_plan_csv_shape.csv." + std::to_string(::getpid()))).string();
+  const Plan p = RandomPlan(5, 3, 11);  // 5 slots, 3 elements
+  const PlanOrigin origin{"x", "0123456789abcdef"};
+  // An origin line, a note between rows and CR LF ends are not rows.
+  std::string text = FormatPlanCsv(p, &origin);
+  text.insert(text.find("\n2,") + 1, "# a note\n");
+  std::string crlf;
+  for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  std::ofstream(path, std::ios::binary) << crlf;
+  PlanOrigin back;
+  const Plan q = ReadPlanCsv(path, &back);
+  ASSERT_EQ(q.num_slots(), 5);
+  ASSERT_EQ(q.rows[5].w.size(), 3);
+  EXPECT_EQ(q.rows[5].w, p.rows[5].w);
+  EXPECT_EQ(back.fingerprint, "0123456789abcdef");
+  // No beam columns, or a single row: a clear error, not a guess.
+  std::ofstream(path) << "n,t,x,y,z,phi_x,phi_y,phi_z\n0,0,0,0,0,0,0,0\n1,1,0,0,0,0,0,0\n";
+  EXPECT_THROW(ReadPlanCsv(path), InputError);
+  std::ofstream(path) << FormatPlanCsv(RandomPlan(0, 2, 1));
+  try {
+    ReadPlanCsv(path);
+    ADD_FAILURE() << "a plan with one row was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("found 2 beam columns and 1 rows"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+  EXPECT_THROW(ReadPlanCsv("/nonexistent/p.csv"), InputError);
+}
+
 }  // namespace
 }  // namespace uavsec
 
