@@ -33,24 +33,9 @@ std::string ReadText(const std::filesystem::path& p) {
   return s.str();
 }
 
-// A planner for the trials, made again for every replanned trial: a
-// built-in one from its name and options (no Python object, so that the
-// worker threads need no GIL), a Python one through its object.
-struct TrialPlanner {
-  std::string name;
-  PlannerOptions options;
-  std::optional<Plan> init;
-  py::handle python;  // kept alive by the caller's planners= list
-};
-
 py::dict MonteCarlo(const PyScenario& s, const py::list& planners, const py::object& options, std::int64_t samples,
                     std::uint64_t seed, const std::string& mode, const std::string& distribution, const py::object& sigma,
                     int threads, const std::string& trials, const std::string& out_dir, bool force) {
-  if (planners.empty()) throw std::invalid_argument("montecarlo: planners= is empty: give at least one");
-  if (!options.is_none() && !py::isinstance<py::dict>(options)) {
-    throw std::invalid_argument("montecarlo: options must be a dict {planner name: {key: value}}");
-  }
-  const py::dict per_planner = options.is_none() ? py::dict() : options.cast<py::dict>();
   const World& world = s.world();
   MonteCarloJob job;
   job.world = &world;
@@ -87,38 +72,25 @@ py::dict MonteCarlo(const PyScenario& s, const py::list& planners, const py::obj
   d.seed = seed;
   d.distribution = distribution == "uniform" ? "uniform" : "gaussian sigma_m=" + FieldChecker::Format(sigma_m);
   bool any_python = false;
-  std::vector<std::string> names;
-  for (const py::handle spec : planners) {
-    // Made once here so that a bad name or option is bad input before any trial.
-    const bool python = IsPythonPlanner(spec);
-    const std::string name = python ? PythonPlannerName(spec) : py::str(spec).cast<std::string>();
-    const py::object opts = per_planner.contains(name) ? py::object(per_planner[py::str(name)]) : py::object(py::none());
-    MadePlanner made = MakeAnyPlanner(s, spec, opts, seed);
-    RequireNewName(names, made.name, "montecarlo");
-    names.push_back(made.name);
-    TrialPlanner t{made.name, made.options, std::nullopt, python ? spec : py::handle()};
-    if (made.options.count("init") && made.options.at("init") == "<uavsec.Plan>") {
-      t.init = WithTimes(py::dict(opts)["init"].cast<Plan>(), s.scenario());
-      t.options.erase("init");
-    }
-    any_python = any_python || python;
+  for (const MadePlanner& made : MakePlannerList(s, planners, options, seed, "montecarlo")) {
+    any_python = any_python || made.python();
     std::string id = made.name;
     for (const auto& [k, v] : made.options) id += " " + k + "=" + v;
-    if (python) id += " plugin=<python>";
+    if (made.python()) id += " plugin=<python>";
     d.planners.push_back(id);
-    job.planners.push_back({made.name, [t, &world, seed]() -> std::unique_ptr<Planner> {
-                              if (t.python) return MakePythonPlanner(t.python);
-                              std::unique_ptr<Planner> p = MakePlanner(t.name, t.options, "", world);
-                              if (t.init) SetCheckedInitialPlan(*p, *t.init, world, "init plan (a uavsec.Plan)");
+    // Made again for every replanned trial: a built-in planner from its name
+    // and options (no Python object, so that the worker threads need no
+    // GIL), a Python one through its object.
+    PlannerOptions opts = made.options;
+    if (made.init) opts.erase("init");
+    job.planners.push_back({made.name, [name = made.name, opts, init = made.init, object = made.object, &world,
+                                        seed]() -> std::unique_ptr<Planner> {
+                              if (object) return MakePythonPlanner(object);
+                              std::unique_ptr<Planner> p = MakePlanner(name, opts, "", world);
+                              if (init) SetCheckedInitialPlan(*p, *init, world, "init plan (a uavsec.Plan)");
                               p->SetSeed(seed);
                               return p;
                             }});
-  }
-  for (const auto& [k, v] : per_planner) {
-    const std::string name = py::str(k).cast<std::string>();
-    bool found = false;
-    for (const MonteCarloPlanner& p : job.planners) found = found || p.name == name;
-    if (!found) throw std::invalid_argument("montecarlo: options for '" + name + "', which is not in planners=");
   }
   // Replanned trials on several cores run in forked processes, where a
   // Python planner cannot run: its trials run here, one at a time.
@@ -167,30 +139,17 @@ py::dict Sweep(const PyScenario& s, const std::vector<std::string>& vary, const 
               const py::object& options, std::uint64_t seed, std::int64_t mc_samples, int threads, bool worst_case,
               bool certify) {
   if (vary.empty()) throw std::invalid_argument("sweep: vary= is empty: give at least one KEY=FROM:TO:STEPS axis");
-  if (planners.empty()) throw std::invalid_argument("sweep: planners= is empty: give at least one");
-  if (!options.is_none() && !py::isinstance<py::dict>(options)) {
-    throw std::invalid_argument("sweep: options must be a dict {planner name: {key: value}}");
-  }
-  const py::dict per_planner = options.is_none() ? py::dict() : options.cast<py::dict>();
   std::vector<SweepAxis> axes;
   for (const std::string& v : vary) axes.push_back(ParseSweepAxis(v));
   const std::vector<SweepPoint> points = BuildSweepPoints(s.scenario(), axes);
   std::vector<SweepPlanner> list;
-  std::vector<std::string> names;
   bool any_python = false;
-  for (const py::handle spec : planners) {
-    const bool python = IsPythonPlanner(spec);
-    const std::string name = python ? PythonPlannerName(spec) : py::str(spec).cast<std::string>();
-    const py::object opts = per_planner.contains(name) ? py::object(per_planner[py::str(name)]) : py::object(py::none());
-    const MadePlanner made = MakeAnyPlanner(s, spec, opts, seed);  // bad input before any point
-    RequireNewName(names, made.name, "sweep");
-    names.push_back(made.name);
+  for (const MadePlanner& made : MakePlannerList(s, planners, options, seed, "sweep")) {  // bad input before any point
     if (made.options.count("init")) throw std::invalid_argument("sweep: init= differs per point's scenario: not in a sweep");
-    any_python = any_python || python;
-    const py::handle handle = python ? spec : py::handle();
-    list.push_back({made.name, made.options, python ? "<python>" : "",
-                    [handle, name = made.name, o = made.options, seed](const World& w) -> std::unique_ptr<Planner> {
-                      if (handle) return MakePythonPlanner(handle);
+    any_python = any_python || made.python();
+    list.push_back({made.name, made.options, made.python() ? "<python>" : "",
+                    [object = made.object, name = made.name, o = made.options, seed](const World& w) -> std::unique_ptr<Planner> {
+                      if (object) return MakePythonPlanner(object);
                       std::unique_ptr<Planner> p = MakePlanner(name, o, "", w);
                       p->SetSeed(seed);
                       return p;

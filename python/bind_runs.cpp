@@ -24,8 +24,6 @@
 #include "sim/evaluator.hpp"
 #include "sim/io/input_error.hpp"
 #include "sim/io/output_folder.hpp"
-#include "sim/io/plan_csv.hpp"
-#include "sim/io/report_json.hpp"
 #include "sim/io/run_output.hpp"
 
 namespace uavsec::python {
@@ -67,13 +65,6 @@ OptionsAndInit ReadOptions(const std::string& planner, const py::handle& options
 
 }  // namespace
 
-void RequireNewName(const std::vector<std::string>& names, const std::string& name, const std::string& call) {
-  if (std::find(names.begin(), names.end(), name) != names.end()) {
-    throw InputError(call + ": planner '" + name + "' listed twice in planners= (a Python planner's name is its "
-                     "`name`, else its class's: give each one its own)");
-  }
-}
-
 MadePlanner MakeAnyPlanner(const PyScenario& s, const py::handle& spec, const py::handle& options, std::uint64_t seed) {
   MadePlanner made;
   if (IsPythonPlanner(spec)) {
@@ -83,7 +74,7 @@ MadePlanner MakeAnyPlanner(const PyScenario& s, const py::handle& spec, const py
     }
     made.planner = MakePythonPlanner(spec);
     made.name = name;
-    made.python = true;
+    made.object = spec;
     return made;
   }
   if (!py::isinstance<py::str>(spec)) {
@@ -95,15 +86,44 @@ MadePlanner MakeAnyPlanner(const PyScenario& s, const py::handle& spec, const py
   made.options = o.options;
   made.planner = MakePlanner(made.name, o.options, "", s.world());
   if (o.init) {
-    SetCheckedInitialPlan(*made.planner, WithTimes(*o.init, s.scenario()), s.world(), "init plan (a uavsec.Plan)");
+    made.init = WithTimes(*o.init, s.scenario());
+    SetCheckedInitialPlan(*made.planner, *made.init, s.world(), "init plan (a uavsec.Plan)");
     made.options["init"] = "<uavsec.Plan>";
   }
   made.planner->SetSeed(seed);
   return made;
 }
 
+std::vector<MadePlanner> MakePlannerList(const PyScenario& s, const py::list& planners, const py::object& options,
+                                         std::uint64_t seed, const std::string& call) {
+  if (planners.empty()) throw std::invalid_argument(call + ": planners= is empty: give at least one");
+  if (!options.is_none() && !py::isinstance<py::dict>(options)) {
+    throw std::invalid_argument(call + ": options must be a dict {planner name: {key: value}}");
+  }
+  const py::dict per_planner = options.is_none() ? py::dict() : options.cast<py::dict>();
+  std::vector<MadePlanner> made;
+  for (const py::handle spec : planners) {
+    const std::string name = IsPythonPlanner(spec) ? PythonPlannerName(spec) : py::str(spec).cast<std::string>();
+    const py::object opts = per_planner.contains(name) ? py::object(per_planner[py::str(name)]) : py::object(py::none());
+    MadePlanner m = MakeAnyPlanner(s, spec, opts, seed);
+    for (const MadePlanner& other : made) {
+      if (other.name == m.name) {
+        throw InputError(call + ": planner '" + m.name + "' listed twice in planners= (a Python planner's name is "
+                         "its `name`, else its class's: give each one its own)");
+      }
+    }
+    made.push_back(std::move(m));
+  }
+  for (const auto& [k, v] : per_planner) {
+    const std::string name = py::str(k).cast<std::string>();
+    const bool listed = std::any_of(made.begin(), made.end(), [&](const MadePlanner& m) { return m.name == name; });
+    if (!listed) throw std::invalid_argument(call + ": options for '" + name + "', which is not in planners=");
+  }
+  return made;
+}
+
 py::dict RunToPython(const RunResult& r, const PyScenario& s, const MadePlanner& made, const EngineOptions& engine) {
-  RunDescription d{s.source(), made.name, made.options, made.python ? "<python>" : "", engine};
+  RunDescription d{s.source(), made.name, made.options, made.python() ? "<python>" : "", engine};
   py::dict out;
   out["name"] = made.name;
   out["status"] = ToString(r.status);
@@ -279,14 +299,13 @@ py::dict PlanWithPlanner(const PyScenario& s, const py::object& planner, const p
   MadePlanner made = MakeAnyPlanner(s, planner, options, seed);
   const EngineOptions o = Options(worst_case, false, false);
   const RunResult r = Fly(s.world(), *made.planner, o);
-  py::dict out = RunToPython(r, s, made, o);
-  if (!r.ok()) ThrowRunFailed(r, out);
+  if (!r.ok()) ThrowRunFailed(r, RunToPython(r, s, made, o));
   py::dict result;
   result["name"] = made.name;
   result["plan"] = r.commanded;
-  result["iterations"] = out["iterations"];
+  result["iterations"] = IterationsCsv(r);
   result["planning_time_s"] = r.planning_time_s;
-  result["totals"] = out["summary"]["planned"];
+  result["totals"] = EvaluationToPython(r.planned)["totals"];  // summary.json's "planned"
   return result;
 }
 
@@ -316,31 +335,12 @@ py::dict FlyAny(const PyScenario& s, const py::object& what, const py::object& o
 
 py::dict Compare(const PyScenario& s, const py::list& planners, const py::object& options, std::uint64_t seed,
                  bool worst_case, bool certify, const std::string& out_dir, bool force) {
-  if (planners.empty()) throw std::invalid_argument("compare: planners= is empty: give at least one");
-  if (!options.is_none() && !py::isinstance<py::dict>(options)) {
-    throw std::invalid_argument("compare: options must be a dict {planner name: {key: value}}");
-  }
-  const py::dict per_planner = options.is_none() ? py::dict() : options.cast<py::dict>();
-  std::vector<MadePlanner> made;
-  std::vector<std::string> names;
-  for (const py::handle spec : planners) {
-    made.push_back(MakeAnyPlanner(s, spec, py::none(), seed));
-    RequireNewName(names, made.back().name, "compare");
-    names.push_back(made.back().name);
-  }
-  for (const auto& [k, v] : per_planner) {
-    const std::string name = py::str(k).cast<std::string>();
-    const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) throw std::invalid_argument("compare: options for '" + name + "', which is not in planners=");
-    MadePlanner& m = made[static_cast<std::size_t>(it - names.begin())];
-    if (m.python) throw std::invalid_argument("compare: '" + name + "' is a Python planner: options= is for built-in ones");
-    m = MakeAnyPlanner(s, py::str(name), v, seed);
-  }
+  std::vector<MadePlanner> made = MakePlannerList(s, planners, options, seed, "compare");
   const EngineOptions o = Options(worst_case, certify, false);
   std::optional<OutputFolder> folder;
   if (!out_dir.empty()) folder.emplace(OutputFolder::Claim("compare", out_dir, force));
   std::vector<CompareEntry> entries;
-  for (MadePlanner& m : made) entries.push_back({std::move(m.planner), m.options, m.python ? "<python>" : ""});
+  for (MadePlanner& m : made) entries.push_back({std::move(m.planner), m.options, m.python() ? "<python>" : ""});
   const World& world = s.world();  // built (a map file read) with the GIL held
   const Comparison c = RunInterruptible([&] {
     py::gil_scoped_release release;
@@ -352,11 +352,8 @@ py::dict Compare(const PyScenario& s, const py::list& planners, const py::object
   }
   py::dict runs;
   for (std::size_t i = 0; i < c.planners.size(); ++i) {
-    MadePlanner m;
-    m.name = c.planners[i].name;
-    m.options = c.planners[i].options;
-    m.python = made[i].python;
-    runs[py::str(m.name)] = RunToPython(c.planners[i].run, s, m, o);
+    // made[i]'s planner went to the comparison; its name and options are what is recorded.
+    runs[py::str(made[i].name)] = RunToPython(c.planners[i].run, s, made[i], o);
   }
   py::dict result;
   result["table"] = ComparisonCsv(c);

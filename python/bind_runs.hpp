@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,8 +19,10 @@ namespace uavsec::python {
 struct MadePlanner {
   std::unique_ptr<Planner> planner;
   std::string name;
-  PlannerOptions options;  ///< as --option would give them, for the record
-  bool python{false};      ///< a Python planner
+  PlannerOptions options;     ///< as --option would give them, for the record ("init" a path or "<uavsec.Plan>")
+  std::optional<Plan> init;   ///< init= given as a uavsec.Plan (its times filled)
+  py::handle object;          ///< a Python planner's object (kept alive by the caller's arguments), else null
+  bool python() const { return static_cast<bool>(object); }
 };
 
 /// `spec`: a registered planner's name with `options` (a dict; values
@@ -28,9 +31,12 @@ struct MadePlanner {
 /// @throws InputError / std::invalid_argument (ValueError) for bad input
 MadePlanner MakeAnyPlanner(const PyScenario& s, const py::handle& spec, const py::handle& options, std::uint64_t seed);
 
-/// @throws InputError (ValueError) if `name` is in `names` already, as the
-/// CLI refuses a planner listed twice (`call`: "compare", "montecarlo", ...).
-void RequireNewName(const std::vector<std::string>& names, const std::string& name, const std::string& call);
+/// The planners= list of compare, montecarlo and sweep (`call`) with their
+/// options= ({name: {key: value}}), each planner made once, so that bad
+/// input is found before any run: an unknown name or option, a planner
+/// listed twice (as the CLI refuses it), options for a planner not listed.
+std::vector<MadePlanner> MakePlannerList(const PyScenario& s, const py::list& planners, const py::object& options,
+                                         std::uint64_t seed, const std::string& call);
 
 /// A run as uavsec run writes it: commanded and flown plans, slots.csv and
 /// iterations.csv as text (uavsec/__init__.py makes them columns), summary.json.

@@ -61,6 +61,12 @@ def test_a_planner_listed_twice_is_refused(paper):
                  lambda: uavsec.sweep(paper, "jammer.power_w=1,5", planners=["direct", "direct"])):
         with pytest.raises(ValueError, match="planner 'direct' listed twice"):
             call()
+    # Options for a planner not listed are refused by all three alike.
+    for call in (lambda: uavsec.compare(paper, ["direct"], options={"proposed": {"max_iterations": 2}}),
+                 lambda: uavsec.sweep(paper, "jammer.power_w=1,5", planners=["direct"],
+                                      options={"proposed": {"max_iterations": 2}})):
+        with pytest.raises(ValueError, match="options for 'proposed', which is not in planners="):
+            call()
 
 
 def test_sweep_equals_cli_sweep_csv(tmp_path, paper):
