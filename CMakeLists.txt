@@ -122,6 +122,7 @@ uavsec_layer_root(models models)
 add_library(uavsec_models
   models/array_response.cpp
   models/channel.cpp
+  models/link_factor_map.cpp
   models/energy.cpp
   models/environment.cpp
   models/eve_batch.cpp

@@ -226,10 +226,23 @@ eve_batch_detail::Link MakeLink(const Eigen::Vector3d& origin, const Eigen::Vect
   return l;
 }
 
+// Multiplies each power by its link's map factor: from `links` where it
+// knows it (the same number as the ray: models/link_factor_map.hpp), else
+// by the ray. `links` must be a map from `node`.
+void ApplyLinkFactors(const Environment& env, const Eigen::Vector3d& node, const LinkFactorMap* links,
+                      const double* x_m, const double* y_m, std::size_t n, double* power_w) {
+  if (links == nullptr) {
+    for (std::size_t i = 0; i < n; ++i) power_w[i] *= env.LinkPowerFactor(node, Eigen::Vector3d(x_m[i], y_m[i], 0.0));
+    return;
+  }
+  if (links->node() != node) throw std::logic_error("eve_batch: the link map is not from this node");
+  for (std::size_t i = 0; i < n; ++i) power_w[i] *= links->Factor(env, x_m[i], y_m[i]);
+}
+
 }  // namespace
 
 void EveSignalsBatch(const SlotScorer& scorer, const double* x_m, const double* y_m, std::size_t n,
-                     double* signal_w) {
+                     double* signal_w, const LinkFactorMap* bs_links) {
   if (n == 0) return;
   const Scenario& s = scorer.scenario();
   const Eigen::Vector3d& q_B = s.base_station.position_m;
@@ -238,18 +251,16 @@ void EveSignalsBatch(const SlotScorer& scorer, const double* x_m, const double* 
       MakeLink(q_B, Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero(), scorer.bs_beam(), scorer.bs_array().nx(), 1,
                s.base_station.power_w * s.beta0(), s.path_loss.bs_eve);
   HWY_DYNAMIC_DISPATCH(LinkPowers)(l, x_m, y_m, n, signal_w, nullptr, nullptr);
-  if (const Environment* env = scorer.environment()) {
-    for (std::size_t i = 0; i < n; ++i) signal_w[i] *= env->LinkPowerFactor(q_B, Eigen::Vector3d(x_m[i], y_m[i], 0.0));
-  }
+  if (const Environment* env = scorer.environment()) ApplyLinkFactors(*env, q_B, bs_links, x_m, y_m, n, signal_w);
 }
 
 void JammingPowersBatch(const SlotScorer& scorer, const SlotState& slot, const double* x_m, const double* y_m,
-                        std::size_t n, double* jam_w) {
-  JammingBatch(scorer, slot, x_m, y_m, n, jam_w, nullptr, nullptr);
+                        std::size_t n, double* jam_w, const LinkFactorMap* uav_links) {
+  JammingBatch(scorer, slot, x_m, y_m, n, jam_w, nullptr, nullptr, uav_links);
 }
 
 void JammingBatch(const SlotScorer& scorer, const SlotState& slot, const double* x_m, const double* y_m,
-                  std::size_t n, double* jam_w, double* gain_re, double* gain_im) {
+                  std::size_t n, double* jam_w, double* gain_re, double* gain_im, const LinkFactorMap* uav_links) {
   if (n == 0) return;
   if ((gain_re == nullptr) != (gain_im == nullptr)) throw std::logic_error("JammingBatch: give both gain arrays or none");
   const Scenario& s = scorer.scenario();
@@ -258,9 +269,7 @@ void JammingBatch(const SlotScorer& scorer, const SlotState& slot, const double*
   const eve_batch_detail::Link l = MakeLink(slot.q_J_m, slot.x_axis_W, slot.y_axis_W, slot.w_J, ma.nx(), ma.ny(),
                                             s.jammer.power_w * s.beta0(), s.path_loss.jammer_eve);
   HWY_DYNAMIC_DISPATCH(LinkPowers)(l, x_m, y_m, n, jam_w, gain_re, gain_im);
-  if (const Environment* env = scorer.environment()) {
-    for (std::size_t i = 0; i < n; ++i) jam_w[i] *= env->LinkPowerFactor(slot.q_J_m, Eigen::Vector3d(x_m[i], y_m[i], 0.0));
-  }
+  if (const Environment* env = scorer.environment()) ApplyLinkFactors(*env, slot.q_J_m, uav_links, x_m, y_m, n, jam_w);
 }
 
 void AddSecrecyRates(double rate_user_bps_per_hz, double noise_eve_w, const double* signal_w, const double* jam_w,

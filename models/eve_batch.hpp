@@ -23,26 +23,32 @@
 
 #include <cstddef>
 
+#include "models/link_factor_map.hpp"
 #include "models/slot_scorer.hpp"
 
 namespace uavsec {
 
 /// BS signal [W] at each ground point (x[i], y[i], 0): SlotScorer::
-/// EveSignal_w for every i, the map's BS -> eve factor included.
+/// EveSignal_w for every i, the map's BS -> eve factor included. In a city,
+/// `bs_links` (a LinkFactorMap from the BS, optional) answers the points it
+/// proves without a ray: the same factor, so the same numbers, faster.
 void EveSignalsBatch(const SlotScorer& scorer, const double* x_m, const double* y_m, std::size_t n,
-                     double* signal_w);
+                     double* signal_w, const LinkFactorMap* bs_links = nullptr);
 
 /// Jamming power [W] at each ground point in `slot`: SlotScorer::JammingAt(
 /// slot, x[i], y[i]).power_w for every i, the map's UAV -> eve factor
-/// included (the ray casts stay scalar, one per point).
+/// included (the ray casts stay scalar, one per point; `uav_links`, a
+/// LinkFactorMap from this slot's UAV position, optional, spares the rays it
+/// proves, as in EveSignalsBatch).
 void JammingPowersBatch(const SlotScorer& scorer, const SlotState& slot, const double* x_m, const double* y_m,
-                        std::size_t n, double* jam_w);
+                        std::size_t n, double* jam_w, const LinkFactorMap* uav_links = nullptr);
 
 /// JammingPowersBatch, and with gain_re and gain_im (both or neither: null)
 /// also the array gain g_Je^H w_J at each point (JammingAt's array_gain):
 /// what the worst-case search's grid needs for its winding numbers.
 void JammingBatch(const SlotScorer& scorer, const SlotState& slot, const double* x_m, const double* y_m,
-                  std::size_t n, double* jam_w, double* gain_re, double* gain_im);
+                  std::size_t n, double* jam_w, double* gain_re, double* gain_im,
+                  const LinkFactorMap* uav_links = nullptr);
 
 /// One slot's secrecy rates added up per point: for each i,
 ///   r_sec = max(0, rate_user - log2(1 + signal_w[i] / (jam_w[i] + noise_w)))

@@ -26,12 +26,17 @@ struct PointScorer::Prepared {
   explicit Prepared(const World& w) : scorer(w) {}
   SlotScorer scorer;
   std::vector<SlotState> slots;
+  // In a city: the link factors the BS and each slot's UAV have over the
+  // eve's disk, proven per cell, so most trials cast no ray (the same
+  // numbers: models/link_factor_map.hpp). Empty over open ground.
+  std::optional<LinkFactorMap> bs_links;
+  std::vector<LinkFactorMap> uav_links;
   std::vector<double> rate_user;
   double total_energy_j{0.0};
   double dt_s{1.0};
 };
 
-PointScorer::PointScorer(const World& world, const Plan& plan) {
+PointScorer::PointScorer(const World& world, const Plan& plan, bool link_maps) {
   auto p = std::make_shared<Prepared>(world);
   const BoundScore bound = ScorePlanByBound(p->scorer, plan);  // also checks the plan's shape
   p->total_energy_j = bound.total_energy_j;
@@ -41,6 +46,18 @@ PointScorer::PointScorer(const World& world, const Plan& plan) {
     p->slots.push_back(p->scorer.PrepareSlot(r.q_m, r.phi_rad, r.w));
     p->rate_user.push_back(bound.slots[n - 1].rate_user_bps_per_hz);
     slots_.push_back(n);
+  }
+  if (const Environment* env = p->scorer.environment(); env != nullptr && link_maps) {
+    // The disk and a metre around it, in 64 x 64 cells (~1.6 m for a 50 m
+    // disk): measured on urban.yaml, 94 - 99.6 % of the disk is proven from
+    // each slot's UAV and the BS, for 0.05 - 0.3 ms per map. Trials drawn
+    // outside (a Gaussian's tail) take the ray.
+    const Scenario& s = world.scenario();
+    const Eigen::Vector2d center = s.eve.nominal_position_m.head<2>();
+    const double half_m = s.eve.radius_m + 1.0;
+    const double cell_m = 2.0 * half_m / 64.0;
+    p->bs_links.emplace(*env, s.base_station.position_m, center, half_m, cell_m);
+    for (const SlotState& slot : p->slots) p->uav_links.emplace_back(*env, slot.q_J_m, center, half_m, cell_m);
   }
   prepared_ = std::move(p);
 }
@@ -65,9 +82,9 @@ void PointScorer::ScoreBatch(const Eigen::Vector2d* eve, std::size_t n, TrialSco
       secrecy[i] = outage[i] = 0.0;
     }
     // The BS's signal at the eve does not depend on the slot: once per point.
-    EveSignalsBatch(p.scorer, x, y, m, signal_w);
+    EveSignalsBatch(p.scorer, x, y, m, signal_w, p.bs_links ? &*p.bs_links : nullptr);
     for (std::size_t k = 0; k < p.slots.size(); ++k) {
-      JammingPowersBatch(p.scorer, p.slots[k], x, y, m, jam_w);
+      JammingPowersBatch(p.scorer, p.slots[k], x, y, m, jam_w, p.uav_links.empty() ? nullptr : &p.uav_links[k]);
       AddSecrecyRates(p.rate_user[k], p.scorer.noise_eve_w(), signal_w, jam_w, m, secrecy, outage);
     }
     for (std::size_t i = 0; i < m; ++i) {
@@ -222,7 +239,7 @@ void RunTrials(const World& world, const std::vector<MonteCarloPlanner>& planner
     const World believed = world.WithScenario(std::move(moved));  // the same map, not rebuilt
     for (const MonteCarloPlanner& p : planners) {
       try {
-        t.scores.push_back(PointScorer(world, PlanWith(p, believed, nullptr)).Score(t.eve_m));
+        t.scores.push_back(PointScorer(world, PlanWith(p, believed, nullptr), false).Score(t.eve_m));
       } catch (const PlanFailure&) {
         t.scores.push_back(TrialScore{});  // ok = false: recorded, not fatal
       }

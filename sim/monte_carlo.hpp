@@ -105,7 +105,12 @@ struct PlannerStatistics {
 /// (models/eve_batch.hpp).
 class PointScorer {
  public:
-  PointScorer(const World& world, const Plan& plan);
+  /// `link_maps`: in a city, prove the BS's and each slot's UAV's link
+  /// factors over the eve's disk first (models/link_factor_map.hpp; ~10 ms
+  /// for 40 slots, then most points cast no ray; the same scores either
+  /// way). Worth it from some 10^4 eve-slot evaluations on; a replan trial,
+  /// which scores one point, passes false.
+  PointScorer(const World& world, const Plan& plan, bool link_maps = true);
   /// SEE, secrecy and outage slots with the eve standing at (x, y, 0).
   TrialScore Score(const Eigen::Vector2d& eve_xy_m) const;
   /// Score() of eve_xy_m[i] into out[i] for i < n; a point's score does not

@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(uavsec_tests
   models/array_response_test.cpp
   models/channel_test.cpp
+  models/link_factor_map_test.cpp
   models/energy_test.cpp
   models/environment_test.cpp
   models/eve_batch_test.cpp

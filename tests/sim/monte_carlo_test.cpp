@@ -8,6 +8,8 @@
 #include <memory>
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <unistd.h>  // getpid: the BLAS variants of a suite run concurrently
@@ -20,6 +22,8 @@
 #include "sim/eve_sampler.hpp"
 #include "sim/io/input_error.hpp"
 #include "sim/io/monte_carlo_output.hpp"
+#include "sim/io/plan_csv.hpp"
+#include "sim/io/scenario_yaml.hpp"
 
 namespace uavsec {
 namespace {
@@ -364,6 +368,43 @@ TEST(MonteCarloTest, HonoursBlockageOfTheBsEveLinks) {
     EXPECT_NEAR(mc_open.Score(p).secrecy_bit_per_hz, secrecy_open, 1e-9 * (1.0 + secrecy_open));
     // 20 dB off the eve's SNR is worth ~6.6 bit/s/Hz in every one of 40 slots.
     EXPECT_GT(secrecy_city, secrecy_open + 200.0);
+  }
+}
+
+}  // namespace
+}  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+// The link maps (models/link_factor_map.hpp) change how fast a trial is
+// scored, never its score: in urban.yaml's city, each committed urban plan
+// scored at 4000 points (the disk, and beyond it where the maps end) with
+// and without them, bit for bit.
+TEST(MonteCarloTest, LinkMapsGiveTheSameScoresAsTheRays) {
+  const std::string dir = std::string(UAVSEC_SOURCE_DIR);
+  const World world = MakeWorld(LoadScenarioFile(dir + "/scenarios/urban.yaml"));
+  const Scenario& s = world.scenario();
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  std::vector<Eigen::Vector2d> points;
+  while (points.size() < 4000) {
+    const Eigen::Vector2d d(u(rng), u(rng));
+    if (d.norm() <= 1.2) points.push_back(s.eve.nominal_position_m.head<2>() + s.eve.radius_m * d);
+  }
+  for (const char* name : {"proposed", "eve-oriented", "direct", "fixed-antenna"}) {
+    const Plan plan = ReadPlanCsv(dir + "/docs/figures/urban_plans/" + name + ".csv");
+    const PointScorer with(world, plan), without(world, plan, false);
+    std::vector<TrialScore> a(points.size()), b(points.size());
+    with.ScoreBatch(points.data(), points.size(), a.data());
+    without.ScoreBatch(points.data(), points.size(), b.data());
+    int outage = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      ASSERT_EQ(a[i].secrecy_bit_per_hz, b[i].secrecy_bit_per_hz) << name << " at " << points[i].transpose();
+      ASSERT_EQ(a[i].outage_slots, b[i].outage_slots);
+      outage += a[i].outage_slots;
+    }
+    EXPECT_GT(outage, 0) << name;  // not a disk where nothing happens
   }
 }
 

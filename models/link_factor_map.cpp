@@ -1,0 +1,119 @@
+#include "models/link_factor_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace uavsec {
+namespace {
+
+// Whether the segment a -> b meets the closed box [lo, hi] (slab test).
+bool SegmentMeetsBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& lo,
+                     const Eigen::Vector3d& hi) {
+  double t0 = 0.0, t1 = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double d = b[k] - a[k];
+    if (d == 0.0) {
+      if (a[k] < lo[k] || a[k] > hi[k]) return false;
+      continue;
+    }
+    double ta = (lo[k] - a[k]) / d, tb = (hi[k] - a[k]) / d;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+LinkFactorMap::LinkFactorMap(const Environment& environment, const Eigen::Vector3d& node,
+                             const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m)
+    : node_(node) {
+  if (!node.allFinite() || !center_xy_m.allFinite() || !(node.z() > 0.0) || !(half_width_m > 0.0) ||
+      !(cell_m > 0.0) || !std::isfinite(half_width_m) || !std::isfinite(cell_m)) {
+    throw std::invalid_argument("LinkFactorMap: needs a finite node above the ground and a positive size and cell (got "
+                                "node z " + std::to_string(node.z()) + ", half width " + std::to_string(half_width_m) +
+                                " m, cell " + std::to_string(cell_m) + " m)");
+  }
+  // The side in cells: the next power of two (so the quadtree splits evenly),
+  // capped; the cell shrinks to fit, never grows past what was asked.
+  int levels = 0;
+  while (levels < kMaxLevels && (1 << levels) * cell_m < 2.0 * half_width_m) ++levels;
+  side_ = 1 << levels;
+  cell_m_ = 2.0 * half_width_m / side_;
+  inv_cell_ = 1.0 / cell_m_;
+  x0_m_ = center_xy_m.x() - half_width_m;
+  y0_m_ = center_xy_m.y() - half_width_m;
+  states_.assign((static_cast<std::size_t>(side_) * side_ + 31) / 32, 0);
+
+  // Blocked proofs need a fixed loss per blocked link (a per-metre loss
+  // needs each ray's length inside the buildings) and the scenario's solids.
+  const EnvironmentParams& p = environment.params();
+  if (!environment.empty() && p.loss_db_per_m == 0.0) {
+    blocked_factor_ = std::pow(10.0, -p.blocked_loss_db / 10.0);  // Environment::LinkPowerFactor's
+    const double res = p.resolution_m;
+    const double shrink = 0.5 * res + kMargin_m;
+    const double z_lo = res + kMargin_m, z_cap = node.z() - kMargin_m;
+    auto add = [&](double x0, double y0, double x1, double y1, double height_m) {
+      const Core c{{x0 + shrink, y0 + shrink, z_lo}, {x1 - shrink, y1 - shrink, std::min(height_m - shrink, z_cap)}};
+      if (c.lo.x() < c.hi.x() && c.lo.y() < c.hi.y() && c.lo.z() < c.hi.z()) cores_.push_back(c);
+    };
+    for (const auto& b : p.boxes) add(b.min_xy_m.x(), b.min_xy_m.y(), b.max_xy_m.x(), b.max_xy_m.y(), b.height_m);
+    for (const auto& c : p.cylinders) {
+      // The square inscribed in the circle.
+      const double h = c.radius_m / std::numbers::sqrt2;
+      add(c.center_xy_m.x() - h, c.center_xy_m.y() - h, c.center_xy_m.x() + h, c.center_xy_m.y() + h, c.height_m);
+    }
+  }
+  Build(environment, 0, 0, side_);
+}
+
+bool LinkFactorMap::Shadowed(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const {
+  const Eigen::Vector3d corners[4] = {{lo.x(), lo.y(), 0.0}, {hi.x(), lo.y(), 0.0}, {lo.x(), hi.y(), 0.0},
+                                      {hi.x(), hi.y(), 0.0}};
+  for (const Core& c : cores_) {
+    if (std::all_of(std::begin(corners), std::end(corners),
+                    [&](const Eigen::Vector3d& q) { return SegmentMeetsBox(node_, q, c.lo, c.hi); })) {
+      return true;
+    }
+  }
+  return false;
+}
+
+void LinkFactorMap::Fill(int i0, int j0, int size, unsigned state) {
+  for (int i = i0; i < i0 + size; ++i) {
+    for (int j = j0; j < j0 + size; ++j) {
+      const std::size_t k = static_cast<std::size_t>(i) * side_ + j;
+      states_[k >> 5] |= static_cast<std::uint64_t>(state) << (2 * (k & 31));
+    }
+  }
+}
+
+void LinkFactorMap::Build(const Environment& env, int i0, int j0, int size) {
+  ++cell_tests_;
+  const Eigen::Vector2d lo(x0_m_ + i0 * cell_m_ - kCellPadding_m, y0_m_ + j0 * cell_m_ - kCellPadding_m);
+  const Eigen::Vector2d hi(x0_m_ + (i0 + size) * cell_m_ + kCellPadding_m,
+                           y0_m_ + (j0 + size) * cell_m_ + kCellPadding_m);
+  if (env.HullClear(node_, lo, hi)) return Fill(i0, j0, size, kClear);
+  if (Shadowed(lo, hi)) return Fill(i0, j0, size, kBlocked);
+  if (size == 1) return;  // unknown: its points take the ray
+  const int h = size / 2;
+  Build(env, i0, j0, h);
+  Build(env, i0 + h, j0, h);
+  Build(env, i0, j0 + h, h);
+  Build(env, i0 + h, j0 + h, h);
+}
+
+double LinkFactorMap::Fraction(unsigned state) const {
+  if (side_ == 0) return 0.0;
+  long n = 0;
+  const std::size_t cells = static_cast<std::size_t>(side_) * side_;
+  for (std::size_t k = 0; k < cells; ++k) n += ((states_[k >> 5] >> (2 * (k & 31))) & 3u) == state;
+  return static_cast<double>(n) / static_cast<double>(cells);
+}
+
+}  // namespace uavsec

@@ -1,0 +1,112 @@
+#pragma once
+/// @file
+/// The map's power factor of every link from one fixed node to the ground,
+/// proven per square ground cell where it can be (issue 15: the city's rays).
+///
+/// In a city every eve evaluation pays a ray from the UAV (each slot) and
+/// one from the BS (each point): ~0.3 - 0.9 us against ~0.02 us of
+/// arithmetic. A LinkFactorMap decides, once per cell, coarse cells first:
+/// - **clear**: no occupied voxel meets the convex hull of the node and the
+///   cell (Environment::HullClear), so every link from the node into the
+///   cell has the factor exactly 1;
+/// - **blocked** (fixed-loss maps only, loss_db_per_m = 0): every segment
+///   from the node into the cell crosses the solid core of one of the
+///   scenario's boxes or cylinders, so Environment::Blocked is true for
+///   every link into the cell and its factor is exactly the blocked-link
+///   loss. The core is the solid shrunk by half a voxel and kMargin_m (all
+///   of it lies in voxels whose centres are inside the solid, which are
+///   occupied), cut to z >= one voxel (never the eve's own voxel, which a
+///   ray ignores) and below the node. The set of ground points a convex
+///   core shadows from a point is convex (a central projection keeps
+///   segments), so a cell is in the shadow when its four corners are;
+/// - otherwise **unknown**: its points take the ray as before.
+/// So the factor a user of the map applies is the ray's, bit for bit: the
+/// map changes how fast a number is found, never the number
+/// (tests/models/link_factor_map_test.cpp checks it against the ray over
+/// random points and maps). Cells are tested slightly enlarged (by
+/// kCellPadding_m), so a point that rounding puts in the neighbouring cell
+/// is still inside the tested rectangle.
+///
+/// Immutable after construction; Lookup() is const and thread safe.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "models/environment.hpp"
+
+namespace uavsec {
+
+class LinkFactorMap {
+ public:
+  /// Margin by which each tested cell exceeds its raster square [m]: far
+  /// above the rounding of a point's cell index, far below any voxel.
+  static constexpr double kCellPadding_m = 1e-6;
+  /// Depth inside a solid's voxels that a blocked proof requires [m]: far
+  /// above the ray walk's float rounding (~1e-4 m at 1 km).
+  static constexpr double kMargin_m = 1e-2;
+  static constexpr int kMaxLevels = 10;  // at most 1024 x 1024 cells
+
+  /// An empty map: Lookup() knows nothing (every point takes the ray).
+  LinkFactorMap() = default;
+
+  /// The raster covers the square of half-width `half_width_m` around
+  /// `center_xy_m` in cells of at most `cell_m` (the side is a power of two
+  /// cells, at most 2^kMaxLevels); `node` is the BS or the UAV (z > 0).
+  /// @throws std::invalid_argument for a non-positive size or node height,
+  ///   or a non-finite input.
+  LinkFactorMap(const Environment& environment, const Eigen::Vector3d& node, const Eigen::Vector2d& center_xy_m,
+                double half_width_m, double cell_m);
+
+  /// The link's power factor from the node to (x, y, 0) when the map proves
+  /// it (exactly Environment::LinkPowerFactor), else false.
+  bool Lookup(double x_m, double y_m, double& factor) const {
+    const double fx = (x_m - x0_m_) * inv_cell_, fy = (y_m - y0_m_) * inv_cell_;
+    // Also false for NaN (every comparison with NaN is false).
+    if (!(fx >= 0.0 && fx < side_ && fy >= 0.0 && fy < side_)) return false;
+    const std::size_t i = static_cast<std::size_t>(fx) * side_ + static_cast<std::size_t>(fy);
+    const unsigned s = (states_[i >> 5] >> (2 * (i & 31))) & 3u;
+    if (s == kUnknown) return false;
+    factor = s == kClear ? 1.0 : blocked_factor_;
+    return true;
+  }
+  /// The factor at (x, y, 0): the map's, or the ray's where it has none.
+  double Factor(const Environment& environment, double x_m, double y_m) const {
+    double f;
+    return Lookup(x_m, y_m, f) ? f : environment.LinkPowerFactor(node_, Eigen::Vector3d(x_m, y_m, 0.0));
+  }
+
+  /// Shares of the raster's cells proven clear and blocked (0 when empty).
+  double clear_fraction() const { return Fraction(kClear); }
+  double blocked_fraction() const { return Fraction(kBlocked); }
+  /// Cell tests the construction made.
+  long cell_tests() const { return cell_tests_; }
+  int cells_per_side() const { return side_; }
+  double cell_m() const { return cell_m_; }
+  const Eigen::Vector3d& node() const { return node_; }
+
+ private:
+  static constexpr unsigned kUnknown = 0, kClear = 1, kBlocked = 2;
+  // A solid's core: an axis-aligned box every point of which lies in an
+  // occupied voxel at z >= one voxel.
+  struct Core {
+    Eigen::Vector3d lo, hi;
+  };
+  void Build(const Environment& env, int i0, int j0, int size);
+  bool Shadowed(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
+  void Fill(int i0, int j0, int size, unsigned state);
+  double Fraction(unsigned state) const;
+
+  Eigen::Vector3d node_{Eigen::Vector3d::Zero()};
+  double x0_m_{0.0}, y0_m_{0.0};
+  double cell_m_{1.0};
+  double inv_cell_{1.0};
+  int side_{0};
+  long cell_tests_{0};
+  double blocked_factor_{1.0};
+  std::vector<Core> cores_;
+  std::vector<std::uint64_t> states_;  // 2 bits per cell, cell (i, j) at i * side_ + j
+};
+
+}  // namespace uavsec
