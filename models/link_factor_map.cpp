@@ -31,14 +31,22 @@ bool SegmentMeetsBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const E
 }  // namespace
 
 LinkFactorMap::LinkFactorMap(const Environment& environment, const Eigen::Vector3d& node,
-                             const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m)
-    : node_(node) {
+                             const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m) {
+  Rebuild(environment, node, center_xy_m, half_width_m, cell_m);
+}
+
+void LinkFactorMap::Rebuild(const Environment& environment, const Eigen::Vector3d& node,
+                            const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m) {
   if (!node.allFinite() || !center_xy_m.allFinite() || !(node.z() > 0.0) || !(half_width_m > 0.0) ||
       !(cell_m > 0.0) || !std::isfinite(half_width_m) || !std::isfinite(cell_m)) {
     throw std::invalid_argument("LinkFactorMap: needs a finite node above the ground and a positive size and cell (got "
                                 "node z " + std::to_string(node.z()) + ", half width " + std::to_string(half_width_m) +
                                 " m, cell " + std::to_string(cell_m) + " m)");
   }
+  node_ = node;
+  cell_tests_ = 0;
+  blocked_factor_ = 1.0;
+  cores_.clear();
   // The side in cells: the next power of two (so the quadtree splits evenly),
   // capped; the cell shrinks to fit, never grows past what was asked.
   int levels = 0;
@@ -48,7 +56,7 @@ LinkFactorMap::LinkFactorMap(const Environment& environment, const Eigen::Vector
   inv_cell_ = 1.0 / cell_m_;
   x0_m_ = center_xy_m.x() - half_width_m;
   y0_m_ = center_xy_m.y() - half_width_m;
-  states_.assign((static_cast<std::size_t>(side_) * side_ + 31) / 32, 0);
+  states_.assign((static_cast<std::size_t>(side_) * side_ + 31) / 32, 0);  // keeps its capacity
 
   // Blocked proofs need a fixed loss per blocked link (a per-metre loss
   // needs each ray's length inside the buildings) and the scenario's solids.

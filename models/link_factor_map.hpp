@@ -58,6 +58,10 @@ class LinkFactorMap {
   ///   or a non-finite input.
   LinkFactorMap(const Environment& environment, const Eigen::Vector3d& node, const Eigen::Vector2d& center_xy_m,
                 double half_width_m, double cell_m);
+  /// The same as constructing anew, reusing this map's storage (a search
+  /// that maps every slot allocates nothing after its first).
+  void Rebuild(const Environment& environment, const Eigen::Vector3d& node, const Eigen::Vector2d& center_xy_m,
+               double half_width_m, double cell_m);
 
   /// The link's power factor from the node to (x, y, 0) when the map proves
   /// it (exactly Environment::LinkPowerFactor), else false.

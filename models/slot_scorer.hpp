@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "models/array_response.hpp"
+#include "models/link_factor_map.hpp"
 #include "models/scenario.hpp"
 #include "models/world.hpp"
 
@@ -101,13 +102,16 @@ class SlotScorer {
   EveLink EveAt(const SlotState& slot, double x_m, double y_m) const;
   /// The BS signal an eve at (x, y, 0) receives, P_B beta_Be |g_Be^H w_B|^2
   /// [W] (times the map's factor of the BS -> eve link). The same in every
-  /// slot, so searches may cache it.
-  double EveSignal_w(double x_m, double y_m) const;
+  /// slot, so searches may cache it. In a city, `bs_links` (a map from the
+  /// BS, optional) gives the factor where it proves it, without the ray: the
+  /// same number.
+  double EveSignal_w(double x_m, double y_m, const LinkFactorMap* bs_links = nullptr) const;
   /// g_Je^H w_J toward (x, y, 0) alone: no path gain, no ray cast (what a
   /// search for the jamming beam's zeros needs).
   std::complex<double> JammingArrayGain(const SlotState& slot, double x_m, double y_m) const;
-  /// The jamming at (x, y, 0) in `slot` (with the UAV -> eve link's factor).
-  Jamming JammingAt(const SlotState& slot, double x_m, double y_m) const;
+  /// The jamming at (x, y, 0) in `slot` (with the UAV -> eve link's factor;
+  /// `uav_links`, a map from this slot's UAV, optional, as in EveSignal_w).
+  Jamming JammingAt(const SlotState& slot, double x_m, double y_m, const LinkFactorMap* uav_links = nullptr) const;
   /// gamma_e from its two parts: signal / (jamming + sigma_e^2).
   double EveSinrFrom(double signal_w, double jamming_w) const { return signal_w / (jamming_w + noise_eve_w_); }
   double noise_eve_w() const { return noise_eve_w_; }

@@ -80,6 +80,10 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
   side_ = 2 * half_ + 1;
   constexpr int kMaxStrideCells = kCellsPerStep * kMaxStride;
   auto cache = std::make_shared<Cache>();
+  if (const Environment* env = scorer.environment(); env != nullptr && options_.link_maps) {
+    cache->bs_links.emplace(*env, s.base_station.position_m, center_, LinkMapHalfWidth_m(), LinkMapCell_m());
+  }
+  const LinkFactorMap* bs_links = cache->bs_links ? &*cache->bs_links : nullptr;
   cache->distance_m.assign(side_ * side_, std::numeric_limits<double>::infinity());
   cache->grid_signal_w.assign(side_ * side_, 0.0);
   const double keep_r = radius_m_ + 1.5 * kMaxStrideCells * cell_m_;
@@ -88,9 +92,10 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
     const double r = std::hypot(p.x - center_.x(), p.y - center_.y());
     if (r > keep_r) continue;
     cache->distance_m[idx] = r;
-    cache->grid_signal_w[idx] = scorer.EveSignal_w(p.x, p.y);
+    cache->grid_signal_w[idx] = scorer.EveSignal_w(p.x, p.y, bs_links);
   }
   cache_ = std::move(cache);
+  bs_links_ = cache_->bs_links ? &*cache_->bs_links : nullptr;
 }
 
 double WorstCaseSearch::GridStep(double uav_distance_m) const {
@@ -125,6 +130,12 @@ double WorstCaseSearch::GridCells(const Scenario& s, const WorstCaseOptions& opt
   const double side = 2.0 * HalfCells(s.eve.radius_m, step_m / kCellsPerStep) + 1.0;
   return side * side;
 }
+
+// The grid's whole square, and ~2 m cells (a power of two per side: 64 or
+// 128 for the paper's disk). Measured on urban.yaml: the maps prove 94 -
+// 99.6 % of the disk and take 0.05 - 0.3 ms each (docs/performance.md).
+double WorstCaseSearch::LinkMapHalfWidth_m() const { return (half_ + 1) * cell_m_; }
+double WorstCaseSearch::LinkMapCell_m() const { return 2.0 * LinkMapHalfWidth_m() / 64.0; }
 
 WorstCaseSearch::Point WorstCaseSearch::GridPoint(int idx) const {
   return {center_.x() + (idx / side_ - half_) * cell_m_, center_.y() + (idx % side_ - half_) * cell_m_};
@@ -161,7 +172,7 @@ void WorstCaseSearch::Jammings(const SlotState& slot, const double* x, const dou
       gain_im[i] = g.imag();
       continue;
     }
-    const Jamming j = scorer_.JammingAt(slot, x[i], y[i]);
+    const Jamming j = scorer_.JammingAt(slot, x[i], y[i], UavLinks());
     jam_w[i] = j.power_w;
     if (gain_re != nullptr) {
       gain_re[i] = j.array_gain.real();
@@ -190,7 +201,7 @@ void WorstCaseSearch::Sinrs(const SlotState& slot, const Point* p, int n, double
   if (scorer_.environment() == nullptr) {
     EveSignalsBatch(scorer_, x, y, n, signal_w);
   } else {
-    for (int i = 0; i < n; ++i) signal_w[i] = scorer_.EveSignal_w(x[i], y[i]);
+    for (int i = 0; i < n; ++i) signal_w[i] = scorer_.EveSignal_w(x[i], y[i], bs_links_);
   }
   Jammings(slot, x, y, n, jam_w, nullptr, nullptr);
   for (int i = 0; i < n; ++i) sinr[i] = scorer_.EveSinrFrom(signal_w[i], jam_w[i]);
@@ -395,6 +406,13 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
     best.position_m = center_;
     return best;
   }
+  // In a city, this slot's UAV link factors over the grid's square, so that
+  // most of its points cast no ray (the same factors: link_factor_map.hpp).
+  uav_mapped_ = false;
+  if (const Environment* env = scorer_.environment(); env != nullptr && options_.link_maps) {
+    uav_links_.Rebuild(*env, slot.q_J_m, center_, LinkMapHalfWidth_m(), LinkMapCell_m());
+    uav_mapped_ = true;
+  }
   // This slot's stride on the cached grid: as coarse as the UAV's actual
   // distance to the disk allows (the phase rule of the grid step).
   const double rho_uav = (center_ - slot.q_J_m.head<2>()).norm();
@@ -463,7 +481,7 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
       const double a = 2.0 * kPi * i / circle_n;
       c.x.push_back(center_.x() + radius_m_ * std::cos(a));
       c.y.push_back(center_.y() + radius_m_ * std::sin(a));
-      c.signal_w.push_back(scorer_.EveSignal_w(c.x.back(), c.y.back()));
+      c.signal_w.push_back(scorer_.EveSignal_w(c.x.back(), c.y.back(), bs_links_));
     }
     memo = circle_memo_.insert(circle_memo_.end(), std::move(c));
   }
@@ -531,7 +549,7 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
         if (v > best.sinr) best_is_zero = true;
         Consider(at, v, best);
       } else {
-        candidates_.push_back({at, v, scorer_.EveSignal_w(at.x, at.y)});
+        candidates_.push_back({at, v, scorer_.EveSignal_w(at.x, at.y, bs_links_)});
       }
     }
   }

@@ -25,13 +25,15 @@
 
 #include <complex>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "models/validation.hpp"
+#include "models/link_factor_map.hpp"
 #include "models/slot_scorer.hpp"
+#include "models/validation.hpp"
 
 namespace uavsec {
 
@@ -42,6 +44,10 @@ struct WorstCaseOptions {
   int max_refinements{24};        ///< cap on local refinements per slot (cost guard)
   double signal_margin{2.0};      ///< kappa: S varies less than this factor near a candidate
   double tolerance_m{1e-6};       ///< local refinement stops below this step
+  /// In a city, prove the BS's and each slot's UAV's link factors over the
+  /// grid's square first (models/link_factor_map.hpp), so most points cast
+  /// no ray. The same result either way, to the bit (false: the reference).
+  bool link_maps{true};
 
   /// @throws std::invalid_argument naming the field.
   /// The rules, for Validate() and for a struct that nests this one.
@@ -134,8 +140,20 @@ class WorstCaseSearch {
   struct Cache {
     std::vector<double> distance_m;
     std::vector<double> grid_signal_w;
+    std::optional<LinkFactorMap> bs_links;  // in a city: the BS's link factors over the grid's square
   };
+  /// In a city, the half-width and cell of the link maps over the grid's
+  /// square (the BS's once, the UAV's every slot).
+  double LinkMapHalfWidth_m() const;
+  double LinkMapCell_m() const;
   std::shared_ptr<const Cache> cache_;
+  const LinkFactorMap* bs_links_{nullptr};  // cache_'s, or null over open ground
+  // In a city: this slot's UAV link factors (rebuilt by Find, storage kept),
+  // and null over open ground.
+  // (a flag, not a pointer, so that a copied search never reads another's).
+  LinkFactorMap uav_links_;
+  bool uav_mapped_{false};
+  const LinkFactorMap* UavLinks() const { return uav_mapped_ ? &uav_links_ : nullptr; }
   // Workspace reused across slots; state_: 0 unused, 1 in the disk, 2 ring.
   std::vector<char> state_;
   std::vector<double> sinr_;

@@ -211,5 +211,50 @@ TEST(WorstCaseTest, HonoursBlockageOfTheBsEveLinks) {
   }
 }
 
+// The link maps change how fast the search runs in a city, never what it
+// finds: urban.yaml's buildings, UAV positions along and off the flight
+// line, random beams (some with a null planted in the disk), the same
+// answer, point and evaluation count, bit for bit, with and without them.
+TEST(WorstCaseTest, LinkMapsDoNotChangeTheSearchInACity) {
+  Scenario city = PaperScenario();
+  city.environment.resolution_m = 1.0;
+  city.environment.blocked_loss_db = 20.0;
+  city.environment.boxes.push_back({{40.0, -15.0}, {70.0, 15.0}, 70.0});
+  city.environment.boxes.push_back({{130.0, 35.0}, {190.0, 48.0}, 30.0});
+  city.environment.boxes.push_back({{105.0, 135.0}, {120.0, 160.0}, 25.0});
+  city.environment.cylinders.push_back({{230.0, -8.0}, 6.0, 60.0});
+  const SlotScorer scorer(MakeWorld(city));
+  WorstCaseOptions reference;
+  reference.link_maps = false;
+  WorstCaseSearch with(scorer), without(scorer, reference);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int blocked_worst = 0;
+  for (int k = 0; k < 24; ++k) {
+    const Eigen::Vector3d q_J(-100.0 + 400.0 * u(rng), -30.0 + 150.0 * u(rng), 50.0);
+    const Eigen::Vector3d phi(0.6 * (u(rng) - 0.5), 0.0, 2.0 * kPi * u(rng));
+    Eigen::VectorXcd w = RandomBeam(16, rng);
+    if (k % 3 == 0) {
+      // Null the beam toward a random disk point: a needle peak to find.
+      const SlotState probe = scorer.PrepareSlot(q_J, phi, w);
+      const Eigen::Vector2d p = city.eve.nominal_position_m.head<2>() + 30.0 * Eigen::Vector2d(u(rng) - 0.5, u(rng) - 0.5);
+      const std::complex<double> g = scorer.JammingArrayGain(probe, p.x(), p.y());
+      const Eigen::VectorXcd e = Eigen::VectorXcd::Ones(16);
+      const SlotState ones = scorer.PrepareSlot(q_J, phi, e);
+      w -= (g / scorer.JammingArrayGain(ones, p.x(), p.y())) * e;
+      w /= w.norm();
+    }
+    const SlotState slot = scorer.PrepareSlot(q_J, phi, w);
+    const WorstCaseResult a = with.Find(slot), b = without.Find(slot);
+    EXPECT_EQ(a.sinr, b.sinr) << "slot " << k;
+    EXPECT_EQ(a.position_m, b.position_m) << "slot " << k;
+    EXPECT_EQ(a.evaluations, b.evaluations) << "slot " << k;
+    EXPECT_EQ(a.jamming_zeros, b.jamming_zeros) << "slot " << k;
+    const Eigen::Vector3d at(a.position_m.x(), a.position_m.y(), 0.0);
+    blocked_worst += scorer.environment()->Blocked(q_J, at);
+  }
+  EXPECT_GT(blocked_worst, 0);  // some worst eves hide from the UAV behind a building
+}
+
 }  // namespace
 }  // namespace uavsec
