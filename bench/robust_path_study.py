@@ -79,10 +79,18 @@ def slot_value(q, lam=0.0434):
     return best if best is not None else (x, y, np.nan, np.nan, np.nan, np.nan)
 
 
+def bilinear(xs, ys, values, X, Y):
+    """values (on the grid xs x ys) at the points X, Y inside it."""
+    i = np.clip(np.searchsorted(xs, X, side="right") - 1, 0, len(xs) - 2)
+    j = np.clip(np.searchsorted(ys, Y, side="right") - 1, 0, len(ys) - 2)
+    tx = (X - xs[i]) / (xs[i + 1] - xs[i])
+    ty = (Y - ys[j]) / (ys[j + 1] - ys[j])
+    return ((1 - tx) * (1 - ty) * values[i, j] + tx * (1 - ty) * values[i + 1, j] + (1 - tx) * ty * values[i, j + 1]
+            + tx * ty * values[i + 1, j + 1])
+
+
 def best_path(table, scenario, lattice_m):
     """Dinkelbach + dynamic programming over lattice paths (see the file comment)."""
-    from scipy.interpolate import RegularGridInterpolator
-
     m = scenario["mission"]
     xs, ys = np.unique(table[:, 0]), np.unique(table[:, 1])
 
@@ -92,14 +100,12 @@ def best_path(table, scenario, lattice_m):
             g[np.searchsorted(xs, r[0]), np.searchsorted(ys, r[1])] = r[col]
         return g
 
-    sec_i = RegularGridInterpolator((xs, ys), grid(2))
-    etx_i = RegularGridInterpolator((xs, ys), grid(3))
+    sec_map, etx_map = grid(2), grid(3)
     gx = np.arange(xs[0], xs[-1] + 1e-9, lattice_m)
     gy = np.arange(ys[0], ys[-1] + 1e-9, lattice_m)
     X, Y = np.meshgrid(gx, gy, indexing="ij")
-    pts = np.stack([X.ravel(), Y.ravel()], 1)
-    sec = sec_i(pts).reshape(X.shape)
-    etx = etx_i(pts).reshape(X.shape)
+    sec = bilinear(xs, ys, sec_map, X, Y)
+    etx = bilinear(xs, ys, etx_map, X, Y)
     sec[np.isnan(sec)] = -1e9  # unplannable positions are never visited
     etx[np.isnan(etx)] = 0.0
     n_slots = m["num_slots"]
