@@ -80,7 +80,9 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
   side_ = 2 * half_ + 1;
   constexpr int kMaxStrideCells = kCellsPerStep * kMaxStride;
   auto cache = std::make_shared<Cache>();
-  if (const Environment* env = scorer.environment(); env != nullptr && options_.link_maps) {
+  // (A BS on the ground keeps its rays: a map needs its node above it.)
+  if (const Environment* env = scorer.environment();
+      env != nullptr && options_.link_maps && s.base_station.position_m.z() > 0.0) {
     cache->bs_links.emplace(*env, s.base_station.position_m, center_, LinkMapHalfWidth_m(), LinkMapCell_m());
   }
   const LinkFactorMap* bs_links = cache->bs_links ? &*cache->bs_links : nullptr;
@@ -409,7 +411,9 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   // In a city, this slot's UAV link factors over the grid's square, so that
   // most of its points cast no ray (the same factors: link_factor_map.hpp).
   uav_mapped_ = false;
-  if (const Environment* env = scorer_.environment(); env != nullptr && options_.link_maps) {
+  // (A UAV on or below the ground, which no valid plan has, keeps the rays.)
+  if (const Environment* env = scorer_.environment();
+      env != nullptr && options_.link_maps && slot.q_J_m.allFinite() && slot.q_J_m.z() > 0.0) {
     uav_links_.Rebuild(*env, slot.q_J_m, center_, LinkMapHalfWidth_m(), LinkMapCell_m());
     uav_mapped_ = true;
   }

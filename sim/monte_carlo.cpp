@@ -56,8 +56,17 @@ PointScorer::PointScorer(const World& world, const Plan& plan, bool link_maps) {
     const Eigen::Vector2d center = s.eve.nominal_position_m.head<2>();
     const double half_m = s.eve.radius_m + 1.0;
     const double cell_m = 2.0 * half_m / 64.0;
-    p->bs_links.emplace(*env, s.base_station.position_m, center, half_m, cell_m);
-    for (const SlotState& slot : p->slots) p->uav_links.emplace_back(*env, slot.q_J_m, center, half_m, cell_m);
+    const Eigen::Vector3d& q_B = s.base_station.position_m;
+    if (q_B.z() > 0.0) p->bs_links.emplace(*env, q_B, center, half_m, cell_m);  // a BS on the ground: the rays
+    for (const SlotState& slot : p->slots) {
+      // A UAV on or below the ground (no valid plan has one) gets an empty
+      // map: its points take the ray.
+      if (slot.q_J_m.allFinite() && slot.q_J_m.z() > 0.0) {
+        p->uav_links.emplace_back(*env, slot.q_J_m, center, half_m, cell_m);
+      } else {
+        p->uav_links.emplace_back();
+      }
+    }
   }
   prepared_ = std::move(p);
 }
