@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <octomap/OcTree.h>
+
 namespace uavsec {
 namespace {
 
@@ -61,7 +63,19 @@ void LinkFactorMap::Rebuild(const Environment& environment, const Eigen::Vector3
   // Blocked proofs need a fixed loss per blocked link (a per-metre loss
   // needs each ray's length inside the buildings) and the scenario's solids.
   const EnvironmentParams& p = environment.params();
-  if (!environment.empty() && p.loss_db_per_m == 0.0) {
+  // And a ray with an end outside the octree's key range counts as free
+  // (Environment::Blocked): proofs of blockage only where both ends are in
+  // it (the raster is a box, so its corners decide).
+  auto in_range = [&](double x, double y, double z) {
+    octomap::OcTreeKey key;
+    return environment.tree().coordToKeyChecked(octomap::point3d(static_cast<float>(x), static_cast<float>(y),
+                                                                 static_cast<float>(z)),
+                                                key);
+  };
+  const double x_end = x0_m_ + 2.0 * half_width_m, y_end = y0_m_ + 2.0 * half_width_m;
+  const bool keys = !environment.empty() && in_range(node.x(), node.y(), node.z()) && in_range(x0_m_, y0_m_, 0.0) &&
+                    in_range(x_end, y0_m_, 0.0) && in_range(x0_m_, y_end, 0.0) && in_range(x_end, y_end, 0.0);
+  if (keys && p.loss_db_per_m == 0.0) {
     blocked_factor_ = std::pow(10.0, -p.blocked_loss_db / 10.0);  // Environment::LinkPowerFactor's
     const double res = p.resolution_m;
     const double shrink = 0.5 * res + kMargin_m;

@@ -19,6 +19,8 @@
 ///   ray ignores) and below the node. The set of ground points a convex
 ///   core shadows from a point is convex (a central projection keeps
 ///   segments), so a cell is in the shadow when its four corners are;
+///   Only where the node and the raster lie inside the octree's key range
+///   (a ray with an end outside it counts as free).
 /// - otherwise **unknown**: its points take the ray as before.
 /// So the factor a user of the map applies is the ray's, bit for bit: the
 /// map changes how fast a number is found, never the number
