@@ -50,7 +50,8 @@ void LinkFactorMap::Rebuild(const Environment& environment, const Eigen::Vector3
   blocked_factor_ = 1.0;
   cores_.clear();
   // The side in cells: the next power of two (so the quadtree splits evenly),
-  // capped; the cell shrinks to fit, never grows past what was asked.
+  // capped at 2^kMaxLevels; the cell shrinks to fit (it grows past what was
+  // asked only when the cap binds).
   int levels = 0;
   while (levels < kMaxLevels && (1 << levels) * cell_m < 2.0 * half_width_m) ++levels;
   side_ = 1 << levels;
@@ -78,8 +79,13 @@ void LinkFactorMap::Rebuild(const Environment& environment, const Eigen::Vector3
   if (keys && p.loss_db_per_m == 0.0) {
     blocked_factor_ = std::pow(10.0, -p.blocked_loss_db / 10.0);  // Environment::LinkPowerFactor's
     const double res = p.resolution_m;
-    const double shrink = 0.5 * res + kMargin_m;
-    const double z_lo = res + kMargin_m, z_cap = node.z() - kMargin_m;
+    // The walk runs in float from float ends: its error grows with the
+    // coordinates' size (half an ulp is 8 mm at 131 km), so the margin does too.
+    const double size = std::max({node.cwiseAbs().maxCoeff(), std::abs(x0_m_), std::abs(y0_m_), std::abs(x_end),
+                                  std::abs(y_end)});
+    const double margin = kMargin_m + 1e-5 * size;
+    const double shrink = 0.5 * res + margin;
+    const double z_lo = res + margin, z_cap = node.z() - margin;
     auto add = [&](double x0, double y0, double x1, double y1, double height_m) {
       const Core c{{x0 + shrink, y0 + shrink, z_lo}, {x1 - shrink, y1 - shrink, std::min(height_m - shrink, z_cap)}};
       if (c.lo.x() < c.hi.x() && c.lo.y() < c.hi.y() && c.lo.z() < c.hi.z()) cores_.push_back(c);

@@ -45,8 +45,9 @@ class LinkFactorMap {
   /// Margin by which each tested cell exceeds its raster square [m]: far
   /// above the rounding of a point's cell index, far below any voxel.
   static constexpr double kCellPadding_m = 1e-6;
-  /// Depth inside a solid's voxels that a blocked proof requires [m]: far
-  /// above the ray walk's float rounding (~1e-4 m at 1 km).
+  /// Depth inside a solid's voxels that a blocked proof requires [m], plus
+  /// 1e-5 of the coordinates' size: far above the ray walk's float rounding
+  /// (~1e-4 m at 1 km).
   static constexpr double kMargin_m = 1e-2;
   static constexpr int kMaxLevels = 10;  // at most 1024 x 1024 cells
 
@@ -55,7 +56,8 @@ class LinkFactorMap {
 
   /// The raster covers the square of half-width `half_width_m` around
   /// `center_xy_m` in cells of at most `cell_m` (the side is a power of two
-  /// cells, at most 2^kMaxLevels); `node` is the BS or the UAV (z > 0).
+  /// cells, at most 2^kMaxLevels, past which the cells grow); `node` is the
+  /// BS or the UAV (z > 0).
   /// @throws std::invalid_argument for a non-positive size or node height,
   ///   or a non-finite input.
   LinkFactorMap(const Environment& environment, const Eigen::Vector3d& node, const Eigen::Vector2d& center_xy_m,

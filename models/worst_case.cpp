@@ -133,8 +133,7 @@ double WorstCaseSearch::GridCells(const Scenario& s, const WorstCaseOptions& opt
   return side * side;
 }
 
-// The grid's whole square, and ~2 m cells (a power of two per side: 64 or
-// 128 for the paper's disk). Measured on urban.yaml: the maps prove 94 -
+// The grid's whole square in 64 x 64 cells (~2.2 m for the paper's disk). Measured on urban.yaml: the maps prove 94 -
 // 99.6 % of the disk and take 0.05 - 0.3 ms each (docs/performance.md).
 double WorstCaseSearch::LinkMapHalfWidth_m() const { return (half_ + 1) * cell_m_; }
 double WorstCaseSearch::LinkMapCell_m() const { return 2.0 * LinkMapHalfWidth_m() / 64.0; }

@@ -153,6 +153,34 @@ TEST(LinkFactorMapTest, RandomCitiesAgreeWithTheRay) {
   }
 }
 
+// OctoMap's keys end at 32768 voxels from the origin, and a ray with an end
+// beyond counts as free: a wall at the edge of the range shadows, by the
+// geometry, cells that lie beyond it, and the map must not call them
+// blocked (it then proves no blockage at all).
+TEST(LinkFactorMapTest, NoBlockageIsClaimedBeyondTheOctreesKeyRange) {
+  EnvironmentParams p;
+  p.resolution_m = 1.0;
+  p.blocked_loss_db = 20.0;
+  p.boxes.push_back({{32735.0, -20.0}, {32740.0, 20.0}, 40.0});
+  const Environment env(p);
+  const Eigen::Vector3d node(32720.0, 0.0, 50.0);
+  const LinkFactorMap map(env, node, {32770.0, 0.0}, 30.0, 1.0);
+  EXPECT_EQ(map.blocked_fraction(), 0.0);
+  // Where the ray finds the wall (inside the range) and where it cannot (beyond).
+  EXPECT_TRUE(env.Blocked(node, {32760.0, 0.0, 0.0}));
+  EXPECT_FALSE(env.Blocked(node, {32790.0, 0.0, 0.0}));
+  const Counts c = CheckAgainstTheRay(env, map, {32770.0, 0.0}, 30.0, 20000, 12);
+  EXPECT_EQ(c.blocked, 0);
+  EXPECT_GT(c.clear, 0);
+  // The same wall well inside the range: the cells behind it are proven blocked.
+  EnvironmentParams q = p;
+  q.boxes[0] = {{35.0, -20.0}, {40.0, 20.0}, 40.0};
+  const Environment near(q);
+  const LinkFactorMap inside(near, {20.0, 0.0, 50.0}, {70.0, 0.0}, 30.0, 1.0);
+  EXPECT_GT(inside.blocked_fraction(), 0.1);
+  CheckAgainstTheRay(near, inside, {70.0, 0.0}, 30.0, 20000, 13);
+}
+
 TEST(LinkFactorMapTest, BadSizesAreRefused) {
   const Environment env(Urban());
   EXPECT_THROW(LinkFactorMap(env, {0, 0, 0}, {0, 0}, 10, 1), std::invalid_argument);  // node on the ground
