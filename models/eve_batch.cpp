@@ -231,11 +231,10 @@ eve_batch_detail::Link MakeLink(const Eigen::Vector3d& origin, const Eigen::Vect
 // by the ray. `links` must be a map from `node`.
 void ApplyLinkFactors(const Environment& env, const Eigen::Vector3d& node, const LinkFactorMap* links,
                       const double* x_m, const double* y_m, std::size_t n, double* power_w) {
-  if (links == nullptr || links->cells_per_side() == 0) {  // no map, or an empty one: every point's ray
+  if (!LinkFactorMap::Serves(links, node)) {
     for (std::size_t i = 0; i < n; ++i) power_w[i] *= env.LinkPowerFactor(node, Eigen::Vector3d(x_m[i], y_m[i], 0.0));
     return;
   }
-  if (links->node() != node) throw std::logic_error("eve_batch: the link map is not from this node");
   for (std::size_t i = 0; i < n; ++i) power_w[i] *= links->Factor(env, x_m[i], y_m[i]);
 }
 

@@ -136,6 +136,12 @@ void LinkFactorMap::Build(const Environment& env, int i0, int j0, int size) {
   Build(env, i0 + h, j0 + h, h);
 }
 
+bool LinkFactorMap::Serves(const LinkFactorMap* links, const Eigen::Vector3d& node) {
+  if (links == nullptr || links->side_ == 0) return false;
+  if (links->node_ != node) throw std::logic_error("LinkFactorMap: a map from another node");
+  return true;
+}
+
 double LinkFactorMap::Fraction(unsigned state) const {
   if (side_ == 0) return 0.0;
   long n = 0;

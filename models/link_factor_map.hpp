@@ -79,6 +79,12 @@ class LinkFactorMap {
     factor = s == kClear ? 1.0 : blocked_factor_;
     return true;
   }
+  /// Whether a user with links from `node` should consult this map: false
+  /// for no map or an empty one (the rays), true for one from `node`.
+  /// @throws std::logic_error for a map from another node (a caller's bug:
+  ///   its factors would be another link's).
+  static bool Serves(const LinkFactorMap* links, const Eigen::Vector3d& node);
+
   /// The factor at (x, y, 0): the map's, or the ray's where it has none.
   double Factor(const Environment& environment, double x_m, double y_m) const {
     double f;

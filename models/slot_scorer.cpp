@@ -136,19 +136,6 @@ BoundLinkBudget SlotScorer::BoundBudget(const Eigen::Vector3d& q_J_m, const Eige
   return b;
 }
 
-namespace {
-
-// A map to use for links from `node`: none or an empty one is not (the
-// rays), one from another node is a caller's bug (its factors would be
-// another link's).
-bool UsableMap(const LinkFactorMap* links, const Eigen::Vector3d& node) {
-  if (links == nullptr || links->cells_per_side() == 0) return false;
-  if (links->node() != node) throw std::logic_error("SlotScorer: a link factor map from another node");
-  return true;
-}
-
-}  // namespace
-
 double SlotScorer::EveSignal_w(double x_m, double y_m, const LinkFactorMap* bs_links) const {
   const Eigen::Vector3d& q_B = scenario_->base_station.position_m;
   const double dx = x_m - q_B.x(), dy = y_m - q_B.y(), dz = -q_B.z();
@@ -158,7 +145,7 @@ double SlotScorer::EveSignal_w(double x_m, double y_m, const LinkFactorMap* bs_l
   const double p =
       scenario_->base_station.power_w * beta0_ * std::pow(d2, -0.5 * scenario_->path_loss.bs_eve) * std::norm(af);
   if (!env_) return p;
-  return p * (UsableMap(bs_links, q_B) ? bs_links->Factor(*env_, x_m, y_m)
+  return p * (LinkFactorMap::Serves(bs_links, q_B) ? bs_links->Factor(*env_, x_m, y_m)
                                        : env_->LinkPowerFactor(q_B, Eigen::Vector3d(x_m, y_m, 0.0)));
 }
 
@@ -178,7 +165,7 @@ Jamming SlotScorer::JammingAt(const SlotState& slot, double x_m, double y_m, con
   j.power_w = scenario_->jammer.power_w * beta0_ * std::pow(d2, -0.5 * scenario_->path_loss.jammer_eve) *
               std::norm(j.array_gain);
   if (env_) {
-    j.power_w *= UsableMap(uav_links, slot.q_J_m) ? uav_links->Factor(*env_, x_m, y_m)
+    j.power_w *= LinkFactorMap::Serves(uav_links, slot.q_J_m) ? uav_links->Factor(*env_, x_m, y_m)
                                                   : env_->LinkPowerFactor(slot.q_J_m, Eigen::Vector3d(x_m, y_m, 0.0));
   }
   return j;

@@ -227,8 +227,8 @@ void RunTrials(const World& world, const std::vector<MonteCarloPlanner>& planner
     for (std::size_t k = 0; k < planners.size(); ++k) {
       double see = 0.0;
       try {
-        // The link maps cost ~10 ms and save ~0.4 us per ray: from ~1000 samples on.
-        fixed.emplace_back(world, PlanWith(planners[k], world, &see), options.samples >= 1000);
+        fixed.emplace_back(world, PlanWith(planners[k], world, &see),
+                           options.samples >= PointScorer::kLinkMapsFromSamples);
       } catch (const PlanFailure& e) {
         // The engine's report of a failed plan: named. Anything else (bad
         // input from the planner's factory, a bug) leaves with its type,

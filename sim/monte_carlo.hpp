@@ -111,6 +111,9 @@ class PointScorer {
   /// way). Worth it from some 10^4 eve-slot evaluations on; a replan trial,
   /// which scores one point, passes false.
   PointScorer(const World& world, const Plan& plan, bool link_maps = true);
+  /// Samples from which a run over a whole trial set builds the link maps
+  /// (they cost ~10 ms a plan and save ~0.4 us per ray).
+  static constexpr long kLinkMapsFromSamples = 1000;
   /// SEE, secrecy and outage slots with the eve standing at (x, y, 0).
   TrialScore Score(const Eigen::Vector2d& eve_xy_m) const;
   /// Score() of eve_xy_m[i] into out[i] for i < n; a point's score does not

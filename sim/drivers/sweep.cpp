@@ -84,8 +84,9 @@ std::string RunPoint(const SweepPoint& point, const World& world, const std::vec
     for (const ComparedPlanner& p : c.planners) {
       names.push_back(p.name);
       scorers.emplace_back();
-      // The link maps cost ~10 ms and save ~0.4 us per ray: from ~1000 samples on.
-      if (p.run.ok()) scorers.back().emplace(world, p.run.commanded, options.mc_samples >= 1000);
+      if (p.run.ok()) {
+        scorers.back().emplace(world, p.run.commanded, options.mc_samples >= PointScorer::kLinkMapsFromSamples);
+      }
     }
     const EveSampler sampler(world.scenario(), EveDistribution{}, options.seed);
     MonteCarloSummary summary(names, world.scenario().mission.num_slots);
