@@ -78,7 +78,6 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
   cell_m_ = step_m_ / kCellsPerStep;
   half_ = HalfCells(radius_m_, cell_m_);
   side_ = 2 * half_ + 1;
-  constexpr int kMaxStrideCells = kCellsPerStep * kMaxStride;
   auto cache = std::make_shared<Cache>();
   // (A BS on the ground keeps its rays: a map needs its node above it.)
   if (const Environment* env = scorer.environment();
@@ -86,16 +85,9 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
     cache->bs_links.emplace(*env, s.base_station.position_m, center_, LinkMapHalfWidth_m(), LinkMapCell_m());
   }
   const LinkFactorMap* bs_links = cache->bs_links ? &*cache->bs_links : nullptr;
-  cache->distance_m.assign(side_ * side_, std::numeric_limits<double>::infinity());
-  cache->grid_signal_w.assign(side_ * side_, 0.0);
-  const double keep_r = radius_m_ + 1.5 * kMaxStrideCells * cell_m_;
-  for (int idx = 0; idx < side_ * side_; ++idx) {
-    const Point p = GridPoint(idx);
-    const double r = std::hypot(p.x - center_.x(), p.y - center_.y());
-    if (r > keep_r) continue;
-    cache->distance_m[idx] = r;
-    cache->grid_signal_w[idx] = scorer.EveSignal_w(p.x, p.y, bs_links);
-  }
+  // Every stride's lattice now, so that no copy of the search (one per
+  // thread, one per evaluation) builds one again.
+  for (int k = kCellsPerStep; k <= kCellsPerStep * kMaxStride; ++k) cache->lattices.push_back(MakeLattice(k, bs_links));
   cache_ = std::move(cache);
   bs_links_ = cache_->bs_links ? &*cache_->bs_links : nullptr;
 }
@@ -138,8 +130,45 @@ double WorstCaseSearch::GridCells(const Scenario& s, const WorstCaseOptions& opt
 double WorstCaseSearch::LinkMapHalfWidth_m() const { return (half_ + 1) * cell_m_; }
 double WorstCaseSearch::LinkMapCell_m() const { return 2.0 * LinkMapHalfWidth_m() / 64.0; }
 
-WorstCaseSearch::Point WorstCaseSearch::GridPoint(int idx) const {
-  return {center_.x() + (idx / side_ - half_) * cell_m_, center_.y() + (idx % side_ - half_) * cell_m_};
+WorstCaseSearch::Point WorstCaseSearch::GridPoint(int i, int j) const {
+  return {center_.x() + (i - half_) * cell_m_, center_.y() + (j - half_) * cell_m_};
+}
+
+WorstCaseSearch::Lattice WorstCaseSearch::MakeLattice(int k, const LinkFactorMap* bs_links) const {
+  Lattice l;
+  l.stride = k;
+  l.first = half_ % k;
+  l.n = (side_ - 1 - l.first) / k + 1;
+  l.state.assign(static_cast<std::size_t>(l.n) * l.n, 0);
+  l.signal_w.assign(l.state.size(), 0.0);
+  // The points within the ring around the disk (wide enough for zeros just
+  // outside it at this spacing), i-major as the sweep visits them.
+  const double h = k * cell_m_;
+  const double ring_r = radius_m_ + 1.5 * h;
+  for (int a = 0; a < l.n; ++a) {
+    for (int b = 0; b < l.n; ++b) {
+      const Point p = GridPoint(l.first + a * k, l.first + b * k);
+      const double r = std::hypot(p.x - center_.x(), p.y - center_.y());
+      if (r > ring_r) continue;
+      const int c = a * l.n + b;
+      l.state[c] = r <= radius_m_ ? 1 : 2;
+      l.signal_w[c] = scorer_.EveSignal_w(p.x, p.y, bs_links);
+      l.inside.push_back(c);
+      l.x.push_back(p.x);
+      l.y.push_back(p.y);
+    }
+  }
+  const int circle_n = std::max(16, static_cast<int>(std::ceil(2.0 * kPi * radius_m_ / h)));
+  for (int i = 0; i < circle_n; ++i) {
+    const double angle = 2.0 * kPi * i / circle_n;
+    l.circle_x.push_back(center_.x() + radius_m_ * std::cos(angle));
+    l.circle_y.push_back(center_.y() + radius_m_ * std::sin(angle));
+    l.circle_signal_w.push_back(scorer_.EveSignal_w(l.circle_x.back(), l.circle_y.back(), bs_links));
+  }
+  // No spare capacity from push_back's growth (kCacheBytesPerCell counts sizes).
+  for (auto* v : {&l.x, &l.y, &l.circle_x, &l.circle_y, &l.circle_signal_w}) v->shrink_to_fit();
+  l.inside.shrink_to_fit();
+  return l;
 }
 
 WorstCaseSearch::Point WorstCaseSearch::ProjectToDisk(Point p) const {
@@ -422,94 +451,67 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   const double d_uav = std::hypot(slot.q_J_m.z(), std::max(rho_uav - radius_m_, 0.0));
   const int k = std::clamp(static_cast<int>(GridStep(d_uav) / cell_m_), kCellsPerStep, kCellsPerStep * kMaxStride);
   const double h = k * cell_m_;
-  const double ring_r = radius_m_ + 1.5 * h;
-  const std::vector<double>& distance_m = cache_->distance_m;
-  const std::vector<double>& grid_signal_w = cache_->grid_signal_w;
-  const int cells = side_ * side_;
-  const int first = half_ % k;  // lattice indices are first, first + k, ...
-  // Every lattice entry is written below, and only lattice entries are read,
-  // so the workspace needs no clearing between slots.
-  state_.resize(cells);
+  const Lattice& lattice = cache_->lattices[k - kCellsPerStep];
+  const int n = lattice.n;
+  const std::vector<char>& state = lattice.state;
+  const std::vector<double>& signal_w = lattice.signal_w;
+  // Only the lattice's points in the ring are written and read, so the
+  // workspace needs no clearing between slots. It is sized once for the
+  // finest lattice, the largest (kWorkspaceBytesPerCell counts that).
+  const Lattice& finest = cache_->lattices.front();
+  if (const std::size_t most = finest.state.size(); sinr_.capacity() < most) {
+    const std::size_t batch = std::max({finest.inside.size(), finest.circle_x.size(), std::size_t{1}});
+    sinr_.reserve(most);
+    gain_.reserve(most);
+    quadrant_.reserve(most);
+    gain_sq_.reserve(most);
+    for (auto* v : {&jam_w_, &gain_re_, &gain_im_}) v->reserve(batch);
+  }
+  const std::size_t cells = state.size();
   sinr_.resize(cells);
   gain_.resize(cells);
   quadrant_.resize(cells);
   gain_sq_.resize(cells);
-  // The lattice of this stride within the ring, memoized per stride (few
-  // occur), its jamming evaluated in one batch (models/eve_batch.hpp).
-  auto lattice = std::find_if(lattices_.begin(), lattices_.end(), [k](const Lattice& l) { return l.stride == k; });
-  if (lattice == lattices_.end()) {
-    Lattice l;
-    l.stride = k;
-    for (int i = first; i < side_; i += k) {
-      for (int j = first; j < side_; j += k) {
-        const int idx = i * side_ + j;
-        if (distance_m[idx] > ring_r) {
-          l.outside.push_back(idx);
-          continue;
-        }
-        const Point p = GridPoint(idx);
-        l.inside.push_back(idx);
-        l.x.push_back(p.x);
-        l.y.push_back(p.y);
-      }
-    }
-    lattice = lattices_.insert(lattices_.end(), std::move(l));
-  }
-  for (int idx : lattice->outside) state_[idx] = 0;
-  const std::size_t m = lattice->inside.size();
-  jam_w_.resize(std::max<std::size_t>(m, 1));
+  // The jamming at every point in the ring, in one batch (models/eve_batch.hpp).
+  const std::size_t m = lattice.inside.size();
+  const int circle_n = static_cast<int>(lattice.circle_x.size());
+  jam_w_.resize(std::max<std::size_t>({m, static_cast<std::size_t>(circle_n), 1}));
   gain_re_.resize(jam_w_.size());
   gain_im_.resize(jam_w_.size());
-  Jammings(slot, lattice->x.data(), lattice->y.data(), m, jam_w_.data(), gain_re_.data(), gain_im_.data());
+  Jammings(slot, lattice.x.data(), lattice.y.data(), m, jam_w_.data(), gain_re_.data(), gain_im_.data());
   best.evaluations += static_cast<int>(m);
   for (std::size_t t = 0; t < m; ++t) {
-    const int idx = lattice->inside[t];
-    state_[idx] = distance_m[idx] <= radius_m_ ? 1 : 2;  // 1 in the disk, 2 the ring
+    const int c = lattice.inside[t];
     const std::complex<double> g(gain_re_[t], gain_im_[t]);
-    gain_[idx] = g;
-    quadrant_[idx] = static_cast<char>(Quadrant(g));
-    gain_sq_[idx] = std::norm(g);
-    sinr_[idx] = scorer_.EveSinrFrom(grid_signal_w[idx], jam_w_[t]);
-    if (state_[idx] == 1) Consider({lattice->x[t], lattice->y[t]}, sinr_[idx], best);
+    gain_[c] = g;
+    quadrant_[c] = static_cast<char>(Quadrant(g));
+    gain_sq_[c] = std::norm(g);
+    sinr_[c] = scorer_.EveSinrFrom(signal_w[c], jam_w_[t]);
+    if (state[c] == 1) Consider({lattice.x[t], lattice.y[t]}, sinr_[c], best);
   }
-  // The boundary circle at the same spacing; its points and BS signal
-  // depend only on the point count (memoized: a slot pays no BS -> eve ray
-  // or BS array sum again).
-  const int circle_n = std::max(16, static_cast<int>(std::ceil(2.0 * kPi * radius_m_ / h)));
-  auto memo = std::find_if(circle_memo_.begin(), circle_memo_.end(),
-                           [&](const Circle& c) { return static_cast<int>(c.x.size()) == circle_n; });
-  if (memo == circle_memo_.end()) {
-    Circle c;
-    for (int i = 0; i < circle_n; ++i) {
-      const double a = 2.0 * kPi * i / circle_n;
-      c.x.push_back(center_.x() + radius_m_ * std::cos(a));
-      c.y.push_back(center_.y() + radius_m_ * std::sin(a));
-      c.signal_w.push_back(scorer_.EveSignal_w(c.x.back(), c.y.back(), bs_links_));
-    }
-    memo = circle_memo_.insert(circle_memo_.end(), std::move(c));
-  }
-  circle_.resize(circle_n);
+  // The boundary circle at the same spacing (its points and BS signal are
+  // the lattice's: a slot pays no BS -> eve ray or BS array sum again).
   circle_sinr_.resize(circle_n);
-  circle_signal_w_ = memo->signal_w;
-  jam_w_.resize(std::max<std::size_t>(jam_w_.size(), circle_n));
-  Jammings(slot, memo->x.data(), memo->y.data(), circle_n, jam_w_.data(), nullptr, nullptr);
+  Jammings(slot, lattice.circle_x.data(), lattice.circle_y.data(), circle_n, jam_w_.data(), nullptr, nullptr);
   best.evaluations += circle_n;
   for (int c = 0; c < circle_n; ++c) {
-    circle_[c] = {memo->x[c], memo->y[c]};
-    circle_sinr_[c] = scorer_.EveSinrFrom(circle_signal_w_[c], jam_w_[c]);
-    Consider(circle_[c], circle_sinr_[c], best);
+    circle_sinr_[c] = scorer_.EveSinrFrom(lattice.circle_signal_w[c], jam_w_[c]);
+    Consider({lattice.circle_x[c], lattice.circle_y[c]}, circle_sinr_[c], best);
   }
-  const int di = k * side_, dj = k;
+  // Lattice point (a, b) is grid point (first + a k, first + b k).
+  const auto lattice_point = [&](int a, int b) {
+    return GridPoint(lattice.first + a * k, lattice.first + b * k);
+  };
 
   candidates_.clear();
   zeros_.clear();
   bool best_is_zero = false;
   // Zeros of the jamming gain: needle peaks of the eve rate.
   const bool jamming = slot.beam_norm_sq > 0.0 && scorer_.scenario().jammer.power_w > 0.0;
-  for (int i = first; jamming && i + k < side_; i += k) {
-    for (int j = first; j + k < side_; j += k) {
-      const int c00 = i * side_ + j, c10 = c00 + di, c11 = c10 + dj, c01 = c00 + dj;
-      if (!state_[c00] || !state_[c10] || !state_[c11] || !state_[c01]) continue;
+  for (int a = 0; jamming && a + 1 < n; ++a) {
+    for (int b = 0; b + 1 < n; ++b) {
+      const int c00 = a * n + b, c10 = c00 + n, c11 = c10 + 1, c01 = c00 + 1;
+      if (!state[c00] || !state[c10] || !state[c11] || !state[c01]) continue;
       const int quarter_turns = QuarterTurns(gain_[c00], quadrant_[c00], gain_[c10], quadrant_[c10]) +
                                 QuarterTurns(gain_[c10], quadrant_[c10], gain_[c11], quadrant_[c11]) +
                                 QuarterTurns(gain_[c11], quadrant_[c11], gain_[c01], quadrant_[c01]) +
@@ -517,12 +519,12 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
       // A lattice-local minimum of |gain| also seeds Newton: two close zeros
       // of opposite orientation cancel the winding, and a deep minimum
       // without a zero is a narrow peak too.
-      bool local_min = i >= k && j >= k;
+      bool local_min = a >= 1 && b >= 1;
       const double a0 = gain_sq_[c00];
       for (int si = -1; si <= 1 && local_min; ++si) {
         for (int sj = -1; sj <= 1; ++sj) {
-          const int nb = c00 + si * di + sj * dj;
-          if (nb != c00 && state_[nb] && gain_sq_[nb] < a0) {
+          const int nb = c00 + si * n + sj;
+          if (nb != c00 && state[nb] && gain_sq_[nb] < a0) {
             local_min = false;
             break;
           }
@@ -530,11 +532,11 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
       }
       const bool wound = quarter_turns != 0;  // a multiple of 4: the cell holds a zero
       if (!wound && !local_min) continue;
-      const Point corner = GridPoint(c00);
+      const Point corner = lattice_point(a, b);
       const Point seed = wound ? Point{corner.x + 0.5 * h, corner.y + 0.5 * h} : corner;
       Point zero{};
       if (!NewtonZero(slot, seed, 2.0 * h, zero, best)) {
-        if (local_min && state_[c00] == 1) candidates_.push_back({corner, sinr_[c00], grid_signal_w[c00]});
+        if (local_min && state[c00] == 1) candidates_.push_back({corner, sinr_[c00], signal_w[c00]});
         continue;
       }
       const double r = std::hypot(zero.x - center_.x(), zero.y - center_.y());
@@ -563,27 +565,27 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   }
 
   // Lattice- and circle-local maxima.
-  for (int i = first + k; i + k < side_; i += k) {
-    for (int j = first + k; j + k < side_; j += k) {
-      const int idx = i * side_ + j;
-      if (state_[idx] != 1) continue;
+  for (int a = 1; a + 1 < n; ++a) {
+    for (int b = 1; b + 1 < n; ++b) {
+      const int c = a * n + b;
+      if (state[c] != 1) continue;
       bool is_max = true;
       for (int si = -1; si <= 1 && is_max; ++si) {
         for (int sj = -1; sj <= 1; ++sj) {
-          const int nb = idx + si * di + sj * dj;
-          if (nb != idx && state_[nb] == 1 && sinr_[nb] > sinr_[idx]) {
+          const int nb = c + si * n + sj;
+          if (nb != c && state[nb] == 1 && sinr_[nb] > sinr_[c]) {
             is_max = false;
             break;
           }
         }
       }
-      if (is_max) candidates_.push_back({GridPoint(idx), sinr_[idx], grid_signal_w[idx]});
+      if (is_max) candidates_.push_back({lattice_point(a, b), sinr_[c], signal_w[c]});
     }
   }
   for (int c = 0; c < circle_n; ++c) {
     const double v = circle_sinr_[c];
     if (v >= circle_sinr_[(c + circle_n - 1) % circle_n] && v >= circle_sinr_[(c + 1) % circle_n]) {
-      candidates_.push_back({circle_[c], v, circle_signal_w_[c]});
+      candidates_.push_back({{lattice.circle_x[c], lattice.circle_y[c]}, v, lattice.circle_signal_w[c]});
     }
   }
   std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) { return a.sinr > b.sinr; });

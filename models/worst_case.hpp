@@ -65,7 +65,7 @@ struct WorstCaseResult {
 
 /// Reusable search. Holds a workspace, so one instance per thread: copy a
 /// prototype per thread, which shares the scenario-wide grid cache (built
-/// once by the constructor, about 0.3 ms for the paper scenario) and gets
+/// once by the constructor: every stride's lattice and circle) and gets
 /// its own workspace. The SlotScorer it refers to must outlive it. Find()
 /// allocates nothing after its first call.
 class WorstCaseSearch {
@@ -92,13 +92,15 @@ class WorstCaseSearch {
   /// 0 without a disk or when the constructor would refuse the grid. For
   /// memory estimates before anything is built.
   static double GridCells(const Scenario& s, const WorstCaseOptions& options = {});
-  /// Bytes per cell: the cache (distance, signal: 16) and one instance's
-  /// workspace: state, SINR, complex gain, quadrant, |gain|^2 (34), the
-  /// memoized lattices of strides 2..8 (20 B per point, sum of 1/k^2 ~ 0.52,
-  /// up to twice that after push_back's growth: 21) and the batch buffers
-  /// (24 B per point of the finest stride: 6).
+  /// Bytes per cell of the grid's square. The cache holds, per stride k
+  /// (2..8 cells), its lattice's state and BS signal (9 B per lattice point)
+  /// and, for the points evaluated, their index and coordinates (16 B +
+  /// 4 B): at most 29 B x sum of 1/k^2 (~0.53), i.e. 16 B per cell, and the
+  /// boundary circles (negligible). One instance's workspace holds, per
+  /// point of the finest lattice (1/4 of the cells), SINR, complex gain,
+  /// quadrant and |gain|^2 (33 B) and the batch outputs (24 B): 15 B per cell.
   static constexpr double kCacheBytesPerCell = 16.0;
-  static constexpr double kWorkspaceBytesPerCell = 61.0;
+  static constexpr double kWorkspaceBytesPerCell = 15.0;
 
  private:
   struct Point {
@@ -121,7 +123,7 @@ class WorstCaseSearch {
   void Refine(const SlotState& slot, Point start, double step_m, WorstCaseResult& best) const;
   bool NewtonZero(const SlotState& slot, Point start, double limit_m, Point& zero, WorstCaseResult& best) const;
   Point ProjectToDisk(Point p) const;
-  Point GridPoint(int idx) const;
+  Point GridPoint(int i, int j) const;  // grid indices (i, j) in [0, side_)
   /// Grid step the phase rule allows with the UAV `uav_distance_m` from the disk.
   double GridStep(double uav_distance_m) const;
   static double GridStepFor(const Scenario& s, const WorstCaseOptions& options, double uav_distance_m);
@@ -135,17 +137,32 @@ class WorstCaseSearch {
   double cell_m_{0.0};   // cache resolution, step_m_ / kCellsPerStep
   int half_{0};   // grid indices run over [-half_, half_]^2
   int side_{0};   // 2 * half_ + 1
-  // Fixed per scenario and shared by copies: distance of each grid point
-  // from the disk centre (infinity: never used) and the BS signal there.
+  // The lattice of one stride k (2..8 cells) on the grid: its points are
+  // grid indices (first + a k, first + b k), 0 <= a, b < n, stored
+  // compactly (index a n + b), so that a slot's sweep reads neighbours
+  // +-1 and +-n of small arrays. Fixed per scenario.
+  struct Lattice {
+    int stride{0};
+    int first{0};  // half_ % stride: the lattice holds the disk's centre
+    int n{0};      // points per side
+    std::vector<char> state;        // n * n; 0 unused, 1 in the disk, 2 the ring
+    std::vector<double> signal_w;   // n * n: the BS signal (0 where unused)
+    std::vector<int> inside;        // compact indices of the points evaluated (state 1 or 2)
+    std::vector<double> x, y;       // their coordinates, for the batched jamming
+    // The boundary circle at the stride's spacing: points and BS signal.
+    std::vector<double> circle_x, circle_y, circle_signal_w;
+  };
+  // Fixed per scenario and shared by copies: one lattice per stride.
   struct Cache {
-    std::vector<double> distance_m;
-    std::vector<double> grid_signal_w;
+    std::vector<Lattice> lattices;  // stride kCellsPerStep + t at index t
     std::optional<LinkFactorMap> bs_links;  // in a city: the BS's link factors over the grid's square
   };
   /// In a city, the half-width and cell of the link maps over the grid's
   /// square (the BS's once, the UAV's every slot).
   double LinkMapHalfWidth_m() const;
   double LinkMapCell_m() const;
+  /// The lattice of stride k with its circle, the BS signal cast from `bs_links`.
+  Lattice MakeLattice(int k, const LinkFactorMap* bs_links) const;
   std::shared_ptr<const Cache> cache_;
   const LinkFactorMap* bs_links_{nullptr};  // cache_'s, or null over open ground
   // In a city: this slot's UAV link factors (rebuilt by Find, storage kept),
@@ -154,31 +171,13 @@ class WorstCaseSearch {
   LinkFactorMap uav_links_;
   bool uav_mapped_{false};
   const LinkFactorMap* UavLinks() const { return uav_mapped_ ? &uav_links_ : nullptr; }
-  // Workspace reused across slots; state_: 0 unused, 1 in the disk, 2 ring.
-  std::vector<char> state_;
+  // Workspace reused across slots, indexed like the slot's lattice (only
+  // its points with state != 0 are written and read).
   std::vector<double> sinr_;
   std::vector<std::complex<double>> gain_;
   std::vector<char> quadrant_;    // quadrant of gain_, for the winding number
   std::vector<double> gain_sq_;   // |gain_|^2
-  std::vector<Point> circle_;
   std::vector<double> circle_sinr_;
-  std::vector<double> circle_signal_w_;
-  // Per stride (few occur: 2 to 8 cells), the lattice points within the
-  // ring, as index and coordinate arrays for the batched jamming, and
-  // those outside it.
-  struct Lattice {
-    int stride{0};
-    std::vector<int> inside, outside;
-    std::vector<double> x, y;
-  };
-  std::vector<Lattice> lattices_;
-  // Per point count (the slot's stride), the boundary circle's points and
-  // BS signal, so a slot pays no BS -> eve ray (with a map) or BS array
-  // sum again.
-  struct Circle {
-    std::vector<double> x, y, signal_w;
-  };
-  std::vector<Circle> circle_memo_;
   std::vector<double> jam_w_, gain_re_, gain_im_;  // batch outputs
   std::vector<Candidate> candidates_;
   std::vector<Point> zeros_;
