@@ -27,13 +27,12 @@ int Quadrant(std::complex<double> z) {
 
 // Quarter turns from a to b (-2..2): the quadrant method of the winding
 // number, no atan2. Opposite quadrants are resolved by the cross product.
+// Without branches: the sweep's cells wind in no predictable pattern.
 int QuarterTurns(std::complex<double> a, int qa, std::complex<double> b, int qb) {
-  switch ((qb - qa + 4) % 4) {
-    case 1: return 1;
-    case 3: return -1;
-    case 2: return a.real() * b.imag() - a.imag() * b.real() > 0 ? 2 : -2;
-    default: return 0;
-  }
+  static constexpr int kTurns[4] = {0, 1, 0, -1};  // by (qb - qa) mod 4; 2 is resolved below
+  const int d = (qb - qa) & 3;
+  const bool ccw = a.real() * b.imag() - a.imag() * b.real() > 0;
+  return kTurns[d] + (d == 2) * (ccw ? 2 : -2);
 }
 
 }  // namespace
@@ -158,6 +157,22 @@ WorstCaseSearch::Lattice WorstCaseSearch::MakeLattice(int k, const LinkFactorMap
       l.y.push_back(p.y);
     }
   }
+  // The sweep's cells (all four corners used), with whether their corner
+  // can be a lattice-local minimum, and the points that can be local maxima
+  // (in the disk, off the lattice's edge), both in the sweep's order.
+  for (int a = 0; a + 1 < l.n; ++a) {
+    for (int b = 0; b + 1 < l.n; ++b) {
+      const int c = a * l.n + b;
+      if (!l.state[c] || !l.state[c + l.n] || !l.state[c + l.n + 1] || !l.state[c + 1]) continue;
+      l.cells.push_back(c);
+      l.cell_has_neighbours.push_back(a >= 1 && b >= 1);
+    }
+  }
+  for (int a = 1; a + 1 < l.n; ++a) {
+    for (int b = 1; b + 1 < l.n; ++b) {
+      if (l.state[a * l.n + b] == 1) l.interior.push_back(a * l.n + b);
+    }
+  }
   const int circle_n = std::max(16, static_cast<int>(std::ceil(2.0 * kPi * radius_m_ / h)));
   for (int i = 0; i < circle_n; ++i) {
     const double angle = 2.0 * kPi * i / circle_n;
@@ -168,6 +183,9 @@ WorstCaseSearch::Lattice WorstCaseSearch::MakeLattice(int k, const LinkFactorMap
   // No spare capacity from push_back's growth (kCacheBytesPerCell counts sizes).
   for (auto* v : {&l.x, &l.y, &l.circle_x, &l.circle_y, &l.circle_signal_w}) v->shrink_to_fit();
   l.inside.shrink_to_fit();
+  l.cells.shrink_to_fit();
+  l.cell_has_neighbours.shrink_to_fit();
+  l.interior.shrink_to_fit();
   return l;
 }
 
@@ -508,54 +526,51 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   bool best_is_zero = false;
   // Zeros of the jamming gain: needle peaks of the eve rate.
   const bool jamming = slot.beam_norm_sq > 0.0 && scorer_.scenario().jammer.power_w > 0.0;
-  for (int a = 0; jamming && a + 1 < n; ++a) {
-    for (int b = 0; b + 1 < n; ++b) {
-      const int c00 = a * n + b, c10 = c00 + n, c11 = c10 + 1, c01 = c00 + 1;
-      if (!state[c00] || !state[c10] || !state[c11] || !state[c01]) continue;
-      const int quarter_turns = QuarterTurns(gain_[c00], quadrant_[c00], gain_[c10], quadrant_[c10]) +
-                                QuarterTurns(gain_[c10], quadrant_[c10], gain_[c11], quadrant_[c11]) +
-                                QuarterTurns(gain_[c11], quadrant_[c11], gain_[c01], quadrant_[c01]) +
-                                QuarterTurns(gain_[c01], quadrant_[c01], gain_[c00], quadrant_[c00]);
-      // A lattice-local minimum of |gain| also seeds Newton: two close zeros
-      // of opposite orientation cancel the winding, and a deep minimum
-      // without a zero is a narrow peak too.
-      bool local_min = a >= 1 && b >= 1;
-      const double a0 = gain_sq_[c00];
-      for (int si = -1; si <= 1 && local_min; ++si) {
-        for (int sj = -1; sj <= 1; ++sj) {
-          const int nb = c00 + si * n + sj;
-          if (nb != c00 && state[nb] && gain_sq_[nb] < a0) {
-            local_min = false;
-            break;
-          }
+  for (std::size_t cell = 0; jamming && cell < lattice.cells.size(); ++cell) {
+    const int c00 = lattice.cells[cell], c10 = c00 + n, c11 = c10 + 1, c01 = c00 + 1;
+    const int quarter_turns = QuarterTurns(gain_[c00], quadrant_[c00], gain_[c10], quadrant_[c10]) +
+                              QuarterTurns(gain_[c10], quadrant_[c10], gain_[c11], quadrant_[c11]) +
+                              QuarterTurns(gain_[c11], quadrant_[c11], gain_[c01], quadrant_[c01]) +
+                              QuarterTurns(gain_[c01], quadrant_[c01], gain_[c00], quadrant_[c00]);
+    // A lattice-local minimum of |gain| also seeds Newton: two close zeros
+    // of opposite orientation cancel the winding, and a deep minimum
+    // without a zero is a narrow peak too.
+    bool local_min = lattice.cell_has_neighbours[cell] != 0;
+    const double a0 = gain_sq_[c00];
+    for (int si = -1; si <= 1 && local_min; ++si) {
+      for (int sj = -1; sj <= 1; ++sj) {
+        const int nb = c00 + si * n + sj;
+        if (nb != c00 && state[nb] && gain_sq_[nb] < a0) {
+          local_min = false;
+          break;
         }
       }
-      const bool wound = quarter_turns != 0;  // a multiple of 4: the cell holds a zero
-      if (!wound && !local_min) continue;
-      const Point corner = lattice_point(a, b);
-      const Point seed = wound ? Point{corner.x + 0.5 * h, corner.y + 0.5 * h} : corner;
-      Point zero{};
-      if (!NewtonZero(slot, seed, 2.0 * h, zero, best)) {
-        if (local_min && state[c00] == 1) candidates_.push_back({corner, sinr_[c00], signal_w[c00]});
-        continue;
-      }
-      const double r = std::hypot(zero.x - center_.x(), zero.y - center_.y());
-      if (r > radius_m_ + 2.0 * h) continue;
-      const bool seen = std::any_of(zeros_.begin(), zeros_.end(), [&zero, this](const Point& z) {
-        return std::hypot(z.x - zero.x, z.y - zero.y) < 1e-6 * step_m_;
-      });
-      if (seen) continue;
-      zeros_.push_back(zero);
-      // Inside the disk the zero is (to ~1e-9 relative) the peak itself;
-      // outside, the peak on the circle is refined below from its projection.
-      const Point at = ProjectToDisk(zero);
-      const double v = Sinr(slot, at, best);
-      if (r <= radius_m_) {
-        if (v > best.sinr) best_is_zero = true;
-        Consider(at, v, best);
-      } else {
-        candidates_.push_back({at, v, scorer_.EveSignal_w(at.x, at.y, bs_links_)});
-      }
+    }
+    const bool wound = quarter_turns != 0;  // a multiple of 4: the cell holds a zero
+    if (!wound && !local_min) continue;
+    const Point corner = lattice_point(c00 / n, c00 % n);
+    const Point seed = wound ? Point{corner.x + 0.5 * h, corner.y + 0.5 * h} : corner;
+    Point zero{};
+    if (!NewtonZero(slot, seed, 2.0 * h, zero, best)) {
+      if (local_min && state[c00] == 1) candidates_.push_back({corner, sinr_[c00], signal_w[c00]});
+      continue;
+    }
+    const double r = std::hypot(zero.x - center_.x(), zero.y - center_.y());
+    if (r > radius_m_ + 2.0 * h) continue;
+    const bool seen = std::any_of(zeros_.begin(), zeros_.end(), [&zero, this](const Point& z) {
+      return std::hypot(z.x - zero.x, z.y - zero.y) < 1e-6 * step_m_;
+    });
+    if (seen) continue;
+    zeros_.push_back(zero);
+    // Inside the disk the zero is (to ~1e-9 relative) the peak itself;
+    // outside, the peak on the circle is refined below from its projection.
+    const Point at = ProjectToDisk(zero);
+    const double v = Sinr(slot, at, best);
+    if (r <= radius_m_) {
+      if (v > best.sinr) best_is_zero = true;
+      Consider(at, v, best);
+    } else {
+      candidates_.push_back({at, v, scorer_.EveSignal_w(at.x, at.y, bs_links_)});
     }
   }
   best.jamming_zeros = static_cast<int>(zeros_.size());
@@ -565,22 +580,18 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   }
 
   // Lattice- and circle-local maxima.
-  for (int a = 1; a + 1 < n; ++a) {
-    for (int b = 1; b + 1 < n; ++b) {
-      const int c = a * n + b;
-      if (state[c] != 1) continue;
-      bool is_max = true;
-      for (int si = -1; si <= 1 && is_max; ++si) {
-        for (int sj = -1; sj <= 1; ++sj) {
-          const int nb = c + si * n + sj;
-          if (nb != c && state[nb] == 1 && sinr_[nb] > sinr_[c]) {
-            is_max = false;
-            break;
-          }
+  for (const int c : lattice.interior) {
+    bool is_max = true;
+    for (int si = -1; si <= 1 && is_max; ++si) {
+      for (int sj = -1; sj <= 1; ++sj) {
+        const int nb = c + si * n + sj;
+        if (nb != c && state[nb] == 1 && sinr_[nb] > sinr_[c]) {
+          is_max = false;
+          break;
         }
       }
-      if (is_max) candidates_.push_back({lattice_point(a, b), sinr_[c], signal_w[c]});
     }
+    if (is_max) candidates_.push_back({lattice_point(c / n, c % n), sinr_[c], signal_w[c]});
   }
   for (int c = 0; c < circle_n; ++c) {
     const double v = circle_sinr_[c];

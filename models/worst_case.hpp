@@ -93,13 +93,13 @@ class WorstCaseSearch {
   /// memory estimates before anything is built.
   static double GridCells(const Scenario& s, const WorstCaseOptions& options = {});
   /// Bytes per cell of the grid's square. The cache holds, per stride k
-  /// (2..8 cells), its lattice's state and BS signal (9 B per lattice point)
-  /// and, for the points evaluated, their index and coordinates (16 B +
-  /// 4 B): at most 29 B x sum of 1/k^2 (~0.53), i.e. 16 B per cell, and the
-  /// boundary circles (negligible). One instance's workspace holds, per
-  /// point of the finest lattice (1/4 of the cells), SINR, complex gain,
-  /// quadrant and |gain|^2 (33 B) and the batch outputs (24 B): 15 B per cell.
-  static constexpr double kCacheBytesPerCell = 16.0;
+  /// (2..8 cells), per lattice point its state, BS signal, sweep-cell entry
+  /// and interior entry (18 B) and, for the points evaluated, their index and
+  /// coordinates (20 B): at most 38 B x sum of 1/k^2 (~0.53), i.e. 21 B per
+  /// cell, and the boundary circles (negligible). One instance's workspace
+  /// holds, per point of the finest lattice (1/4 of the cells), SINR, complex
+  /// gain, quadrant and |gain|^2 (33 B) and the batch outputs (24 B): 15 B per cell.
+  static constexpr double kCacheBytesPerCell = 21.0;
   static constexpr double kWorkspaceBytesPerCell = 15.0;
 
  private:
@@ -149,6 +149,9 @@ class WorstCaseSearch {
     std::vector<double> signal_w;   // n * n: the BS signal (0 where unused)
     std::vector<int> inside;        // compact indices of the points evaluated (state 1 or 2)
     std::vector<double> x, y;       // their coordinates, for the batched jamming
+    std::vector<int> cells;         // lower-left corners of the cells whose corners are all evaluated
+    std::vector<char> cell_has_neighbours;  // per cell: its corner has all 8 lattice neighbours
+    std::vector<int> interior;      // points in the disk with all 8 lattice neighbours
     // The boundary circle at the stride's spacing: points and BS signal.
     std::vector<double> circle_x, circle_y, circle_signal_w;
   };

@@ -54,7 +54,7 @@ TEST(MemoryEstimateTest, AWorldsMapIsItsVoxels) {
 // one run 40 x (2 000 + 600 x 16) = 464 000 B; three kept plans
 // 3 x 40 x (1 000 + 300 x 16) = 696 000 B; the trials' two prepared plans
 // 2 x 40 x 16 x 16 = 20 480 B; the grid's cache and two workspaces
-// 11 881 x (16 + 2 x 15) = 546 526 B; no map.
+// 11 881 x (21 + 2 x 15) = 605 931 B; no map.
 TEST(MemoryEstimateTest, PartsByHand) {
   const Scenario s = PaperScenario();
   const MemoryEstimate e =
@@ -63,7 +63,7 @@ TEST(MemoryEstimateTest, PartsByHand) {
   EXPECT_EQ(e.runs_bytes, 464000.0);
   EXPECT_EQ(e.kept_bytes, 696000.0);
   EXPECT_EQ(e.trials_bytes, 20480.0);
-  EXPECT_EQ(e.worst_case_bytes, 546526.0);
+  EXPECT_EQ(e.worst_case_bytes, 605931.0);
   EXPECT_EQ(e.map_bytes, 0.0);
   EXPECT_EQ(e.total_bytes(), e.base_bytes + e.runs_bytes + e.kept_bytes + e.trials_bytes + e.worst_case_bytes);
   // The bound only: no grid.
