@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -34,6 +35,16 @@ int QuarterTurns(std::complex<double> a, int qa, std::complex<double> b, int qb)
   const bool ccw = a.real() * b.imag() - a.imag() * b.real() > 0;
   return kTurns[d] + (d == 2) * (ccw ? 2 : -2);
 }
+
+// By the set of quadrants (a bit each) the four corners of a cell are in:
+// whether its quarter turns can sum to anything but 0. Corners in one
+// quadrant or two adjacent ones make steps of 0 and +-1 only, between the
+// same two quadrants, which cancel around the closed cell.
+constexpr std::array<bool, 16> kMayWind = [] {
+  std::array<bool, 16> t{};
+  for (int m = 0; m < 16; ++m) t[m] = std::popcount(static_cast<unsigned>(m)) > 2 || m == 0b0101 || m == 0b1010;
+  return t;
+}();
 
 }  // namespace
 
@@ -528,7 +539,8 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   const bool jamming = slot.beam_norm_sq > 0.0 && scorer_.scenario().jammer.power_w > 0.0;
   for (std::size_t cell = 0; jamming && cell < lattice.cells.size(); ++cell) {
     const int c00 = lattice.cells[cell], c10 = c00 + n, c11 = c10 + 1, c01 = c00 + 1;
-    const int quarter_turns = QuarterTurns(gain_[c00], quadrant_[c00], gain_[c10], quadrant_[c10]) +
+    const int quadrants = (1 << quadrant_[c00]) | (1 << quadrant_[c10]) | (1 << quadrant_[c11]) | (1 << quadrant_[c01]);
+    const int quarter_turns = !kMayWind[quadrants] ? 0 : QuarterTurns(gain_[c00], quadrant_[c00], gain_[c10], quadrant_[c10]) +
                               QuarterTurns(gain_[c10], quadrant_[c10], gain_[c11], quadrant_[c11]) +
                               QuarterTurns(gain_[c11], quadrant_[c11], gain_[c01], quadrant_[c01]) +
                               QuarterTurns(gain_[c01], quadrant_[c01], gain_[c00], quadrant_[c00]);
