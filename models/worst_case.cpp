@@ -540,10 +540,13 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   for (std::size_t cell = 0; jamming && cell < lattice.cells.size(); ++cell) {
     const int c00 = lattice.cells[cell], c10 = c00 + n, c11 = c10 + 1, c01 = c00 + 1;
     const int quadrants = (1 << quadrant_[c00]) | (1 << quadrant_[c10]) | (1 << quadrant_[c11]) | (1 << quadrant_[c01]);
-    const int quarter_turns = !kMayWind[quadrants] ? 0 : QuarterTurns(gain_[c00], quadrant_[c00], gain_[c10], quadrant_[c10]) +
-                              QuarterTurns(gain_[c10], quadrant_[c10], gain_[c11], quadrant_[c11]) +
-                              QuarterTurns(gain_[c11], quadrant_[c11], gain_[c01], quadrant_[c01]) +
-                              QuarterTurns(gain_[c01], quadrant_[c01], gain_[c00], quadrant_[c00]);
+    int quarter_turns = 0;
+    if (kMayWind[quadrants]) {
+      quarter_turns = QuarterTurns(gain_[c00], quadrant_[c00], gain_[c10], quadrant_[c10]) +
+                      QuarterTurns(gain_[c10], quadrant_[c10], gain_[c11], quadrant_[c11]) +
+                      QuarterTurns(gain_[c11], quadrant_[c11], gain_[c01], quadrant_[c01]) +
+                      QuarterTurns(gain_[c01], quadrant_[c01], gain_[c00], quadrant_[c00]);
+    }
     // A lattice-local minimum of |gain| also seeds Newton: two close zeros
     // of opposite orientation cancel the winding, and a deep minimum
     // without a zero is a narrow peak too.

@@ -87,19 +87,22 @@ class WorstCaseSearch {
   static constexpr int kMaxStride = 4;
   static constexpr int kCellsPerStep = 2;  // the cache's resolution: half steps
 
-  /// Cells of the grid a search of scenario `s` holds (the shared cache and
-  /// each instance's workspace have one entry per cell, the sizes below);
-  /// 0 without a disk or when the constructor would refuse the grid. For
-  /// memory estimates before anything is built.
+  /// Cells of the grid's square for scenario `s` (the shared cache and each
+  /// instance's workspace grow with it at the rates below); 0 without a
+  /// disk or when the constructor would refuse the grid. For memory
+  /// estimates before anything is built.
   static double GridCells(const Scenario& s, const WorstCaseOptions& options = {});
-  /// Bytes per cell of the grid's square. The cache holds, per stride k
-  /// (2..8 cells), per lattice point its state, BS signal, sweep-cell entry
-  /// and interior entry (18 B) and, for the points evaluated, their index and
-  /// coordinates (20 B): at most 38 B x sum of 1/k^2 (~0.53), i.e. 21 B per
-  /// cell, and the boundary circles (negligible). One instance's workspace
-  /// holds, per point of the finest lattice (1/4 of the cells), SINR, complex
-  /// gain, quadrant and |gain|^2 (33 B) and the batch outputs (24 B): 15 B per cell.
-  static constexpr double kCacheBytesPerCell = 21.0;
+  /// Bytes per cell of the grid's square: bounds for every grid the
+  /// constructor accepts. The cache holds, per stride k (2..8 cells), per
+  /// lattice point (~cells / k^2, ~0.53 cells in all) its state, BS signal,
+  /// sweep-cell entry and interior entry (18 B), per point evaluated (those
+  /// in the ring, ~pi/4 of them) its index and coordinates (20 B), and the
+  /// boundary circles: 12.6 B per cell for the paper scenario and at most
+  /// 16.5 over disks of 16 to 800 cells' radius. One instance's workspace
+  /// holds, per point of the finest lattice (~0.26 cells), SINR, complex
+  /// gain, quadrant and |gain|^2 (33 B) and the batch outputs (24 B): 11.1 B
+  /// per cell for the paper scenario, at most 13.
+  static constexpr double kCacheBytesPerCell = 21.0;  // >= 16.5 above, with room
   static constexpr double kWorkspaceBytesPerCell = 15.0;
 
  private:
