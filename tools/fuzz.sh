@@ -9,8 +9,9 @@
 # FuzzRegressions). Exit 1 if any target found something.
 # Usage: tools/fuzz.sh [SECONDS] [OUTDIR] [TARGET...]
 # UAVSEC_FUZZ_PRESET=asan uses the asan preset's build (build-asan: the same
-# harnesses, -O1; tools/test.sh's short runs) instead of the fuzz preset's
-# (build-fuzz, -O2: the long runs of docs/reliability.md).
+# harnesses, coverage on the parsing code only; tools/test.sh's short runs)
+# instead of the fuzz preset's (build-fuzz, coverage on every library: the
+# long runs of docs/reliability.md).
 # Needs the fuzzing toolchain: tools/setup.sh fuzz.
 set -uo pipefail
 cd "$(dirname "$0")/.."

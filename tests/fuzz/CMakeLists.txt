@@ -1,12 +1,31 @@
 # libFuzzer targets, one per input format (tests/fuzz/fuzz_targets.hpp), built
 # by the `fuzz` preset (clang-16 with -fsanitize=fuzzer-no-link,address,undefined
-# on every library, -fsanitize=fuzzer on these). Run one on its corpus:
+# on every library, -fsanitize=fuzzer on these) and by the `asan` preset (the
+# parsers alone with fuzzer coverage, below). Run one on its corpus:
 #   ./build-fuzz/tests/fuzz/fuzz_scenario_yaml tests/fuzz/corpus/scenario_yaml -dict=tests/fuzz/scenario.dict
 # tools/fuzz.sh runs them all for a fixed time.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "UAVSEC_FUZZ needs clang (libFuzzer): use the fuzz preset (clang++-16)")
 endif()
+# The asan preset builds these harnesses too (tools/test.sh's short runs),
+# but without fuzzer coverage on every library: its comparison tracing made
+# the whole ASan suite ~2x slower (the numeric code is all comparisons).
+# There only the code the harnesses parse with is instrumented: the io
+# layer, and the scenario, plan, map, option and --vary parsing below it.
+if(NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
+  target_compile_options(uavsec_io PRIVATE -fsanitize=fuzzer-no-link)
+  set(parsers models/environment.cpp models/nearest_name.cpp models/plan.cpp models/scenario.cpp
+              models/validation.cpp models/world.cpp planners/planner.cpp planners/registry.cpp
+              planners/ao/ao_planner.cpp sim/drivers/sweep.cpp)
+  list(TRANSFORM parsers PREPEND "${PROJECT_SOURCE_DIR}/")
+  set_source_files_properties(${parsers} DIRECTORY "${PROJECT_SOURCE_DIR}"
+                              PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+  set(UAVSEC_FUZZ_PARSERS_ONLY ON)
+endif()
 add_library(uavsec_fuzz_targets STATIC fuzz_targets.cpp)
+if(UAVSEC_FUZZ_PARSERS_ONLY)
+  target_compile_options(uavsec_fuzz_targets PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 target_link_libraries(uavsec_fuzz_targets PUBLIC uavsec::core)
 target_include_directories(uavsec_fuzz_targets PUBLIC "${UAVSEC_LAYER_ROOT}")
 foreach(target scenario_yaml plan_csv monte_carlo_checkpoint sweep_checkpoint map_file planner_options vary_and_set)

@@ -140,3 +140,13 @@ if(UAVSEC_BUILD_BENCHMARKS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robust_relaxation_test.sh
                    $<TARGET_FILE:uavsec_robust_relaxation> $<TARGET_FILE:uavsec> ${PROJECT_SOURCE_DIR})
 endif()
+
+# Under AddressSanitizer the command-line tests run uavsec without looking
+# for stack use after return (on by default since LLVM 15): its fake stack
+# frames made their end-to-end runs 1.5 - 2.5x slower, and the asan stage
+# did not fit CI's time (docs/reliability.md). The unit tests keep it.
+if(UAVSEC_ADDRESS_SANITIZER)
+  get_property(command_line_tests DIRECTORY PROPERTY TESTS)
+  set_property(TEST ${command_line_tests} APPEND PROPERTY ENVIRONMENT_MODIFICATION
+               "ASAN_OPTIONS=string_append::detect_stack_use_after_return=0")
+endif()

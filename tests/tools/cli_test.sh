@@ -511,8 +511,10 @@ PY
     # In a sanitizer build: LeakSanitizer reports Open MPI's own unfreed memory
     # unless it can name the library (tests/sanitizers/lsan.supp), and some of
     # it comes through libc frames built without frame pointers: unwind
-    # precisely (ASAN_OPTIONS means nothing to the Release build).
-    export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}fast_unwind_on_malloc=0"
+    # precisely (ASAN_OPTIONS means nothing to the Release build). The
+    # precise unwinder costs per frame on every malloc: 10 frames, not 30,
+    # halve that and still reach Open MPI's (4 do not).
+    export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}fast_unwind_on_malloc=0:malloc_context_size=10"
     run 0 "${mpi[@]}" "$UAVSEC" "${args[@]}" --threads 1 --out ranks
     cmp single/montecarlo.json ranks/montecarlo.json || fail "montecarlo.json differs between 1 and 2 ranks"
     cmp single/trials.csv ranks/trials.csv || fail "trials.csv differs between 1 and 2 ranks"

@@ -178,7 +178,7 @@ PY
     args=(sweep --vary jammer.power_w=1,2,4,8,16 --planners proposed,direct --mc-samples 200 --no-plots --quiet)
     run 0 "$UAVSEC" "${args[@]}" --threads 1 --out single
     mpi=(${UAVSEC_MPIEXEC:-mpirun} --allow-run-as-root --oversubscribe -np 2)
-    export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}fast_unwind_on_malloc=0"  # as cli_test.sh's montecarlo_mpi
+    export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}fast_unwind_on_malloc=0:malloc_context_size=10"  # as cli_test.sh's montecarlo_mpi
     run 0 "${mpi[@]}" "$UAVSEC" "${args[@]}" --threads 1 --out ranks
     cmp single/sweep.csv ranks/sweep.csv || fail "sweep.csv differs between 1 and 2 ranks"
     cmp single/sweep.json ranks/sweep.json || fail "sweep.json differs between 1 and 2 ranks"
