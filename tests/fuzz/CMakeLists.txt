@@ -8,11 +8,12 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "UAVSEC_FUZZ needs clang (libFuzzer): use the fuzz preset (clang++-16)")
 endif()
 # The asan preset builds these harnesses too (tools/test.sh's short runs),
-# but without fuzzer coverage on every library: its comparison tracing made
-# the whole ASan suite ~2x slower (the numeric code is all comparisons).
+# but without fuzzer coverage on every library: its comparison callbacks
+# took 15 % of an asan run of the planners (perf; docs/reliability.md).
 # There only the code the harnesses parse with is instrumented: the io
 # layer, and the scenario, plan, map, option and --vary parsing below it.
-if(NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
+# (Not in the fuzz-coverage preset, which measures by source-based coverage.)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address" AND NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
   target_compile_options(uavsec_io PRIVATE -fsanitize=fuzzer-no-link)
   set(parsers models/environment.cpp models/nearest_name.cpp models/plan.cpp models/scenario.cpp
               models/validation.cpp models/world.cpp planners/planner.cpp planners/registry.cpp
