@@ -3,7 +3,7 @@
 # the stages asked for:
 #   ci    build with warnings as errors, run every test (preset ci);
 #   asan  every test again under AddressSanitizer + UndefinedBehaviorSanitizer
-#         (preset asan: clang-16, -O1, libstdc++ assertions; leaks checked,
+#         (preset asan: clang-16, -O2, libstdc++ assertions; leaks checked,
 #         Open MPI's own suppressed by library name: tests/sanitizers/);
 #   tsan  the threaded tests (Monte Carlo, compare, sweep) under
 #         ThreadSanitizer (preset tsan);
