@@ -7,6 +7,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "UAVSEC_FUZZ needs clang (libFuzzer): use the fuzz preset (clang++-16)")
 endif()
+add_library(uavsec_fuzz_targets STATIC fuzz_targets.cpp)
 # The asan preset builds these harnesses too (tools/test.sh's short runs),
 # but without fuzzer coverage on every library: its comparison callbacks
 # took 15 % of an asan run of the planners (perf; docs/reliability.md).
@@ -15,17 +16,13 @@ endif()
 # (Not in the fuzz-coverage preset, which measures by source-based coverage.)
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address" AND NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
   target_compile_options(uavsec_io PRIVATE -fsanitize=fuzzer-no-link)
+  target_compile_options(uavsec_fuzz_targets PRIVATE -fsanitize=fuzzer-no-link)
   set(parsers models/environment.cpp models/nearest_name.cpp models/plan.cpp models/scenario.cpp
               models/validation.cpp models/world.cpp planners/planner.cpp planners/registry.cpp
               planners/ao/ao_planner.cpp sim/drivers/sweep.cpp)
   list(TRANSFORM parsers PREPEND "${PROJECT_SOURCE_DIR}/")
   set_source_files_properties(${parsers} DIRECTORY "${PROJECT_SOURCE_DIR}"
                               PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
-  set(UAVSEC_FUZZ_PARSERS_ONLY ON)
-endif()
-add_library(uavsec_fuzz_targets STATIC fuzz_targets.cpp)
-if(UAVSEC_FUZZ_PARSERS_ONLY)
-  target_compile_options(uavsec_fuzz_targets PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 target_link_libraries(uavsec_fuzz_targets PUBLIC uavsec::core)
 target_include_directories(uavsec_fuzz_targets PUBLIC "${UAVSEC_LAYER_ROOT}")
