@@ -27,6 +27,7 @@ add_executable(uavsec_tests
   planners/ao/ao_planner_test.cpp
   planners/ao/beam_block_test.cpp
   planners/ao/beam_surrogate_test.cpp
+  planners/ao/beam_transport_test.cpp
   planners/ao/block_guard_test.cpp
   planners/solvers/csdp_sdp_test.cpp
   planners/detour_path_test.cpp

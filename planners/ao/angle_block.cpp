@@ -21,19 +21,22 @@ class AngleObjective {
  public:
   AngleObjective(const SlotScorer& scorer, PlanObjective& objective, const Plan& plan, bool transport)
       : scorer_(scorer), objective_(objective), plan_(plan), transport_(transport) {
+    if (transport_) coordinates_ = BeamCoordinatesOf(scorer_, plan_);
     score_ = objective_.Score(plan_);
     dt_ = scorer.scenario().dt_s();
   }
 
   double see() const { return score_.see_bit_per_hz_per_j; }
   const Plan& plan() const { return plan_; }
+  /// The current rows' beams in their own bases (empty without transport).
+  const std::vector<BeamCoordinates>& coordinates() const { return coordinates_; }
   int evaluations() const { return evaluations_; }
 
   /// SEE with phi[n] (axis 0 = x, 2 = z) set to `value`, everything else as now.
   double SeeWith(int n, int axis, double value) {
     const PlanRow old_row = plan_.rows[n];
     plan_.rows[n].phi_rad[axis] = value;
-    if (transport_) plan_.rows[n].w = TransportBeam(scorer_, old_row, old_row.q_m, plan_.rows[n].phi_rad);
+    if (transport_) plan_.rows[n].w = coordinates_[n].At(scorer_, old_row.q_m, plan_.rows[n].phi_rad);
     double secrecy = score_.secrecy_bit_per_hz, energy = score_.total_energy_j;
     for (int m = n; m <= std::min(n + 1, plan_.num_slots()); ++m) {
       const SlotBoundTerms& before = score_.slots[m - 1];
@@ -53,6 +56,7 @@ class AngleObjective {
       plan_.rows[n].phi_rad = with_angles.rows[n].phi_rad;
       plan_.rows[n].w = with_angles.rows[n].w;
     }
+    if (transport_) coordinates_ = BeamCoordinatesOf(scorer_, plan_);
     score_ = objective_.Score(plan_);
     evaluations_ += plan_.num_slots();
   }
@@ -62,6 +66,9 @@ class AngleObjective {
   PlanObjective& objective_;
   Plan plan_;
   bool transport_;
+  // Row n's beam in its basis: every difference and trial of a round moves
+  // from the same rows, so their bases are built once per accepted step.
+  std::vector<BeamCoordinates> coordinates_;
   BoundScore score_;
   double dt_{1.0};
   int evaluations_{0};
@@ -222,7 +229,7 @@ Plan OptimizeAngles(const SlotScorer& scorer, const Plan& plan, const AngleBlock
         trial.rows[n].phi_rad.z() += alpha * grad[n][1];
       }
       ProjectPlanAngles(s, trial);
-      if (options.transport_beams) TransportBeams(scorer, f.plan(), trial);
+      if (options.transport_beams) TransportBeams(scorer, f.coordinates(), trial);
       // Armijo on the projected step (eq. 22 with the projection's actual
       // move in place of alpha * grad, the standard form for projected ascent).
       double decrease = 0.0;

@@ -17,11 +17,31 @@
 /// through w_perp, and the blocks that move q or phi compare like with like.
 
 #include <Eigen/Core>
+#include <complex>
+#include <vector>
 
 #include "models/plan.hpp"
 #include "models/slot_scorer.hpp"
 
 namespace uavsec {
+
+/// A row's beam in its own slot's basis (c_u, c_e, w_perp above), computed
+/// once so that a caller who tries many geometries for one row (the angle
+/// block's differences and line search) does not rebuild the old basis for
+/// each: At() gives exactly what TransportBeam gives, to the bit.
+class BeamCoordinates {
+ public:
+  BeamCoordinates(const SlotScorer& scorer, const PlanRow& from);
+  /// The beam re-expressed for a UAV at q_to_m with the panel at phi_to_rad.
+  Eigen::VectorXcd At(const SlotScorer& scorer, const Eigen::Vector3d& q_to_m,
+                      const Eigen::Vector3d& phi_to_rad) const;
+
+ private:
+  Eigen::VectorXcd w_;     // the row's beam, returned when there is nothing to transport
+  bool movable_{false};    // w != 0 and the row's basis exists
+  std::complex<double> c_u_, c_e_;
+  Eigen::VectorXcd perp_;  // w - c_u e_u - c_e e_e
+};
 
 /// The beam of `from` re-expressed for a UAV at q_to_m with the panel at
 /// phi_to_rad; |result| <= |from.w| (rescaled if w_perp would make it longer).
@@ -30,7 +50,16 @@ Eigen::VectorXcd TransportBeam(const SlotScorer& scorer, const PlanRow& from, co
                                const Eigen::Vector3d& phi_to_rad);
 
 /// Rows 1..N of `to` get the beams of `from` transported to their q and phi.
-/// @throws std::invalid_argument if the plans differ in length.
+/// @throws std::logic_error if the plans differ in length (a bug).
 void TransportBeams(const SlotScorer& scorer, const Plan& from, Plan& to);
+
+/// The BeamCoordinates of every row of `plan` (row 0's included, so that
+/// index n is row n).
+std::vector<BeamCoordinates> BeamCoordinatesOf(const SlotScorer& scorer, const Plan& plan);
+
+/// TransportBeams from a plan whose rows' coordinates are `from`
+/// (BeamCoordinatesOf it): the same beams, without rebuilding the old bases.
+/// @throws std::logic_error if `from` and `to` differ in length (a bug).
+void TransportBeams(const SlotScorer& scorer, const std::vector<BeamCoordinates>& from, Plan& to);
 
 }  // namespace uavsec
