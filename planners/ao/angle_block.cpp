@@ -40,8 +40,20 @@ class AngleObjective {
     double secrecy = score_.secrecy_bit_per_hz, energy = score_.total_energy_j;
     for (int m = n; m <= std::min(n + 1, plan_.num_slots()); ++m) {
       const SlotBoundTerms& before = score_.slots[m - 1];
-      const SlotBoundTerms after = objective_.ScoreSlot(plan_.rows[m - 1], plan_.rows[m]);
-      ++evaluations_;
+      SlotBoundTerms after = before;
+      if (m == n) {
+        after = objective_.ScoreSlot(plan_.rows[m - 1], plan_.rows[m]);
+        ++evaluations_;
+      } else {
+        // Slot n + 1 sees row n only through the rotation n -> n + 1: its
+        // rates (either objective's) and its other energies are those of
+        // its own row, unchanged, so only the MA energy is recomputed, by
+        // the function ScoreSlotByBound uses (the same sums to the bit, a
+        // third of the rescoring and, with objective=worst, half of the
+        // searches saved).
+        after.ma_energy_j = RotateArray(scorer_.scenario().ma_rotation, plan_.rows[n].phi_rad,
+                                        plan_.rows[m].phi_rad).energy_j;
+      }
       secrecy += (after.secrecy_rate_bps_per_hz - before.secrecy_rate_bps_per_hz) * dt_;
       energy += after.energy_j() - before.energy_j();
     }
