@@ -213,6 +213,12 @@ std::unique_ptr<Planner> AoPlanner::MakeRobust(const PlannerOptions& options) {
   // but 0.04177 with the barrier solver (docs/performance.md). Its time is
   // the joint IPOPT rounds, so CSDP costs it little.
   o.beam.solver = BeamBlockOptions::Solver::kCsdp;
+  // For the same reason its start (the AO by the bound) keeps the
+  // trajectory block's cold IPOPT starts and MUMPS's own scaling: with the
+  // warm start and no scaling, which move that start in its last digits,
+  // robust ended at 0.04242 after 674 s instead of 0.04339 after 121 s.
+  o.trajectory.ipopt_warm_start = false;
+  o.trajectory.mumps_scaling = 77;
   return std::make_unique<AoPlanner>("robust", AoPlannerOptions::FromOptions(options, o));
 }
 

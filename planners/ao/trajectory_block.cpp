@@ -113,6 +113,9 @@ constexpr double kKeepOutMargin_m = 1e-3;
 constexpr int kMumpsMemPercent = 10;
 // IPOPT's starting barrier parameter for an SCA round (see OptimizeTrajectory).
 constexpr double kIpoptMuInit = 1e-5;
+// How far a round's warm start (the previous round's multipliers) is pushed
+// inside its bounds (see OptimizeTrajectory).
+constexpr double kWarmStartPush = 1e-5;
 
 /// Value, gradient and Hessian of a scalar function of one 2-D point.
 struct Quad2 {
@@ -637,6 +640,8 @@ void TrajectoryBlockOptions::Check(const FieldChecker& c) const {
   c.Positive("ipopt_tolerance", ipopt_tolerance);
   c.Require(propulsion == PropulsionSurrogate::kExact || propulsion == PropulsionSurrogate::kInducedSca, "propulsion",
             std::to_string(static_cast<int>(propulsion)), "must be kExact or kInducedSca");
+  c.Require(mumps_scaling == 0 || mumps_scaling == 77, "mumps_scaling", std::to_string(mumps_scaling),
+            "must be 0 (none) or 77 (MUMPS's choice)");
 }
 
 void TrajectoryBlockOptions::Validate() const { ValidateByCheck("TrajectoryBlockOptions", *this); }
@@ -676,13 +681,32 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
   // (IPOPT's 0.1 -> 1e-5 cut the block's instruction count by 36 % on the
   // paper scenario for the same SEE to 1e-11, docs/performance.md).
   nlp_options.mu_init = kIpoptMuInit;
+  // MUMPS's own scaling is recomputed at every factorization and costs ~10 %
+  // of these solves; the rows here (squared metres, and the objective's
+  // terms in bit/Hz and joules times lambda) need none (the default
+  // mumps_scaling = 0): the AO's plans move by a few 1e-6 m, every status
+  // unchanged on the paper and urban scenarios.
+  nlp_options.mumps_scaling = options.mumps_scaling;
+  // With ipopt_warm_start, round k + 1 starts near round k's result (at it,
+  // at a backtracked or pulled-back point of its step, or at round k's own
+  // start after a rejection), and with the same Jacobian pattern its rows
+  // mean the same (the keep-out lines are re-linearized, but per waypoint),
+  // so round k's multipliers are a good start for it:
+  // the warm start replaces IPOPT's least-squares estimate (a factorization
+  // of its own) and shortens the solve. Pushed inside the bounds by 1e-5
+  // instead of IPOPT's 1e-3, like mu_init above: of the proposed run's 210
+  // MUMPS factorizations on the paper scenario, 1e-3 saved 25, 1e-4 36,
+  // 1e-5 40 and 1e-6 or 1e-7 no more (docs/performance.md).
+  nlp_options.warm_start_push = kWarmStartPush;
+  NlpResult previous;  // the last round's multipliers
+  std::vector<int> previous_rows, previous_cols;  // and its Jacobian pattern
   // The buildings the path must keep out of (none over open ground).
   const std::vector<KeepOut>& keep_outs = scorer.world().keep_outs();
   double delta = options.trust_region_m;
   for (int round = 1; round <= options.max_sca_iterations; ++round) {
     rep.sca_iterations = round;
     const TrajectoryNlp nlp(scorer, current, score, delta, options.propulsion, keep_outs);
-    const NlpProblem problem = nlp.Problem();
+    NlpProblem problem = nlp.Problem();
     // The surrogate must equal the true Dinkelbach objective at q_k, or the
     // monotonicity argument above fails: a mismatch is a bug, not an outcome.
     const double at_k = nlp.ObjectiveAt(problem.x_start.data());
@@ -691,13 +715,26 @@ Plan OptimizeTrajectory(const SlotScorer& scorer, const Plan& plan, const Trajec
                              FieldChecker::Format(at_k) + " vs " + FieldChecker::Format(nlp.expected_objective()) +
                              ")");
     }
+    // Only this call's own rounds: the plan never depends on what was
+    // solved before in the process (NlpProblem::z_lower_start).
+    if (options.ipopt_warm_start && previous.converged() &&
+        static_cast<int>(previous.z_lower.size()) == problem.num_variables &&
+        static_cast<int>(previous.lambda.size()) == problem.num_constraints &&
+        previous_rows == problem.jacobian_rows && previous_cols == problem.jacobian_cols) {
+      problem.z_lower_start = previous.z_lower;
+      problem.z_upper_start = previous.z_upper;
+      problem.lambda_start = previous.lambda;
+    }
     const NlpResult result = SolveNlp(problem, nlp_options);
     ++rep.ipopt_solves;
+    rep.ipopt_iterations += result.iterations;
+    previous_rows = problem.jacobian_rows, previous_cols = problem.jacobian_cols;
     if (!result.converged()) {
       rep.ok = false;
       rep.status = result.ipopt_status;
       break;
     }
+    previous = result;
     const Plan full = PullBackIntoLimits(s, current, WithWaypoints(current, result.x));
     const double full_move = MaxMove_m(current, full);
 

@@ -19,6 +19,10 @@
 /// trajectory_block.cpp); the step is then accepted at the first of
 /// t = 1, 1/2, 1/4, 1/8 of its length that raises the TRUE bound SEE
 /// (ScorePlanByBound, array gains recomputed), else the trust region shrinks.
+/// Every round after the first starts IPOPT from the previous round's
+/// multipliers when its rows have the previous round's pattern (a warm
+/// start), and only from this call's own rounds, so the result never
+/// depends on earlier solves.
 /// Because the gains' dependence on q is ignored, the block stops at a point
 /// where the model's step is no longer an ascent direction of the true SEE,
 /// not at a stationary point of it.
@@ -72,6 +76,12 @@ struct TrajectoryBlockOptions {
   /// Score each trial with the beams carried along (planners/ao/beam_transport.hpp)
   /// instead of the raw vectors held fixed; the AO planners turn it on.
   bool transport_beams{false};
+  /// Start every round after the first from the previous round's IPOPT
+  /// multipliers (a warm start; the first round of each call is cold).
+  bool ipopt_warm_start{true};
+  /// NlpOptions::mumps_scaling of the rounds: 0 (none) for these
+  /// well-scaled rows, 77 to let MUMPS choose (IPOPT's default).
+  int mumps_scaling{0};
 
   /// @throws std::invalid_argument naming every bad field.
   /// The rules, for Validate() and for a struct that nests this one.
@@ -83,6 +93,7 @@ struct TrajectoryBlockReport {
   bool ok{true};       ///< false if an IPOPT solve failed (the last accepted trajectory is kept)
   std::string status;  ///< "ok" or IPOPT's status text
   int ipopt_solves{0};
+  int ipopt_iterations{0};  ///< IPOPT iterations over all solves
   int sca_iterations{0};
 };
 

@@ -60,6 +60,8 @@ const char* StatusName(Ipopt::ApplicationReturnStatus s) {
   return "Unknown_Ipopt_Status";
 }
 
+bool WarmStart(const NlpProblem& p) { return !p.z_lower_start.empty(); }
+
 // The TNLP IPOPT calls back into. It forwards to the NlpProblem's callbacks,
 // turns a callback's exception into an evaluation error (IPOPT must not see
 // C++ exceptions of ours: its catch-all would hide them behind a status) and
@@ -94,11 +96,19 @@ class ProblemTnlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number*, Ipopt::Number*,
-                          Ipopt::Index, bool init_lambda, Ipopt::Number*) override {
-    // Only a primal start is offered (warm_start_init_point stays "no").
-    if (!init_x || init_z || init_lambda) return false;
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_l,
+                          Ipopt::Number* z_u, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) override {
+    // IPOPT asks for multipliers only when SolveNlp set
+    // warm_start_init_point, i.e. when the problem has them (sizes checked);
+    // it also asks for x alone (the gradient scaling's point).
+    if (!init_x || ((init_z || init_lambda) && !WarmStart(*p_))) return false;
     for (Ipopt::Index i = 0; i < n; ++i) x[i] = p_->x_start[i];
+    if (init_z) {
+      for (Ipopt::Index i = 0; i < n; ++i) z_l[i] = p_->z_lower_start[i], z_u[i] = p_->z_upper_start[i];
+    }
+    if (init_lambda) {
+      for (Ipopt::Index i = 0; i < m; ++i) lambda[i] = p_->lambda_start[i];
+    }
     return true;
   }
 
@@ -158,10 +168,13 @@ class ProblemTnlp final : public Ipopt::TNLP {
     return !error_;
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
-                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* z_l,
+                         const Ipopt::Number* z_u, Ipopt::Index m, const Ipopt::Number*, const Ipopt::Number* lambda,
                          Ipopt::Number obj_value, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     result_->x.assign(x, x + n);
+    result_->z_lower.assign(z_l, z_l + n);
+    result_->z_upper.assign(z_u, z_u + n);
+    result_->lambda.assign(lambda, lambda + m);
     result_->objective = obj_value;
   }
 
@@ -202,6 +215,11 @@ void CheckProblem(const NlpProblem& p, bool exact_hessian) {
   if (p.g_lower.size() != m || p.g_upper.size() != m) {
     fail("g_lower and g_upper must have num_constraints = " + std::to_string(m) + " entries");
   }
+  const bool any_warm = !p.z_lower_start.empty() || !p.z_upper_start.empty() || !p.lambda_start.empty();
+  if (any_warm && (p.z_lower_start.size() != n || p.z_upper_start.size() != n || p.lambda_start.size() != m)) {
+    fail("a warm start needs z_lower_start and z_upper_start of num_variables = " + std::to_string(n) +
+         " entries and lambda_start of num_constraints = " + std::to_string(m) + " (or all three empty)");
+  }
   const auto check_pairs = [&](const std::vector<int>& rows, const std::vector<int>& cols, std::size_t row_limit,
                                bool lower_triangle, const char* name) {
     if (rows.size() != cols.size()) fail(std::string(name) + " rows and cols differ in length");
@@ -233,6 +251,11 @@ void NlpOptions::Check(const FieldChecker& c) const {
   c.Positive("mu_init", mu_init);
   c.Require(print_level >= 0 && print_level <= 12, "print_level", std::to_string(print_level), "must be in [0, 12]");
   c.AtLeast("mumps_mem_percent", mumps_mem_percent, 0);
+  // -1 (scaling arrays from the caller) is left out: IPOPT never fills them.
+  c.Require(mumps_scaling == -2 || (mumps_scaling >= 0 && mumps_scaling <= 8) || mumps_scaling == 77, "mumps_scaling",
+            std::to_string(mumps_scaling), "must be -2, 0 .. 8 or 77 (MUMPS ICNTL(8))");
+  c.Require(warm_start_push > 0.0 && warm_start_push <= 0.5, "warm_start_push", FieldChecker::Format(warm_start_push),
+            "must be in (0, 0.5]");
 }
 
 void NlpOptions::Validate() const { ValidateByCheck("NlpOptions", *this); }
@@ -255,7 +278,7 @@ namespace {
 struct StructureKey {
   int n{0}, m{0};
   std::vector<int> jacobian_rows, jacobian_cols, hessian_rows, hessian_cols;
-  int max_iterations{0}, print_level{0}, mumps_mem_percent{0};
+  int max_iterations{0}, print_level{0}, mumps_mem_percent{0}, mumps_scaling{0};
   double tolerance{0.0}, mu_init{0.0};
   bool exact_hessian{true};
   bool operator==(const StructureKey&) const = default;
@@ -264,7 +287,8 @@ struct StructureKey {
 StructureKey KeyOf(const NlpProblem& p, const NlpOptions& o) {
   return {p.num_variables, p.num_constraints, p.jacobian_rows, p.jacobian_cols,
           o.exact_hessian ? p.hessian_rows : std::vector<int>{}, o.exact_hessian ? p.hessian_cols : std::vector<int>{},
-          o.max_iterations, o.print_level, o.mumps_mem_percent, o.tolerance, o.mu_init, o.exact_hessian};
+          o.max_iterations, o.print_level, o.mumps_mem_percent, o.mumps_scaling, o.tolerance, o.mu_init,
+          o.exact_hessian};
 }
 
 struct Session {
@@ -273,14 +297,18 @@ struct Session {
   StructureKey key;
 };
 
+// IPOPT's OptionsList setters return false for an unknown name or a value
+// out of range.
+void RequireOption(bool accepted, const std::string& what) {
+  if (!accepted) throw std::runtime_error("SolveNlp: IPOPT OptionsList rejected " + what);
+}
+
 Ipopt::SmartPtr<Ipopt::IpoptApplication> NewApplication(const NlpOptions& options) {
   // IPOPT 3.11 declares the factory as a global extern "C" function.
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   if (Ipopt::IsNull(app)) throw std::runtime_error("SolveNlp: IpoptApplicationFactory returned null");
   const Ipopt::SmartPtr<Ipopt::OptionsList> opts = app->Options();
-  const auto set = [](bool accepted, const std::string& what) {
-    if (!accepted) throw std::runtime_error("SolveNlp: IPOPT OptionsList rejected " + what);
-  };
+  const auto set = RequireOption;
   // Options before Initialize: it applies print_level to the console journal.
   set(opts->SetIntegerValue("print_level", options.print_level), "print_level");
   set(opts->SetStringValue("sb", "yes"), "sb = yes");
@@ -291,6 +319,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> NewApplication(const NlpOptions& option
   set(opts->SetStringValue("hessian_approximation", options.exact_hessian ? "exact" : "limited-memory"),
       "hessian_approximation");
   set(opts->SetNumericValue("mu_init", options.mu_init), "mu_init");
+  set(opts->SetIntegerValue("mumps_scaling", options.mumps_scaling), "mumps_scaling");
 
   // Initialize() would read ./ipopt.opt; an empty stream reads nothing.
   std::istringstream no_option_file;
@@ -299,6 +328,16 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> NewApplication(const NlpOptions& option
     throw std::runtime_error(std::string("SolveNlp: IpoptApplication::Initialize failed with ") + StatusName(init));
   }
   return app;
+}
+
+void SetWarmStartOptions(Ipopt::IpoptApplication& app, bool warm, double push) {
+  const Ipopt::SmartPtr<Ipopt::OptionsList> opts = app.Options();
+  const auto set = RequireOption;
+  set(opts->SetStringValue("warm_start_init_point", warm ? "yes" : "no"), "warm_start_init_point");
+  for (const char* name : {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+                           "warm_start_slack_bound_frac", "warm_start_mult_bound_push"}) {
+    set(opts->SetNumericValue(name, push), name);
+  }
 }
 
 }  // namespace
@@ -321,12 +360,19 @@ NlpResult SolveNlp(const NlpProblem& problem, const NlpOptions& options) {
   const StructureKey key = KeyOf(problem, options);
   Ipopt::ApplicationReturnStatus status;
   try {
-    if (Ipopt::IsValid(session.app) && session.key == key) {
+    const bool reuse = Ipopt::IsValid(session.app) && session.key == key;
+    if (!reuse) {
+      session = Session{};
+      session.app = NewApplication(options);
+    }
+    // Set for every solve, so that a re-solve never inherits the previous
+    // one's choice. IPOPT reads them at each (Re)OptimizeTNLP: its default
+    // iterate initializer hands over to the warm-start one when asked.
+    SetWarmStartOptions(*session.app, WarmStart(problem), options.warm_start_push);
+    if (reuse) {
       session.tnlp->Reset(problem, result);
       status = session.app->ReOptimizeTNLP(Ipopt::GetRawPtr(session.tnlp));
     } else {
-      session = Session{};
-      session.app = NewApplication(options);
       session.tnlp = new ProblemTnlp(problem, result);
       status = session.app->OptimizeTNLP(Ipopt::GetRawPtr(session.tnlp));
       session.key = key;

@@ -38,6 +38,17 @@ struct NlpProblem {
   std::vector<double> g_lower;  ///< size m; -kNlpInfinity for none (equality: g_lower = g_upper)
   std::vector<double> g_upper;  ///< size m
   std::vector<double> x_start;  ///< size n; IPOPT pushes it strictly inside the bounds
+  /// Optional warm start: the multipliers of a solve of a similar problem
+  /// (NlpResult's z_lower, z_upper, lambda). Either all three are empty
+  /// (IPOPT computes its own start: least-squares constraint multipliers,
+  /// bound multipliers of 1) or they have n, n and m entries, and IPOPT
+  /// starts from them (warm_start_init_point, pushed inside by
+  /// NlpOptions::warm_start_push). They come from the caller, never from an
+  /// earlier solve behind its back: the same problem gives the same result
+  /// whatever was solved before in the process.
+  std::vector<double> z_lower_start;
+  std::vector<double> z_upper_start;
+  std::vector<double> lambda_start;
 
   /// Structural non-zeros of dg/dx: entry k is d g[jacobian_rows[k]] / d x[jacobian_cols[k]].
   std::vector<int> jacobian_rows;
@@ -73,6 +84,18 @@ struct NlpOptions {
   /// default 0.1 suits a cold start; a caller that starts at a feasible point
   /// near the optimum (an SCA round) saves iterations with a smaller one.
   double mu_init{0.1};
+  /// IPOPT mumps_scaling (MUMPS ICNTL(8)): 77 (IPOPT's default) lets MUMPS
+  /// choose a scaling of every KKT matrix and computes it at every
+  /// factorization; 0 scales nothing, which saves that cost for systems
+  /// whose rows are already of comparable size. One of -2, 0 .. 8 or 77
+  /// (not -1: the caller's scaling arrays, which IPOPT never passes).
+  int mumps_scaling{77};
+  /// How far a warm start (NlpProblem::z_lower_start, ...) is pushed inside
+  /// the bounds and how far its multipliers are kept from zero: IPOPT's
+  /// warm_start_bound_push, _bound_frac, _slack_bound_push,
+  /// _slack_bound_frac and _mult_bound_push, all one value (IPOPT's default
+  /// 1e-3 for each). In (0, 0.5].
+  double warm_start_push{1e-3};
 
   /// @throws std::invalid_argument naming every bad field.
   /// The rules, for Validate() and for a struct that nests this one.
@@ -96,6 +119,10 @@ struct NlpResult {
   std::vector<double> x;     ///< last iterate IPOPT reported (x_start if it never reported one)
   double objective{0.0};     ///< f(x) as IPOPT reported it (NaN if it never did)
   int iterations{0};         ///< IPOPT iterations (0 if the solve never started)
+  /// The final multipliers IPOPT reported (empty if it never did): of the
+  /// lower and upper variable bounds (n each) and of the constraints (m),
+  /// for a warm start of the next, similar problem.
+  std::vector<double> z_lower, z_upper, lambda;
 
   bool converged() const { return status != NlpStatus::kFailed; }
 };

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "models/propulsion.hpp"
 #include "models/see_bound.hpp"
@@ -181,6 +183,49 @@ TEST(TrajectoryBlock, SeeNeverDecreasesAcrossRounds) {
       ExpectValidTrajectory(s, WithEveBeam(s, BentPath(s, 20.0)), plan);
     }
   }
+}
+
+// The warm start and MUMPS without scaling change how IPOPT gets to each
+// round's optimum, not the optimum: every round is solved to ipopt_tolerance
+// either way, so the block ends on the same path up to the rounds'
+// accumulated solver error (measured: 3e-10 m here, the SEE equal to 12
+// digits; the whole AO's plans differ by a few 1e-6 m), far below a move
+// that could change the plan's meaning. The warm start does reach IPOPT: it
+// changes the iteration counts. (It does not always save iterations: here
+// 201 against 190 cold, each round saving the least-squares factorization
+// instead; on the proposed AO's run it saves 40 of 210 factorizations.)
+TEST(TrajectoryBlock, WarmStartsAndScalingChangeTheRouteNotTheResult) {
+  const Scenario s = PaperScenario();
+  const SlotScorer scorer(MakeWorld(s));
+  const Plan start = WithEveBeam(s, DirectPathPlan(s));
+  TrajectoryBlockOptions cold;
+  cold.ipopt_warm_start = false;
+  cold.mumps_scaling = 77;
+  TrajectoryBlockOptions warm_only = cold;
+  warm_only.ipopt_warm_start = true;
+  const std::vector<TrajectoryBlockOptions> settings = {cold, warm_only, TrajectoryBlockOptions{}};
+  std::vector<Plan> plans;
+  std::vector<TrajectoryBlockReport> reports(settings.size());
+  for (std::size_t k = 0; k < settings.size(); ++k) {
+    plans.push_back(OptimizeTrajectory(scorer, start, settings[k], &reports[k]));
+    ASSERT_TRUE(reports[k].ok) << k << ": " << reports[k].status;
+    ExpectValidTrajectory(s, start, plans[k]);
+  }
+  ASSERT_GE(reports[0].sca_iterations, 2);  // a second round, which starts warm
+  EXPECT_NE(reports[1].ipopt_iterations, reports[0].ipopt_iterations);
+  for (std::size_t k = 1; k < settings.size(); ++k) {
+    std::printf("[ warm start ] setting %zu: max waypoint difference %.3g m, SEE %.12g vs %.12g cold, IPOPT "
+                "iterations %d vs %d\n",
+                k, MaxDistance_m(plans[0], plans[k]), See(scorer, plans[k]), See(scorer, plans[0]),
+                reports[k].ipopt_iterations, reports[0].ipopt_iterations);
+    EXPECT_EQ(reports[k].sca_iterations, reports[0].sca_iterations) << k;
+    EXPECT_LT(MaxDistance_m(plans[0], plans[k]), 1e-6) << k;
+    EXPECT_NEAR(See(scorer, plans[k]), See(scorer, plans[0]), 1e-10 * See(scorer, plans[0])) << k;
+  }
+  // The fields are checked like the rest.
+  TrajectoryBlockOptions bad;
+  bad.mumps_scaling = 5;
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
 }
 
 TEST(TrajectoryBlock, InducedScaSurrogateAlsoApproachesTheStraightLine) {

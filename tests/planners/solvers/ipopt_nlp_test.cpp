@@ -144,6 +144,80 @@ TEST(IpoptNlp, ReusedApplicationGivesTheFreshResult) {
   EXPECT_EQ(after.iterations, fresh.iterations);
 }
 
+// BoundedQp's multipliers by hand. IPOPT's Lagrangian is
+// f + lambda^T g - z_L^T (x - x_L) + z_U^T (x - x_U): at (0.5, 0) x0 is
+// strictly inside [0, 1] (z = 0), so d/dx0: -3 + lambda = 0, lambda = 3; and
+// d/dx1: 2 + lambda - z_L1 = 0, z_L1 = 5 (the active bound x1 >= 0).
+TEST(IpoptNlp, MultipliersOfTheQpByHand) {
+  const NlpResult r = SolveNlp(BoundedQp());
+  ASSERT_TRUE(r.converged()) << r.ipopt_status;
+  ASSERT_EQ(r.lambda.size(), 1u);
+  ASSERT_EQ(r.z_lower.size(), 2u);
+  ASSERT_EQ(r.z_upper.size(), 2u);
+  EXPECT_NEAR(r.lambda[0], 3.0, 1e-6);
+  EXPECT_NEAR(r.z_lower[0], 0.0, 1e-6);
+  EXPECT_NEAR(r.z_lower[1], 5.0, 1e-6);
+  EXPECT_NEAR(r.z_upper[0], 0.0, 1e-6);
+  EXPECT_EQ(r.z_upper[1], 0.0);  // no upper bound: no multiplier
+}
+
+// A warm start from a solution's own multipliers: from the optimum it
+// needs fewer iterations than the same start without them (IPOPT's
+// least-squares multipliers and bound multipliers of 1, same x and mu), and
+// from a perturbed point it finds the same optimum. MUMPS without its
+// scaling solves these problems to the same point.
+TEST(IpoptNlp, WarmStartFromTheOptimumIsShorterAndAgrees) {
+  for (const int scaling : {77, 0}) {
+    NlpOptions o;
+    o.mumps_scaling = scaling;
+    const NlpResult cold = SolveNlp(Hs071(), o);
+    ASSERT_EQ(cold.status, NlpStatus::kSolved) << cold.ipopt_status;
+    EXPECT_NEAR(cold.objective, 17.0140173, 1e-6) << "mumps_scaling " << scaling;
+    o.mu_init = 1e-9;
+    o.warm_start_push = 1e-9;
+    NlpProblem p = Hs071();
+    p.x_start = cold.x;
+    const NlpResult control = SolveNlp(p, o);  // the same start, no multipliers
+    ASSERT_EQ(control.status, NlpStatus::kSolved) << control.ipopt_status;
+    p.z_lower_start = cold.z_lower;
+    p.z_upper_start = cold.z_upper;
+    p.lambda_start = cold.lambda;
+    const NlpResult warm = SolveNlp(p, o);
+    ASSERT_EQ(warm.status, NlpStatus::kSolved) << warm.ipopt_status;
+    EXPECT_LT(warm.iterations, control.iterations) << "mumps_scaling " << scaling;
+    p.x_start = {1.2, 4.5, 4.0, 1.2};  // away from the optimum, the multipliers kept
+    o.mu_init = 1e-5;
+    o.warm_start_push = 1e-5;
+    const NlpResult moved = SolveNlp(p, o);
+    ASSERT_EQ(moved.status, NlpStatus::kSolved) << moved.ipopt_status;
+    EXPECT_NEAR(moved.objective, cold.objective, 1e-7);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(moved.x[i], cold.x[i], 1e-6) << i;
+  }
+}
+
+// The warm start's options are set for every solve: a re-solve by the same
+// application gives a fresh application's result to the bit, and a cold
+// solve after a warm one is cold again.
+TEST(IpoptNlp, WarmStartIsTheProblemsNotTheApplications) {
+  const NlpResult cold = SolveNlp(Hs071());
+  ASSERT_TRUE(cold.converged());
+  NlpProblem warm_problem = Hs071();
+  warm_problem.x_start = {1.1, 4.6, 3.9, 1.4};
+  warm_problem.z_lower_start = cold.z_lower;
+  warm_problem.z_upper_start = cold.z_upper;
+  warm_problem.lambda_start = cold.lambda;
+  ASSERT_TRUE(SolveNlp(BoundedQp()).converged());  // another structure: the next solve is fresh
+  const NlpResult fresh = SolveNlp(warm_problem);
+  ASSERT_TRUE(fresh.converged()) << fresh.ipopt_status;
+  const NlpResult reused = SolveNlp(warm_problem);
+  EXPECT_EQ(reused.x, fresh.x);
+  EXPECT_EQ(reused.iterations, fresh.iterations);
+  EXPECT_EQ(reused.lambda, fresh.lambda);
+  const NlpResult cold_again = SolveNlp(Hs071());
+  EXPECT_EQ(cold_again.x, cold.x);
+  EXPECT_EQ(cold_again.iterations, cold.iterations);
+}
+
 TEST(IpoptNlp, InfeasibleProblemIsReportedNotHidden) {
   // x0^2 + x1^2 <= -1 has no solution.
   NlpProblem p;
@@ -212,6 +286,10 @@ TEST(IpoptNlp, MalformedProblemIsABugNotBadInput) {
   p = BoundedQp();
   p.hessian = nullptr;
   EXPECT_NE(BugMessage(p).find("SolveNlp: "), std::string::npos);
+  p = BoundedQp();
+  p.z_lower_start = {0.0, 0.0};  // a warm start needs all three
+  const std::string w = BugMessage(p);
+  EXPECT_NE(w.find("warm start"), std::string::npos) << w;
 }
 
 TEST(IpoptNlp, OptionsValidate) {
@@ -219,6 +297,8 @@ TEST(IpoptNlp, OptionsValidate) {
   NlpOptions o;
   o.tolerance = -1.0;
   o.print_level = 13;
+  o.mumps_scaling = 9;
+  o.warm_start_push = 0.0;
   try {
     o.Validate();
     FAIL() << "expected std::invalid_argument";
@@ -226,6 +306,11 @@ TEST(IpoptNlp, OptionsValidate) {
     const std::string what = e.what();
     EXPECT_NE(what.find("NlpOptions::tolerance = -1"), std::string::npos) << what;
     EXPECT_NE(what.find("print_level = 13"), std::string::npos) << what;
+    EXPECT_NE(what.find("mumps_scaling = 9"), std::string::npos) << what;
+    o = NlpOptions{};
+    o.mumps_scaling = -1;  // the caller's scaling arrays: IPOPT never passes any
+    EXPECT_THROW(o.Validate(), std::invalid_argument);
+    EXPECT_NE(what.find("warm_start_push = 0"), std::string::npos) << what;
   }
 }
 
