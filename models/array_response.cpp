@@ -83,6 +83,66 @@ std::complex<double> UniformPlanarArray::Gain(double u_x, double u_y,
   return {sum_r, sum_i};
 }
 
+UniformPlanarArray::GainJet UniformPlanarArray::GainWithDerivatives(double u_x, double u_y,
+                                                                   const std::complex<double>* w) const {
+  // The sums S_mn = sum_{a,b} a^m b^n conj(e_x)^a conj(e_y)^b w_ab for
+  // m + n <= 2 (each d/du_x brings down -j pi a, each d/du_y -j pi b), with
+  // the powers by recurrence as in Gain, and the products in reals for the
+  // same reason. A ULA (ny = 1, the BS) never uses e_y.
+  const std::complex<double> ex = UnitPhasor(-std::numbers::pi * u_x);
+  const std::complex<double> ey = ny_ > 1 ? UnitPhasor(-std::numbers::pi * u_y) : std::complex<double>(1.0, 0.0);
+  const double exr = ex.real(), exi = ex.imag(), eyr = ey.real(), eyi = ey.imag();
+  double s00r = 0, s00i = 0, s10r = 0, s10i = 0, s20r = 0, s20i = 0;
+  double s01r = 0, s01i = 0, s11r = 0, s11i = 0, s02r = 0, s02i = 0;
+  double px_r = 1.0, px_i = 0.0;  // conj(e_x)^a
+  for (int a = 0; a < nx_; ++a) {
+    const std::complex<double>* row = w + a * ny_;
+    // sum_b b^n conj(e_y)^b w_ab for n = 0, 1, 2
+    double r0r = 0, r0i = 0, r1r = 0, r1i = 0, r2r = 0, r2i = 0;
+    double py_r = 1.0, py_i = 0.0;
+    for (int b = 0; b < ny_; ++b) {
+      const double tr = py_r * row[b].real() - py_i * row[b].imag();
+      const double ti = py_r * row[b].imag() + py_i * row[b].real();
+      const double db = b;
+      r0r += tr;
+      r0i += ti;
+      r1r += db * tr;
+      r1i += db * ti;
+      r2r += db * db * tr;
+      r2i += db * db * ti;
+      const double nr = py_r * eyr - py_i * eyi;
+      py_i = py_r * eyi + py_i * eyr;
+      py_r = nr;
+    }
+    const double da = a;
+    const double t0r = px_r * r0r - px_i * r0i, t0i = px_r * r0i + px_i * r0r;
+    const double t1r = px_r * r1r - px_i * r1i, t1i = px_r * r1i + px_i * r1r;
+    s00r += t0r;
+    s00i += t0i;
+    s10r += da * t0r;
+    s10i += da * t0i;
+    s20r += da * da * t0r;
+    s20i += da * da * t0i;
+    s01r += t1r;
+    s01i += t1i;
+    s11r += da * t1r;
+    s11i += da * t1i;
+    s02r += px_r * r2r - px_i * r2i;
+    s02i += px_r * r2i + px_i * r2r;
+    const double nr = px_r * exr - px_i * exi;
+    px_i = px_r * exi + px_i * exr;
+    px_r = nr;
+  }
+  constexpr double kPi = std::numbers::pi;
+  // -j pi (re + j im) = pi im - j pi re
+  return {{s00r, s00i},
+          {kPi * s10i, -kPi * s10r},
+          {kPi * s01i, -kPi * s01r},
+          {-kPi * kPi * s20r, -kPi * kPi * s20i},
+          {-kPi * kPi * s11r, -kPi * kPi * s11i},
+          {-kPi * kPi * s02r, -kPi * kPi * s02i}};
+}
+
 Eigen::VectorXcd MrtBeam(const Eigen::VectorXcd& g) {
   const double norm = g.norm();
   if (!(norm > 0.0)) throw std::logic_error("MrtBeam: response has zero norm");

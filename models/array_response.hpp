@@ -41,6 +41,16 @@ class UniformPlanarArray {
   /// @param w pointer to size() coefficients (k = a * ny + b).
   std::complex<double> Gain(double u_x, double u_y, const std::complex<double>* w) const;
 
+  /// Gain() and its first and second derivatives in (u_x, u_y): what a
+  /// Newton search over eve positions needs (models/slot_scorer.hpp's
+  /// EveSinrJet). d g / d u_x = sum_k conj(g_k) w_k (-j pi a), and so on.
+  struct GainJet {
+    std::complex<double> g;       ///< Gain(u_x, u_y, w)
+    std::complex<double> g_x, g_y;  ///< d/du_x, d/du_y
+    std::complex<double> g_xx, g_xy, g_yy;  ///< second derivatives
+  };
+  GainJet GainWithDerivatives(double u_x, double u_y, const std::complex<double>* w) const;
+
  private:
   int nx_;
   int ny_;

@@ -28,6 +28,24 @@ struct Link {
   int ny;
   double scale_w;  // transmit power times beta0
   double alpha;
+  double re(int k) const { return w[k].real(); }
+  double im(int k) const { return w[k].imag(); }
+};
+
+// The same in single precision, for seeding only (JammingBatchF32): the
+// points and the origin relative to a reference point near them, so that
+// float coordinates keep ~1e-5 m.
+struct LinkF32 {
+  float origin[3];
+  float x_axis[3];
+  float y_axis[3];
+  const float* w;  // 2 nx ny: re, im of coefficient k at 2k, 2k + 1
+  int nx;
+  int ny;
+  float scale_w;
+  float alpha;
+  float re(int k) const { return w[2 * k]; }
+  float im(int k) const { return w[2 * k + 1]; }
 };
 
 }  // namespace uavsec::eve_batch_detail
@@ -46,63 +64,64 @@ namespace uavsec::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 using eve_batch_detail::Link;
 
-// Scratch for a padded tail: `count` vectors of `lanes` doubles, aligned,
-// on the stack up to 16 lanes (x86 has at most 8 doubles per vector; wider
-// scalable vectors take the heap).
+// Scratch for a padded tail: `count` vectors of `lanes` values of T,
+// aligned, on the stack up to 16 doubles' worth per vector (x86 has at most
+// 8 doubles or 16 floats per vector; wider scalable vectors take the heap).
+template <class T = double>
 class TailBuffer {
  public:
   TailBuffer(std::size_t lanes, std::size_t count) : lanes_(lanes) {
     if (lanes * count > kStack) {
-      heap_ = hwy::AllocateAligned<double>(lanes * count);
+      heap_ = hwy::AllocateAligned<T>(lanes * count);
       data_ = heap_.get();
     }
   }
   TailBuffer(const TailBuffer&) = delete;  // data_ may point into stack_
   TailBuffer& operator=(const TailBuffer&) = delete;
-  double* operator[](std::size_t k) { return data_ + k * lanes_; }
+  T* operator[](std::size_t k) { return data_ + k * lanes_; }
 
  private:
-  static constexpr std::size_t kStack = 5 * 16;
+  static constexpr std::size_t kStack = 5 * 16 * sizeof(double) / sizeof(T);
   std::size_t lanes_;
-  HWY_ALIGN double stack_[kStack];
-  hwy::AlignedFreeUniquePtr<double[]> heap_;
-  double* data_{stack_};
+  HWY_ALIGN T stack_[kStack];
+  hwy::AlignedFreeUniquePtr<T[]> heap_;
+  T* data_{stack_};
 };
 
 // The power at (x, y, 0); the array gain g^H w (re, im) in gain_r, gain_i.
-template <class D>
-HWY_INLINE hn::Vec<D> LinkPower(D d, const Link& l, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D>& gain_r,
+// In the precision of D (double, or float with a LinkF32).
+template <class D, class L>
+HWY_INLINE hn::Vec<D> LinkPower(D d, const L& l, hn::Vec<D> x, hn::Vec<D> y, hn::Vec<D>& gain_r,
                                 hn::Vec<D>& gain_i) {
   using V = hn::Vec<D>;
-  const V dx = hn::Sub(x, hn::Set(d, l.origin[0]));
-  const V dy = hn::Sub(y, hn::Set(d, l.origin[1]));
-  const V dz = hn::Set(d, -l.origin[2]);
+  using T = hn::TFromD<D>;
+  auto c = [d](double v) { return hn::Set(d, static_cast<T>(v)); };
+  const V dx = hn::Sub(x, c(l.origin[0]));
+  const V dy = hn::Sub(y, c(l.origin[1]));
+  const V dz = c(-l.origin[2]);
   const V d2 = hn::MulAdd(dx, dx, hn::MulAdd(dy, dy, hn::Mul(dz, dz)));
-  const V inv = hn::Div(hn::Set(d, 1.0), hn::Sqrt(d2));
-  const V ux = hn::Mul(hn::MulAdd(hn::Set(d, l.x_axis[0]), dx,
-                                  hn::MulAdd(hn::Set(d, l.x_axis[1]), dy, hn::Mul(hn::Set(d, l.x_axis[2]), dz))),
-                       inv);
+  const V inv = hn::Div(c(1.0), hn::Sqrt(d2));
+  const V ux = hn::Mul(hn::MulAdd(c(l.x_axis[0]), dx, hn::MulAdd(c(l.x_axis[1]), dy, hn::Mul(c(l.x_axis[2]), dz))), inv);
   // conj(g_k) = conj(e_x)^a conj(e_y)^b with conj(e) = exp(-j pi u): the
   // recurrence of UniformPlanarArray::Gain, lane by lane.
-  const V ax = hn::Mul(hn::Set(d, -3.14159265358979323846), ux);
+  const V ax = hn::Mul(c(-3.14159265358979323846), ux);
   const V exr = hn::Cos(d, ax), exi = hn::Sin(d, ax);
-  V eyr = hn::Set(d, 1.0), eyi = hn::Zero(d);
+  V eyr = c(1.0), eyi = hn::Zero(d);
   if (l.ny > 1) {
-    const V uy = hn::Mul(hn::MulAdd(hn::Set(d, l.y_axis[0]), dx,
-                                    hn::MulAdd(hn::Set(d, l.y_axis[1]), dy, hn::Mul(hn::Set(d, l.y_axis[2]), dz))),
-                         inv);
-    const V ay = hn::Mul(hn::Set(d, -3.14159265358979323846), uy);
+    const V uy =
+        hn::Mul(hn::MulAdd(c(l.y_axis[0]), dx, hn::MulAdd(c(l.y_axis[1]), dy, hn::Mul(c(l.y_axis[2]), dz))), inv);
+    const V ay = hn::Mul(c(-3.14159265358979323846), uy);
     eyr = hn::Cos(d, ay);
     eyi = hn::Sin(d, ay);
   }
   V sum_r = hn::Zero(d), sum_i = hn::Zero(d);
-  V px_r = hn::Set(d, 1.0), px_i = hn::Zero(d);
+  V px_r = c(1.0), px_i = hn::Zero(d);
   for (int a = 0; a < l.nx; ++a) {
-    const std::complex<double>* row = l.w + a * l.ny;
-    V rr = hn::Set(d, row[l.ny - 1].real()), ri = hn::Set(d, row[l.ny - 1].imag());
+    const int row = a * l.ny;
+    V rr = c(l.re(row + l.ny - 1)), ri = c(l.im(row + l.ny - 1));
     for (int b = l.ny - 2; b >= 0; --b) {
-      const V tr = hn::Add(hn::NegMulAdd(ri, eyi, hn::Mul(rr, eyr)), hn::Set(d, row[b].real()));
-      ri = hn::Add(hn::MulAdd(rr, eyi, hn::Mul(ri, eyr)), hn::Set(d, row[b].imag()));
+      const V tr = hn::Add(hn::NegMulAdd(ri, eyi, hn::Mul(rr, eyr)), c(l.re(row + b)));
+      ri = hn::Add(hn::MulAdd(rr, eyi, hn::Mul(ri, eyr)), c(l.im(row + b)));
       rr = tr;
     }
     sum_r = hn::Add(sum_r, hn::NegMulAdd(px_i, ri, hn::Mul(px_r, rr)));
@@ -115,15 +134,16 @@ HWY_INLINE hn::Vec<D> LinkPower(D d, const Link& l, hn::Vec<D> x, hn::Vec<D> y, 
   gain_i = sum_i;
   const V gain_sq = hn::MulAdd(sum_r, sum_r, hn::Mul(sum_i, sum_i));
   // d^-alpha = (d^2)^(-alpha/2) = exp(-alpha/2 log d^2), as the scalar pow.
-  const V path = hn::Exp(d, hn::Mul(hn::Set(d, -0.5 * l.alpha), hn::Log(d, d2)));
-  return hn::Mul(hn::Mul(hn::Set(d, l.scale_w), path), gain_sq);
+  const V path = hn::Exp(d, hn::Mul(c(-0.5 * l.alpha), hn::Log(d, d2)));
+  return hn::Mul(hn::Mul(c(l.scale_w), path), gain_sq);
 }
 
 // out[i] = the power at point i; with gain_re and gain_im (else null) also
 // the array gain there.
-void LinkPowers(const Link& l, const double* HWY_RESTRICT x, const double* HWY_RESTRICT y, std::size_t n,
-                double* HWY_RESTRICT out, double* HWY_RESTRICT gain_re, double* HWY_RESTRICT gain_im) {
-  const hn::ScalableTag<double> d;
+template <class T, class L>
+void LinkPowersT(const L& l, const T* HWY_RESTRICT x, const T* HWY_RESTRICT y, std::size_t n, T* HWY_RESTRICT out,
+                 T* HWY_RESTRICT gain_re, T* HWY_RESTRICT gain_im) {
+  const hn::ScalableTag<T> d;
   using V = hn::Vec<decltype(d)>;
   const std::size_t lanes = hn::Lanes(d);
   const bool gains = gain_re != nullptr;
@@ -141,8 +161,8 @@ void LinkPowers(const Link& l, const double* HWY_RESTRICT x, const double* HWY_R
   // instructions as every other point, so no value depends on where in a
   // batch it was.
   const std::size_t rest = n - i;
-  TailBuffer buf(lanes, 5);
-  double *bx = buf[0], *by = buf[1], *bo = buf[2], *br = buf[3], *bi = buf[4];
+  TailBuffer<T> buf(lanes, 5);
+  T *bx = buf[0], *by = buf[1], *bo = buf[2], *br = buf[3], *bi = buf[4];
   for (std::size_t j = 0; j < lanes; ++j) {
     bx[j] = x[i + std::min(j, rest - 1)];
     by[j] = y[i + std::min(j, rest - 1)];
@@ -155,6 +175,16 @@ void LinkPowers(const Link& l, const double* HWY_RESTRICT x, const double* HWY_R
     std::copy(br, br + rest, gain_re + i);
     std::copy(bi, bi + rest, gain_im + i);
   }
+}
+
+void LinkPowers(const Link& l, const double* HWY_RESTRICT x, const double* HWY_RESTRICT y, std::size_t n,
+                double* HWY_RESTRICT out, double* HWY_RESTRICT gain_re, double* HWY_RESTRICT gain_im) {
+  LinkPowersT(l, x, y, n, out, gain_re, gain_im);
+}
+
+void LinkPowersF32(const eve_batch_detail::LinkF32& l, const float* HWY_RESTRICT x, const float* HWY_RESTRICT y,
+                   std::size_t n, float* HWY_RESTRICT out, float* HWY_RESTRICT gain_re, float* HWY_RESTRICT gain_im) {
+  LinkPowersT(l, x, y, n, out, gain_re, gain_im);
 }
 
 template <class D>
@@ -181,7 +211,7 @@ void SecrecyRates(double rate_user, double noise_w, const double* HWY_RESTRICT s
   if (i == n) return;
   // The tail padded, as in LinkPowers.
   const std::size_t rest = n - i;
-  TailBuffer buf(lanes, 4);
+  TailBuffer<> buf(lanes, 4);
   double *bs = buf[0], *bj = buf[1], *bsum = buf[2], *bout = buf[3];
   for (std::size_t k = 0; k < lanes; ++k) {
     const std::size_t at = i + std::min(k, rest - 1);
@@ -204,6 +234,7 @@ HWY_AFTER_NAMESPACE();
 namespace uavsec {
 
 HWY_EXPORT(LinkPowers);
+HWY_EXPORT(LinkPowersF32);
 HWY_EXPORT(SecrecyRates);
 HWY_EXPORT(InstructionSet);
 
@@ -269,6 +300,30 @@ void JammingBatch(const SlotScorer& scorer, const SlotState& slot, const double*
                                             s.jammer.power_w * s.beta0(), s.path_loss.jammer_eve);
   HWY_DYNAMIC_DISPATCH(LinkPowers)(l, x_m, y_m, n, jam_w, gain_re, gain_im);
   if (const Environment* env = scorer.environment()) ApplyLinkFactors(*env, slot.q_J_m, uav_links, x_m, y_m, n, jam_w);
+}
+
+void JammingBatchF32(const SlotScorer& scorer, const SlotState& slot, const Eigen::Vector2d& reference_m,
+                     const float* dx_m, const float* dy_m, std::size_t n, const float* w_j, float* jam_w,
+                     float* gain_re, float* gain_im) {
+  if (n == 0) return;
+  if (scorer.environment() != nullptr) {
+    throw std::logic_error("JammingBatchF32: over open ground only (it applies no link factor)");
+  }
+  const Scenario& s = scorer.scenario();
+  const UniformPlanarArray& ma = scorer.ma_array();
+  eve_batch_detail::LinkF32 l{};
+  for (int k = 0; k < 3; ++k) {
+    const double ref = k < 2 ? reference_m[k] : 0.0;
+    l.origin[k] = static_cast<float>(slot.q_J_m[k] - ref);
+    l.x_axis[k] = static_cast<float>(slot.x_axis_W[k]);
+    l.y_axis[k] = static_cast<float>(slot.y_axis_W[k]);
+  }
+  l.w = w_j;
+  l.nx = ma.nx();
+  l.ny = ma.ny();
+  l.scale_w = static_cast<float>(s.jammer.power_w * s.beta0());
+  l.alpha = static_cast<float>(s.path_loss.jammer_eve);
+  HWY_DYNAMIC_DISPATCH(LinkPowersF32)(l, dx_m, dy_m, n, jam_w, gain_re, gain_im);
 }
 
 void AddSecrecyRates(double rate_user_bps_per_hz, double noise_eve_w, const double* signal_w, const double* jam_w,

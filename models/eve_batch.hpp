@@ -50,6 +50,18 @@ void JammingBatch(const SlotScorer& scorer, const SlotState& slot, const double*
                   std::size_t n, double* jam_w, double* gain_re, double* gain_im,
                   const LinkFactorMap* uav_links = nullptr);
 
+/// JammingBatch in single precision over open ground, for seeding a search
+/// only (the worst-case grid's winding numbers and local extrema; every
+/// value a search reports is recomputed in double): points at
+/// reference_m + (dx_m[i], dy_m[i]) on the ground, w_j the slot's beam as
+/// 2 nx ny floats (re, im of entry k at 2k, 2k + 1). Relative coordinates
+/// keep float's ~1e-7 to ~1e-5 m near the disk. Twice the lanes of the
+/// double kernel, and cheaper vector math: about 2x the points per second.
+/// @throws std::logic_error in a city (it would apply no link factor).
+void JammingBatchF32(const SlotScorer& scorer, const SlotState& slot, const Eigen::Vector2d& reference_m,
+                     const float* dx_m, const float* dy_m, std::size_t n, const float* w_j, float* jam_w,
+                     float* gain_re, float* gain_im);
+
 /// One slot's secrecy rates added up per point: for each i,
 ///   r_sec = max(0, rate_user - log2(1 + signal_w[i] / (jam_w[i] + noise_w)))
 /// is added to secrecy_sum[i], and outage_slots[i] grows by 1 where r_sec is

@@ -1,6 +1,8 @@
 #include "models/slot_scorer.hpp"
 
 #include <cmath>
+#include <complex>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -9,6 +11,80 @@
 #include "models/rotation.hpp"
 
 namespace uavsec {
+namespace {
+
+// A received power P(x, y) = scale * d^-alpha * |g(u)^H w|^2 at ground point
+// (x, y, 0) from a transmitter at `o` whose array has axes X and Y (world
+// vectors; Y = 0 for the BS's ULA), with its first and second derivatives.
+struct PowerJet {
+  double p, p_x, p_y, p_xx, p_xy, p_yy;
+};
+
+PowerJet LinkPowerJet(const UniformPlanarArray& array, const std::complex<double>* w, const Eigen::Vector3d& o,
+                      const Eigen::Vector3d& X, const Eigen::Vector3d& Y, double scale, double alpha, double x,
+                      double y) {
+  const double r[3] = {x - o.x(), y - o.y(), -o.z()};
+  const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+  const double inv = 1.0 / std::sqrt(d2), inv3 = inv * inv * inv, inv5 = inv3 * inv * inv;
+  // u = A . r / d for A = X, Y; its derivatives in x_i (i = 0, 1), with
+  // dr/dx_i = e_i:  u_i = A_i / d - s r_i / d^3,
+  //   u_ij = -(A_i r_j + A_j r_i) / d^3 - s delta_ij / d^3 + 3 s r_i r_j / d^5.
+  struct Dir {
+    double u, d[2], dd[3];  // dd: xx, xy, yy
+  };
+  auto direction = [&](const Eigen::Vector3d& A) {
+    const double s = A.x() * r[0] + A.y() * r[1] + A.z() * r[2];
+    Dir v;
+    v.u = s * inv;
+    for (int i = 0; i < 2; ++i) v.d[i] = A[i] * inv - s * r[i] * inv3;
+    v.dd[0] = -2.0 * A[0] * r[0] * inv3 - s * inv3 + 3.0 * s * r[0] * r[0] * inv5;
+    v.dd[1] = -(A[0] * r[1] + A[1] * r[0]) * inv3 + 3.0 * s * r[0] * r[1] * inv5;
+    v.dd[2] = -2.0 * A[1] * r[1] * inv3 - s * inv3 + 3.0 * s * r[1] * r[1] * inv5;
+    return v;
+  };
+  const Dir ux = direction(X), uy = direction(Y);
+  const UniformPlanarArray::GainJet gj = array.GainWithDerivatives(ux.u, uy.u, w);
+  // The gain's derivatives in (x, y) by the chain rule.
+  std::complex<double> g_d[2], g_dd[3];
+  for (int i = 0; i < 2; ++i) g_d[i] = gj.g_x * ux.d[i] + gj.g_y * uy.d[i];
+  const int ii[3] = {0, 0, 1}, jj[3] = {0, 1, 1};
+  for (int k = 0; k < 3; ++k) {
+    const int i = ii[k], j = jj[k];
+    g_dd[k] = gj.g_xx * (ux.d[i] * ux.d[j]) + gj.g_xy * (ux.d[i] * uy.d[j] + ux.d[j] * uy.d[i]) +
+              gj.g_yy * (uy.d[i] * uy.d[j]) + gj.g_x * ux.dd[k] + gj.g_y * uy.dd[k];
+  }
+  // Q = |g|^2: Q_i = 2 Re(conj(g) g_i), Q_ij = 2 Re(conj(g_j) g_i + conj(g) g_ij).
+  const double q = std::norm(gj.g);
+  double q_d[2], q_dd[3];
+  for (int i = 0; i < 2; ++i) q_d[i] = 2.0 * (std::conj(gj.g) * g_d[i]).real();
+  for (int k = 0; k < 3; ++k) q_dd[k] = 2.0 * (std::conj(g_d[jj[k]]) * g_d[ii[k]] + std::conj(gj.g) * g_dd[k]).real();
+  // D = (d^2)^(-alpha/2): D_i = -alpha r_i / d^2 D, D_ij = D (alpha (alpha + 2) r_i r_j / d^4 - alpha delta_ij / d^2).
+  const double dl = scale * std::pow(d2, -0.5 * alpha);
+  const double inv_d2 = 1.0 / d2;
+  double dl_d[2], dl_dd[3];
+  for (int i = 0; i < 2; ++i) dl_d[i] = -alpha * r[i] * inv_d2 * dl;
+  for (int k = 0; k < 3; ++k) {
+    const int i = ii[k], j = jj[k];
+    dl_dd[k] = dl * (alpha * (alpha + 2.0) * r[i] * r[j] * inv_d2 * inv_d2 - (i == j ? alpha * inv_d2 : 0.0));
+  }
+  PowerJet out;
+  out.p = dl * q;
+  out.p_x = dl_d[0] * q + dl * q_d[0];
+  out.p_y = dl_d[1] * q + dl * q_d[1];
+  double* dd[3] = {&out.p_xx, &out.p_xy, &out.p_yy};
+  for (int k = 0; k < 3; ++k) {
+    const int i = ii[k], j = jj[k];
+    *dd[k] = dl_dd[k] * q + dl_d[i] * q_d[j] + dl_d[j] * q_d[i] + dl * q_dd[k];
+  }
+  return out;
+}
+
+PowerJet Scaled(PowerJet j, double factor) {
+  for (double* v : {&j.p, &j.p_x, &j.p_y, &j.p_xx, &j.p_xy, &j.p_yy}) *v *= factor;
+  return j;
+}
+
+}  // namespace
 
 SlotScorer::SlotScorer(const World& world)
     : world_(world),
@@ -169,6 +245,37 @@ Jamming SlotScorer::JammingAt(const SlotState& slot, double x_m, double y_m, con
                                                   : env_->LinkPowerFactor(slot.q_J_m, Eigen::Vector3d(x_m, y_m, 0.0));
   }
   return j;
+}
+
+EveSinrJet SlotScorer::EveSinrWithDerivatives(const SlotState& slot, double x_m, double y_m,
+                                               const LinkFactorMap* bs_links, const LinkFactorMap* uav_links) const {
+  const Scenario& sc = *scenario_;
+  const Eigen::Vector3d& q_B = sc.base_station.position_m;
+  PowerJet s = LinkPowerJet(bs_, w_B_.data(), q_B, Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero(),
+                            sc.base_station.power_w * beta0_, sc.path_loss.bs_eve, x_m, y_m);
+  PowerJet j = LinkPowerJet(ma_, slot.w_J.data(), slot.q_J_m, slot.x_axis_W, slot.y_axis_W,
+                            sc.jammer.power_w * beta0_, sc.path_loss.jammer_eve, x_m, y_m);
+  if (env_) {
+    const Eigen::Vector3d p(x_m, y_m, 0.0);
+    s = Scaled(s, LinkFactorMap::Serves(bs_links, q_B) ? bs_links->Factor(*env_, x_m, y_m)
+                                                       : env_->LinkPowerFactor(q_B, p));
+    j = Scaled(j, LinkFactorMap::Serves(uav_links, slot.q_J_m) ? uav_links->Factor(*env_, x_m, y_m)
+                                                               : env_->LinkPowerFactor(slot.q_J_m, p));
+  }
+  // log gamma = log S - log(J + sigma^2): gradients S_i / S - J_i / N, and
+  // Hessians S_ij / S - S_i S_j / S^2 - J_ij / N + J_i J_j / N^2, N = J + sigma^2.
+  EveSinrJet out;
+  out.sinr = EveSinrFrom(s.p, j.p);
+  out.log_sinr = std::log(out.sinr + 1e-300);
+  const double n = j.p + noise_eve_w_;
+  const double is = s.p > 0.0 ? 1.0 / s.p : 0.0, in = 1.0 / n;
+  const double sx = s.p_x * is, sy = s.p_y * is, jx = j.p_x * in, jy = j.p_y * in;
+  out.grad_x = sx - jx;
+  out.grad_y = sy - jy;
+  out.hess_xx = s.p_xx * is - sx * sx - j.p_xx * in + jx * jx;
+  out.hess_xy = s.p_xy * is - sx * sy - j.p_xy * in + jx * jy;
+  out.hess_yy = s.p_yy * is - sy * sy - j.p_yy * in + jy * jy;
+  return out;
 }
 
 EveLink SlotScorer::EveAt(const SlotState& slot, double x_m, double y_m) const {

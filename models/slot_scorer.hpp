@@ -60,6 +60,16 @@ struct BoundLinkBudget {
   double noise_eve_w{0.0};
 };
 
+/// gamma_e at one ground point with the gradient and Hessian of
+/// log(gamma_e) in the ground coordinates (x, y): what the worst-case
+/// search's Newton refinement climbs (models/worst_case.hpp).
+struct EveSinrJet {
+  double sinr{0.0};
+  double log_sinr{0.0};  ///< log(sinr + 1e-300): finite where the BS's beam has a null
+  double grad_x{0.0}, grad_y{0.0};                  ///< [1/m]
+  double hess_xx{0.0}, hess_xy{0.0}, hess_yy{0.0};  ///< [1/m^2]
+};
+
 /// Immutable after construction; every method is const, allocates nothing
 /// (except PrepareSlot, which copies the beam) and is safe to call from many
 /// threads at once.
@@ -112,6 +122,15 @@ class SlotScorer {
   /// The jamming at (x, y, 0) in `slot` (with the UAV -> eve link's factor;
   /// `uav_links`, a map from this slot's UAV, optional, as in EveSignal_w).
   Jamming JammingAt(const SlotState& slot, double x_m, double y_m, const LinkFactorMap* uav_links = nullptr) const;
+  /// EveAt's SINR with analytic first and second derivatives of its log
+  /// (chain rule through the distances, directions and array gains). In a
+  /// city the point's link factors multiply the powers and count as
+  /// constant: they are piecewise constant, so the derivatives are those
+  /// of the face the point is on (a search still compares values across
+  /// faces). The maps are optional, as in EveSignal_w and JammingAt.
+  EveSinrJet EveSinrWithDerivatives(const SlotState& slot, double x_m, double y_m,
+                                    const LinkFactorMap* bs_links = nullptr,
+                                    const LinkFactorMap* uav_links = nullptr) const;
   /// gamma_e from its two parts: signal / (jamming + sigma_e^2).
   double EveSinrFrom(double signal_w, double jamming_w) const { return signal_w / (jamming_w + noise_eve_w_); }
   double noise_eve_w() const { return noise_eve_w_; }

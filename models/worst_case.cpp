@@ -19,6 +19,11 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
+// |(dx, dy)| of a step or gradient in the open-ground refinement, where
+// std::hypot's care for overflow buys nothing and costs ~5 % of a search.
+// (The city's path keeps std::hypot: its results are kept to the bit.)
+double Norm2(double dx, double dy) { return std::sqrt(dx * dx + dy * dy); }
+
 // Quadrant 0..3 of z (counter-clockwise from the positive real axis).
 int Quadrant(std::complex<double> z) {
   if (z.real() > 0) return z.imag() >= 0 ? 0 : 3;
@@ -166,6 +171,8 @@ WorstCaseSearch::Lattice WorstCaseSearch::MakeLattice(int k, const LinkFactorMap
       l.inside.push_back(c);
       l.x.push_back(p.x);
       l.y.push_back(p.y);
+      l.xf.push_back(static_cast<float>(p.x - center_.x()));
+      l.yf.push_back(static_cast<float>(p.y - center_.y()));
     }
   }
   // The sweep's cells (all four corners used), with whether their corner
@@ -193,6 +200,8 @@ WorstCaseSearch::Lattice WorstCaseSearch::MakeLattice(int k, const LinkFactorMap
   }
   // No spare capacity from push_back's growth (kCacheBytesPerCell counts sizes).
   for (auto* v : {&l.x, &l.y, &l.circle_x, &l.circle_y, &l.circle_signal_w}) v->shrink_to_fit();
+  l.xf.shrink_to_fit();
+  l.yf.shrink_to_fit();
   l.inside.shrink_to_fit();
   l.cells.shrink_to_fit();
   l.cell_has_neighbours.shrink_to_fit();
@@ -200,9 +209,9 @@ WorstCaseSearch::Lattice WorstCaseSearch::MakeLattice(int k, const LinkFactorMap
   return l;
 }
 
-WorstCaseSearch::Point WorstCaseSearch::ProjectToDisk(Point p) const {
+WorstCaseSearch::Point WorstCaseSearch::ProjectToDisk(Point p, bool fast) const {
   const double dx = p.x - center_.x(), dy = p.y - center_.y();
-  const double r = std::hypot(dx, dy);
+  const double r = fast ? Norm2(dx, dy) : std::hypot(dx, dy);
   if (r <= radius_m_) return p;
   return {center_.x() + dx * radius_m_ / r, center_.y() + dy * radius_m_ / r};
 }
@@ -241,78 +250,60 @@ void WorstCaseSearch::Jammings(const SlotState& slot, const double* x, const dou
 }
 
 double WorstCaseSearch::Sinr(const SlotState& slot, Point p, WorstCaseResult& best) const {
-  double v;
-  Sinrs(slot, &p, 1, &v, best);
-  return v;
+  // One point (a zero's peak, the centre of a point disk): the scalar reference.
+  ++best.evaluations;
+  return scorer_.EveSinrFrom(scorer_.EveSignal_w(p.x, p.y, bs_links_), scorer_.JammingAt(slot, p.x, p.y, UavLinks()).power_w);
 }
 
-void WorstCaseSearch::Sinrs(const SlotState& slot, const Point* p, int n, double* sinr, WorstCaseResult& best) const {
-  // Through the batched kernels (over open ground) even for one point: a
-  // point's value is the same alone or in a stencil (eve_batch.hpp), so
-  // finite differences never mix two implementations' rounding.
-  constexpr int kMax = 8;
-  if (n > kMax) throw std::logic_error("WorstCaseSearch::Sinrs: more than 8 points");
-  double x[kMax] = {}, y[kMax] = {}, signal_w[kMax], jam_w[kMax];
-  for (int i = 0; i < n; ++i) {
-    x[i] = p[i].x;
-    y[i] = p[i].y;
-  }
-  if (scorer_.environment() == nullptr) {
-    EveSignalsBatch(scorer_, x, y, n, signal_w);
-  } else {
-    for (int i = 0; i < n; ++i) signal_w[i] = scorer_.EveSignal_w(x[i], y[i], bs_links_);
-  }
-  Jammings(slot, x, y, n, jam_w, nullptr, nullptr);
-  for (int i = 0; i < n; ++i) sinr[i] = scorer_.EveSinrFrom(signal_w[i], jam_w[i]);
-  best.evaluations += n;
+EveSinrJet WorstCaseSearch::Jet(const SlotState& slot, Point p, WorstCaseResult& best) const {
+  ++best.evaluations;
+  return scorer_.EveSinrWithDerivatives(slot, p.x, p.y, bs_links_, UavLinks());
 }
 
-void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, WorstCaseResult& best) const {
-  // Interior: a trust-region Newton ascent on log(gamma) with central
-  // finite-difference derivatives; it follows the elongated ridges near
-  // jamming minima that a compass search crawls along. Once a step would
-  // leave the disk the maximum is on the boundary, where a 1-D search in the
-  // angle takes over (and hands back to the interior if stepping inward
-  // gains). Without derivatives of the model this needs nothing but gamma.
-  auto log_sinr = [&](Point q) { return std::log(Sinr(slot, q, best) + 1e-300); };
-  auto log_sinrs = [&](std::initializer_list<Point> q, double* out) {
-    Sinrs(slot, q.begin(), static_cast<int>(q.size()), out, best);
-    for (std::size_t i = 0; i < q.size(); ++i) out[i] = std::log(out[i] + 1e-300);
-  };
-  Point p = ProjectToDisk(start);
-  double value = log_sinr(p);
+int WorstCaseSearch::CircleBasin(double angle_rad) const {
+  // The samples are at angles 2 pi i / n (MakeLattice); from the two around
+  // the angle, uphill to a sample-local maximum (>= both neighbours, as the
+  // candidates are chosen).
+  const int n = static_cast<int>(circle_sinr_.size());
+  const double* v = circle_sinr_.data();
+  const double turns = angle_rad / (2.0 * kPi);
+  int i = static_cast<int>(std::floor((turns - std::floor(turns)) * n)) % n;
+  const int next = (i + 1) % n;
+  if (v[next] > v[i]) i = next;
+  for (int steps = 0; steps < n; ++steps) {
+    const int left = (i + n - 1) % n, right = (i + 1) % n;
+    if (v[i] >= v[left] && v[i] >= v[right]) break;
+    i = v[left] > v[right] ? left : right;
+  }
+  return i;
+}
+
+void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, bool on_circle,
+                             WorstCaseResult& best) {
+  if (scorer_.environment() != nullptr) {
+    RefineByDifferences(slot, start, step_m, best);
+    return;
+  }
+  // Interior: a trust-region Newton ascent on log(gamma) with its analytic
+  // gradient and Hessian (SlotScorer::EveSinrWithDerivatives: one point per
+  // step, where finite differences took a six-point stencil); it follows
+  // the elongated ridges near jamming minima that a compass search crawls
+  // along. Once a step would leave the disk the maximum is on the boundary,
+  // where a 1-D search in the angle takes over (and hands back to the
+  // interior if stepping inward gains).
+  Point p = ProjectToDisk(start, true);
+  EveSinrJet at = Jet(slot, p, best);
   double trust = step_m;
   const double tol = options_.tolerance_m;
-  // The stencil of a point at difference step h, in one batch.
-  auto stencil = [](Point c, double h) {
-    return std::array<Point, 6>{Point{c.x + h, c.y}, Point{c.x - h, c.y},     Point{c.x, c.y + h},
-                                Point{c.x, c.y - h}, Point{c.x + h, c.y + h}, Point{c.x - h, c.y - h}};
-  };
-  const bool speculate = scorer_.environment() == nullptr;
+  // A start on the circle whose gradient points out of the disk begins on
+  // the boundary (the interior step would only be projected back onto it).
+  const double out_x = (p.x - center_.x()) / radius_m_, out_y = (p.y - center_.y()) / radius_m_;
+  bool on_boundary = on_circle && at.grad_x * out_x + at.grad_y * out_y > 0.0;
   for (int phase = 0; phase < 4; ++phase) {
-    bool hit_boundary = false;
-    // Over open ground each trial point is evaluated in one batch with the
-    // stencil it will need if it is accepted (7 of the batch's 8 lanes; a
-    // point's value is the same in any batch, eve_batch.hpp): one batch per
-    // iteration instead of two, and the same iterates to the bit. In a city
-    // every point costs its rays, so nothing is evaluated ahead there.
-    // `ready_h`: the step of the stencil in f, if it is p's.
-    double f[6];
-    double ready_h = -1.0;
-    for (int it = 0; it < 100 && trust >= tol; ++it) {
-      // Difference step well below the trust radius: at a needle peak the
-      // curvature changes on the scale of the peak itself.
-      const double h = std::max(0.1 * tol, 1e-3 * trust);
-      if (ready_h != h) {
-        const std::array<Point, 6> st = stencil(p, h);
-        Sinrs(slot, st.data(), 6, f, best);
-        for (double& x : f) x = std::log(x + 1e-300);
-      }
-      ready_h = -1.0;
-      const double fxp = f[0], fxm = f[1], fyp = f[2], fym = f[3], fpp = f[4], fmm = f[5];
-      const double gx = (fxp - fxm) / (2 * h), gy = (fyp - fym) / (2 * h);
-      const double hxx = (fxp - 2 * value + fxm) / (h * h), hyy = (fyp - 2 * value + fym) / (h * h);
-      const double hxy = (fpp + fmm - fxp - fxm - fyp - fym + 2 * value) / (2 * h * h);
+    bool hit_boundary = on_boundary;
+    on_boundary = false;
+    for (int it = 0; it < 100 && trust >= tol && !hit_boundary; ++it) {
+      const double gx = at.grad_x, gy = at.grad_y, hxx = at.hess_xx, hxy = at.hess_xy, hyy = at.hess_yy;
       const double det = hxx * hyy - hxy * hxy;
       double sx, sy;
       bool newton = false;
@@ -321,6 +312,137 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
         sy = -(-hxy * gx + hxx * gy) / det;
         newton = true;
       } else {  // otherwise climb the gradient to the trust radius
+        const double g = Norm2(gx, gy);
+        if (!(g > 0)) break;
+        sx = gx / g * trust;
+        sy = gy / g * trust;
+      }
+      const double len = Norm2(sx, sy);
+      if (!(len > 0) || !std::isfinite(len)) break;
+      if (len > trust) {
+        sx *= trust / len;
+        sy *= trust / len;
+      }
+      // The model is exact to second order, so a full Newton step predicted
+      // to gain < 1e-12 in log(gamma) is not worth its evaluation.
+      if (newton && len <= trust && 0.5 * (gx * sx + gy * sy) < 1e-12) break;
+      const Point raw{p.x + sx, p.y + sy};
+      const Point q = ProjectToDisk(raw, true);
+      const EveSinrJet trial = Jet(slot, q, best);
+      if (trial.log_sinr > at.log_sinr) {
+        const bool outside = q.x != raw.x || q.y != raw.y;
+        p = q;
+        at = trial;
+        if (outside) {
+          hit_boundary = true;
+          break;
+        }
+        // Converged: the step is tiny, or a full Newton step was predicted
+        // to gain < 1e-10 in log(gamma) (< 2e-10 bit/s/Hz) and did.
+        if (std::min(len, trust) < tol || (newton && len <= trust && 0.5 * (gx * sx + gy * sy) < 1e-10)) break;
+        trust = std::max(trust, 2 * std::min(len, trust));
+      } else {
+        trust = 0.25 * std::min(len, trust);
+      }
+    }
+    if (!hit_boundary) break;
+    // Along the boundary circle, in arc length t = eps * angle: the same
+    // trust-region Newton in one dimension. With the tangent T and the
+    // outward normal N at the point, f'(t) = grad . T and
+    // f''(t) = T^T H T - grad . N / eps (the circle's curvature).
+    auto circle_point = [&](double t) {
+      double sin_a, cos_a;
+      ::sincos(t / radius_m_, &sin_a, &cos_a);
+      return Point{center_.x() + radius_m_ * cos_a, center_.y() + radius_m_ * sin_a};
+    };
+    double arc = radius_m_ * std::atan2(p.y - center_.y(), p.x - center_.x());
+    // An ascent along the circle from here ends at the peak of the circle
+    // samples' basin it is in (between two sample-local minima); once one
+    // ascent has climbed a basin, another that enters it follows the same
+    // way to the same peak, already considered: stop.
+    if (use_basins_) {
+      const int basin = CircleBasin(arc / radius_m_);
+      if (circle_basin_done_[basin]) return;
+      circle_basin_done_[basin] = 1;
+    }
+    double arc_trust = std::max(trust, 10 * tol);
+    for (int it = 0; it < 100 && arc_trust >= tol; ++it) {
+      const double nx = (p.x - center_.x()) / radius_m_, ny = (p.y - center_.y()) / radius_m_;
+      const double tx = -ny, ty = nx;
+      const double g = at.grad_x * tx + at.grad_y * ty;
+      const double curv = at.hess_xx * tx * tx + 2.0 * at.hess_xy * tx * ty + at.hess_yy * ty * ty -
+                          (at.grad_x * nx + at.grad_y * ny) / radius_m_;
+      const bool newton = curv < 0;
+      double step = newton ? -g / curv : (g > 0 ? arc_trust : -arc_trust);
+      if (!std::isfinite(step) || step == 0) break;
+      step = std::clamp(step, -arc_trust, arc_trust);
+      if (newton && std::abs(step) < arc_trust && 0.5 * g * step < 1e-12) break;  // as in the interior
+      const Point q = circle_point(arc + step);
+      const EveSinrJet trial = Jet(slot, q, best);
+      if (trial.log_sinr > at.log_sinr) {
+        arc += step;
+        p = q;
+        at = trial;
+        if (std::abs(step) < tol || (newton && 0.5 * g * step < 1e-10)) break;
+        arc_trust = std::max(arc_trust, 2 * std::abs(step));
+      } else {
+        arc_trust = 0.25 * std::abs(step);
+      }
+    }
+    // A boundary maximum is one only if stepping inward does not help: by
+    // the model, the step e inward changes log(gamma) by
+    // -e grad . N + e^2 / 2 N^T H N, and only a predicted gain is tried.
+    const double inward = std::max(10 * tol, 1e-3 * step_m);
+    {
+      const double nx = (p.x - center_.x()) / radius_m_, ny = (p.y - center_.y()) / radius_m_;
+      const double slope = at.grad_x * nx + at.grad_y * ny;
+      const double curv = at.hess_xx * nx * nx + 2.0 * at.hess_xy * nx * ny + at.hess_yy * ny * ny;
+      if (-inward * slope + 0.5 * inward * inward * curv <= 0.0) break;
+    }
+    const Point in{p.x + (center_.x() - p.x) * inward / radius_m_, p.y + (center_.y() - p.y) * inward / radius_m_};
+    const EveSinrJet inner = Jet(slot, in, best);
+    if (!(inner.log_sinr > at.log_sinr)) break;
+    p = in;
+    at = inner;
+    trust = inward;
+  }
+  Consider(p, at.sinr, best);
+}
+
+void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, double step_m,
+                                          WorstCaseResult& best) const {
+  // The city's refinement: the same trust-region Newton as Refine, with
+  // derivatives by central differences of log(gamma) (a six-point stencil
+  // per step, one point per trial). The link factors are piecewise
+  // constant, and only differences see a wall's step, which is where the
+  // worst eve of a city slot stands (docs/model.md); analytic derivatives
+  // and the circle-basin memo lose peaks there (measured: up to 0.48
+  // bit/s/Hz on a committed urban plan's slot), so the city keeps this.
+  auto log_sinr = [&](Point q) { return std::log(Sinr(slot, q, best) + 1e-300); };
+  Point p = ProjectToDisk(start);
+  double value = log_sinr(p);
+  double trust = step_m;
+  const double tol = options_.tolerance_m;
+  for (int phase = 0; phase < 4; ++phase) {
+    bool hit_boundary = false;
+    for (int it = 0; it < 100 && trust >= tol; ++it) {
+      // Difference step well below the trust radius: at a needle peak the
+      // curvature changes on the scale of the peak itself.
+      const double h = std::max(0.1 * tol, 1e-3 * trust);
+      const double fxp = log_sinr({p.x + h, p.y}), fxm = log_sinr({p.x - h, p.y}), fyp = log_sinr({p.x, p.y + h}),
+                   fym = log_sinr({p.x, p.y - h}), fpp = log_sinr({p.x + h, p.y + h}),
+                   fmm = log_sinr({p.x - h, p.y - h});
+      const double gx = (fxp - fxm) / (2 * h), gy = (fyp - fym) / (2 * h);
+      const double hxx = (fxp - 2 * value + fxm) / (h * h), hyy = (fyp - 2 * value + fym) / (h * h);
+      const double hxy = (fpp + fmm - fxp - fxm - fyp - fym + 2 * value) / (2 * h * h);
+      const double det = hxx * hyy - hxy * hxy;
+      double sx, sy;
+      bool newton = false;
+      if (hxx < 0 && det > 0) {
+        sx = -(hyy * gx - hxy * gy) / det;
+        sy = -(-hxy * gx + hxx * gy) / det;
+        newton = true;
+      } else {
         const double g = std::hypot(gx, gy);
         if (!(g > 0)) break;
         sx = gx / g * trust;
@@ -334,15 +456,7 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
       }
       const Point raw{p.x + sx, p.y + sy};
       const Point q = ProjectToDisk(raw);
-      const double trust_if_accepted = std::max(trust, 2 * std::min(len, trust));
-      const double next_h = std::max(0.1 * tol, 1e-3 * trust_if_accepted);
-      const std::array<Point, 6> next = stencil(q, next_h);
-      const Point batch[7] = {q, next[0], next[1], next[2], next[3], next[4], next[5]};
-      double fb[7];
-      const int count = speculate ? 7 : 1;
-      Sinrs(slot, batch, count, fb, best);
-      for (int i = 0; i < count; ++i) fb[i] = std::log(fb[i] + 1e-300);
-      const double v = fb[0];
+      const double v = log_sinr(q);
       if (v > value) {
         const bool outside = q.x != raw.x || q.y != raw.y;
         p = q;
@@ -351,64 +465,39 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
           hit_boundary = true;
           break;
         }
-        // Converged: the step is tiny, or a full Newton step was predicted
-        // to gain < 1e-10 in log(gamma) (< 2e-10 bit/s/Hz) and did.
         if (std::min(len, trust) < tol || (newton && len <= trust && 0.5 * (gx * sx + gy * sy) < 1e-10)) break;
-        trust = trust_if_accepted;
-        if (speculate) {
-          std::copy(fb + 1, fb + 7, f);
-          ready_h = next_h;
-        }
+        trust = std::max(trust, 2 * std::min(len, trust));
       } else {
         trust = 0.25 * std::min(len, trust);
       }
     }
     if (!hit_boundary) break;
-    // Along the boundary circle, in arc length t = eps * angle: the same
-    // trust-region Newton in one dimension.
+    // Along the boundary circle, in arc length t = eps * angle.
     auto circle_point = [&](double t) {
       const double a = t / radius_m_;
       return Point{center_.x() + radius_m_ * std::cos(a), center_.y() + radius_m_ * std::sin(a)};
     };
     double arc = radius_m_ * std::atan2(p.y - center_.y(), p.x - center_.x());
     double arc_trust = std::max(trust, 10 * tol);
-    double fa[2];
-    double ready_arc_h = -1.0;  // as in the interior: the trial and its next stencil in one batch
     for (int it = 0; it < 100 && arc_trust >= tol; ++it) {
       const double h = std::max(0.1 * tol, 1e-3 * arc_trust);
-      if (ready_arc_h != h) log_sinrs({circle_point(arc + h), circle_point(arc - h)}, fa);
-      ready_arc_h = -1.0;
-      const double fp = fa[0], fm = fa[1];
+      const double fp = log_sinr(circle_point(arc + h)), fm = log_sinr(circle_point(arc - h));
       const double g = (fp - fm) / (2 * h), curv = (fp - 2 * value + fm) / (h * h);
       const bool newton = curv < 0;
       double step = newton ? -g / curv : (g > 0 ? arc_trust : -arc_trust);
       if (!std::isfinite(step) || step == 0) break;
       step = std::clamp(step, -arc_trust, arc_trust);
-      const double trust_if_accepted = std::max(arc_trust, 2 * std::abs(step));
-      const double next_h = std::max(0.1 * tol, 1e-3 * trust_if_accepted);
-      double fb[3];
-      if (speculate) {
-        log_sinrs({circle_point(arc + step), circle_point(arc + step + next_h), circle_point(arc + step - next_h)}, fb);
-      } else {
-        log_sinrs({circle_point(arc + step)}, fb);
-      }
-      const double v = fb[0];
+      const double v = log_sinr(circle_point(arc + step));
       if (v > value) {
         arc += step;
         value = v;
         if (std::abs(step) < tol || (newton && 0.5 * g * step < 1e-10)) break;
-        arc_trust = trust_if_accepted;
-        if (speculate) {
-          fa[0] = fb[1];
-          fa[1] = fb[2];
-          ready_arc_h = next_h;
-        }
+        arc_trust = std::max(arc_trust, 2 * std::abs(step));
       } else {
         arc_trust = 0.25 * std::abs(step);
       }
     }
-    const double angle = arc / radius_m_;
-    p = {center_.x() + radius_m_ * std::cos(angle), center_.y() + radius_m_ * std::sin(angle)};
+    p = circle_point(arc);
     // A boundary maximum is one only if stepping inward does not help.
     const double inward = std::max(10 * tol, 1e-3 * step_m);
     const Point in{p.x + (center_.x() - p.x) * inward / radius_m_, p.y + (center_.y() - p.y) * inward / radius_m_};
@@ -488,13 +577,24 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   // workspace needs no clearing between slots. It is sized once for the
   // finest lattice, the largest (kWorkspaceBytesPerCell counts that).
   const Lattice& finest = cache_->lattices.front();
+  // Over open ground the grid's batch is in single precision (it only
+  // seeds the search: every value reported is recomputed in double), and
+  // the double batch holds the circle alone.
+  const bool open_ground = scorer_.environment() == nullptr;
   if (const std::size_t most = finest.state.size(); sinr_.capacity() < most) {
-    const std::size_t batch = std::max({finest.inside.size(), finest.circle_x.size(), std::size_t{1}});
+    const std::size_t batch =
+        std::max({open_ground ? std::size_t{0} : finest.inside.size(), finest.circle_x.size(), std::size_t{1}});
     sinr_.reserve(most);
     gain_.reserve(most);
     quadrant_.reserve(most);
     gain_sq_.reserve(most);
     for (auto* v : {&jam_w_, &gain_re_, &gain_im_}) v->reserve(batch);
+    if (open_ground) {
+      for (auto* v : {&jam_f_, &gain_re_f_, &gain_im_f_}) v->reserve(finest.inside.size());
+      beam_f_.reserve(2 * static_cast<std::size_t>(scorer_.ma_array().size()));
+    }
+    circle_sinr_.reserve(finest.circle_x.size());
+    circle_basin_done_.reserve(finest.circle_x.size());
   }
   const std::size_t cells = state.size();
   sinr_.resize(cells);
@@ -504,19 +604,42 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   // The jamming at every point in the ring, in one batch (models/eve_batch.hpp).
   const std::size_t m = lattice.inside.size();
   const int circle_n = static_cast<int>(lattice.circle_x.size());
-  jam_w_.resize(std::max<std::size_t>({m, static_cast<std::size_t>(circle_n), 1}));
+  jam_w_.resize(std::max<std::size_t>({open_ground ? 0 : m, static_cast<std::size_t>(circle_n), 1}));
   gain_re_.resize(jam_w_.size());
   gain_im_.resize(jam_w_.size());
-  Jammings(slot, lattice.x.data(), lattice.y.data(), m, jam_w_.data(), gain_re_.data(), gain_im_.data());
   best.evaluations += static_cast<int>(m);
-  for (std::size_t t = 0; t < m; ++t) {
-    const int c = lattice.inside[t];
-    const std::complex<double> g(gain_re_[t], gain_im_[t]);
-    gain_[c] = g;
-    quadrant_[c] = static_cast<char>(Quadrant(g));
-    gain_sq_[c] = std::norm(g);
-    sinr_[c] = scorer_.EveSinrFrom(signal_w[c], jam_w_[t]);
-    if (state[c] == 1) Consider({lattice.x[t], lattice.y[t]}, sinr_[c], best);
+  // The highest grid SINR in the disk: over open ground a seed's value only
+  // (single precision), never a result.
+  double grid_max = 0.0;
+  if (open_ground) {
+    beam_f_.resize(2 * static_cast<std::size_t>(slot.w_J.size()));
+    for (Eigen::Index i = 0; i < slot.w_J.size(); ++i) {
+      beam_f_[2 * i] = static_cast<float>(slot.w_J[i].real());
+      beam_f_[2 * i + 1] = static_cast<float>(slot.w_J[i].imag());
+    }
+    for (auto* v : {&jam_f_, &gain_re_f_, &gain_im_f_}) v->resize(m);
+    JammingBatchF32(scorer_, slot, center_, lattice.xf.data(), lattice.yf.data(), m, beam_f_.data(), jam_f_.data(),
+                    gain_re_f_.data(), gain_im_f_.data());
+    for (std::size_t t = 0; t < m; ++t) {
+      const int c = lattice.inside[t];
+      const std::complex<double> g(gain_re_f_[t], gain_im_f_[t]);
+      gain_[c] = g;
+      quadrant_[c] = static_cast<char>(Quadrant(g));
+      gain_sq_[c] = std::norm(g);
+      sinr_[c] = scorer_.EveSinrFrom(signal_w[c], jam_f_[t]);
+      if (state[c] == 1) grid_max = std::max(grid_max, sinr_[c]);
+    }
+  } else {
+    Jammings(slot, lattice.x.data(), lattice.y.data(), m, jam_w_.data(), gain_re_.data(), gain_im_.data());
+    for (std::size_t t = 0; t < m; ++t) {
+      const int c = lattice.inside[t];
+      const std::complex<double> g(gain_re_[t], gain_im_[t]);
+      gain_[c] = g;
+      quadrant_[c] = static_cast<char>(Quadrant(g));
+      gain_sq_[c] = std::norm(g);
+      sinr_[c] = scorer_.EveSinrFrom(signal_w[c], jam_w_[t]);
+      if (state[c] == 1) Consider({lattice.x[t], lattice.y[t]}, sinr_[c], best);
+    }
   }
   // The boundary circle at the same spacing (its points and BS signal are
   // the lattice's: a slot pays no BS -> eve ray or BS array sum again).
@@ -582,16 +705,16 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
     const Point at = ProjectToDisk(zero);
     const double v = Sinr(slot, at, best);
     if (r <= radius_m_) {
-      if (v > best.sinr) best_is_zero = true;
+      if (v > std::max(best.sinr, grid_max)) best_is_zero = true;
       Consider(at, v, best);
     } else {
-      candidates_.push_back({at, v, scorer_.EveSignal_w(at.x, at.y, bs_links_)});
+      candidates_.push_back({at, v, scorer_.EveSignal_w(at.x, at.y, bs_links_), true});
     }
   }
   best.jamming_zeros = static_cast<int>(zeros_.size());
   if (best_is_zero) {
     // Polish the peak at the best zero: it is millimetres across.
-    Refine(slot, {best.position_m.x(), best.position_m.y()}, std::min(1e-4, 0.5 * step_m_), best);
+    Refine(slot, {best.position_m.x(), best.position_m.y()}, std::min(1e-4, 0.5 * step_m_), false, best);
   }
 
   // Lattice- and circle-local maxima.
@@ -611,19 +734,22 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   for (int c = 0; c < circle_n; ++c) {
     const double v = circle_sinr_[c];
     if (v >= circle_sinr_[(c + circle_n - 1) % circle_n] && v >= circle_sinr_[(c + 1) % circle_n]) {
-      candidates_.push_back({{lattice.circle_x[c], lattice.circle_y[c]}, v, lattice.circle_signal_w[c]});
+      candidates_.push_back({{lattice.circle_x[c], lattice.circle_y[c]}, v, lattice.circle_signal_w[c], true});
     }
   }
   std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) { return a.sinr > b.sinr; });
+  circle_basin_done_.assign(circle_n, 0);
+  use_basins_ = true;
   // No point near a candidate can beat S kappa / sigma^2 (no jamming at all),
   // so candidates whose bound is below the best found need no refinement.
   int refinements = 0;
   for (const Candidate& c : candidates_) {
     if (refinements == options_.max_refinements) break;
     if (scorer_.EveSinrFrom(c.signal_w * options_.signal_margin, 0.0) <= best.sinr) continue;
-    Refine(slot, c.p, 0.5 * h, best);
+    Refine(slot, c.p, 0.5 * h, c.on_circle, best);
     ++refinements;
   }
+  use_basins_ = false;
   best.rate_bps_per_hz = Rate_bps_per_hz(best.sinr);
   return best;
 }

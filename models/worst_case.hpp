@@ -17,7 +17,7 @@
 ///      at a zero the rate is the unjammed log2(1 + S / sigma^2);
 ///   3. grid-local maxima, circle-local maxima and minima of |g_Je^H w_J|
 ///      without a zero are refined, best first, by a trust-region Newton
-///      ascent on log(gamma) with finite-difference derivatives, which hands
+///      ascent on log(gamma) with its analytic derivatives, which hands
 ///      over to a 1-D search along the circle when the maximum is on the
 ///      boundary; any candidate whose unjammed bound S * kappa / sigma^2
 ///      (kappa = `signal_margin`) cannot beat the best found is skipped.
@@ -96,13 +96,14 @@ class WorstCaseSearch {
   /// constructor accepts. The cache holds, per stride k (2..8 cells), per
   /// lattice point (~cells / k^2, ~0.53 cells in all) its state, BS signal,
   /// sweep-cell entry and interior entry (18 B), per point evaluated (those
-  /// in the ring, ~pi/4 of them) its index and coordinates (20 B), and the
-  /// boundary circles: 12.6 B per cell for the paper scenario and at most
-  /// 16.5 over disks of 16 to 800 cells' radius. One instance's workspace
-  /// holds, per point of the finest lattice (~0.26 cells), SINR, complex
-  /// gain, quadrant and |gain|^2 (33 B) and the batch outputs (24 B): 11.1 B
-  /// per cell for the paper scenario, at most 13.
-  static constexpr double kCacheBytesPerCell = 21.0;  // >= 16.5 above, with room
+  /// in the ring, ~pi/4 of them) its index and coordinates in double and in
+  /// float (28 B), and the boundary circles: 14.6 B per cell for the paper
+  /// scenario and at most 19.7 over disks of 12 to 770 cells' radius
+  /// (measured). One instance's workspace holds, per point of the finest
+  /// lattice (~0.26 cells), SINR, complex gain, quadrant and |gain|^2 (33 B)
+  /// and the batch outputs (24 B in a city, 12 B in float over open
+  /// ground): 11.1 B per cell for the paper scenario in a city, at most 13.
+  static constexpr double kCacheBytesPerCell = 21.0;  // >= 19.7 above
   static constexpr double kWorkspaceBytesPerCell = 15.0;
 
  private:
@@ -113,6 +114,7 @@ class WorstCaseSearch {
     Point p;
     double sinr;
     double signal_w;
+    bool on_circle{false};  // a circle-local maximum (or a zero's projection onto the circle)
   };
   double Sinr(const SlotState& slot, Point p, WorstCaseResult& best) const;
   /// Jamming (and with gain_re/gain_im, the array gain) at n points:
@@ -120,12 +122,20 @@ class WorstCaseSearch {
   /// jam_w asks for the gains alone (no ray cast).
   void Jammings(const SlotState& slot, const double* x, const double* y, std::size_t n, double* jam_w,
                 double* gain_re, double* gain_im) const;
-  /// gamma_e at n <= 8 points in one batch.
-  void Sinrs(const SlotState& slot, const Point* p, int n, double* sinr, WorstCaseResult& best) const;
   void Consider(Point p, double sinr, WorstCaseResult& best) const;
-  void Refine(const SlotState& slot, Point start, double step_m, WorstCaseResult& best) const;
+  /// gamma_e at p with the derivatives of its log (one evaluation).
+  EveSinrJet Jet(const SlotState& slot, Point p, WorstCaseResult& best) const;
+  /// Local ascent from `start`; `on_circle`: start is a point of the boundary circle.
+  /// (Not const: it marks the circle basins it climbs.)
+  void Refine(const SlotState& slot, Point start, double step_m, bool on_circle, WorstCaseResult& best);
+  /// The basin of the circle samples (circle_sinr_) that holds the boundary
+  /// point at this angle: the index of its sample-local maximum.
+  int CircleBasin(double angle_rad) const;
+  /// Refine in a city: derivatives by differences (see the .cpp).
+  void RefineByDifferences(const SlotState& slot, Point start, double step_m, WorstCaseResult& best) const;
   bool NewtonZero(const SlotState& slot, Point start, double limit_m, Point& zero, WorstCaseResult& best) const;
-  Point ProjectToDisk(Point p) const;
+  /// `fast`: |p - centre| without std::hypot (the open-ground refinement's).
+  Point ProjectToDisk(Point p, bool fast = false) const;
   Point GridPoint(int i, int j) const;  // grid indices (i, j) in [0, side_)
   /// Grid step the phase rule allows with the UAV `uav_distance_m` from the disk.
   double GridStep(double uav_distance_m) const;
@@ -152,6 +162,7 @@ class WorstCaseSearch {
     std::vector<double> signal_w;   // n * n: the BS signal (0 where unused)
     std::vector<int> inside;        // compact indices of the points evaluated (state 1 or 2)
     std::vector<double> x, y;       // their coordinates, for the batched jamming
+    std::vector<float> xf, yf;      // the same relative to the disk's centre, for the single-precision batch
     std::vector<int> cells;         // lower-left corners of the cells whose corners are all evaluated
     std::vector<char> cell_has_neighbours;  // per cell: its corner has all 8 lattice neighbours
     std::vector<int> interior;      // points in the disk with all 8 lattice neighbours
@@ -184,7 +195,13 @@ class WorstCaseSearch {
   std::vector<char> quadrant_;    // quadrant of gain_, for the winding number
   std::vector<double> gain_sq_;   // |gain_|^2
   std::vector<double> circle_sinr_;
-  std::vector<double> jam_w_, gain_re_, gain_im_;  // batch outputs
+  // Per circle sample basin: whether an ascent has climbed it, kept while
+  // use_basins_ (this slot's candidate refinements).
+  std::vector<char> circle_basin_done_;
+  bool use_basins_{false};
+  std::vector<double> jam_w_, gain_re_, gain_im_;  // batch outputs (over open ground, the circle's)
+  std::vector<float> jam_f_, gain_re_f_, gain_im_f_;  // over open ground, the grid's batch outputs
+  std::vector<float> beam_f_;                        // and the beam, in single precision
   std::vector<Candidate> candidates_;
   std::vector<Point> zeros_;
 };

@@ -1,8 +1,10 @@
 #include "models/eve_batch.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -156,6 +158,58 @@ TEST_P(EveBatchTest, APointsValueDoesNotDependOnItsBatch) {
       EXPECT_EQ(part[0], all[i]) << "point " << i << " in a batch of " << len;
     }
   }
+}
+
+TEST_P(EveBatchTest, SinglePrecisionSeedsTrackTheDoubleKernel) {
+  // JammingBatchF32 seeds the worst-case grid: its gains and powers must be
+  // those of the double kernel to float's accuracy. Coordinates within
+  // ~200 m of the reference in float err by ~1.2e-5 m, so u by ~3e-7 and
+  // each element's phase by pi (a + b) 3e-7 <= 1.3e-5 rad (8 x 8); float's
+  // sin, cos, exp and log and the recurrence add ~1e-6. So |dg| stays below
+  // 1e-4 sum_k |w_k| (the pattern's peak), and the power below 1e-4 of the
+  // peak power; a wrong term (an axis, a sign, the path loss) errs by O(1).
+  for (const int size : {2, 4, 8}) {
+    Scenario s = PaperScenario();
+    s.jammer.nx = s.jammer.ny = size;
+    const SlotScorer scorer(MakeWorld(s));
+    const Eigen::Vector2d ref = s.eve.nominal_position_m.head<2>();
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    double worst_gain = 0.0, worst_power = 0.0;
+    for (int t = 0; t < 100; ++t) {
+      const int n = 1 + t % 41;
+      const RandomSlot r = MakeSlot(scorer, rng, 1);
+      std::vector<double> x(n), y(n), jam(n), re(n), im(n);
+      std::vector<float> dx(n), dy(n), jam_f(n), re_f(n), im_f(n);
+      for (int i = 0; i < n; ++i) {
+        dx[i] = static_cast<float>(60.0 * u(rng));
+        dy[i] = static_cast<float>(60.0 * u(rng));
+        x[i] = ref.x() + dx[i];
+        y[i] = ref.y() + dy[i];
+      }
+      std::vector<float> w(2 * r.state.w_J.size());
+      for (Eigen::Index k = 0; k < r.state.w_J.size(); ++k) {
+        w[2 * k] = static_cast<float>(r.state.w_J[k].real());
+        w[2 * k + 1] = static_cast<float>(r.state.w_J[k].imag());
+      }
+      JammingBatch(scorer, r.state, x.data(), y.data(), n, jam.data(), re.data(), im.data());
+      JammingBatchF32(scorer, r.state, ref, dx.data(), dy.data(), n, w.data(), jam_f.data(), re_f.data(), im_f.data());
+      const double l1 = r.state.w_J.cwiseAbs().sum();
+      for (int i = 0; i < n; ++i) {
+        const double peak_w = jam[i] / std::max(re[i] * re[i] + im[i] * im[i], 1e-300) * l1 * l1;
+        worst_gain = std::max(worst_gain, std::hypot(re_f[i] - re[i], im_f[i] - im[i]) / l1);
+        worst_power = std::max(worst_power, std::abs(jam_f[i] - jam[i]) / peak_w);
+      }
+    }
+    EXPECT_LT(worst_gain, 1e-4) << size;
+    EXPECT_LT(worst_power, 1e-4) << size;
+  }
+  Scenario city = PaperScenario();
+  city.environment.boxes = {{{105, 135}, {120, 160}, 25.0}};
+  const SlotScorer map(MakeWorld(city));
+  const SlotState slot = map.PrepareSlot({0, 0, 50}, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Ones(16));
+  float d = 0, w[32] = {}, out = 0, gr = 0, gi = 0;
+  EXPECT_THROW(JammingBatchF32(map, slot, Eigen::Vector2d::Zero(), &d, &d, 1, w, &out, &gr, &gi), std::logic_error);
 }
 
 std::vector<std::int64_t> TargetsHere() {

@@ -1,7 +1,9 @@
 #include "models/slot_scorer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -91,6 +93,73 @@ TEST(SlotScorerTest, BoundBudgetReproducesBothRates) {
   EXPECT_NEAR(std::log2(1 + gamma_u), scorer.UserRate_bps_per_hz(slot), 1e-12);
   EXPECT_NEAR(std::log2(1 + gamma_e), scorer.EveRateBound_bps_per_hz(slot), 1e-12);
   EXPECT_GT(g_u, 1e-3);  // a random beam: both terms matter
+}
+
+TEST(SlotScorerTest, SinrDerivativesMatchCentralDifferences) {
+  // EveSinrWithDerivatives against EveSinr (the value) and central
+  // differences (h = 1e-4 m) of log EveSinr (the gradient) and of the
+  // analytic gradient (the Hessian), on random slots and points of the
+  // paper's disk, for the paper's 4 x 4 panel and an 8 x 8 one. log(gamma)
+  // varies on the scale of the worst-case grid step (>= 1.3 m here, from
+  // the 1 rad phase rule), so its third derivatives are O(1 / m^3) to
+  // within a factor of the jamming's dynamic range and the truncation error
+  // h^2 / 6 f''' is ~1e-9 / m: 1e-6 of the derivatives' scale (1/m, 1/m^2)
+  // holds with margin, and a wrong term errs by O(1).
+  for (const int side : {4, 8}) {
+    Scenario s = PaperScenario();
+    s.jammer.nx = s.jammer.ny = side;
+    const SlotScorer scorer(MakeWorld(s));
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    const double h = 1e-4;
+    double worst_value = 0.0, worst_grad = 0.0, worst_hess = 0.0;
+    for (int t = 0; t < 200; ++t) {
+      const Eigen::Vector3d q(-100 + 400 * u(rng), -100 + 300 * u(rng), 50);
+      const Eigen::Vector3d phi(std::numbers::pi * (u(rng) - 0.5), 0, std::numbers::pi * (u(rng) - 0.5));
+      const SlotState slot = scorer.PrepareSlot(q, phi, RandomBeam(side * side, 100 + t, u(rng)));
+      const double r = 50.0 * std::sqrt(u(rng)), a = 2 * std::numbers::pi * u(rng);
+      const double x = 150.0 + r * std::cos(a), y = 100.0 + r * std::sin(a);
+      const EveSinrJet j = scorer.EveSinrWithDerivatives(slot, x, y);
+      const double sinr = scorer.EveSinr(slot, x, y);
+      worst_value = std::max(worst_value, std::abs(j.sinr - sinr) / sinr);
+      EXPECT_NEAR(j.log_sinr, std::log(sinr), 1e-12);
+      auto f = [&](double dx, double dy) { return std::log(scorer.EveSinr(slot, x + dx, y + dy)); };
+      const double gx = (f(h, 0) - f(-h, 0)) / (2 * h), gy = (f(0, h) - f(0, -h)) / (2 * h);
+      worst_grad = std::max({worst_grad, std::abs(j.grad_x - gx), std::abs(j.grad_y - gy)});
+      const EveSinrJet xp = scorer.EveSinrWithDerivatives(slot, x + h, y), xm = scorer.EveSinrWithDerivatives(slot, x - h, y),
+                       yp = scorer.EveSinrWithDerivatives(slot, x, y + h), ym = scorer.EveSinrWithDerivatives(slot, x, y - h);
+      worst_hess = std::max({worst_hess, std::abs(j.hess_xx - (xp.grad_x - xm.grad_x) / (2 * h)),
+                             std::abs(j.hess_xy - (yp.grad_x - ym.grad_x) / (2 * h)),
+                             std::abs(j.hess_xy - (xp.grad_y - xm.grad_y) / (2 * h)),
+                             std::abs(j.hess_yy - (yp.grad_y - ym.grad_y) / (2 * h))});
+    }
+    EXPECT_LT(worst_value, 1e-12) << side;
+    EXPECT_LT(worst_grad, 1e-6) << side;
+    EXPECT_LT(worst_hess, 1e-6) << side;
+  }
+}
+
+TEST(SlotScorerTest, SinrDerivativesInACityTakeThePointsLinkFactors) {
+  // Behind the wall of ABlockedLinkTakesTheScenarioLoss (below) the UAV's
+  // link is 20 dB down: the value is EveSinr's with the map, and since the
+  // factor is constant around the point the derivatives are those of the
+  // open-ground powers with the jamming scaled by 0.01.
+  Scenario city = PaperScenario();
+  city.environment.boxes.push_back({{90.0, 120.0}, {110.0, 125.0}, 40.0});
+  const SlotScorer map(MakeWorld(city));
+  Scenario scaled = PaperScenario();
+  scaled.jammer.power_w *= 0.01;
+  const SlotScorer open(MakeWorld(scaled));
+  const Eigen::Vector3d q(100, 100, 50), phi(0.1, 0.0, 0.0);
+  const Eigen::VectorXcd w = RandomBeam(16, 3);
+  const SlotState m = map.PrepareSlot(q, phi, w), o = open.PrepareSlot(q, phi, w);
+  const EveSinrJet a = map.EveSinrWithDerivatives(m, 100.0, 140.0), b = open.EveSinrWithDerivatives(o, 100.0, 140.0);
+  EXPECT_NEAR(a.sinr, map.EveSinr(m, 100.0, 140.0), 1e-13 * a.sinr);
+  EXPECT_NEAR(a.sinr, b.sinr, 1e-13 * a.sinr);
+  for (auto [x, y] : {std::pair{a.grad_x, b.grad_x}, std::pair{a.grad_y, b.grad_y}, std::pair{a.hess_xx, b.hess_xx},
+                      std::pair{a.hess_xy, b.hess_xy}, std::pair{a.hess_yy, b.hess_yy}}) {
+    EXPECT_NEAR(x, y, 1e-12 * (std::abs(y) + 1e-3));
+  }
 }
 
 TEST(SlotScorerTest, BeamOfWrongSizeIsRejected) {
