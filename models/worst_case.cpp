@@ -250,8 +250,16 @@ void WorstCaseSearch::Jammings(const SlotState& slot, const double* x, const dou
 }
 
 double WorstCaseSearch::Sinr(const SlotState& slot, Point p, WorstCaseResult& best) const {
-  // One point (a zero's peak, the centre of a point disk): the scalar reference.
+  // One point (a zero's peak, a step of the refinement by differences).
+  // Over open ground through the batched kernels, as the grid's double
+  // batch: a point's value is the same alone or in a batch (eve_batch.hpp).
   ++best.evaluations;
+  if (scorer_.environment() == nullptr) {
+    double signal_w, jam_w;
+    EveSignalsBatch(scorer_, &p.x, &p.y, 1, &signal_w);
+    JammingBatch(scorer_, slot, &p.x, &p.y, 1, &jam_w, nullptr, nullptr);
+    return scorer_.EveSinrFrom(signal_w, jam_w);
+  }
   return scorer_.EveSinrFrom(scorer_.EveSignal_w(p.x, p.y, bs_links_), scorer_.JammingAt(slot, p.x, p.y, UavLinks()).power_w);
 }
 
@@ -280,7 +288,7 @@ int WorstCaseSearch::CircleBasin(double angle_rad) const {
 
 void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, bool on_circle,
                              WorstCaseResult& best) {
-  if (scorer_.environment() != nullptr) {
+  if (!Analytic()) {
     RefineByDifferences(slot, start, step_m, best);
     return;
   }
@@ -411,14 +419,31 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
 
 void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, double step_m,
                                           WorstCaseResult& best) const {
-  // The city's refinement: the same trust-region Newton as Refine, with
-  // derivatives by central differences of log(gamma) (a six-point stencil
-  // per step, one point per trial). The link factors are piecewise
-  // constant, and only differences see a wall's step, which is where the
-  // worst eve of a city slot stands (docs/model.md); analytic derivatives
-  // and the circle-basin memo lose peaks there (measured: up to 0.48
-  // bit/s/Hz on a committed urban plan's slot), so the city keeps this.
+  // The city's refinement (and open ground's without analytic_refinement):
+  // the same trust-region Newton as Refine, with derivatives by central
+  // differences of log(gamma) (a six-point stencil per step, one point per
+  // trial). The link factors are piecewise constant, and only differences
+  // see a wall's step, which is where the worst eve of a city slot stands
+  // (docs/model.md); analytic derivatives and the circle-basin memo lose
+  // peaks there (measured: up to 0.48 bit/s/Hz on a committed urban plan's
+  // slot), so the city keeps this.
   auto log_sinr = [&](Point q) { return std::log(Sinr(slot, q, best) + 1e-300); };
+  // The stencil: over open ground in one batch (the same values as one by one).
+  auto log_stencil = [&](const std::array<Point, 6>& q, double* f) {
+    if (scorer_.environment() != nullptr) {
+      for (int i = 0; i < 6; ++i) f[i] = log_sinr(q[i]);
+      return;
+    }
+    double x[6], y[6], signal_w[6], jam_w[6];
+    for (int i = 0; i < 6; ++i) {
+      x[i] = q[i].x;
+      y[i] = q[i].y;
+    }
+    EveSignalsBatch(scorer_, x, y, 6, signal_w);
+    JammingBatch(scorer_, slot, x, y, 6, jam_w, nullptr, nullptr);
+    for (int i = 0; i < 6; ++i) f[i] = std::log(scorer_.EveSinrFrom(signal_w[i], jam_w[i]) + 1e-300);
+    best.evaluations += 6;
+  };
   Point p = ProjectToDisk(start);
   double value = log_sinr(p);
   double trust = step_m;
@@ -429,9 +454,11 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
       // Difference step well below the trust radius: at a needle peak the
       // curvature changes on the scale of the peak itself.
       const double h = std::max(0.1 * tol, 1e-3 * trust);
-      const double fxp = log_sinr({p.x + h, p.y}), fxm = log_sinr({p.x - h, p.y}), fyp = log_sinr({p.x, p.y + h}),
-                   fym = log_sinr({p.x, p.y - h}), fpp = log_sinr({p.x + h, p.y + h}),
-                   fmm = log_sinr({p.x - h, p.y - h});
+      double f[6];
+      log_stencil({Point{p.x + h, p.y}, Point{p.x - h, p.y}, Point{p.x, p.y + h}, Point{p.x, p.y - h},
+                   Point{p.x + h, p.y + h}, Point{p.x - h, p.y - h}},
+                  f);
+      const double fxp = f[0], fxm = f[1], fyp = f[2], fym = f[3], fpp = f[4], fmm = f[5];
       const double gx = (fxp - fxm) / (2 * h), gy = (fyp - fym) / (2 * h);
       const double hxx = (fxp - 2 * value + fxm) / (h * h), hyy = (fyp - 2 * value + fym) / (h * h);
       const double hxy = (fpp + fmm - fxp - fxm - fyp - fym + 2 * value) / (2 * h * h);
@@ -580,16 +607,16 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   // Over open ground the grid's batch is in single precision (it only
   // seeds the search: every value reported is recomputed in double), and
   // the double batch holds the circle alone.
-  const bool open_ground = scorer_.environment() == nullptr;
+  const bool single_grid = Analytic();  // the single-precision grid goes with the analytic refinement
   if (const std::size_t most = finest.state.size(); sinr_.capacity() < most) {
     const std::size_t batch =
-        std::max({open_ground ? std::size_t{0} : finest.inside.size(), finest.circle_x.size(), std::size_t{1}});
+        std::max({single_grid ? std::size_t{0} : finest.inside.size(), finest.circle_x.size(), std::size_t{1}});
     sinr_.reserve(most);
     gain_.reserve(most);
     quadrant_.reserve(most);
     gain_sq_.reserve(most);
     for (auto* v : {&jam_w_, &gain_re_, &gain_im_}) v->reserve(batch);
-    if (open_ground) {
+    if (single_grid) {
       for (auto* v : {&jam_f_, &gain_re_f_, &gain_im_f_}) v->reserve(finest.inside.size());
       beam_f_.reserve(2 * static_cast<std::size_t>(scorer_.ma_array().size()));
     }
@@ -604,14 +631,14 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   // The jamming at every point in the ring, in one batch (models/eve_batch.hpp).
   const std::size_t m = lattice.inside.size();
   const int circle_n = static_cast<int>(lattice.circle_x.size());
-  jam_w_.resize(std::max<std::size_t>({open_ground ? 0 : m, static_cast<std::size_t>(circle_n), 1}));
+  jam_w_.resize(std::max<std::size_t>({single_grid ? 0 : m, static_cast<std::size_t>(circle_n), 1}));
   gain_re_.resize(jam_w_.size());
   gain_im_.resize(jam_w_.size());
   best.evaluations += static_cast<int>(m);
   // The highest grid SINR in the disk: over open ground a seed's value only
   // (single precision), never a result.
   double grid_max = 0.0;
-  if (open_ground) {
+  if (single_grid) {
     beam_f_.resize(2 * static_cast<std::size_t>(slot.w_J.size()));
     for (Eigen::Index i = 0; i < slot.w_J.size(); ++i) {
       beam_f_[2 * i] = static_cast<float>(slot.w_J[i].real());
@@ -739,7 +766,7 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   }
   std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) { return a.sinr > b.sinr; });
   circle_basin_done_.assign(circle_n, 0);
-  use_basins_ = true;
+  use_basins_ = Analytic();
   // No point near a candidate can beat S kappa / sigma^2 (no jamming at all),
   // so candidates whose bound is below the best found need no refinement.
   int refinements = 0;

@@ -48,6 +48,13 @@ struct WorstCaseOptions {
   /// grid's square first (models/link_factor_map.hpp), so most points cast
   /// no ray. The same result either way, to the bit (false: the reference).
   bool link_maps{true};
+  /// Over open ground: refine with analytic derivatives, the circle-basin
+  /// memo and a single-precision grid (docs/model.md, "How the worst case is
+  /// found"); false: differences and a double grid, as before 2026-12-23
+  /// (the same result to ~1e-12 bit/s/Hz, ~1.6x the time), which the robust
+  /// planner's oracle keeps so that its plan stays the same to the bit. A
+  /// city always refines by differences.
+  bool analytic_refinement{true};
 
   /// @throws std::invalid_argument naming the field.
   /// The rules, for Validate() and for a struct that nests this one.
@@ -131,6 +138,8 @@ class WorstCaseSearch {
   /// The basin of the circle samples (circle_sinr_) that holds the boundary
   /// point at this angle: the index of its sample-local maximum.
   int CircleBasin(double angle_rad) const;
+  /// Over open ground with analytic_refinement (else RefineByDifferences).
+  bool Analytic() const { return options_.analytic_refinement && scorer_.environment() == nullptr; }
   /// Refine in a city: derivatives by differences (see the .cpp).
   void RefineByDifferences(const SlotState& slot, Point start, double step_m, WorstCaseResult& best) const;
   bool NewtonZero(const SlotState& slot, Point start, double limit_m, Point& zero, WorstCaseResult& best) const;

@@ -48,6 +48,7 @@ void AoPlannerOptions::Check(const FieldChecker& c) const {
   angle.Check(c.Nested("angle"));
   beam.Check(c.Nested("beam"));
   robust.Check(c.Nested("robust"));
+  worst_case.Check(c.Nested("worst_case"));
 }
 
 void AoPlannerOptions::Validate() const { ValidateByCheck("AoPlannerOptions", *this); }
@@ -219,6 +220,10 @@ std::unique_ptr<Planner> AoPlanner::MakeRobust(const PlannerOptions& options) {
   // robust ended at 0.04242 after 674 s instead of 0.04339 after 121 s.
   o.trajectory.ipopt_warm_start = false;
   o.trajectory.mumps_scaling = 77;
+  // And its oracle keeps the refinement by differences and the double grid:
+  // with the analytic refinement (the same worst cases to ~1e-12 bit/s/Hz)
+  // robust ended at 0.03901 after 366 s instead of 0.04339 after 130 s.
+  o.worst_case.analytic_refinement = false;
   return std::make_unique<AoPlanner>("robust", AoPlannerOptions::FromOptions(options, o));
 }
 
@@ -356,7 +361,7 @@ void AoPlanner::DoStart(const World& world) {
 void AoPlanner::RunWorst(const SlotScorer& scorer, Plan plan) {
   using Clock = std::chrono::steady_clock;
   const Scenario& scenario = scorer.scenario();
-  WorstObjective objective(scorer);
+  WorstObjective objective(scorer, options_.worst_case);
   RobustCuts cuts;  // the eve points learned so far, kept across blocks and iterations
   BoundScore score = objective.Score(plan);
   iterations_.emplace_back();

@@ -74,6 +74,8 @@ struct AoPlannerOptions {
   /// AO iterations of the objective=worst loop (each block already iterates
   /// its rounds; measured on the paper scenario, a third iteration adds < 0.1 %).
   int worst_iterations{2};
+  /// The worst-case search of the objective=worst loop (its oracle).
+  WorstCaseOptions worst_case;
 
   void Check(const FieldChecker& c) const;
   /// @throws std::invalid_argument naming every bad field.

@@ -161,6 +161,42 @@ TEST(WorstCaseTest, MatchesAVeryDenseGridOnASmallDiskWithJamming) {
   }
 }
 
+TEST(WorstCaseTest, AnalyticRefinementAgreesWithDifferences) {
+  // The two refinements over open ground (analytic derivatives with the
+  // circle-basin memo and a float grid, the default; differences and a
+  // double grid, robust's) on random slots of 2x2 to 8x8 panels at 10 W and
+  // 1 kW: the same worst case to the accuracy study's bar (1e-9 bit/s/Hz;
+  // measured 1.2e-12 over its 1800 slots), the analytic one never lower by
+  // more than that, and fewer evaluations in all.
+  WorstCaseOptions differences;
+  differences.analytic_refinement = false;
+  for (const double power_w : {10.0, 1000.0}) {
+    for (const int side : {2, 4, 8}) {
+      Scenario s = PaperScenario();
+      s.jammer.nx = s.jammer.ny = side;
+      s.jammer.power_w = power_w;
+      const SlotScorer scorer(MakeWorld(s));
+      WorstCaseSearch analytic(scorer), by_differences(scorer, differences);
+      std::mt19937 rng(9);
+      std::uniform_real_distribution<double> u(0, 1);
+      long evaluations_analytic = 0, evaluations_differences = 0;
+      for (int t = 0; t < 40; ++t) {
+        const Eigen::Vector3d q(-100 + 400 * u(rng), -100 + 300 * u(rng), 50);
+        const Eigen::Vector3d phi(kPi * (u(rng) - 0.5), 0, kPi * (u(rng) - 0.5));
+        const double norm = u(rng);
+        const SlotState slot = scorer.PrepareSlot(q, phi, norm * RandomBeam(side * side, rng));
+        const WorstCaseResult a = analytic.Find(slot), b = by_differences.Find(slot);
+        EXPECT_NEAR(a.rate_bps_per_hz, b.rate_bps_per_hz, 1e-9) << side << "x" << side << ", " << power_w << " W, slot " << t;
+        // Where the search stands agrees too (up to the refinement's tolerance, or a tie between peaks).
+        EXPECT_NEAR(scorer.EveRate_bps_per_hz(slot, a.position_m.x(), a.position_m.y()), a.rate_bps_per_hz, 1e-12);
+        evaluations_analytic += a.evaluations;
+        evaluations_differences += b.evaluations;
+      }
+      EXPECT_LT(evaluations_analytic, evaluations_differences) << side << "x" << side << ", " << power_w << " W";
+    }
+  }
+}
+
 TEST(WorstCaseTest, OptionsDefaultsValidate) {
   EXPECT_NO_THROW(WorstCaseOptions{}.Validate());
   WorstCaseOptions o;
