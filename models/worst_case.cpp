@@ -286,7 +286,7 @@ int WorstCaseSearch::CircleBasin(double angle_rad) const {
   return i;
 }
 
-void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, bool on_circle,
+void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, bool on_circle, int claimant,
                              WorstCaseResult& best) {
   if (!Analytic()) {
     RefineByDifferences(slot, start, step_m, best);
@@ -367,11 +367,17 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
     // An ascent along the circle from here ends at the peak of the circle
     // samples' basin it is in (between two sample-local minima); once one
     // ascent has climbed a basin, another that enters it follows the same
-    // way to the same peak, already considered: stop.
-    if (use_basins_) {
-      const int basin = CircleBasin(arc / radius_m_);
-      if (circle_basin_done_[basin]) return;
-      circle_basin_done_[basin] = 1;
+    // way to the same peak, already considered: stop, keeping what this one
+    // reached. (An ascent that comes back to a basin it claimed itself goes
+    // on: it is higher there than the peak it found, so the basin is not
+    // one peak's.)
+    if (claimant != 0) {
+      int& owner = circle_basin_owner_[CircleBasin(arc / radius_m_)];
+      if (owner != 0 && owner != claimant) {
+        Consider(p, at.sinr, best);
+        return;
+      }
+      owner = claimant;
     }
     double arc_trust = std::max(trust, 10 * tol);
     for (int it = 0; it < 100 && arc_trust >= tol; ++it) {
@@ -621,7 +627,7 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
       beam_f_.reserve(2 * static_cast<std::size_t>(scorer_.ma_array().size()));
     }
     circle_sinr_.reserve(finest.circle_x.size());
-    circle_basin_done_.reserve(finest.circle_x.size());
+    circle_basin_owner_.reserve(finest.circle_x.size());
   }
   const std::size_t cells = state.size();
   sinr_.resize(cells);
@@ -735,13 +741,13 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
       if (v > std::max(best.sinr, grid_max)) best_is_zero = true;
       Consider(at, v, best);
     } else {
-      candidates_.push_back({at, v, scorer_.EveSignal_w(at.x, at.y, bs_links_), true});
+      candidates_.push_back({at, v, scorer_.EveSignal_w(at.x, at.y, bs_links_), true, true});
     }
   }
   best.jamming_zeros = static_cast<int>(zeros_.size());
   if (best_is_zero) {
     // Polish the peak at the best zero: it is millimetres across.
-    Refine(slot, {best.position_m.x(), best.position_m.y()}, std::min(1e-4, 0.5 * step_m_), false, best);
+    Refine(slot, {best.position_m.x(), best.position_m.y()}, std::min(1e-4, 0.5 * step_m_), false, 0, best);
   }
 
   // Lattice- and circle-local maxima.
@@ -765,18 +771,19 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
     }
   }
   std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) { return a.sinr > b.sinr; });
-  circle_basin_done_.assign(circle_n, 0);
-  use_basins_ = Analytic();
+  // The circle basins' claims, by candidate (refinement index + 1). A
+  // zero's projection neither checks nor claims: its peak is a needle that
+  // can share a basin with a broad one.
+  circle_basin_owner_.assign(circle_n, 0);
   // No point near a candidate can beat S kappa / sigma^2 (no jamming at all),
   // so candidates whose bound is below the best found need no refinement.
   int refinements = 0;
   for (const Candidate& c : candidates_) {
     if (refinements == options_.max_refinements) break;
     if (scorer_.EveSinrFrom(c.signal_w * options_.signal_margin, 0.0) <= best.sinr) continue;
-    Refine(slot, c.p, 0.5 * h, c.on_circle, best);
     ++refinements;
+    Refine(slot, c.p, 0.5 * h, c.on_circle, Analytic() && !c.zero_projection ? refinements : 0, best);
   }
-  use_basins_ = false;
   best.rate_bps_per_hz = Rate_bps_per_hz(best.sinr);
   return best;
 }

@@ -17,7 +17,8 @@
 ///      at a zero the rate is the unjammed log2(1 + S / sigma^2);
 ///   3. grid-local maxima, circle-local maxima and minima of |g_Je^H w_J|
 ///      without a zero are refined, best first, by a trust-region Newton
-///      ascent on log(gamma) with its analytic derivatives, which hands
+///      ascent on log(gamma) (analytic derivatives over open ground,
+///      differences in a city: docs/model.md), which hands
 ///      over to a 1-D search along the circle when the maximum is on the
 ///      boundary; any candidate whose unjammed bound S * kappa / sigma^2
 ///      (kappa = `signal_margin`) cannot beat the best found is skipped.
@@ -121,7 +122,8 @@ class WorstCaseSearch {
     Point p;
     double sinr;
     double signal_w;
-    bool on_circle{false};  // a circle-local maximum (or a zero's projection onto the circle)
+    bool on_circle{false};  // a circle-local maximum, or a zero's projection onto the circle
+    bool zero_projection{false};  // the latter
   };
   double Sinr(const SlotState& slot, Point p, WorstCaseResult& best) const;
   /// Jamming (and with gain_re/gain_im, the array gain) at n points:
@@ -132,9 +134,10 @@ class WorstCaseSearch {
   void Consider(Point p, double sinr, WorstCaseResult& best) const;
   /// gamma_e at p with the derivatives of its log (one evaluation).
   EveSinrJet Jet(const SlotState& slot, Point p, WorstCaseResult& best) const;
-  /// Local ascent from `start`; `on_circle`: start is a point of the boundary circle.
-  /// (Not const: it marks the circle basins it climbs.)
-  void Refine(const SlotState& slot, Point start, double step_m, bool on_circle, WorstCaseResult& best);
+  /// Local ascent from `start`; `on_circle`: start is a point of the
+  /// boundary circle; `claimant` > 0: the ascent's id in the circle-basin
+  /// memo (circle_basin_owner_), 0: no memo. (Not const: it claims basins.)
+  void Refine(const SlotState& slot, Point start, double step_m, bool on_circle, int claimant, WorstCaseResult& best);
   /// The basin of the circle samples (circle_sinr_) that holds the boundary
   /// point at this angle: the index of its sample-local maximum.
   int CircleBasin(double angle_rad) const;
@@ -204,10 +207,9 @@ class WorstCaseSearch {
   std::vector<char> quadrant_;    // quadrant of gain_, for the winding number
   std::vector<double> gain_sq_;   // |gain_|^2
   std::vector<double> circle_sinr_;
-  // Per circle sample basin: whether an ascent has climbed it, kept while
-  // use_basins_ (this slot's candidate refinements).
-  std::vector<char> circle_basin_done_;
-  bool use_basins_{false};
+  // Per circle sample basin: the refinement that climbed it (0: none yet),
+  // reset for each slot's candidate refinements.
+  std::vector<int> circle_basin_owner_;
   std::vector<double> jam_w_, gain_re_, gain_im_;  // batch outputs (over open ground, the circle's)
   std::vector<float> jam_f_, gain_re_f_, gain_im_f_;  // over open ground, the grid's batch outputs
   std::vector<float> beam_f_;                        // and the beam, in single precision

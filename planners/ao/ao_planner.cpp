@@ -222,7 +222,7 @@ std::unique_ptr<Planner> AoPlanner::MakeRobust(const PlannerOptions& options) {
   o.trajectory.mumps_scaling = 77;
   // And its oracle keeps the refinement by differences and the double grid:
   // with the analytic refinement (the same worst cases to ~1e-12 bit/s/Hz)
-  // robust ended at 0.03901 after 366 s instead of 0.04339 after 130 s.
+  // robust ended at 0.03901 after 366 s instead of 0.04339 after 82 s (the same VM).
   o.worst_case.analytic_refinement = false;
   return std::make_unique<AoPlanner>("robust", AoPlannerOptions::FromOptions(options, o));
 }

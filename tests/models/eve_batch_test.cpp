@@ -181,11 +181,11 @@ TEST_P(EveBatchTest, SinglePrecisionSeedsTrackTheDoubleKernel) {
       const RandomSlot r = MakeSlot(scorer, rng, 1);
       std::vector<double> x(n), y(n), jam(n), re(n), im(n);
       std::vector<float> dx(n), dy(n), jam_f(n), re_f(n), im_f(n);
-      for (int i = 0; i < n; ++i) {
-        dx[i] = static_cast<float>(60.0 * u(rng));
-        dy[i] = static_cast<float>(60.0 * u(rng));
-        x[i] = ref.x() + dx[i];
-        y[i] = ref.y() + dy[i];
+      for (int i = 0; i < n; ++i) {  // the double points, and their float offsets rounded
+        x[i] = ref.x() + 60.0 * u(rng);
+        y[i] = ref.y() + 60.0 * u(rng);
+        dx[i] = static_cast<float>(x[i] - ref.x());
+        dy[i] = static_cast<float>(y[i] - ref.y());
       }
       std::vector<float> w(2 * r.state.w_J.size());
       for (Eigen::Index k = 0; k < r.state.w_J.size(); ++k) {
@@ -196,7 +196,10 @@ TEST_P(EveBatchTest, SinglePrecisionSeedsTrackTheDoubleKernel) {
       JammingBatchF32(scorer, r.state, ref, dx.data(), dy.data(), n, w.data(), jam_f.data(), re_f.data(), im_f.data());
       const double l1 = r.state.w_J.cwiseAbs().sum();
       for (int i = 0; i < n; ++i) {
-        const double peak_w = jam[i] / std::max(re[i] * re[i] + im[i] * im[i], 1e-300) * l1 * l1;
+        // The pattern's peak power at this distance: P_J beta0 d^-alpha (sum |w_k|)^2.
+        const double d2 = std::pow(x[i] - r.state.q_J_m.x(), 2) + std::pow(y[i] - r.state.q_J_m.y(), 2) +
+                          std::pow(r.state.q_J_m.z(), 2);
+        const double peak_w = s.jammer.power_w * s.beta0() * std::pow(d2, -0.5 * s.path_loss.jammer_eve) * l1 * l1;
         worst_gain = std::max(worst_gain, std::hypot(re_f[i] - re[i], im_f[i] - im[i]) / l1);
         worst_power = std::max(worst_power, std::abs(jam_f[i] - jam[i]) / peak_w);
       }

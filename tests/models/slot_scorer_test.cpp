@@ -160,6 +160,19 @@ TEST(SlotScorerTest, SinrDerivativesInACityTakeThePointsLinkFactors) {
                       std::pair{a.hess_xy, b.hess_xy}, std::pair{a.hess_yy, b.hess_yy}}) {
     EXPECT_NEAR(x, y, 1e-12 * (std::abs(y) + 1e-3));
   }
+  // At (100, 130) the wall blocks the BS's link too: both powers 20 dB down.
+  Scenario both = scaled;
+  both.base_station.power_w *= 0.01;
+  const SlotScorer open_both(MakeWorld(both));
+  const SlotState ob = open_both.PrepareSlot(q, phi, w);
+  const EveSinrJet c = map.EveSinrWithDerivatives(m, 100.0, 130.0), d = open_both.EveSinrWithDerivatives(ob, 100.0, 130.0);
+  EXPECT_NEAR(c.sinr, map.EveSinr(m, 100.0, 130.0), 1e-13 * c.sinr);
+  EXPECT_NEAR(c.sinr, d.sinr, 1e-13 * c.sinr);
+  EXPECT_NE(c.sinr, open.EveSinrWithDerivatives(o, 100.0, 130.0).sinr);  // the BS factor is applied
+  for (auto [x, y] : {std::pair{c.grad_x, d.grad_x}, std::pair{c.grad_y, d.grad_y}, std::pair{c.hess_xx, d.hess_xx},
+                      std::pair{c.hess_xy, d.hess_xy}, std::pair{c.hess_yy, d.hess_yy}}) {
+    EXPECT_NEAR(x, y, 1e-12 * (std::abs(y) + 1e-3));
+  }
 }
 
 TEST(SlotScorerTest, BeamOfWrongSizeIsRejected) {

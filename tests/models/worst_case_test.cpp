@@ -187,7 +187,7 @@ TEST(WorstCaseTest, AnalyticRefinementAgreesWithDifferences) {
         const SlotState slot = scorer.PrepareSlot(q, phi, norm * RandomBeam(side * side, rng));
         const WorstCaseResult a = analytic.Find(slot), b = by_differences.Find(slot);
         EXPECT_NEAR(a.rate_bps_per_hz, b.rate_bps_per_hz, 1e-9) << side << "x" << side << ", " << power_w << " W, slot " << t;
-        // Where the search stands agrees too (up to the refinement's tolerance, or a tie between peaks).
+        // The analytic search's position has its rate (its value is the jet's, not the reference's).
         EXPECT_NEAR(scorer.EveRate_bps_per_hz(slot, a.position_m.x(), a.position_m.y()), a.rate_bps_per_hz, 1e-12);
         evaluations_analytic += a.evaluations;
         evaluations_differences += b.evaluations;
@@ -262,7 +262,10 @@ TEST(WorstCaseTest, LinkMapsDoNotChangeTheSearchInACity) {
   const SlotScorer scorer(MakeWorld(city));
   WorstCaseOptions reference;
   reference.link_maps = false;
-  WorstCaseSearch with(scorer), without(scorer, reference);
+  // A city refines by differences whatever analytic_refinement says.
+  WorstCaseOptions differences;
+  differences.analytic_refinement = false;
+  WorstCaseSearch with(scorer), without(scorer, reference), by_differences(scorer, differences);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int blocked_worst = 0;
@@ -281,8 +284,11 @@ TEST(WorstCaseTest, LinkMapsDoNotChangeTheSearchInACity) {
       w /= w.norm();
     }
     const SlotState slot = scorer.PrepareSlot(q_J, phi, w);
-    const WorstCaseResult a = with.Find(slot), b = without.Find(slot);
+    const WorstCaseResult a = with.Find(slot), b = without.Find(slot), c = by_differences.Find(slot);
     EXPECT_EQ(a.sinr, b.sinr) << "slot " << k;
+    EXPECT_EQ(a.sinr, c.sinr) << "slot " << k;
+    EXPECT_EQ(a.position_m, c.position_m) << "slot " << k;
+    EXPECT_EQ(a.evaluations, c.evaluations) << "slot " << k;
     EXPECT_EQ(a.position_m, b.position_m) << "slot " << k;
     EXPECT_EQ(a.evaluations, b.evaluations) << "slot " << k;
     EXPECT_EQ(a.jamming_zeros, b.jamming_zeros) << "slot " << k;
