@@ -24,6 +24,40 @@ constexpr double kPi = std::numbers::pi;
 // (The city's path keeps std::hypot: its results are kept to the bit.)
 double Norm2(double dx, double dy) { return std::sqrt(dx * dx + dy * dy); }
 
+// One step of the refinements' trust-region Newton on a 2-D quadratic
+// model (gradient g, Hessian H): the Newton step where the model is
+// concave, else the gradient to the trust radius; clipped to the radius.
+// False when no step is possible (a zero gradient, a non-finite step).
+// `norm`: the length function (Norm2, or std::hypot where results are kept
+// to the bit).
+struct TrustStep {
+  double sx, sy, len;
+  bool newton;
+};
+template <class Norm>
+bool MakeTrustStep(double gx, double gy, double hxx, double hxy, double hyy, double trust, Norm norm,
+                   TrustStep& step) {
+  const double det = hxx * hyy - hxy * hxy;
+  step.newton = false;
+  if (hxx < 0 && det > 0) {  // concave model: Newton step
+    step.sx = -(hyy * gx - hxy * gy) / det;
+    step.sy = -(-hxy * gx + hxx * gy) / det;
+    step.newton = true;
+  } else {  // otherwise climb the gradient to the trust radius
+    const double g = norm(gx, gy);
+    if (!(g > 0)) return false;
+    step.sx = gx / g * trust;
+    step.sy = gy / g * trust;
+  }
+  step.len = norm(step.sx, step.sy);
+  if (!(step.len > 0) || !std::isfinite(step.len)) return false;
+  if (step.len > trust) {
+    step.sx *= trust / step.len;
+    step.sy *= trust / step.len;
+  }
+  return true;
+}
+
 // Quadrant 0..3 of z (counter-clockwise from the positive real axis).
 int Quadrant(std::complex<double> z) {
   if (z.real() > 0) return z.imag() >= 0 ? 0 : 3;
@@ -312,25 +346,10 @@ void WorstCaseSearch::Refine(const SlotState& slot, Point start, double step_m, 
     on_boundary = false;
     for (int it = 0; it < 100 && trust >= tol && !hit_boundary; ++it) {
       const double gx = at.grad_x, gy = at.grad_y, hxx = at.hess_xx, hxy = at.hess_xy, hyy = at.hess_yy;
-      const double det = hxx * hyy - hxy * hxy;
-      double sx, sy;
-      bool newton = false;
-      if (hxx < 0 && det > 0) {  // concave model: Newton step
-        sx = -(hyy * gx - hxy * gy) / det;
-        sy = -(-hxy * gx + hxx * gy) / det;
-        newton = true;
-      } else {  // otherwise climb the gradient to the trust radius
-        const double g = Norm2(gx, gy);
-        if (!(g > 0)) break;
-        sx = gx / g * trust;
-        sy = gy / g * trust;
-      }
-      const double len = Norm2(sx, sy);
-      if (!(len > 0) || !std::isfinite(len)) break;
-      if (len > trust) {
-        sx *= trust / len;
-        sy *= trust / len;
-      }
+      TrustStep step;
+      if (!MakeTrustStep(gx, gy, hxx, hxy, hyy, trust, Norm2, step)) break;
+      const double sx = step.sx, sy = step.sy, len = step.len;
+      const bool newton = step.newton;
       // The model is exact to second order, so a full Newton step predicted
       // to gain < 1e-12 in log(gamma) is not worth its evaluation.
       if (newton && len <= trust && 0.5 * (gx * sx + gy * sy) < 1e-12) break;
@@ -468,25 +487,10 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
       const double gx = (fxp - fxm) / (2 * h), gy = (fyp - fym) / (2 * h);
       const double hxx = (fxp - 2 * value + fxm) / (h * h), hyy = (fyp - 2 * value + fym) / (h * h);
       const double hxy = (fpp + fmm - fxp - fxm - fyp - fym + 2 * value) / (2 * h * h);
-      const double det = hxx * hyy - hxy * hxy;
-      double sx, sy;
-      bool newton = false;
-      if (hxx < 0 && det > 0) {
-        sx = -(hyy * gx - hxy * gy) / det;
-        sy = -(-hxy * gx + hxx * gy) / det;
-        newton = true;
-      } else {
-        const double g = std::hypot(gx, gy);
-        if (!(g > 0)) break;
-        sx = gx / g * trust;
-        sy = gy / g * trust;
-      }
-      const double len = std::hypot(sx, sy);
-      if (!(len > 0) || !std::isfinite(len)) break;
-      if (len > trust) {
-        sx *= trust / len;
-        sy *= trust / len;
-      }
+      TrustStep step;
+      if (!MakeTrustStep(gx, gy, hxx, hxy, hyy, trust, [](double a, double b) { return std::hypot(a, b); }, step)) break;
+      const double sx = step.sx, sy = step.sy, len = step.len;
+      const bool newton = step.newton;
       const Point raw{p.x + sx, p.y + sy};
       const Point q = ProjectToDisk(raw);
       const double v = log_sinr(q);
