@@ -2,6 +2,8 @@ find_package(benchmark REQUIRED)
 add_executable(uavsec_bench ao_bench.cpp environment_bench.cpp evaluator_bench.cpp engine_bench.cpp monte_carlo_bench.cpp
                sweep_bench.cpp)
 target_link_libraries(uavsec_bench PRIVATE uavsec::core benchmark::benchmark uavsec_warnings)
+# BM_EvaluateWorstCaseUrban reads the committed urban scenario and plan.
+target_compile_definitions(uavsec_bench PRIVATE UAVSEC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(uavsec_worst_case_accuracy worst_case_accuracy.cpp)
 target_link_libraries(uavsec_worst_case_accuracy PRIVATE uavsec::core uavsec_warnings)

@@ -7,6 +7,8 @@
 #include "models/rotation.hpp"
 #include "planners/direct_path.hpp"
 #include "sim/evaluator.hpp"
+#include "sim/io/plan_csv.hpp"
+#include "sim/io/scenario_yaml.hpp"
 
 namespace uavsec {
 namespace {
@@ -36,10 +38,8 @@ Plan JammingPlan(const Scenario& s, unsigned seed) {
   return p;
 }
 
-void BM_EvaluateWorstCase(benchmark::State& state) {
-  const Scenario s = BenchScenario(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  const Plan plan = JammingPlan(s, 1);
-  const Evaluator evaluator(MakeWorld(s));
+// The timed loop of the worst-case benchmarks, with its eve evaluations per slot.
+void RunEvaluate(benchmark::State& state, const Evaluator& evaluator, const Plan& plan, int num_slots) {
   long evaluations = 0;
   for (auto _ : state) {
     const Evaluation ev = evaluator.Evaluate(plan);
@@ -47,7 +47,13 @@ void BM_EvaluateWorstCase(benchmark::State& state) {
     evaluations = 0;
     for (const SlotMetrics& m : ev.slots) evaluations += m.worst_case_evaluations;
   }
-  state.counters["eve_evals_per_slot"] = static_cast<double>(evaluations) / s.mission.num_slots;
+  state.counters["eve_evals_per_slot"] = static_cast<double>(evaluations) / num_slots;
+}
+
+void BM_EvaluateWorstCase(benchmark::State& state) {
+  const Scenario s = BenchScenario(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const Evaluator evaluator(MakeWorld(s));
+  RunEvaluate(state, evaluator, JammingPlan(s, 1), s.mission.num_slots);
   state.counters["slots"] = s.mission.num_slots;
   state.counters["elements"] = s.num_ma_elements();
 }
@@ -95,6 +101,22 @@ BENCHMARK(BM_EvaluateCertified)
     ->Args({10, 4, 0})->Args({20, 4, 0})->Args({80, 4, 0})->Args({160, 4, 0})
     ->Args({40, 2, 0})->Args({40, 8, 0})
     ->Unit(benchmark::kMillisecond);
+
+// The city: the committed urban proposed plan (docs/results.md, "Urban"),
+// whose worst case `uavsec eval scenarios/urban.yaml
+// docs/figures/urban_plans/proposed.csv` reports. The issue 15 figure:
+// 40 slots, 4 x 4, <= 15 ms. Arg 0: as evaluated; 1: bound only (the
+// search's share is the difference).
+void BM_EvaluateWorstCaseUrban(benchmark::State& state) {
+  const std::string root = UAVSEC_SOURCE_DIR;
+  const Scenario s = LoadScenarioFile(root + "/scenarios/urban.yaml");
+  const Plan plan = ReadPlanCsv(root + "/docs/figures/urban_plans/proposed.csv", s.num_ma_elements(),
+                                s.mission.num_slots);
+  EvaluatorOptions o;
+  o.worst_case = state.range(0) == 0;
+  RunEvaluate(state, Evaluator(MakeWorld(s), o), plan, s.mission.num_slots);
+}
+BENCHMARK(BM_EvaluateWorstCaseUrban)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_EvaluateWorstCaseNoJamming(benchmark::State& state) {
   const Scenario s = PaperScenario();

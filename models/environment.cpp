@@ -23,9 +23,13 @@ octomap::point3d P(const Eigen::Vector3d& v) {
 }
 
 // The point OctoMap's ray walk really starts from: P(v), back in double.
-Eigen::Vector3d Pd(const Eigen::Vector3d& v) {
-  const octomap::point3d f = P(v);
-  return {f.x(), f.y(), f.z()};
+// Out of line, coordinate by coordinate: g++ 12 at -O2/-O3 vectorizes the
+// inlined round trip double -> float -> double of x and y into a plain copy
+// (seen here: Pd(a).x() == a.x() for a.x() = -144.01595517083473).
+[[gnu::noinline]] Eigen::Vector3d Pd(const Eigen::Vector3d& v) {
+  Eigen::Vector3d r;
+  for (int i = 0; i < 3; ++i) r[i] = static_cast<double>(static_cast<float>(v[i]));
+  return r;
 }
 
 // The keys [bottom, top] of the occupied voxels of a column (or a tile of
@@ -103,12 +107,20 @@ bool Walk(const Line& l, double u0, double u1, double margin, double x0, double 
 // statement so that it visits the same keys, in the same order, but hands
 // each to `visit` instead of storing it, and stops when visit returns true.
 // False when an end lies outside the map's range.
+//
+// skip_to_m > 0 leaves out the visits of the walk's first skip_to_m metres
+// (the caller knows them to be free, and that the walk does not end there).
+// Each axis' face crossings t_max are a sequence of its own (t_max +=
+// t_delta), and the walk takes them in increasing order, so after all those
+// below skip_to_m the walk's state is each axis' count of them: replayed
+// axis by axis, with the same additions, it is the walk's to the bit.
 template <typename F>
-bool WalkRayKeys(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end, F&& visit) {
+bool WalkRayKeys(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end, F&& visit,
+                 double skip_to_m = 0.0) {
   octomap::OcTreeKey key_origin, key_end;
   if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end)) return false;
   if (key_origin == key_end) return true;  // same tree cell, we're done
-  if (visit(key_origin)) return true;
+  if (!(skip_to_m > 0.0) && visit(key_origin)) return true;
   octomap::point3d direction = (end - origin);
   float length = (float)direction.norm();
   direction /= length;
@@ -132,6 +144,14 @@ bool WalkRayKeys(const octomap::OcTree& tree, const octomap::point3d& origin, co
     } else {
       t_max[i] = std::numeric_limits<double>::max();
       t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  if (skip_to_m > 0.0) {
+    for (unsigned int i = 0; i < 3; ++i) {
+      while (t_max[i] < skip_to_m) {
+        current_key[i] = static_cast<octomap::key_type>(current_key[i] + step[i]);
+        t_max[i] += t_delta[i];
+      }
     }
   }
   while (true) {
@@ -209,6 +229,18 @@ struct Environment::Columns {
 
   // False only when OctoMap's ray walk from P(a) to P(b) meets no occupied voxel.
   bool RayMayHit(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  // What OctoMap's ray walk from P(a) to P(b) finds (Blocked), decided
+  // voxel by voxel where the walk's rounding cannot matter: kClear when no
+  // occupied voxel but the end's comes within the margin of the segment,
+  // kBlocked when the segment passes through an occupied one (not the
+  // end's) deeper than the margin, else kUnknown, with skip_to_m: how far
+  // from P(a) the walk visits only free voxels and cannot end.
+  enum class RayVerdict { kClear, kBlocked, kUnknown };
+  struct RayVoxelsResult {
+    RayVerdict verdict{RayVerdict::kUnknown};
+    double skip_to_m{0.0};
+  };
+  RayVoxelsResult RayVoxels(const octomap::OcTree& tree, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   // Exactly the test of InCollision's leaf loop over the key box [lo, hi]
   // when all_finest (as the tree is built: lazily, never pruned); else true.
   bool NearOccupied(const octomap::OcTree& tree, const Eigen::Vector3d& p, double radius_m,
@@ -216,6 +248,16 @@ struct Environment::Columns {
   // False only when no column box (widened by margin) meets the hull of
   // apex and the ground rectangle [lo, hi].
   bool HullMayHit(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
+  // One occupied column's box (its span's bottom to top).
+  struct ColumnBox {
+    double x0, x1, y0, y1, z0, z1;
+  };
+  // Calls on_column(box) for each column box that meets the hull widened by
+  // margin (stops at the first true; returns whether it stopped).
+  template <typename F>
+  bool VisitHullColumns(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
+                        double margin, F&& on_column) const;
+
   // Sorted disjoint t-intervals of a -> b outside which no point of the
   // segment comes within reach_m of an occupied voxel.
   std::vector<std::pair<double, double>> HotIntervals(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -336,6 +378,7 @@ Environment::Environment(const EnvironmentParams& params, const octomap::OcTree*
     if (tree_->isNodeOccupied(*it)) occupied_voxels_ += std::lround(std::pow(it.getSize() / res, 3));
   }
   if (occupied_voxels_ > 0) columns_ = std::make_unique<const Columns>(*tree_);
+  blocked_factor_ = std::pow(10.0, -params_.blocked_loss_db / 10.0);
 }
 
 Environment::Columns::Columns(const octomap::OcTree& tree)
@@ -418,6 +461,112 @@ bool Environment::Columns::RayMayHit(const Eigen::Vector3d& a, const Eigen::Vect
   });
 }
 
+Environment::Columns::RayVoxelsResult Environment::Columns::RayVoxels(const octomap::OcTree& tree,
+                                                                      const Eigen::Vector3d& a,
+                                                                      const Eigen::Vector3d& b) const {
+  RayVoxelsResult out;
+  // Voxel by voxel needs the bits and columns one voxel wide.
+  if (bits.empty() || shift != 0 || !a.allFinite() || !b.allFinite()) return out;
+  // The ends' keys, when a verdict needs them (a ray with an end outside
+  // the key range is the walk's to answer: it counts as free).
+  octomap::OcTreeKey key_a, key_end;
+  int keys = 0;  // 0: not yet, 1: both in range, -1: not
+  auto keys_in_range = [&] {
+    if (keys == 0) keys = tree.coordToKeyChecked(P(a), key_a) && tree.coordToKeyChecked(P(b), key_end) ? 1 : -1;
+    return keys > 0;
+  };
+  // The walk follows P(a) + t u (u the float unit direction) and crosses a
+  // face when t passes the face's rounded position: its path stays within a
+  // few float epsilons of the coordinates' size of the segment P(a) -> P(b),
+  // ~100 times less than RayMayHit's margin. So it visits no voxel that the
+  // segment widened by the margin misses. It stops (before visiting) at the
+  // end's key, or in the voxel it reaches last when that one's next face
+  // lies past the end by the walk's rounding: either way a voxel whose box
+  // widened by the margin holds P(b) ("at the end"). Every other voxel whose
+  // box shrunk by the margin the segment crosses, it visits: in there its
+  // count of face crossings per axis is exact, and it is too far from the
+  // end's voxels to have stopped in one of them before.
+  const Line l(Pd(a), Pd(b));
+  const double margin = 1e-4 * res_m + 1e-5 * std::max(l.o.cwiseAbs().maxCoeff(), (l.o + l.d).cwiseAbs().maxCoeff());
+  double u0 = 0.0, u1 = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    if (!l.Clip(i, Edge_m(min_key[i]) - margin, Edge_m(max_key[i] + 1) + margin, u0, u1)) {
+      out.verdict = RayVerdict::kClear;
+      return out;
+    }
+  }
+  // The part [t0, t1] of the segment in voxel k's box widened by w (w < 0:
+  // shrunk); false when none.
+  auto meets = [&](const octomap::OcTreeKey& k, double w, double& t0, double& t1) {
+    t0 = 0.0;
+    t1 = 1.0;
+    for (int i = 0; i < 3; ++i) {
+      if (!l.Clip(i, Edge_m(k[i]) - w, Edge_m(k[i] + 1) + w, t0, t1)) return false;
+    }
+    return true;
+  };
+  const Eigen::Vector3d end = l.o + l.d;
+  auto at_end = [&](const octomap::OcTreeKey& k) {
+    for (int i = 0; i < 3; ++i) {
+      if (end[i] < Edge_m(k[i]) - margin || end[i] > Edge_m(k[i] + 1) + margin) return false;
+    }
+    return true;
+  };
+  // Where the segment first comes near an occupied voxel the walk may visit
+  // (below) or a voxel at the end (where the walk may stop; after the
+  // walk, and only when it is needed): up to there the walk visits free
+  // voxels only, and goes on.
+  double first_u = 1.0, t0 = 0.0, t1 = 0.0;
+  bool unknown = false;
+  auto key_of = [&](double z) { return FloorToInt(z / res_m) + key_offset; };
+  const double x0 = Edge_m(kx0), y0 = Edge_m(ky0), c = cell_m();
+  const bool blocked =
+      Walk(l, u0, u1, margin, x0, y0, c * kTile, 0, tnx - 1, 0, tny - 1, [&](int ti, int tj, double v0, double v1) {
+        if (!ZOverlaps(tiles[static_cast<std::size_t>(tj) * tnx + ti], l.At(2, v0), l.At(2, v1), margin)) return false;
+        return Walk(l, v0, v1, margin, x0, y0, c, ti * kTile, std::min(nx - 1, ti * kTile + kTile - 1), tj * kTile,
+                    std::min(ny - 1, tj * kTile + kTile - 1), [&](int i, int j, double w0, double w1) {
+                      const Span& span = cells[static_cast<std::size_t>(j) * nx + i];
+                      const double za = l.At(2, w0), zb = l.At(2, w1);
+                      if (!ZOverlaps(span, za, zb, margin)) return false;
+                      const int kz_lo = std::max<int>(span.bottom, key_of(std::min(za, zb) - margin));
+                      const int kz_hi = std::min<int>(span.top, key_of(std::max(za, zb) + margin));
+                      for (int kz = kz_lo; kz <= kz_hi; ++kz) {
+                        const octomap::OcTreeKey k(static_cast<octomap::key_type>(kx0 + i),
+                                                   static_cast<octomap::key_type>(ky0 + j),
+                                                   static_cast<octomap::key_type>(kz));
+                        if (!Occupied(tree, k)) continue;
+                        if (!keys_in_range()) return true;  // stops the walk: no verdict
+                        if (k == key_end || !meets(k, margin, t0, t1)) continue;
+                        double s0 = 0.0, s1 = 0.0;
+                        if (!at_end(k) && meets(k, -margin, s0, s1)) return true;  // the walk passes through it
+                        unknown = true;
+                        first_u = std::min(first_u, t0);
+                      }
+                      return false;
+                    });
+      });
+  if (keys < 0) return out;
+  if (blocked) {
+    out.verdict = RayVerdict::kBlocked;
+  } else if (!unknown) {
+    out.verdict = RayVerdict::kClear;
+  } else {
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const octomap::OcTreeKey k(static_cast<octomap::key_type>(key_end[0] + dx),
+                                     static_cast<octomap::key_type>(key_end[1] + dy),
+                                     static_cast<octomap::key_type>(key_end[2] + dz));
+          if (at_end(k) && meets(k, margin, t0, t1)) first_u = std::min(first_u, t0);
+        }
+      }
+    }
+    // Metres along the walk, less a few margins for its rounding.
+    out.skip_to_m = first_u * l.d.norm() - 4.0 * margin;
+  }
+  return out;
+}
+
 namespace {
 
 // Whether the hull of apex (height h > 0) and the ground rectangle
@@ -449,6 +598,88 @@ bool HullMeetsBox(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo, const 
 
 }  // namespace
 
+// The x extent [xl, xh] of the convex hull of `pts` within the band
+// y in [ya, yb]; false when the band misses it. The extremes of a convex
+// polygon cut by a band lie on its edges, and its edges are among the
+// segments between its points.
+template <std::size_t N>
+bool HullXRange(const std::array<Eigen::Vector2d, N>& pts, double ya, double yb, double& xl, double& xh) {
+  xl = std::numeric_limits<double>::infinity();
+  xh = -xl;
+  for (std::size_t a = 0; a < N; ++a) {
+    for (std::size_t b = a; b < N; ++b) {
+      const Eigen::Vector2d& p = pts[a];
+      const Eigen::Vector2d& q = pts[b];
+      const double dy = q.y() - p.y();
+      double t0 = 0.0, t1 = 1.0;
+      if (dy == 0.0) {
+        if (p.y() < ya || p.y() > yb) continue;
+      } else {
+        double ta = (ya - p.y()) / dy, tb = (yb - p.y()) / dy;
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        if (t0 > t1) continue;
+      }
+      const double x_a = p.x() + t0 * (q.x() - p.x()), x_b = p.x() + t1 * (q.x() - p.x());
+      xl = std::min({xl, x_a, x_b});
+      xh = std::max({xh, x_a, x_b});
+    }
+  }
+  return xl <= xh;
+}
+
+template <typename F>
+bool Environment::Columns::VisitHullColumns(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo,
+                                            const Eigen::Vector2d& hi, double margin, F&& on_column) const {
+  const double x0 = Edge_m(kx0), y0 = Edge_m(ky0), c = cell_m(), tc = c * kTile;
+  auto meets = [&](const ColumnBox& b) {
+    return HullMeetsBox(apex, lo, hi, b.x0 - margin, b.x1 + margin, b.y0 - margin, b.y1 + margin, b.z0 - margin,
+                        b.z1 + margin);
+  };
+  auto box = [&](const Span& s, double xa, double xb, double ya, double yb) {
+    return ColumnBox{xa, xb, ya, yb, Edge_m(s.bottom), Edge_m(s.top + 1)};
+  };
+  // The columns under the hull's bounding box (widened by the margin), as
+  // far as they come near the hull's ground shadow (apex and rectangle): a
+  // column whose square misses the shadow by more than the margin cannot
+  // meet the hull. Rows of tiles and of columns are cut to the shadow's x
+  // extent in the row's band widened by twice the margin, so that no column
+  // the box test would take is skipped, and the box test alone decides, as
+  // over the whole bounding box: the answers are the same.
+  const std::array<Eigen::Vector2d, 5> shadow = {apex.head<2>(), lo, hi, Eigen::Vector2d(lo.x(), hi.y()),
+                                                 Eigen::Vector2d(hi.x(), lo.y())};
+  const double pad = 2.0 * margin;
+  const double bx0 = std::min(apex.x(), lo.x()) - margin, bx1 = std::max(apex.x(), hi.x()) + margin;
+  const double by0 = std::min(apex.y(), lo.y()) - margin, by1 = std::max(apex.y(), hi.y()) + margin;
+  const int tj0 = std::max(0, FloorToInt((by0 - y0) / tc)), tj1 = std::min(tny - 1, FloorToInt((by1 - y0) / tc));
+  double xl = 0.0, xh = 0.0;
+  for (int tj = tj0; tj <= tj1; ++tj) {
+    if (!HullXRange(shadow, y0 + tj * tc - pad, y0 + (tj + 1) * tc + pad, xl, xh)) continue;
+    const double xa = std::max(bx0, xl - pad), xb = std::min(bx1, xh + pad);
+    if (xa > xb) continue;
+    const int ti0 = std::max(0, FloorToInt((xa - x0) / tc)), ti1 = std::min(tnx - 1, FloorToInt((xb - x0) / tc));
+    for (int ti = ti0; ti <= ti1; ++ti) {
+      const Span& t = tiles[static_cast<std::size_t>(tj) * tnx + ti];
+      if (t.empty() || !meets(box(t, x0 + ti * tc, x0 + (ti + 1) * tc, y0 + tj * tc, y0 + (tj + 1) * tc))) continue;
+      for (int j = tj * kTile; j < std::min(ny, (tj + 1) * kTile); ++j) {
+        if (!HullXRange(shadow, y0 + j * c - pad, y0 + (j + 1) * c + pad, xl, xh)) continue;
+        const double ca = std::max(bx0, xl - pad), cb = std::min(bx1, xh + pad);
+        if (ca > cb) continue;
+        const int i_lo = std::max(ti * kTile, FloorToInt((ca - x0) / c));
+        const int i_hi = std::min(std::min(nx - 1, (ti + 1) * kTile - 1), FloorToInt((cb - x0) / c));
+        for (int i = i_lo; i <= i_hi; ++i) {
+          const Span& s = cells[static_cast<std::size_t>(j) * nx + i];
+          if (s.empty()) continue;
+          const ColumnBox b = box(s, x0 + i * c, x0 + (i + 1) * c, y0 + j * c, y0 + (j + 1) * c);
+          if (meets(b) && on_column(b)) return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
 bool Environment::Columns::HullMayHit(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo,
                                       const Eigen::Vector2d& hi) const {
   if (!(apex.z() > 0.0) || !apex.allFinite() || !lo.allFinite() || !hi.allFinite()) return true;
@@ -456,36 +687,7 @@ bool Environment::Columns::HullMayHit(const Eigen::Vector3d& apex, const Eigen::
   // float rounding of the segment.
   const double size = std::max({apex.cwiseAbs().maxCoeff(), lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()});
   const double margin = 1e-4 * res_m + 1e-5 * size;
-  const double bx0 = std::min(apex.x(), lo.x()) - margin, bx1 = std::max(apex.x(), hi.x()) + margin;
-  const double by0 = std::min(apex.y(), lo.y()) - margin, by1 = std::max(apex.y(), hi.y()) + margin;
-  const double x0 = Edge_m(kx0), y0 = Edge_m(ky0), c = cell_m(), tc = c * kTile;
-  auto range = [](double a, double b, double origin, double width, int n) {
-    return std::pair<int, int>{std::max(0, FloorToInt((a - origin) / width)),
-                               std::min(n - 1, FloorToInt((b - origin) / width))};
-  };
-  auto meets = [&](const Span& s, double xa, double xb, double ya, double yb) {
-    return !s.empty() && HullMeetsBox(apex, lo, hi, xa - margin, xb + margin, ya - margin, yb + margin,
-                                      Edge_m(s.bottom) - margin, Edge_m(s.top + 1) + margin);
-  };
-  const auto [ti0, ti1] = range(bx0, bx1, x0, tc, tnx);
-  const auto [tj0, tj1] = range(by0, by1, y0, tc, tny);
-  for (int tj = tj0; tj <= tj1; ++tj) {
-    for (int ti = ti0; ti <= ti1; ++ti) {
-      if (!meets(tiles[static_cast<std::size_t>(tj) * tnx + ti], x0 + ti * tc, x0 + (ti + 1) * tc, y0 + tj * tc,
-                 y0 + (tj + 1) * tc)) {
-        continue;
-      }
-      for (int j = tj * kTile; j < std::min(ny, (tj + 1) * kTile); ++j) {
-        for (int i = ti * kTile; i < std::min(nx, (ti + 1) * kTile); ++i) {
-          if (meets(cells[static_cast<std::size_t>(j) * nx + i], x0 + i * c, x0 + (i + 1) * c, y0 + j * c,
-                    y0 + (j + 1) * c)) {
-            return true;
-          }
-        }
-      }
-    }
-  }
-  return false;
+  return VisitHullColumns(apex, lo, hi, margin, [](const ColumnBox&) { return true; });  // the first decides
 }
 
 bool Environment::Columns::NearOccupied(const octomap::OcTree& tree, const Eigen::Vector3d& p, double radius_m,
@@ -588,12 +790,22 @@ double Environment::max_top_m() const {
 }
 
 bool Environment::Blocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-  if (empty() || !columns_->RayMayHit(a, b)) return false;
+  if (empty()) return false;
+  // Voxel by voxel first: most rays near a wall pass it, or through it, by
+  // more than the walk's rounding. The rest (a ray grazing a corner: a
+  // shadow's edge, where a city's worst eve stands) walk only the part
+  // that comes near an occupied voxel.
+  const Columns::RayVoxelsResult near = columns_->RayVoxels(*tree_, a, b);
+  if (near.verdict != Columns::RayVerdict::kUnknown) return near.verdict == Columns::RayVerdict::kBlocked;
+  if (near.skip_to_m <= 0.0 && !columns_->RayMayHit(a, b)) return false;
   bool hit = false;
-  WalkRayKeys(*tree_, P(a), P(b), [&](const octomap::OcTreeKey& k) {
-    hit = columns_->Occupied(*tree_, k);
-    return hit;  // the first occupied voxel decides
-  });
+  WalkRayKeys(
+      *tree_, P(a), P(b),
+      [&](const octomap::OcTreeKey& k) {
+        hit = columns_->Occupied(*tree_, k);
+        return hit;  // the first occupied voxel decides
+      },
+      near.skip_to_m);
   return hit;
 }
 
@@ -614,7 +826,7 @@ double Environment::OccupiedLength_m(const Eigen::Vector3d& a, const Eigen::Vect
 double Environment::LinkPowerFactor(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   if (empty()) return 1.0;
   if (params_.loss_db_per_m > 0.0) return std::pow(10.0, -params_.loss_db_per_m * OccupiedLength_m(a, b) / 10.0);
-  return Blocked(a, b) ? std::pow(10.0, -params_.blocked_loss_db / 10.0) : 1.0;
+  return Blocked(a, b) ? blocked_factor_ : 1.0;
 }
 
 bool Environment::HullClear(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo_xy,

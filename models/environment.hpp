@@ -22,6 +22,14 @@
 /// bit per voxel of the occupied bounding box instead of the octree. The
 /// column test is conservative, so every answer is exactly the one of the
 /// plain octree walk (tests/models/environment_test.cpp compares the two).
+/// A ray the column test cannot rule out is next decided voxel by voxel:
+/// clear when no occupied voxel but the end's comes within the margin of
+/// the segment, blocked when it passes through an occupied one (not at the
+/// end) deeper than the margin, where the walk's rounding cannot change
+/// which voxels it visits. Only the rest (a ray grazing a corner within the
+/// margin: a shadow's edge, where a city's worst eve stands) take OctoMap's
+/// walk, and only from where the segment first comes near an occupied voxel
+/// or the end: the walk's state there is replayed exactly, axis by axis.
 /// Memory: 4 bytes per column and a bit per voxel of the occupied bounding
 /// box (a 400 m x 300 m x 70 m city at 1 m: 0.5 MB + 1 MB); maps whose box
 /// would need more than 16 MB of columns get coarser columns, over 32 MB of
@@ -148,6 +156,7 @@ class Environment {
   std::unique_ptr<octomap::OcTree> tree_;
   long occupied_voxels_{0};
   std::unique_ptr<const Columns> columns_;  // null when empty()
+  double blocked_factor_{1.0};              // 10^(-blocked_loss_db / 10), once
 };
 
 }  // namespace uavsec

@@ -1,3 +1,6 @@
+// Over 500 lines: every fast query of the map checked against the plain octree
+// walks, sharing one fixture (City, Reference, HardRays); split, each part
+// would need its own copy of it.
 #include "models/environment.hpp"
 
 #include <algorithm>
@@ -359,6 +362,97 @@ TEST(EnvironmentTest, RaysGrazingVoxelEdgesEqualTheOctreeWalk) {
   }
   EXPECT_GT(blocked, 2000) << "of 20000";
   EXPECT_LT(blocked, 19000) << "of 20000";
+}
+
+// Where a city's worst eve stands: on the ground at a wall, on a voxel face
+// (in float), or on a shadow's edge, the ray from a node 100 - 250 m away
+// grazing a building's corner. Blocked decides most of these voxel by voxel
+// and walks the rest from near the wall on (Environment::Blocked): both
+// must give the octree walk's answer. The ends a float rounding off a face
+// are the case where the walk stops in the voxel before the end's key.
+TEST(EnvironmentTest, RaysFromAfarToAWallOrAlongAShadowEdgeEqualTheOctreeWalk) {
+  for (const double res : {1.0, 0.5}) {
+    City city(res);
+    const Environment& env = *city.env;
+    const Reference ref{env.tree(), res};
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const std::vector<double> offsets = {0.0, 1e-7, -1e-7, 2e-6, -2e-6, 4e-6, -4e-6, 1e-5, -1e-5, 1e-3, -1e-3, 0.3};
+    auto pick = [&](const std::vector<double>& v) { return v[static_cast<std::size_t>(u(rng) * v.size()) % v.size()]; };
+    // The outer corners of the boxes' footprints and the walls between them.
+    std::vector<Eigen::Vector2d> corners;
+    for (const BoxObstacle& b : city.params.boxes) {
+      for (const double x : {b.min_xy_m.x(), b.max_xy_m.x()}) {
+        for (const double y : {b.min_xy_m.y(), b.max_xy_m.y()}) corners.emplace_back(x, y);
+      }
+    }
+    int blocked = 0, n = 0;
+    for (int i = 0; i < 12000; ++i) {
+      const double phi = 2.0 * M_PI * u(rng), far = 100.0 + 150.0 * u(rng);
+      const Eigen::Vector3d a(20.0 + far * std::cos(phi), 30.0 + far * std::sin(phi), 1.0 + 60.0 * u(rng));
+      const Eigen::Vector2d c = corners[static_cast<std::size_t>(u(rng) * corners.size()) % corners.size()];
+      Eigen::Vector3d b;
+      if (i % 2 == 0) {
+        // On the shadow edge of corner c: the ground point beyond c on the
+        // line from a over it, at the height the ray passes c at.
+        const double z_at_c = res * (std::floor(u(rng) * 6.0) + 0.5 + 0.49 * (u(rng) - 0.5));
+        if (z_at_c >= a.z()) continue;
+        const double s = a.z() / (a.z() - z_at_c);  // ground at a + s (c - a)
+        const Eigen::Vector2d g = a.head<2>() + s * (c - a.head<2>());
+        const Eigen::Vector2d across = Eigen::Vector2d(-(c - a.head<2>()).y(), (c - a.head<2>()).x()).normalized();
+        b << g + across * pick(offsets), 0.0;
+      } else {
+        // On or next to a wall's face, on the ground, off the grid.
+        const Eigen::Vector2d w = c + Eigen::Vector2d(u(rng) < 0.5 ? 0.0 : 4.0 * (u(rng) - 0.5),
+                                                      u(rng) < 0.5 ? 0.0 : 4.0 * (u(rng) - 0.5));
+        b << w.x() + pick(offsets), w.y() + pick(offsets), u(rng) < 0.8 ? 0.0 : pick(offsets) + res;
+      }
+      SCOPED_TRACE(testing::Message() << "res " << res << " ray " << n++ << ": " << a.transpose() << " -> "
+                                      << b.transpose());
+      const bool want = ref.Blocked(a, b);
+      blocked += want;
+      ASSERT_EQ(env.Blocked(a, b), want);
+      ASSERT_EQ(env.Blocked(b, a), ref.Blocked(b, a));  // from the wall out
+    }
+    EXPECT_GT(blocked, n / 10) << res;
+    EXPECT_LT(blocked, n - n / 10) << res;
+  }
+}
+
+// HullClear walks only the columns under the hull's ground shadow (the
+// apex and the rectangle), row by row. Wherever it says clear, no ray from
+// the apex into the rectangle may be blocked; rectangles at walls and
+// corners, from apexes near and far, high and low, both outcomes common.
+TEST(EnvironmentTest, AClearHullHasNoBlockedRayIntoItsRectangle) {
+  for (const double res : {1.0, 0.5}) {
+    City city(res);
+    const Environment& env = *city.env;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int clear = 0, tests = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const double phi = 2.0 * M_PI * u(rng), far = (i % 3 == 0 ? 5.0 : 40.0) + 120.0 * u(rng);
+      const Eigen::Vector3d apex(35.0 + far * std::cos(phi), 40.0 + far * std::sin(phi), 2.0 + 70.0 * u(rng));
+      // A rectangle 0.2 - 6 m wide somewhere in the city, often touching a wall.
+      const BoxObstacle& b = city.params.boxes[static_cast<std::size_t>(u(rng) * 3) % 3];
+      const Eigen::Vector2d lo = i % 2 ? Eigen::Vector2d(-10.0 + 100.0 * u(rng), -10.0 + 100.0 * u(rng))
+                                       : Eigen::Vector2d(u(rng) < 0.5 ? b.min_xy_m.x() - 3.0 * u(rng) : b.max_xy_m.x(),
+                                                         b.min_xy_m.y() + (b.max_xy_m.y() - b.min_xy_m.y()) * u(rng));
+      const Eigen::Vector2d hi = lo + Eigen::Vector2d(0.2 + 5.8 * u(rng), 0.2 + 5.8 * u(rng));
+      ++tests;
+      if (!env.HullClear(apex, lo, hi)) continue;
+      ++clear;
+      for (int k = 0; k < 40; ++k) {
+        const Eigen::Vector3d q(lo.x() + (hi.x() - lo.x()) * (k < 4 ? k % 2 : u(rng)),
+                                lo.y() + (hi.y() - lo.y()) * (k < 4 ? k / 2 : u(rng)), 0.0);
+        ASSERT_FALSE(env.Blocked(apex, q)) << "res " << res << " test " << i << ": " << apex.transpose() << " -> "
+                                           << q.transpose() << " in [" << lo.transpose() << "], [" << hi.transpose()
+                                           << "]";
+      }
+    }
+    EXPECT_GT(clear, tests / 5) << res;
+    EXPECT_LT(clear, tests - tests / 5) << res;
+  }
 }
 
 TEST(EnvironmentTest, FastCollisionTestsEqualTheOctreeLeafLoop) {
