@@ -18,18 +18,21 @@
 namespace uavsec {
 namespace {
 
-octomap::point3d P(const Eigen::Vector3d& v) {
+// The float point OctoMap's walk and keys use. Out of line: g++ 12.2 at
+// -O2/-O3, inlining it into a caller that reads the coordinates back as
+// double (Pd below; OctoMap's coordToKey), compiled the round trip
+// double -> float -> double of x and y into a plain copy of the doubles
+// (seen here: Pd(a).x() == a.x() for a.x() = -144.01595517083473; a key of
+// y = 47.9999999 taken as that of 47.9999999 instead of 48.0f). A call
+// returns the float values themselves.
+[[gnu::noinline]] octomap::point3d P(const Eigen::Vector3d& v) {
   return octomap::point3d(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
 }
 
 // The point OctoMap's ray walk really starts from: P(v), back in double.
-// Out of line, coordinate by coordinate: g++ 12 at -O2/-O3 vectorizes the
-// inlined round trip double -> float -> double of x and y into a plain copy
-// (seen here: Pd(a).x() == a.x() for a.x() = -144.01595517083473).
-[[gnu::noinline]] Eigen::Vector3d Pd(const Eigen::Vector3d& v) {
-  Eigen::Vector3d r;
-  for (int i = 0; i < 3; ++i) r[i] = static_cast<double>(static_cast<float>(v[i]));
-  return r;
+Eigen::Vector3d Pd(const Eigen::Vector3d& v) {
+  const octomap::point3d f = P(v);
+  return {f.x(), f.y(), f.z()};
 }
 
 // The keys [bottom, top] of the occupied voxels of a column (or a tile of
@@ -518,7 +521,10 @@ Environment::Columns::RayVoxelsResult Environment::Columns::RayVoxels(const octo
   // voxels only, and goes on.
   double first_u = 1.0, t0 = 0.0, t1 = 0.0;
   bool unknown = false;
-  auto key_of = [&](double z) { return FloorToInt(z / res_m) + key_offset; };
+  // (Clamped: far ends make z, and so the margin, huge.)
+  auto key_of = [&](double z) {
+    return FloorToInt(std::clamp(z / res_m, -1.0 - key_offset, double(max_key[2] + 1 - key_offset))) + key_offset;
+  };
   const double x0 = Edge_m(kx0), y0 = Edge_m(ky0), c = cell_m();
   const bool blocked =
       Walk(l, u0, u1, margin, x0, y0, c * kTile, 0, tnx - 1, 0, tny - 1, [&](int ti, int tj, double v0, double v1) {
@@ -666,8 +672,9 @@ bool Environment::Columns::VisitHullColumns(const Eigen::Vector3d& apex, const E
         if (!HullXRange(shadow, y0 + j * c - pad, y0 + (j + 1) * c + pad, xl, xh)) continue;
         const double ca = std::max(bx0, xl - pad), cb = std::min(bx1, xh + pad);
         if (ca > cb) continue;
-        const int i_lo = std::max(ti * kTile, FloorToInt((ca - x0) / c));
-        const int i_hi = std::min(std::min(nx - 1, (ti + 1) * kTile - 1), FloorToInt((cb - x0) / c));
+        const int i_lo = std::max(ti * kTile, FloorToInt(std::clamp((ca - x0) / c, -1.0, double(nx))));
+        const int i_hi =
+            std::min(std::min(nx - 1, (ti + 1) * kTile - 1), FloorToInt(std::clamp((cb - x0) / c, -1.0, double(nx))));
         for (int i = i_lo; i <= i_hi; ++i) {
           const Span& s = cells[static_cast<std::size_t>(j) * nx + i];
           if (s.empty()) continue;

@@ -417,6 +417,15 @@ TEST(EnvironmentTest, RaysFromAfarToAWallOrAlongAShadowEdgeEqualTheOctreeWalk) {
     EXPECT_GT(blocked, n / 10) << res;
     EXPECT_LT(blocked, n - n / 10) << res;
   }
+  // The ray a build with the keys of unrounded ends got wrong: b.y rounds to
+  // 48.0f, so the end's key is (40, 48, 0), and the walk's last voxel
+  // (40, 47, 0), in the second box's corner, is occupied.
+  City city(1.0);
+  const Reference ref{city.env->tree(), 1.0};
+  const Eigen::Vector3d a(-144.01595517083473, 11.953033311749756, 16.838015686303805);
+  const Eigen::Vector3d b(40.848354382130097, 47.999999899999999, 0.0);
+  EXPECT_TRUE(ref.Blocked(a, b));
+  EXPECT_TRUE(city.env->Blocked(a, b));
 }
 
 // HullClear walks only the columns under the hull's ground shadow (the
