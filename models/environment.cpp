@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -112,14 +113,16 @@ bool Walk(const Line& l, double u0, double u1, double margin, double x0, double 
 // False when an end lies outside the map's range.
 //
 // skip_to_m > 0 leaves out the visits of the walk's first skip_to_m metres
-// (the caller knows them to be free, and that the walk does not end there).
+// (the caller knows them to be free, and that the walk does not end there);
+// the walk stops (true, as at its end) before a voxel it enters past
+// stop_after_m (the caller knows every voxel from there on to be free).
 // Each axis' face crossings t_max are a sequence of its own (t_max +=
 // t_delta), and the walk takes them in increasing order, so after all those
 // below skip_to_m the walk's state is each axis' count of them: replayed
 // axis by axis, with the same additions, it is the walk's to the bit.
 template <typename F>
 bool WalkRayKeys(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end, F&& visit,
-                 double skip_to_m = 0.0) {
+                 double skip_to_m = 0.0, double stop_after_m = std::numeric_limits<double>::infinity()) {
   octomap::OcTreeKey key_origin, key_end;
   if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end)) return false;
   if (key_origin == key_end) return true;  // same tree cell, we're done
@@ -165,8 +168,10 @@ bool WalkRayKeys(const octomap::OcTree& tree, const octomap::point3d& origin, co
       dim = t_max[1] < t_max[2] ? 1 : 2;
     }
     current_key[dim] = static_cast<octomap::key_type>(current_key[dim] + step[dim]);
+    const double entry = t_max[dim];  // where the walk enters current_key
     t_max[dim] += t_delta[dim];
     if (current_key == key_end) break;
+    if (entry > stop_after_m) break;
     // Past the end by accumulated rounding: OctoMap stops here too.
     const double dist_from_origin = std::min(std::min(t_max[0], t_max[1]), t_max[2]);
     if (dist_from_origin > length) break;
@@ -237,13 +242,21 @@ struct Environment::Columns {
   // occupied voxel but the end's comes within the margin of the segment,
   // kBlocked when the segment passes through an occupied one (not the
   // end's) deeper than the margin, else kUnknown, with skip_to_m: how far
-  // from P(a) the walk visits only free voxels and cannot end.
+  // from P(a) the walk visits only free voxels and cannot end, and
+  // stop_after_m: from where on it visits only free voxels. With
+  // radius_m > 0 a kClear or kBlocked holds for the walks from P(a) to
+  // every b' = b + (dx, dy, 0), |dx|, |dy| <= radius_m: each of their
+  // segments lies within radius_m * sqrt(2) of this one, so the margin
+  // grows by that, and an occupied voxel at the end is passed over only
+  // when it is every b''s end voxel (kUnknown carries no skip or stop then).
   enum class RayVerdict { kClear, kBlocked, kUnknown };
   struct RayVoxelsResult {
     RayVerdict verdict{RayVerdict::kUnknown};
     double skip_to_m{0.0};
+    double stop_after_m{std::numeric_limits<double>::infinity()};
   };
-  RayVoxelsResult RayVoxels(const octomap::OcTree& tree, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  RayVoxelsResult RayVoxels(const octomap::OcTree& tree, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                            double radius_m = 0.0) const;
   // Exactly the test of InCollision's leaf loop over the key box [lo, hi]
   // when all_finest (as the tree is built: lazily, never pruned); else true.
   bool NearOccupied(const octomap::OcTree& tree, const Eigen::Vector3d& p, double radius_m,
@@ -466,16 +479,26 @@ bool Environment::Columns::RayMayHit(const Eigen::Vector3d& a, const Eigen::Vect
 
 Environment::Columns::RayVoxelsResult Environment::Columns::RayVoxels(const octomap::OcTree& tree,
                                                                       const Eigen::Vector3d& a,
-                                                                      const Eigen::Vector3d& b) const {
+                                                                      const Eigen::Vector3d& b,
+                                                                      double radius_m) const {
   RayVoxelsResult out;
   // Voxel by voxel needs the bits and columns one voxel wide.
-  if (bits.empty() || shift != 0 || !a.allFinite() || !b.allFinite()) return out;
+  if (bits.empty() || shift != 0 || !a.allFinite() || !b.allFinite() || !(radius_m >= 0.0)) return out;
+  const bool fat = radius_m > 0.0;
   // The ends' keys, when a verdict needs them (a ray with an end outside
   // the key range is the walk's to answer: it counts as free).
   octomap::OcTreeKey key_a, key_end;
   int keys = 0;  // 0: not yet, 1: both in range, -1: not
   auto keys_in_range = [&] {
-    if (keys == 0) keys = tree.coordToKeyChecked(P(a), key_a) && tree.coordToKeyChecked(P(b), key_end) ? 1 : -1;
+    if (keys == 0) {
+      keys = tree.coordToKeyChecked(P(a), key_a) && tree.coordToKeyChecked(P(b), key_end) ? 1 : -1;
+      // Every b' in range: the square's corners (the range is a box).
+      octomap::OcTreeKey k;
+      for (int c = 0; fat && keys > 0 && c < 4; ++c) {
+        const Eigen::Vector3d corner(b.x() + (c & 1 ? radius_m : -radius_m), b.y() + (c & 2 ? radius_m : -radius_m), b.z());
+        if (!corner.allFinite() || !tree.coordToKeyChecked(P(corner), k)) keys = -1;
+      }
+    }
     return keys > 0;
   };
   // The walk follows P(a) + t u (u the float unit direction) and crosses a
@@ -488,9 +511,14 @@ Environment::Columns::RayVoxelsResult Environment::Columns::RayVoxels(const octo
   // widened by the margin holds P(b) ("at the end"). Every other voxel whose
   // box shrunk by the margin the segment crosses, it visits: in there its
   // count of face crossings per axis is exact, and it is too far from the
-  // end's voxels to have stopped in one of them before.
+  // end's voxels to have stopped in one of them before. And past the last
+  // occupied voxel it may visit, it visits free ones only.
   const Line l(Pd(a), Pd(b));
-  const double margin = 1e-4 * res_m + 1e-5 * std::max(l.o.cwiseAbs().maxCoeff(), (l.o + l.d).cwiseAbs().maxCoeff());
+  // (0 + radius_m and + 0 * radius_m: the single ray's margin to the bit.)
+  const double margin =
+      1e-4 * res_m + 1e-5 * (std::max(l.o.cwiseAbs().maxCoeff(), (l.o + l.d).cwiseAbs().maxCoeff()) + radius_m) +
+      std::numbers::sqrt2 * radius_m;
+  const bool deep_possible = 2.0 * margin < res_m;
   double u0 = 0.0, u1 = 1.0;
   for (int i = 0; i < 3; ++i) {
     if (!l.Clip(i, Edge_m(min_key[i]) - margin, Edge_m(max_key[i] + 1) + margin, u0, u1)) {
@@ -509,6 +537,16 @@ Environment::Columns::RayVoxelsResult Environment::Columns::RayVoxels(const octo
     return true;
   };
   const Eigen::Vector3d end = l.o + l.d;
+  // The end's voxel, passed over by the walk: for a fat ray only when every
+  // b' lies in it, by more than the margin in x and y (all share b's z).
+  auto end_voxel = [&](const octomap::OcTreeKey& k) {
+    if (k != key_end) return false;
+    if (!fat) return true;
+    for (int i = 0; i < 2; ++i) {
+      if (end[i] - margin < Edge_m(k[i]) || end[i] + margin >= Edge_m(k[i] + 1)) return false;
+    }
+    return true;
+  };
   auto at_end = [&](const octomap::OcTreeKey& k) {
     for (int i = 0; i < 3; ++i) {
       if (end[i] < Edge_m(k[i]) - margin || end[i] > Edge_m(k[i] + 1) + margin) return false;
@@ -519,7 +557,7 @@ Environment::Columns::RayVoxelsResult Environment::Columns::RayVoxels(const octo
   // (below) or a voxel at the end (where the walk may stop; after the
   // walk, and only when it is needed): up to there the walk visits free
   // voxels only, and goes on.
-  double first_u = 1.0, t0 = 0.0, t1 = 0.0;
+  double first_u = 1.0, last_u = 0.0, t0 = 0.0, t1 = 0.0;
   bool unknown = false;
   // (Clamped: far ends make z, and so the margin, huge.)
   auto key_of = [&](double z) {
@@ -542,11 +580,14 @@ Environment::Columns::RayVoxelsResult Environment::Columns::RayVoxels(const octo
                                                    static_cast<octomap::key_type>(kz));
                         if (!Occupied(tree, k)) continue;
                         if (!keys_in_range()) return true;  // stops the walk: no verdict
-                        if (k == key_end || !meets(k, margin, t0, t1)) continue;
+                        if (end_voxel(k) || !meets(k, margin, t0, t1)) continue;
                         double s0 = 0.0, s1 = 0.0;
-                        if (!at_end(k) && meets(k, -margin, s0, s1)) return true;  // the walk passes through it
+                        // (A voxel shrunk by a fat ray's margin of half a voxel or more is
+                        // empty: Clip would take the reversed slab for one.)
+                        if (deep_possible && !at_end(k) && meets(k, -margin, s0, s1)) return true;  // the walk passes through it
                         unknown = true;
                         first_u = std::min(first_u, t0);
+                        last_u = std::max(last_u, t1);
                       }
                       return false;
                     });
@@ -556,7 +597,7 @@ Environment::Columns::RayVoxelsResult Environment::Columns::RayVoxels(const octo
     out.verdict = RayVerdict::kBlocked;
   } else if (!unknown) {
     out.verdict = RayVerdict::kClear;
-  } else {
+  } else if (!fat) {
     for (int dz = -1; dz <= 1; ++dz) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
@@ -567,8 +608,9 @@ Environment::Columns::RayVoxelsResult Environment::Columns::RayVoxels(const octo
         }
       }
     }
-    // Metres along the walk, less a few margins for its rounding.
+    // Metres along the walk, less (plus) a few margins for its rounding.
     out.skip_to_m = first_u * l.d.norm() - 4.0 * margin;
+    out.stop_after_m = last_u * l.d.norm() + 4.0 * margin;
   }
   return out;
 }
@@ -812,7 +854,7 @@ bool Environment::Blocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b) co
         hit = columns_->Occupied(*tree_, k);
         return hit;  // the first occupied voxel decides
       },
-      near.skip_to_m);
+      near.skip_to_m, near.stop_after_m);
   return hit;
 }
 
@@ -828,6 +870,19 @@ double Environment::OccupiedLength_m(const Eigen::Vector3d& a, const Eigen::Vect
     return 0.0;
   }
   return (b - a).norm() * static_cast<double>(hit) / static_cast<double>(size);
+}
+
+bool Environment::LinkPowerFactorNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius_m,
+                                      double& factor) const {
+  if (empty()) {
+    factor = 1.0;
+    return true;
+  }
+  if (params_.loss_db_per_m > 0.0) return false;
+  const Columns::RayVerdict v = columns_->RayVoxels(*tree_, a, b, radius_m).verdict;
+  if (v == Columns::RayVerdict::kUnknown) return false;
+  factor = v == Columns::RayVerdict::kBlocked ? blocked_factor_ : 1.0;
+  return true;
 }
 
 double Environment::LinkPowerFactor(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {

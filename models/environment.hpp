@@ -130,6 +130,13 @@ class Environment {
   /// 10^(-loss/10) with the fixed loss, or the per-metre loss times
   /// OccupiedLength_m when loss_db_per_m > 0.
   double LinkPowerFactor(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  /// LinkPowerFactor(a, b') of every b' = b + (dx, dy, 0) with |dx|, |dy| <=
+  /// radius_m at once, when one value holds for all of them and the voxels
+  /// near the segments prove it (then true, and `factor` is that value,
+  /// exactly LinkPowerFactor's); false when undecided (each b' its own ray).
+  /// The fixed-loss model only (false with loss_db_per_m > 0). For the
+  /// six-point stencils of the worst-case search in a city.
+  bool LinkPowerFactorNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius_m, double& factor) const;
   /// True only if no occupied voxel (widened by the ray walk's rounding
   /// margin) meets the convex hull of `apex` (z > 0) and the ground
   /// rectangle [lo_xy, hi_xy] x {0}: then every link from `apex` to a point

@@ -212,15 +212,19 @@ BoundLinkBudget SlotScorer::BoundBudget(const Eigen::Vector3d& q_J_m, const Eige
   return b;
 }
 
-double SlotScorer::EveSignal_w(double x_m, double y_m, const LinkFactorMap* bs_links) const {
+double SlotScorer::EveSignalLineOfSight_w(double x_m, double y_m) const {
   const Eigen::Vector3d& q_B = scenario_->base_station.position_m;
   const double dx = x_m - q_B.x(), dy = y_m - q_B.y(), dz = -q_B.z();
   const double d2 = dx * dx + dy * dy + dz * dz;
   const std::complex<double> af = bs_.Gain(dx / std::sqrt(d2), 0.0, w_B_.data());
   // beta0 d^-alpha as (d^2)^(-alpha/2): one pow, no extra sqrt.
-  const double p =
-      scenario_->base_station.power_w * beta0_ * std::pow(d2, -0.5 * scenario_->path_loss.bs_eve) * std::norm(af);
+  return scenario_->base_station.power_w * beta0_ * std::pow(d2, -0.5 * scenario_->path_loss.bs_eve) * std::norm(af);
+}
+
+double SlotScorer::EveSignal_w(double x_m, double y_m, const LinkFactorMap* bs_links) const {
+  const double p = EveSignalLineOfSight_w(x_m, y_m);
   if (!env_) return p;
+  const Eigen::Vector3d& q_B = scenario_->base_station.position_m;
   return p * (LinkFactorMap::Serves(bs_links, q_B) ? bs_links->Factor(*env_, x_m, y_m)
                                        : env_->LinkPowerFactor(q_B, Eigen::Vector3d(x_m, y_m, 0.0)));
 }
@@ -233,13 +237,18 @@ std::complex<double> SlotScorer::JammingArrayGain(const SlotState& slot, double 
   return ma_.Gain(u_x, u_y, slot.w_J.data());
 }
 
-Jamming SlotScorer::JammingAt(const SlotState& slot, double x_m, double y_m, const LinkFactorMap* uav_links) const {
+Jamming SlotScorer::JammingLineOfSight(const SlotState& slot, double x_m, double y_m) const {
   const double dx = x_m - slot.q_J_m.x(), dy = y_m - slot.q_J_m.y(), dz = -slot.q_J_m.z();
   const double d2 = dx * dx + dy * dy + dz * dz;
   Jamming j;
   j.array_gain = JammingArrayGain(slot, x_m, y_m);
   j.power_w = scenario_->jammer.power_w * beta0_ * std::pow(d2, -0.5 * scenario_->path_loss.jammer_eve) *
               std::norm(j.array_gain);
+  return j;
+}
+
+Jamming SlotScorer::JammingAt(const SlotState& slot, double x_m, double y_m, const LinkFactorMap* uav_links) const {
+  Jamming j = JammingLineOfSight(slot, x_m, y_m);
   if (env_) {
     j.power_w *= LinkFactorMap::Serves(uav_links, slot.q_J_m) ? uav_links->Factor(*env_, x_m, y_m)
                                                   : env_->LinkPowerFactor(slot.q_J_m, Eigen::Vector3d(x_m, y_m, 0.0));

@@ -116,12 +116,18 @@ class SlotScorer {
   /// BS, optional) gives the factor where it proves it, without the ray: the
   /// same number.
   double EveSignal_w(double x_m, double y_m, const LinkFactorMap* bs_links = nullptr) const;
+  /// EveSignal_w without the map's factor (line of sight), which the caller
+  /// multiplies in: EveSignal_w is exactly this times the factor.
+  double EveSignalLineOfSight_w(double x_m, double y_m) const;
   /// g_Je^H w_J toward (x, y, 0) alone: no path gain, no ray cast (what a
   /// search for the jamming beam's zeros needs).
   std::complex<double> JammingArrayGain(const SlotState& slot, double x_m, double y_m) const;
   /// The jamming at (x, y, 0) in `slot` (with the UAV -> eve link's factor;
   /// `uav_links`, a map from this slot's UAV, optional, as in EveSignal_w).
   Jamming JammingAt(const SlotState& slot, double x_m, double y_m, const LinkFactorMap* uav_links = nullptr) const;
+  /// JammingAt without the map's factor (line of sight): JammingAt's power
+  /// is exactly this one's times the factor.
+  Jamming JammingLineOfSight(const SlotState& slot, double x_m, double y_m) const;
   /// EveAt's SINR with analytic first and second derivatives of its log
   /// (chain rule through the distances, directions and array gains). In a
   /// city the point's link factors multiply the powers and count as

@@ -131,7 +131,8 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
   // (A BS on the ground keeps its rays: a map needs its node above it.)
   if (const Environment* env = scorer.environment();
       env != nullptr && options_.link_maps && s.base_station.position_m.z() > 0.0) {
-    cache->bs_links.emplace(*env, s.base_station.position_m, center_, LinkMapHalfWidth_m(), LinkMapCell_m());
+    cache->bs_links.emplace(*env, s.base_station.position_m, center_, LinkMapHalfWidth_m(),
+                            LinkMapCell_m(kBsLinkMapCells));
   }
   const LinkFactorMap* bs_links = cache->bs_links ? &*cache->bs_links : nullptr;
   // Every stride's lattice now, so that no copy of the search (one per
@@ -174,10 +175,12 @@ double WorstCaseSearch::GridCells(const Scenario& s, const WorstCaseOptions& opt
   return side * side;
 }
 
-// The grid's whole square in 64 x 64 cells (~2.2 m for the paper's disk). Measured on urban.yaml: the maps prove 94 -
-// 99.6 % of the disk and take 0.05 - 0.3 ms each (docs/performance.md).
+// The grid's whole square: the BS's map (once per scenario) in 64 x 64 cells (~2.2 m for urban.yaml's disk), each
+// slot's UAV map in 16 x 16 (~8.8 m). A UAV map is rebuilt every slot, and its finest cells, along the walls, cost
+// most of its ~600 hull tests at 64 x 64 (0.43 ms a slot, more than the rays they save); measured on the committed
+// urban plan, 16 x 16 is the fastest (docs/performance.md). The factors are the rays' at any size.
 double WorstCaseSearch::LinkMapHalfWidth_m() const { return (half_ + 1) * cell_m_; }
-double WorstCaseSearch::LinkMapCell_m() const { return 2.0 * LinkMapHalfWidth_m() / 64.0; }
+double WorstCaseSearch::LinkMapCell_m(int cells) const { return 2.0 * LinkMapHalfWidth_m() / cells; }
 
 WorstCaseSearch::Point WorstCaseSearch::GridPoint(int i, int j) const {
   return {center_.x() + (i - half_) * cell_m_, center_.y() + (j - half_) * cell_m_};
@@ -295,6 +298,39 @@ double WorstCaseSearch::Sinr(const SlotState& slot, Point p, WorstCaseResult& be
     return scorer_.EveSinrFrom(signal_w, jam_w);
   }
   return scorer_.EveSinrFrom(scorer_.EveSignal_w(p.x, p.y, bs_links_), scorer_.JammingAt(slot, p.x, p.y, UavLinks()).power_w);
+}
+
+void WorstCaseSearch::CityStencil(const SlotState& slot, Point center, const std::array<Point, 6>& q, double* sinr,
+                                  WorstCaseResult& best) const {
+  // Exactly Sinr() at each point, with fewer rays: a stencil is ~1e-3 of
+  // the trust radius across, so away from a shadow's edge one test of all
+  // the links into its square (Environment::LinkPowerFactorNear) gives
+  // each node's factor for all six points; where it cannot, each point
+  // casts its own ray, as before.
+  const Environment& env = *scorer_.environment();
+  const Eigen::Vector3d& q_B = scorer_.scenario().base_station.position_m;
+  const Eigen::Vector3d c(center.x, center.y, 0.0);
+  double radius_m = 0.0;
+  for (const Point& x : q) radius_m = std::max({radius_m, std::abs(x.x - center.x), std::abs(x.y - center.y)});
+  struct Near {
+    int state{0};  // 0 not yet tested, 1 proven (factor), -1 not
+    double factor{1.0};
+  };
+  auto factor = [&](const Eigen::Vector3d& node, const LinkFactorMap* map, Near& near, const Point& x) {
+    double f;
+    if (LinkFactorMap::Serves(map, node) && map->Lookup(x.x, x.y, f)) return f;
+    if (near.state == 0) near.state = env.LinkPowerFactorNear(node, c, radius_m, near.factor) ? 1 : -1;
+    return near.state > 0 ? near.factor : env.LinkPowerFactor(node, Eigen::Vector3d(x.x, x.y, 0.0));
+  };
+  Near bs, uav;
+  if (!options_.link_maps) bs.state = uav.state = -1;  // the reference: a ray per point
+  for (int i = 0; i < 6; ++i) {
+    ++best.evaluations;
+    const double signal_w = scorer_.EveSignalLineOfSight_w(q[i].x, q[i].y) * factor(q_B, bs_links_, bs, q[i]);
+    const double jam_w =
+        scorer_.JammingLineOfSight(slot, q[i].x, q[i].y).power_w * factor(slot.q_J_m, UavLinks(), uav, q[i]);
+    sinr[i] = scorer_.EveSinrFrom(signal_w, jam_w);
+  }
 }
 
 EveSinrJet WorstCaseSearch::Jet(const SlotState& slot, Point p, WorstCaseResult& best) const {
@@ -454,9 +490,11 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
   // slot), so the city keeps this.
   auto log_sinr = [&](Point q) { return std::log(Sinr(slot, q, best) + 1e-300); };
   // The stencil: over open ground in one batch (the same values as one by one).
-  auto log_stencil = [&](const std::array<Point, 6>& q, double* f) {
+  auto log_stencil = [&](Point center, const std::array<Point, 6>& q, double* f) {
     if (scorer_.environment() != nullptr) {
-      for (int i = 0; i < 6; ++i) f[i] = log_sinr(q[i]);
+      double sinr[6];
+      CityStencil(slot, center, q, sinr, best);
+      for (int i = 0; i < 6; ++i) f[i] = std::log(sinr[i] + 1e-300);
       return;
     }
     double x[6], y[6], signal_w[6], jam_w[6];
@@ -480,7 +518,8 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
       // curvature changes on the scale of the peak itself.
       const double h = std::max(0.1 * tol, 1e-3 * trust);
       double f[6];
-      log_stencil({Point{p.x + h, p.y}, Point{p.x - h, p.y}, Point{p.x, p.y + h}, Point{p.x, p.y - h},
+      log_stencil(p,
+                  {Point{p.x + h, p.y}, Point{p.x - h, p.y}, Point{p.x, p.y + h}, Point{p.x, p.y - h},
                    Point{p.x + h, p.y + h}, Point{p.x - h, p.y - h}},
                   f);
       const double fxp = f[0], fxm = f[1], fyp = f[2], fym = f[3], fpp = f[4], fmm = f[5];
@@ -597,7 +636,7 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   // (A UAV on or below the ground, which no valid plan has, keeps the rays.)
   if (const Environment* env = scorer_.environment();
       env != nullptr && options_.link_maps && slot.q_J_m.allFinite() && slot.q_J_m.z() > 0.0) {
-    uav_links_.Rebuild(*env, slot.q_J_m, center_, LinkMapHalfWidth_m(), LinkMapCell_m());
+    uav_links_.Rebuild(*env, slot.q_J_m, center_, LinkMapHalfWidth_m(), LinkMapCell_m(kUavLinkMapCells));
     uav_mapped_ = true;
   }
   // This slot's stride on the cached grid: as coarse as the UAV's actual
@@ -782,9 +821,18 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   // No point near a candidate can beat S kappa / sigma^2 (no jamming at all),
   // so candidates whose bound is below the best found need no refinement.
   int refinements = 0;
-  for (const Candidate& c : candidates_) {
+  for (auto it = candidates_.begin(); it != candidates_.end(); ++it) {
+    const Candidate& c = *it;
     if (refinements == options_.max_refinements) break;
     if (scorer_.EveSinrFrom(c.signal_w * options_.signal_margin, 0.0) <= best.sinr) continue;
+    // A point that is both a lattice-local maximum of the rate and a local
+    // minimum of |gain| without a zero is a candidate twice; its second
+    // ascent would retrace the first (in a city 15 % of the evaluations).
+    if (std::any_of(candidates_.begin(), it, [&c](const Candidate& d) {
+          return d.p.x == c.p.x && d.p.y == c.p.y && d.on_circle == c.on_circle;
+        })) {
+      continue;
+    }
     ++refinements;
     Refine(slot, c.p, 0.5 * h, c.on_circle, Analytic() && !c.zero_projection ? refinements : 0, best);
   }

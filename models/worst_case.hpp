@@ -24,6 +24,7 @@
 ///      (kappa = `signal_margin`) cannot beat the best found is skipped.
 /// See docs/model.md, "Worst case over the eve disk".
 
+#include <array>
 #include <complex>
 #include <memory>
 #include <optional>
@@ -46,8 +47,10 @@ struct WorstCaseOptions {
   double signal_margin{2.0};      ///< kappa: S varies less than this factor near a candidate
   double tolerance_m{1e-6};       ///< local refinement stops below this step
   /// In a city, prove the BS's and each slot's UAV's link factors over the
-  /// grid's square first (models/link_factor_map.hpp), so most points cast
-  /// no ray. The same result either way, to the bit (false: the reference).
+  /// grid's square first (models/link_factor_map.hpp), and each difference
+  /// stencil's at once where it can (Environment::LinkPowerFactorNear), so
+  /// most points cast no ray. The same result either way, to the bit
+  /// (false: the reference, a ray per point).
   bool link_maps{true};
   /// Over open ground: refine with analytic derivatives, the circle-basin
   /// memo and a single-precision grid (docs/model.md, "How the worst case is
@@ -132,6 +135,10 @@ class WorstCaseSearch {
   void Jammings(const SlotState& slot, const double* x, const double* y, std::size_t n, double* jam_w,
                 double* gain_re, double* gain_im) const;
   void Consider(Point p, double sinr, WorstCaseResult& best) const;
+  /// In a city: Sinr() at the six points q of a difference stencil around
+  /// `center`, the same numbers with fewer rays (see the .cpp).
+  void CityStencil(const SlotState& slot, Point center, const std::array<Point, 6>& q, double* sinr,
+                   WorstCaseResult& best) const;
   /// gamma_e at p with the derivatives of its log (one evaluation).
   EveSinrJet Jet(const SlotState& slot, Point p, WorstCaseResult& best) const;
   /// Local ascent from `start`; `on_circle`: start is a point of the
@@ -186,10 +193,12 @@ class WorstCaseSearch {
     std::vector<Lattice> lattices;  // stride kCellsPerStep + t at index t
     std::optional<LinkFactorMap> bs_links;  // in a city: the BS's link factors over the grid's square
   };
-  /// In a city, the half-width and cell of the link maps over the grid's
-  /// square (the BS's once, the UAV's every slot).
+  /// In a city, the half-width of the link maps over the grid's square (the
+  /// BS's once, the UAV's every slot) and their cells, `cells` per side.
   double LinkMapHalfWidth_m() const;
-  double LinkMapCell_m() const;
+  double LinkMapCell_m(int cells) const;
+  static constexpr int kBsLinkMapCells = 64;
+  static constexpr int kUavLinkMapCells = 16;
   /// The lattice of stride k with its circle, the BS signal cast from `bs_links`.
   Lattice MakeLattice(int k, const LinkFactorMap* bs_links) const;
   std::shared_ptr<const Cache> cache_;

@@ -428,6 +428,70 @@ TEST(EnvironmentTest, RaysFromAfarToAWallOrAlongAShadowEdgeEqualTheOctreeWalk) {
   EXPECT_TRUE(city.env->Blocked(a, b));
 }
 
+// LinkPowerFactorNear decides all links from a node into a ground square at
+// once (the city's difference stencils): wherever it decides, every point of
+// the square has that factor by the ray and by the octree walk. Squares from
+// a micrometre to a metre across, on shadow edges and at walls, where both
+// outcomes are common.
+TEST(EnvironmentTest, LinkPowerFactorNearHoldsForEveryLinkIntoItsSquare) {
+  for (const double res : {1.0, 0.5}) {
+    City city(res);
+    const Environment& env = *city.env;
+    const Reference ref{env.tree(), res};
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const std::vector<double> radii = {1e-6, 1e-4, 1e-3, 1e-2, 0.1, 0.5};
+    std::vector<Eigen::Vector2d> corners;
+    for (const BoxObstacle& b : city.params.boxes) {
+      for (const double x : {b.min_xy_m.x(), b.max_xy_m.x()}) {
+        for (const double y : {b.min_xy_m.y(), b.max_xy_m.y()}) corners.emplace_back(x, y);
+      }
+    }
+    int decided = 0, tests = 0, blocked = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const double phi = 2.0 * M_PI * u(rng), far = 60.0 + 150.0 * u(rng);
+      const Eigen::Vector3d a(20.0 + far * std::cos(phi), 30.0 + far * std::sin(phi), 1.0 + 60.0 * u(rng));
+      const Eigen::Vector2d c = corners[static_cast<std::size_t>(u(rng) * corners.size()) % corners.size()];
+      const double r = radii[static_cast<std::size_t>(i) % radii.size()];
+      Eigen::Vector3d b;
+      if (i % 2 == 0) {  // near the shadow edge of corner c
+        const double z_at_c = res * (std::floor(u(rng) * 6.0) + 0.5 + 0.49 * (u(rng) - 0.5));
+        if (z_at_c >= a.z()) continue;
+        const double s = a.z() / (a.z() - z_at_c);
+        const Eigen::Vector2d g = a.head<2>() + s * (c - a.head<2>());
+        const Eigen::Vector2d across = Eigen::Vector2d(-(c - a.head<2>()).y(), (c - a.head<2>()).x()).normalized();
+        b << g + across * (3.0 * r * (u(rng) - 0.5)), 0.0;
+      } else if (i % 4 == 1) {  // at or next to a wall (an eve inside a wall's first voxel row too)
+        b << c.x() + 4.0 * (u(rng) - 0.5), c.y() + 4.0 * (u(rng) - 0.5), 0.0;
+      } else {
+        // Inside the wall one voxel thick (x in [60, 61]), often within r of a
+        // face: the links to the square's far side cross b's own voxel.
+        b << (u(rng) < 0.5 ? 60.0 + 2.0 * r * u(rng) : 61.0 - 2.0 * r * u(rng)), 56.0 + 18.0 * u(rng), 0.0;
+      }
+      ++tests;
+      double factor = -1.0;
+      if (!env.LinkPowerFactorNear(a, b, r, factor)) continue;
+      ++decided;
+      blocked += factor < 1.0;
+      for (int k = 0; k < 16; ++k) {
+        // The corners, the edges' midpoints, a stencil's points, random ones.
+        static const double kOffsets[12][2] = {{-1, -1}, {1, -1}, {-1, 1}, {1, 1}, {0, -1}, {0, 1},
+                                               {-1, 0},  {1, 0},  {0, 0},  {1, 1}, {-1, -1}, {0.5, -0.5}};
+        const double dx = k < 12 ? kOffsets[k][0] : 2.0 * u(rng) - 1.0, dy = k < 12 ? kOffsets[k][1] : 2.0 * u(rng) - 1.0;
+        const Eigen::Vector3d q(b.x() + r * dx, b.y() + r * dy, 0.0);
+        SCOPED_TRACE(testing::Message() << "res " << res << " test " << i << " r " << r << ": " << a.transpose()
+                                        << " -> " << q.transpose() << " (square around " << b.transpose() << ")");
+        ASSERT_EQ(env.LinkPowerFactor(a, q), factor);
+        ASSERT_EQ(ref.Blocked(a, q), factor < 1.0);
+      }
+    }
+    EXPECT_GT(decided, tests / 5) << res;
+    EXPECT_LT(decided, tests - tests / 10) << res;
+    EXPECT_GT(blocked, decided / 10) << res;
+    EXPECT_LT(blocked, decided - decided / 10) << res;
+  }
+}
+
 // HullClear walks only the columns under the hull's ground shadow (the
 // apex and the rectangle), row by row. Wherever it says clear, no ray from
 // the apex into the rectangle may be blocked; rectangles at walls and
