@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -255,8 +256,10 @@ struct Environment::Columns {
     double skip_to_m{0.0};
     double stop_after_m{std::numeric_limits<double>::infinity()};
   };
+  // `near`: the columns that can come near every segment the verdict is
+  // for (NearColumns), instead of those along the ray.
   RayVoxelsResult RayVoxels(const octomap::OcTree& tree, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                            double radius_m = 0.0) const;
+                            double radius_m = 0.0, const std::span<const std::uint32_t>* near = nullptr) const;
   // Exactly the test of InCollision's leaf loop over the key box [lo, hi]
   // when all_finest (as the tree is built: lazily, never pruned); else true.
   bool NearOccupied(const octomap::OcTree& tree, const Eigen::Vector3d& p, double radius_m,
@@ -264,11 +267,12 @@ struct Environment::Columns {
   // False only when no column box (widened by margin) meets the hull of
   // apex and the ground rectangle [lo, hi].
   bool HullMayHit(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
+  double HullMargin_m(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
   // One occupied column's box (its span's bottom to top).
   struct ColumnBox {
     double x0, x1, y0, y1, z0, z1;
   };
-  // Calls on_column(box) for each column box that meets the hull widened by
+  // Calls on_column(box, j * nx + i) for each column box that meets the hull widened by
   // margin (stops at the first true; returns whether it stopped).
   template <typename F>
   bool VisitHullColumns(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
@@ -479,8 +483,8 @@ bool Environment::Columns::RayMayHit(const Eigen::Vector3d& a, const Eigen::Vect
 
 Environment::Columns::RayVoxelsResult Environment::Columns::RayVoxels(const octomap::OcTree& tree,
                                                                       const Eigen::Vector3d& a,
-                                                                      const Eigen::Vector3d& b,
-                                                                      double radius_m) const {
+                                                                      const Eigen::Vector3d& b, double radius_m,
+                                                                      const std::span<const std::uint32_t>* near) const {
   RayVoxelsResult out;
   // Voxel by voxel needs the bits and columns one voxel wide.
   if (bits.empty() || shift != 0 || !a.allFinite() || !b.allFinite() || !(radius_m >= 0.0)) return out;
@@ -563,35 +567,58 @@ Environment::Columns::RayVoxelsResult Environment::Columns::RayVoxels(const octo
   auto key_of = [&](double z) {
     return FloorToInt(std::clamp(z / res_m, -1.0 - key_offset, double(max_key[2] + 1 - key_offset))) + key_offset;
   };
+  // One column (i, j) over the part [w0, w1] of the segment that comes
+  // within the margin of it; true stops: blocked, or keys out of range.
+  auto column = [&](int i, int j, double w0, double w1) {
+    const Span& span = cells[static_cast<std::size_t>(j) * nx + i];
+    const double za = l.At(2, w0), zb = l.At(2, w1);
+    if (!ZOverlaps(span, za, zb, margin)) return false;
+    const int kz_lo = std::max<int>(span.bottom, key_of(std::min(za, zb) - margin));
+    const int kz_hi = std::min<int>(span.top, key_of(std::max(za, zb) + margin));
+    for (int kz = kz_lo; kz <= kz_hi; ++kz) {
+      const octomap::OcTreeKey k(static_cast<octomap::key_type>(kx0 + i), static_cast<octomap::key_type>(ky0 + j),
+                                 static_cast<octomap::key_type>(kz));
+      if (!Occupied(tree, k)) continue;
+      if (!keys_in_range()) return true;  // stops the walk: no verdict
+      if (end_voxel(k) || !meets(k, margin, t0, t1)) continue;
+      double s0 = 0.0, s1 = 0.0;
+      // (A voxel shrunk by a fat ray's margin of half a voxel or more is
+      // empty: Clip would take the reversed slab for one.)
+      if (deep_possible && !at_end(k) && meets(k, -margin, s0, s1)) return true;  // the walk passes through it
+      unknown = true;
+      first_u = std::min(first_u, t0);
+      last_u = std::max(last_u, t1);
+    }
+    return false;
+  };
   const double x0 = Edge_m(kx0), y0 = Edge_m(ky0), c = cell_m();
-  const bool blocked =
-      Walk(l, u0, u1, margin, x0, y0, c * kTile, 0, tnx - 1, 0, tny - 1, [&](int ti, int tj, double v0, double v1) {
-        if (!ZOverlaps(tiles[static_cast<std::size_t>(tj) * tnx + ti], l.At(2, v0), l.At(2, v1), margin)) return false;
-        return Walk(l, v0, v1, margin, x0, y0, c, ti * kTile, std::min(nx - 1, ti * kTile + kTile - 1), tj * kTile,
-                    std::min(ny - 1, tj * kTile + kTile - 1), [&](int i, int j, double w0, double w1) {
-                      const Span& span = cells[static_cast<std::size_t>(j) * nx + i];
-                      const double za = l.At(2, w0), zb = l.At(2, w1);
-                      if (!ZOverlaps(span, za, zb, margin)) return false;
-                      const int kz_lo = std::max<int>(span.bottom, key_of(std::min(za, zb) - margin));
-                      const int kz_hi = std::min<int>(span.top, key_of(std::max(za, zb) + margin));
-                      for (int kz = kz_lo; kz <= kz_hi; ++kz) {
-                        const octomap::OcTreeKey k(static_cast<octomap::key_type>(kx0 + i),
-                                                   static_cast<octomap::key_type>(ky0 + j),
-                                                   static_cast<octomap::key_type>(kz));
-                        if (!Occupied(tree, k)) continue;
-                        if (!keys_in_range()) return true;  // stops the walk: no verdict
-                        if (end_voxel(k) || !meets(k, margin, t0, t1)) continue;
-                        double s0 = 0.0, s1 = 0.0;
-                        // (A voxel shrunk by a fat ray's margin of half a voxel or more is
-                        // empty: Clip would take the reversed slab for one.)
-                        if (deep_possible && !at_end(k) && meets(k, -margin, s0, s1)) return true;  // the walk passes through it
-                        unknown = true;
-                        first_u = std::min(first_u, t0);
-                        last_u = std::max(last_u, t1);
-                      }
-                      return false;
-                    });
-      });
+  bool blocked = false;
+  if (near != nullptr) {
+    // Only the columns the caller's hull met (in any order: a verdict
+    // does not depend on it), each over its part of the segment.
+    for (const std::uint32_t index : *near) {
+      const int i = static_cast<int>(index % static_cast<std::uint32_t>(nx));
+      const int j = static_cast<int>(index / static_cast<std::uint32_t>(nx));
+      double w0 = u0, w1 = u1;
+      if (!l.Clip(0, x0 + i * c - margin, x0 + (i + 1) * c + margin, w0, w1) ||
+          !l.Clip(1, y0 + j * c - margin, y0 + (j + 1) * c + margin, w0, w1)) {
+        continue;
+      }
+      if (column(i, j, w0, w1)) {
+        blocked = true;
+        break;
+      }
+    }
+  } else {
+    blocked =
+        Walk(l, u0, u1, margin, x0, y0, c * kTile, 0, tnx - 1, 0, tny - 1, [&](int ti, int tj, double v0, double v1) {
+          if (!ZOverlaps(tiles[static_cast<std::size_t>(tj) * tnx + ti], l.At(2, v0), l.At(2, v1), margin)) {
+            return false;
+          }
+          return Walk(l, v0, v1, margin, x0, y0, c, ti * kTile, std::min(nx - 1, ti * kTile + kTile - 1), tj * kTile,
+                      std::min(ny - 1, tj * kTile + kTile - 1), column);
+        });
+  }
   if (keys < 0) return out;
   if (blocked) {
     out.verdict = RayVerdict::kBlocked;
@@ -721,7 +748,7 @@ bool Environment::Columns::VisitHullColumns(const Eigen::Vector3d& apex, const E
           const Span& s = cells[static_cast<std::size_t>(j) * nx + i];
           if (s.empty()) continue;
           const ColumnBox b = box(s, x0 + i * c, x0 + (i + 1) * c, y0 + j * c, y0 + (j + 1) * c);
-          if (meets(b) && on_column(b)) return true;
+          if (meets(b) && on_column(b, static_cast<std::uint32_t>(j * nx + i))) return true;
         }
       }
     }
@@ -729,14 +756,20 @@ bool Environment::Columns::VisitHullColumns(const Eigen::Vector3d& apex, const E
   return false;
 }
 
-bool Environment::Columns::HullMayHit(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo,
-                                      const Eigen::Vector2d& hi) const {
-  if (!(apex.z() > 0.0) || !apex.allFinite() || !lo.allFinite() || !hi.allFinite()) return true;
+double Environment::Columns::HullMargin_m(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo,
+                                          const Eigen::Vector2d& hi) const {
   // The ray walk's margin (RayMayHit): the voxels OctoMap visits lie within
   // float rounding of the segment.
   const double size = std::max({apex.cwiseAbs().maxCoeff(), lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()});
-  const double margin = 1e-4 * res_m + 1e-5 * size;
-  return VisitHullColumns(apex, lo, hi, margin, [](const ColumnBox&) { return true; });  // the first decides
+  return 1e-4 * res_m + 1e-5 * size;
+}
+
+bool Environment::Columns::HullMayHit(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo,
+                                      const Eigen::Vector2d& hi) const {
+  if (!(apex.z() > 0.0) || !apex.allFinite() || !lo.allFinite() || !hi.allFinite()) return true;
+  const double margin = HullMargin_m(apex, lo, hi);
+  return VisitHullColumns(apex, lo, hi, margin,
+                          [](const ColumnBox&, std::uint32_t) { return true; });  // the first decides
 }
 
 bool Environment::Columns::NearOccupied(const octomap::OcTree& tree, const Eigen::Vector3d& p, double radius_m,
@@ -839,14 +872,19 @@ double Environment::max_top_m() const {
 }
 
 bool Environment::Blocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  return BlockedNear(a, b, nullptr);
+}
+
+bool Environment::BlockedNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                              const std::span<const std::uint32_t>* near) const {
   if (empty()) return false;
   // Voxel by voxel first: most rays near a wall pass it, or through it, by
   // more than the walk's rounding. The rest (a ray grazing a corner: a
   // shadow's edge, where a city's worst eve stands) walk only the part
   // that comes near an occupied voxel.
-  const Columns::RayVoxelsResult near = columns_->RayVoxels(*tree_, a, b);
-  if (near.verdict != Columns::RayVerdict::kUnknown) return near.verdict == Columns::RayVerdict::kBlocked;
-  if (near.skip_to_m <= 0.0 && !columns_->RayMayHit(a, b)) return false;
+  const Columns::RayVoxelsResult voxels = columns_->RayVoxels(*tree_, a, b, 0.0, near);
+  if (voxels.verdict != Columns::RayVerdict::kUnknown) return voxels.verdict == Columns::RayVerdict::kBlocked;
+  if (voxels.skip_to_m <= 0.0 && !columns_->RayMayHit(a, b)) return false;
   bool hit = false;
   WalkRayKeys(
       *tree_, P(a), P(b),
@@ -854,7 +892,7 @@ bool Environment::Blocked(const Eigen::Vector3d& a, const Eigen::Vector3d& b) co
         hit = columns_->Occupied(*tree_, k);
         return hit;  // the first occupied voxel decides
       },
-      near.skip_to_m, near.stop_after_m);
+      voxels.skip_to_m, voxels.stop_after_m);
   return hit;
 }
 
@@ -872,14 +910,37 @@ double Environment::OccupiedLength_m(const Eigen::Vector3d& a, const Eigen::Vect
   return (b - a).norm() * static_cast<double>(hit) / static_cast<double>(size);
 }
 
+bool Environment::NearColumns(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo_xy, const Eigen::Vector2d& hi_xy,
+                              std::vector<std::uint32_t>& out) const {
+  // (The voxel test needs the voxel bits and columns one voxel wide.)
+  if (empty() || columns_->bits.empty() || columns_->shift != 0) return false;
+  if (!(apex.z() > 0.0) || !apex.allFinite() || !lo_xy.allFinite() || !hi_xy.allFinite()) return false;
+  // Twice the ray's margin: a ray's float segment, from the float ends,
+  // strays from the hull by float rounding (~1e-5 m at 200 m), far less
+  // than the margin (>= 1e-4 m); its voxel test looks within its margin.
+  const double margin = 2.0 * columns_->HullMargin_m(apex, lo_xy, hi_xy);
+  columns_->VisitHullColumns(apex, lo_xy, hi_xy, margin, [&](const Columns::ColumnBox&, std::uint32_t index) {
+    out.push_back(index);
+    return false;  // all of them
+  });
+  return true;
+}
+
+double Environment::LinkPowerFactor(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    std::span<const std::uint32_t> near) const {
+  if (empty()) return 1.0;
+  if (params_.loss_db_per_m > 0.0) return LinkPowerFactor(a, b);
+  return BlockedNear(a, b, &near) ? blocked_factor_ : 1.0;
+}
+
 bool Environment::LinkPowerFactorNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius_m,
-                                      double& factor) const {
+                                      double& factor, const std::span<const std::uint32_t>* near) const {
   if (empty()) {
     factor = 1.0;
     return true;
   }
   if (params_.loss_db_per_m > 0.0) return false;
-  const Columns::RayVerdict v = columns_->RayVoxels(*tree_, a, b, radius_m).verdict;
+  const Columns::RayVerdict v = columns_->RayVoxels(*tree_, a, b, radius_m, near).verdict;
   if (v == Columns::RayVerdict::kUnknown) return false;
   factor = v == Columns::RayVerdict::kBlocked ? blocked_factor_ : 1.0;
   return true;

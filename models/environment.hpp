@@ -39,7 +39,9 @@
 /// the tree and the column map (OctoMap's search and key computations do not
 /// modify it), so concurrent calls are safe.
 
+#include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -136,7 +138,25 @@ class Environment {
   /// exactly LinkPowerFactor's); false when undecided (each b' its own ray).
   /// The fixed-loss model only (false with loss_db_per_m > 0). For the
   /// six-point stencils of the worst-case search in a city.
-  bool LinkPowerFactorNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius_m, double& factor) const;
+  /// `near`, optional: NearColumns(a, lo, hi) of a rectangle holding the
+  /// whole square, as in LinkPowerFactor below.
+  bool LinkPowerFactorNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius_m, double& factor,
+                           const std::span<const std::uint32_t>* near = nullptr) const;
+  /// The occupied voxel columns that can come near a ray from `apex` (z > 0)
+  /// to any point of the ground rectangle [lo_xy, hi_xy] (those meeting the
+  /// hull of the two widened by twice the ray walk's margin), appended to
+  /// `out` as indices for `near` below; false, and nothing appended, where a
+  /// list cannot help (an empty map, columns coarser than a voxel, no voxel
+  /// bits) or the apex is not above the ground.
+  bool NearColumns(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo_xy, const Eigen::Vector2d& hi_xy,
+                   std::vector<std::uint32_t>& out) const;
+  /// LinkPowerFactor(a, b) exactly, with the ray's voxel test over the
+  /// columns `near` instead of those along the ray (a long ray over a city
+  /// meets many empty tiles). `near` must be NearColumns(a, lo, hi) of a
+  /// rectangle that holds (b.x, b.y), with b.z = 0: the caller's promise (a
+  /// list for another rectangle gives wrong factors). For the link factor
+  /// maps' undecided cells (models/link_factor_map.hpp).
+  double LinkPowerFactor(const Eigen::Vector3d& a, const Eigen::Vector3d& b, std::span<const std::uint32_t> near) const;
   /// True only if no occupied voxel (widened by the ray walk's rounding
   /// margin) meets the convex hull of `apex` (z > 0) and the ground
   /// rectangle [lo_xy, hi_xy] x {0}: then every link from `apex` to a point
@@ -158,6 +178,9 @@ class Environment {
 
  private:
   struct Columns;  // the per-column occupied z ranges of the fast tests
+  // Blocked, with the voxel test over `near` (NearColumns) when given.
+  bool BlockedNear(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                   const std::span<const std::uint32_t>* near) const;
 
   EnvironmentParams params_;
   std::unique_ptr<octomap::OcTree> tree_;

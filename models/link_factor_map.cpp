@@ -33,12 +33,14 @@ bool SegmentMeetsBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const E
 }  // namespace
 
 LinkFactorMap::LinkFactorMap(const Environment& environment, const Eigen::Vector3d& node,
-                             const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m) {
-  Rebuild(environment, node, center_xy_m, half_width_m, cell_m);
+                             const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m,
+                             bool near_columns) {
+  Rebuild(environment, node, center_xy_m, half_width_m, cell_m, near_columns);
 }
 
 void LinkFactorMap::Rebuild(const Environment& environment, const Eigen::Vector3d& node,
-                            const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m) {
+                            const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m,
+                            bool near_columns) {
   if (!node.allFinite() || !center_xy_m.allFinite() || !(node.z() > 0.0) || !(half_width_m > 0.0) ||
       !(cell_m > 0.0) || !std::isfinite(half_width_m) || !std::isfinite(cell_m)) {
     throw std::invalid_argument("LinkFactorMap: needs a finite node above the ground and a positive size and cell (got "
@@ -60,6 +62,9 @@ void LinkFactorMap::Rebuild(const Environment& environment, const Eigen::Vector3
   x0_m_ = center_xy_m.x() - half_width_m;
   y0_m_ = center_xy_m.y() - half_width_m;
   states_.assign((static_cast<std::size_t>(side_) * side_ + 31) / 32, 0);  // keeps its capacity
+  keep_near_ = near_columns;
+  near_.clear();
+  near_runs_.assign(near_columns ? static_cast<std::size_t>(side_) * side_ : 0, {0, 0});
 
   // Blocked proofs need a fixed loss per blocked link (a per-metre loss
   // needs each ray's length inside the buildings) and the scenario's solids.
@@ -128,12 +133,39 @@ void LinkFactorMap::Build(const Environment& env, int i0, int j0, int size) {
                            y0_m_ + (j0 + size) * cell_m_ + kCellPadding_m);
   if (env.HullClear(node_, lo, hi)) return Fill(i0, j0, size, kClear);
   if (Shadowed(lo, hi)) return Fill(i0, j0, size, kBlocked);
-  if (size == 1) return;  // unknown: its points take the ray
+  if (size == 1) {  // unknown: its points take the ray, over its near columns if kept
+    if (keep_near_) {
+      const auto begin = static_cast<std::uint32_t>(near_.size());
+      if (env.NearColumns(node_, lo, hi, near_)) {
+        near_runs_[static_cast<std::size_t>(i0) * side_ + j0] = {begin, static_cast<std::uint32_t>(near_.size())};
+      }
+    }
+    return;
+  }
   const int h = size / 2;
   Build(env, i0, j0, h);
   Build(env, i0 + h, j0, h);
   Build(env, i0, j0 + h, h);
   Build(env, i0 + h, j0 + h, h);
+}
+
+bool LinkFactorMap::NearColumnsOf(double x_m, double y_m, double radius_m,
+                                  std::span<const std::uint32_t>& near) const {
+  if (near_runs_.empty()) return false;
+  // The cells of the square's corners, as Lookup finds a point's: a point
+  // between them in x and in y lies in the same cell (the index is monotone).
+  auto cell = [&](double x, double y, std::size_t& i) {
+    const double fx = (x - x0_m_) * inv_cell_, fy = (y - y0_m_) * inv_cell_;
+    if (!(fx >= 0.0 && fx < side_ && fy >= 0.0 && fy < side_)) return false;
+    i = static_cast<std::size_t>(fx) * side_ + static_cast<std::size_t>(fy);
+    return true;
+  };
+  std::size_t lo = 0, hi = 0;
+  if (!cell(x_m - radius_m, y_m - radius_m, lo) || !cell(x_m + radius_m, y_m + radius_m, hi) || lo != hi) return false;
+  const auto [begin, end] = near_runs_[lo];
+  if (begin == end) return false;  // a decided cell, or none kept
+  near = std::span<const std::uint32_t>(near_.data() + begin, end - begin);
+  return true;
 }
 
 bool LinkFactorMap::Serves(const LinkFactorMap* links, const Eigen::Vector3d& node) {

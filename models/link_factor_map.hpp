@@ -32,6 +32,8 @@
 /// Immutable after construction; Lookup() is const and thread safe.
 
 #include <cstdint>
+#include <span>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -57,15 +59,19 @@ class LinkFactorMap {
   /// The raster covers the square of half-width `half_width_m` around
   /// `center_xy_m` in cells of at most `cell_m` (the side is a power of two
   /// cells, at most 2^kMaxLevels, past which the cells grow); `node` is the
-  /// BS or the UAV (z > 0).
+  /// BS or the UAV (z > 0). `near_columns`: also keep, per undecided cell,
+  /// the occupied columns that can come near a link into it
+  /// (Environment::NearColumns), so that Factor's ray there tests only
+  /// those (a map built once and asked often: the worst-case search's BS
+  /// map).
   /// @throws std::invalid_argument for a non-positive size or node height,
   ///   or a non-finite input.
   LinkFactorMap(const Environment& environment, const Eigen::Vector3d& node, const Eigen::Vector2d& center_xy_m,
-                double half_width_m, double cell_m);
+                double half_width_m, double cell_m, bool near_columns = false);
   /// The same as constructing anew, reusing this map's storage (a search
   /// that maps every slot allocates nothing after its first).
   void Rebuild(const Environment& environment, const Eigen::Vector3d& node, const Eigen::Vector2d& center_xy_m,
-               double half_width_m, double cell_m);
+               double half_width_m, double cell_m, bool near_columns = false);
 
   /// The link's power factor from the node to (x, y, 0) when the map proves
   /// it (exactly Environment::LinkPowerFactor), else false.
@@ -85,11 +91,20 @@ class LinkFactorMap {
   ///   its factors would be another link's).
   static bool Serves(const LinkFactorMap* links, const Eigen::Vector3d& node);
 
-  /// The factor at (x, y, 0): the map's, or the ray's where it has none.
+  /// The factor at (x, y, 0): the map's, or the ray's where it has none
+  /// (over the cell's near columns when the map keeps them: the same value).
   double Factor(const Environment& environment, double x_m, double y_m) const {
     double f;
-    return Lookup(x_m, y_m, f) ? f : environment.LinkPowerFactor(node_, Eigen::Vector3d(x_m, y_m, 0.0));
+    if (Lookup(x_m, y_m, f)) return f;
+    const Eigen::Vector3d p(x_m, y_m, 0.0);
+    std::span<const std::uint32_t> near;
+    return NearColumnsOf(x_m, y_m, 0.0, near) ? environment.LinkPowerFactor(node_, p, near)
+                                               : environment.LinkPowerFactor(node_, p);
   }
+  /// The near columns (Environment::NearColumns) of the undecided cell that
+  /// holds the whole square [x - r, x + r] x [y - r, y + r]; false when the
+  /// square is not in one such cell or the map keeps no lists.
+  bool NearColumnsOf(double x_m, double y_m, double radius_m, std::span<const std::uint32_t>& near) const;
 
   /// Shares of the raster's cells proven clear and blocked (0 when empty).
   double clear_fraction() const { return Fraction(kClear); }
@@ -121,6 +136,9 @@ class LinkFactorMap {
   double blocked_factor_{1.0};
   std::vector<Core> cores_;
   std::vector<std::uint64_t> states_;  // 2 bits per cell, cell (i, j) at i * side_ + j
+  bool keep_near_{false};
+  std::vector<std::uint32_t> near_;  // the undecided cells' near columns, one run per cell
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> near_runs_;  // per cell [begin, end) in near_; empty: none
 };
 
 }  // namespace uavsec

@@ -9,6 +9,7 @@
 #include <initializer_list>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 
 #include "models/eve_batch.hpp"
@@ -132,7 +133,7 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
   if (const Environment* env = scorer.environment();
       env != nullptr && options_.link_maps && s.base_station.position_m.z() > 0.0) {
     cache->bs_links.emplace(*env, s.base_station.position_m, center_, LinkMapHalfWidth_m(),
-                            LinkMapCell_m(kBsLinkMapCells));
+                            LinkMapCell_m(kBsLinkMapCells), /*near_columns=*/true);
   }
   const LinkFactorMap* bs_links = cache->bs_links ? &*cache->bs_links : nullptr;
   // Every stride's lattice now, so that no copy of the search (one per
@@ -317,10 +318,17 @@ void WorstCaseSearch::CityStencil(const SlotState& slot, Point center, const std
     double factor{1.0};
   };
   auto factor = [&](const Eigen::Vector3d& node, const LinkFactorMap* map, Near& near, const Point& x) {
+    const bool mapped = LinkFactorMap::Serves(map, node);
     double f;
-    if (LinkFactorMap::Serves(map, node) && map->Lookup(x.x, x.y, f)) return f;
-    if (near.state == 0) near.state = env.LinkPowerFactorNear(node, c, radius_m, near.factor) ? 1 : -1;
-    return near.state > 0 ? near.factor : env.LinkPowerFactor(node, Eigen::Vector3d(x.x, x.y, 0.0));
+    if (mapped && map->Lookup(x.x, x.y, f)) return f;
+    if (near.state == 0) {
+      // Over the map cell's near columns when the whole square is in one.
+      std::span<const std::uint32_t> columns;
+      const bool listed = mapped && map->NearColumnsOf(center.x, center.y, radius_m, columns);
+      near.state = env.LinkPowerFactorNear(node, c, radius_m, near.factor, listed ? &columns : nullptr) ? 1 : -1;
+    }
+    if (near.state > 0) return near.factor;
+    return mapped ? map->Factor(env, x.x, x.y) : env.LinkPowerFactor(node, Eigen::Vector3d(x.x, x.y, 0.0));
   };
   Near bs, uav;
   if (!options_.link_maps) bs.state = uav.state = -1;  // the reference: a ray per point

@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <span>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -525,6 +526,80 @@ TEST(EnvironmentTest, AClearHullHasNoBlockedRayIntoItsRectangle) {
     }
     EXPECT_GT(clear, tests / 5) << res;
     EXPECT_LT(clear, tests - tests / 5) << res;
+  }
+}
+
+// NearColumns lists the columns that can come near a ray from an apex into
+// a ground rectangle; the ray's voxel test over that list alone must give
+// every ray into the rectangle its factor, and so must the widened test of
+// a square inside it. Rectangles at walls and corners, from apexes near and
+// far, high and low, points on the rectangle's edges and inside, and on the
+// shadow edges of the boxes' corners that cross it.
+TEST(EnvironmentTest, NearColumnsGiveEveryRayIntoTheirRectangleItsFactor) {
+  for (const double res : {1.0, 0.5}) {
+    City city(res);
+    const Environment& env = *city.env;
+    const Reference ref{env.tree(), res};
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<Eigen::Vector2d> corners;
+    for (const BoxObstacle& b : city.params.boxes) {
+      for (const double x : {b.min_xy_m.x(), b.max_xy_m.x()}) {
+        for (const double y : {b.min_xy_m.y(), b.max_xy_m.y()}) corners.emplace_back(x, y);
+      }
+    }
+    std::vector<std::uint32_t> near;
+    int blocked = 0, rays = 0, listed = 0, fat_decided = 0;
+    for (int i = 0; i < 1500; ++i) {
+      const double phi = 2.0 * M_PI * u(rng), far = (i % 3 == 0 ? 5.0 : 40.0) + 150.0 * u(rng);
+      const Eigen::Vector3d apex(35.0 + far * std::cos(phi), 40.0 + far * std::sin(phi), 2.0 + 70.0 * u(rng));
+      const BoxObstacle& b = city.params.boxes[static_cast<std::size_t>(u(rng) * 3) % 3];
+      const Eigen::Vector2d lo = i % 2 ? Eigen::Vector2d(-10.0 + 100.0 * u(rng), -10.0 + 100.0 * u(rng))
+                                       : Eigen::Vector2d(u(rng) < 0.5 ? b.min_xy_m.x() - 3.0 * u(rng) : b.max_xy_m.x(),
+                                                         b.min_xy_m.y() + (b.max_xy_m.y() - b.min_xy_m.y()) * u(rng));
+      const Eigen::Vector2d hi = lo + Eigen::Vector2d(0.2 + 5.8 * u(rng), 0.2 + 5.8 * u(rng));
+      near.clear();
+      ASSERT_TRUE(env.NearColumns(apex, lo, hi, near));
+      listed += !near.empty();
+      const std::span<const std::uint32_t> list(near);
+      std::vector<Eigen::Vector3d> points;
+      for (int k = 0; k < 24; ++k) {
+        points.emplace_back(lo.x() + (hi.x() - lo.x()) * (k < 4 ? k % 2 : u(rng)),
+                            lo.y() + (hi.y() - lo.y()) * (k < 4 ? k / 2 : u(rng)), 0.0);
+      }
+      for (const Eigen::Vector2d& c : corners) {  // shadow edges through the rectangle
+        const double z_at_c = res * (std::floor(u(rng) * 6.0) + 0.5);
+        if (z_at_c >= apex.z()) continue;
+        const Eigen::Vector2d g = apex.head<2>() + apex.z() / (apex.z() - z_at_c) * (c - apex.head<2>());
+        for (const double off : {0.0, 1e-6, -1e-6, 1e-3, -1e-3}) {
+          const Eigen::Vector2d q = g + off * Eigen::Vector2d(1.0, -1.0);
+          if ((q.array() >= lo.array()).all() && (q.array() <= hi.array()).all()) points.emplace_back(q.x(), q.y(), 0.0);
+        }
+      }
+      for (const Eigen::Vector3d& q : points) {
+        SCOPED_TRACE(testing::Message() << "res " << res << " test " << i << ": " << apex.transpose() << " -> "
+                                        << q.transpose() << " in [" << lo.transpose() << "], [" << hi.transpose()
+                                        << "], " << near.size() << " columns");
+        const double want = env.LinkPowerFactor(apex, q);
+        ASSERT_EQ(ref.Blocked(apex, q), want < 1.0);
+        ASSERT_EQ(env.LinkPowerFactor(apex, q, list), want);
+        ++rays;
+        blocked += want < 1.0;
+        // A small square around q inside the rectangle, decided at once.
+        const double r = 0.05 * (hi - lo).minCoeff() * u(rng);
+        if (q.x() - r < lo.x() || q.x() + r > hi.x() || q.y() - r < lo.y() || q.y() + r > hi.y()) continue;
+        double factor = -1.0;
+        if (!env.LinkPowerFactorNear(apex, q, r, factor, &list)) continue;
+        ++fat_decided;
+        for (const double dx : {-r, 0.0, r}) {
+          for (const double dy : {-r, 0.0, r}) ASSERT_EQ(env.LinkPowerFactor(apex, q + Eigen::Vector3d(dx, dy, 0.0)), factor);
+        }
+      }
+    }
+    EXPECT_GT(listed, 1500 / 3) << res;
+    EXPECT_GT(blocked, rays / 10) << res;
+    EXPECT_LT(blocked, rays - rays / 10) << res;
+    EXPECT_GT(fat_decided, rays / 4) << res;
   }
 }
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <vector>
+#include <span>
 
 #include <gtest/gtest.h>
 
@@ -150,6 +152,59 @@ TEST(LinkFactorMapTest, RandomCitiesAgreeWithTheRay) {
     const LinkFactorMap map(env, node, {0.0, 0.0}, 50.0, 0.5 + u(rng));
     const Counts c = CheckAgainstTheRay(env, map, {0.0, 0.0}, 50.0, 10000, 100 + city);
     EXPECT_GT(c.known, 0.8 * c.inside) << "city " << city;
+  }
+}
+
+// A map that keeps its undecided cells' near columns gives the ray's factor
+// there too (Factor, and the list of a square inside one cell): random
+// points, and points on the shadow edges of the buildings' corners, which
+// is where the undecided cells are. The decided cells are those of the map
+// without lists.
+TEST(LinkFactorMapTest, KeptNearColumnsGiveTheRaysFactorInUndecidedCells) {
+  const Environment env(Urban());
+  const EnvironmentParams p = Urban();
+  const Eigen::Vector2d center(150.0, 100.0);
+  const double half = 60.0;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-half, half), unit(0.0, 1.0);
+  const Eigen::Vector3d nodes[] = {{0.0, 0.0, 12.5}, {160.0, 20.0, 50.0}, {100.0, 60.0, 50.0}, {55.0, 0.0, 80.0}};
+  for (const Eigen::Vector3d& node : nodes) {
+    const LinkFactorMap plain(env, node, center, half, 2.0), kept(env, node, center, half, 2.0, true);
+    EXPECT_EQ(kept.clear_fraction(), plain.clear_fraction());
+    EXPECT_EQ(kept.blocked_fraction(), plain.blocked_fraction());
+    std::vector<Eigen::Vector2d> points;
+    for (int k = 0; k < 6000; ++k) points.emplace_back(center.x() + u(rng), center.y() + u(rng));
+    for (const BoxObstacle& b : p.boxes) {
+      for (const double x : {b.min_xy_m.x(), b.max_xy_m.x()}) {
+        for (const double y : {b.min_xy_m.y(), b.max_xy_m.y()}) {
+          for (int k = 0; k < 40; ++k) {
+            const double z = 0.5 + std::floor(unit(rng) * std::min(b.height_m, node.z() - 1.0));
+            const Eigen::Vector2d c(x, y);
+            const Eigen::Vector2d g = node.head<2>() + node.z() / (node.z() - z) * (c - node.head<2>());
+            points.push_back(g + 1e-3 * (unit(rng) - 0.5) * Eigen::Vector2d(1.0, 1.0));
+          }
+        }
+      }
+    }
+    int listed = 0;
+    for (const Eigen::Vector2d& q : points) {
+      const double ray = env.LinkPowerFactor(node, {q.x(), q.y(), 0.0});
+      ASSERT_EQ(kept.Factor(env, q.x(), q.y()), ray) << "node " << node.transpose() << ", point " << q.transpose();
+      std::span<const std::uint32_t> near;
+      if (!kept.NearColumnsOf(q.x(), q.y(), 0.0, near)) continue;
+      ++listed;
+      double f;
+      EXPECT_FALSE(plain.Lookup(q.x(), q.y(), f));  // lists only where the map does not decide
+      const double r = 1e-3;
+      if (!kept.NearColumnsOf(q.x(), q.y(), r, near)) continue;
+      if (!env.LinkPowerFactorNear(node, {q.x(), q.y(), 0.0}, r, f, &near)) continue;
+      for (const double dx : {-r, r}) {
+        for (const double dy : {-r, r}) {
+          ASSERT_EQ(env.LinkPowerFactor(node, {q.x() + dx, q.y() + dy, 0.0}), f) << "node " << node.transpose();
+        }
+      }
+    }
+    EXPECT_GT(listed, 100) << "node " << node.transpose();
   }
 }
 
