@@ -57,7 +57,10 @@ PointScorer::PointScorer(const World& world, const Plan& plan, bool link_maps) {
     const double half_m = s.eve.radius_m + 1.0;
     const double cell_m = 2.0 * half_m / 64.0;
     const Eigen::Vector3d& q_B = s.base_station.position_m;
-    if (q_B.z() > 0.0) p->bs_links.emplace(*env, q_B, center, half_m, cell_m);  // a BS on the ground: the rays
+    // The BS map is built once per run: its undecided cells keep their near
+    // columns (link_factor_map.hpp), which its rays there test alone. (A BS
+    // on the ground gets no map: its points take the rays.)
+    if (q_B.z() > 0.0) p->bs_links.emplace(*env, q_B, center, half_m, cell_m, /*near_columns=*/true);
     for (const SlotState& slot : p->slots) {
       // A UAV on or below the ground (no valid plan has one) gets an empty
       // map: its points take the ray.
