@@ -225,6 +225,50 @@ struct City {
   }
 };
 
+// The outer corners of the city's boxes' footprints (the shadow edges and
+// walls the hard rays aim at).
+std::vector<Eigen::Vector2d> BoxCorners(const City& city) {
+  std::vector<Eigen::Vector2d> corners;
+  for (const BoxObstacle& b : city.params.boxes) {
+    for (const double x : {b.min_xy_m.x(), b.max_xy_m.x()}) {
+      for (const double y : {b.min_xy_m.y(), b.max_xy_m.y()}) corners.emplace_back(x, y);
+    }
+  }
+  return corners;
+}
+
+// The ground point on the shadow edge of corner c from node a, where the
+// ray over c passes it at height z_at_c (< a.z), and the unit ground vector
+// across the edge there.
+struct EdgePoint {
+  Eigen::Vector2d at, across;
+};
+EdgePoint ShadowEdge(const Eigen::Vector3d& a, const Eigen::Vector2d& c, double z_at_c) {
+  const double s = a.z() / (a.z() - z_at_c);  // the ground at a + s (c - a)
+  const Eigen::Vector2d d = c - a.head<2>();
+  return {a.head<2>() + s * d, Eigen::Vector2d(-d.y(), d.x()).normalized()};
+}
+
+// An apex 5 or 40 m plus up to `spread_m` away, 2 - 72 m high, and a ground
+// rectangle 0.2 - 6 m wide somewhere in the city (odd i) or touching a
+// box's wall (even i): the hulls of the link maps' cells.
+struct Hull {
+  Eigen::Vector3d apex;
+  Eigen::Vector2d lo, hi;
+};
+Hull RandomHull(const City& city, int i, double spread_m, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double phi = 2.0 * M_PI * u(rng), far = (i % 3 == 0 ? 5.0 : 40.0) + spread_m * u(rng);
+  Hull h;
+  h.apex = Eigen::Vector3d(35.0 + far * std::cos(phi), 40.0 + far * std::sin(phi), 2.0 + 70.0 * u(rng));
+  const BoxObstacle& b = city.params.boxes[static_cast<std::size_t>(u(rng) * 3) % 3];
+  h.lo = i % 2 ? Eigen::Vector2d(-10.0 + 100.0 * u(rng), -10.0 + 100.0 * u(rng))
+               : Eigen::Vector2d(u(rng) < 0.5 ? b.min_xy_m.x() - 3.0 * u(rng) : b.max_xy_m.x(),
+                                 b.min_xy_m.y() + (b.max_xy_m.y() - b.min_xy_m.y()) * u(rng));
+  h.hi = h.lo + Eigen::Vector2d(0.2 + 5.8 * u(rng), 0.2 + 5.8 * u(rng));
+  return h;
+}
+
 // Rays of every kind the fast column test must not get wrong.
 std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> HardRays(const City& city, int n, unsigned seed) {
   std::mt19937 rng(seed);
@@ -381,12 +425,7 @@ TEST(EnvironmentTest, RaysFromAfarToAWallOrAlongAShadowEdgeEqualTheOctreeWalk) {
     const std::vector<double> offsets = {0.0, 1e-7, -1e-7, 2e-6, -2e-6, 4e-6, -4e-6, 1e-5, -1e-5, 1e-3, -1e-3, 0.3};
     auto pick = [&](const std::vector<double>& v) { return v[static_cast<std::size_t>(u(rng) * v.size()) % v.size()]; };
     // The outer corners of the boxes' footprints and the walls between them.
-    std::vector<Eigen::Vector2d> corners;
-    for (const BoxObstacle& b : city.params.boxes) {
-      for (const double x : {b.min_xy_m.x(), b.max_xy_m.x()}) {
-        for (const double y : {b.min_xy_m.y(), b.max_xy_m.y()}) corners.emplace_back(x, y);
-      }
-    }
+    const std::vector<Eigen::Vector2d> corners = BoxCorners(city);
     int blocked = 0, n = 0;
     for (int i = 0; i < 12000; ++i) {
       const double phi = 2.0 * M_PI * u(rng), far = 100.0 + 150.0 * u(rng);
@@ -398,10 +437,8 @@ TEST(EnvironmentTest, RaysFromAfarToAWallOrAlongAShadowEdgeEqualTheOctreeWalk) {
         // line from a over it, at the height the ray passes c at.
         const double z_at_c = res * (std::floor(u(rng) * 6.0) + 0.5 + 0.49 * (u(rng) - 0.5));
         if (z_at_c >= a.z()) continue;
-        const double s = a.z() / (a.z() - z_at_c);  // ground at a + s (c - a)
-        const Eigen::Vector2d g = a.head<2>() + s * (c - a.head<2>());
-        const Eigen::Vector2d across = Eigen::Vector2d(-(c - a.head<2>()).y(), (c - a.head<2>()).x()).normalized();
-        b << g + across * pick(offsets), 0.0;
+        const EdgePoint e = ShadowEdge(a, c, z_at_c);
+        b << e.at + e.across * pick(offsets), 0.0;
       } else {
         // On or next to a wall's face, on the ground, off the grid.
         const Eigen::Vector2d w = c + Eigen::Vector2d(u(rng) < 0.5 ? 0.0 : 4.0 * (u(rng) - 0.5),
@@ -442,12 +479,7 @@ TEST(EnvironmentTest, LinkPowerFactorNearHoldsForEveryLinkIntoItsSquare) {
     std::mt19937 rng(17);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const std::vector<double> radii = {1e-6, 1e-4, 1e-3, 1e-2, 0.1, 0.5};
-    std::vector<Eigen::Vector2d> corners;
-    for (const BoxObstacle& b : city.params.boxes) {
-      for (const double x : {b.min_xy_m.x(), b.max_xy_m.x()}) {
-        for (const double y : {b.min_xy_m.y(), b.max_xy_m.y()}) corners.emplace_back(x, y);
-      }
-    }
+    const std::vector<Eigen::Vector2d> corners = BoxCorners(city);
     int decided = 0, tests = 0, blocked = 0;
     for (int i = 0; i < 4000; ++i) {
       const double phi = 2.0 * M_PI * u(rng), far = 60.0 + 150.0 * u(rng);
@@ -458,10 +490,8 @@ TEST(EnvironmentTest, LinkPowerFactorNearHoldsForEveryLinkIntoItsSquare) {
       if (i % 2 == 0) {  // near the shadow edge of corner c
         const double z_at_c = res * (std::floor(u(rng) * 6.0) + 0.5 + 0.49 * (u(rng) - 0.5));
         if (z_at_c >= a.z()) continue;
-        const double s = a.z() / (a.z() - z_at_c);
-        const Eigen::Vector2d g = a.head<2>() + s * (c - a.head<2>());
-        const Eigen::Vector2d across = Eigen::Vector2d(-(c - a.head<2>()).y(), (c - a.head<2>()).x()).normalized();
-        b << g + across * (3.0 * r * (u(rng) - 0.5)), 0.0;
+        const EdgePoint e = ShadowEdge(a, c, z_at_c);
+        b << e.at + e.across * (3.0 * r * (u(rng) - 0.5)), 0.0;
       } else if (i % 4 == 1) {  // at or next to a wall (an eve inside a wall's first voxel row too)
         b << c.x() + 4.0 * (u(rng) - 0.5), c.y() + 4.0 * (u(rng) - 0.5), 0.0;
       } else {
@@ -505,14 +535,7 @@ TEST(EnvironmentTest, AClearHullHasNoBlockedRayIntoItsRectangle) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     int clear = 0, tests = 0;
     for (int i = 0; i < 3000; ++i) {
-      const double phi = 2.0 * M_PI * u(rng), far = (i % 3 == 0 ? 5.0 : 40.0) + 120.0 * u(rng);
-      const Eigen::Vector3d apex(35.0 + far * std::cos(phi), 40.0 + far * std::sin(phi), 2.0 + 70.0 * u(rng));
-      // A rectangle 0.2 - 6 m wide somewhere in the city, often touching a wall.
-      const BoxObstacle& b = city.params.boxes[static_cast<std::size_t>(u(rng) * 3) % 3];
-      const Eigen::Vector2d lo = i % 2 ? Eigen::Vector2d(-10.0 + 100.0 * u(rng), -10.0 + 100.0 * u(rng))
-                                       : Eigen::Vector2d(u(rng) < 0.5 ? b.min_xy_m.x() - 3.0 * u(rng) : b.max_xy_m.x(),
-                                                         b.min_xy_m.y() + (b.max_xy_m.y() - b.min_xy_m.y()) * u(rng));
-      const Eigen::Vector2d hi = lo + Eigen::Vector2d(0.2 + 5.8 * u(rng), 0.2 + 5.8 * u(rng));
+      const auto [apex, lo, hi] = RandomHull(city, i, 120.0, rng);
       ++tests;
       if (!env.HullClear(apex, lo, hi)) continue;
       ++clear;
@@ -542,22 +565,11 @@ TEST(EnvironmentTest, NearColumnsGiveEveryRayIntoTheirRectangleItsFactor) {
     const Reference ref{env.tree(), res};
     std::mt19937 rng(23);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::vector<Eigen::Vector2d> corners;
-    for (const BoxObstacle& b : city.params.boxes) {
-      for (const double x : {b.min_xy_m.x(), b.max_xy_m.x()}) {
-        for (const double y : {b.min_xy_m.y(), b.max_xy_m.y()}) corners.emplace_back(x, y);
-      }
-    }
+    const std::vector<Eigen::Vector2d> corners = BoxCorners(city);
     std::vector<std::uint32_t> near;
     int blocked = 0, rays = 0, listed = 0, fat_decided = 0;
     for (int i = 0; i < 1500; ++i) {
-      const double phi = 2.0 * M_PI * u(rng), far = (i % 3 == 0 ? 5.0 : 40.0) + 150.0 * u(rng);
-      const Eigen::Vector3d apex(35.0 + far * std::cos(phi), 40.0 + far * std::sin(phi), 2.0 + 70.0 * u(rng));
-      const BoxObstacle& b = city.params.boxes[static_cast<std::size_t>(u(rng) * 3) % 3];
-      const Eigen::Vector2d lo = i % 2 ? Eigen::Vector2d(-10.0 + 100.0 * u(rng), -10.0 + 100.0 * u(rng))
-                                       : Eigen::Vector2d(u(rng) < 0.5 ? b.min_xy_m.x() - 3.0 * u(rng) : b.max_xy_m.x(),
-                                                         b.min_xy_m.y() + (b.max_xy_m.y() - b.min_xy_m.y()) * u(rng));
-      const Eigen::Vector2d hi = lo + Eigen::Vector2d(0.2 + 5.8 * u(rng), 0.2 + 5.8 * u(rng));
+      const auto [apex, lo, hi] = RandomHull(city, i, 150.0, rng);
       near.clear();
       ASSERT_TRUE(env.NearColumns(apex, lo, hi, near));
       listed += !near.empty();
@@ -570,9 +582,9 @@ TEST(EnvironmentTest, NearColumnsGiveEveryRayIntoTheirRectangleItsFactor) {
       for (const Eigen::Vector2d& c : corners) {  // shadow edges through the rectangle
         const double z_at_c = res * (std::floor(u(rng) * 6.0) + 0.5);
         if (z_at_c >= apex.z()) continue;
-        const Eigen::Vector2d g = apex.head<2>() + apex.z() / (apex.z() - z_at_c) * (c - apex.head<2>());
+        const EdgePoint e = ShadowEdge(apex, c, z_at_c);
         for (const double off : {0.0, 1e-6, -1e-6, 1e-3, -1e-3}) {
-          const Eigen::Vector2d q = g + off * Eigen::Vector2d(1.0, -1.0);
+          const Eigen::Vector2d q = e.at + off * e.across;
           if ((q.array() >= lo.array()).all() && (q.array() <= hi.array()).all()) points.emplace_back(q.x(), q.y(), 0.0);
         }
       }
