@@ -833,15 +833,18 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
     const Candidate& c = *it;
     if (refinements == options_.max_refinements) break;
     if (scorer_.EveSinrFrom(c.signal_w * options_.signal_margin, 0.0) <= best.sinr) continue;
+    ++refinements;
     // A point that is both a lattice-local maximum of the rate and a local
     // minimum of |gain| without a zero is a candidate twice; its second
     // ascent would retrace the first (in a city 15 % of the evaluations).
+    // It still counts against max_refinements, as its ascent did, so that
+    // the cap binds where it did and every result stays the same.
     if (std::any_of(candidates_.begin(), it, [&c](const Candidate& d) {
-          return d.p.x == c.p.x && d.p.y == c.p.y && d.on_circle == c.on_circle;
+          return d.p.x == c.p.x && d.p.y == c.p.y && d.on_circle == c.on_circle &&
+                 d.zero_projection == c.zero_projection;
         })) {
       continue;
     }
-    ++refinements;
     Refine(slot, c.p, 0.5 * h, c.on_circle, Analytic() && !c.zero_projection ? refinements : 0, best);
   }
   best.rate_bps_per_hz = Rate_bps_per_hz(best.sinr);
