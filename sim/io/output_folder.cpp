@@ -1,5 +1,8 @@
 #include "sim/io/output_folder.hpp"
 
+#include <cerrno>
+#include <csignal>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +25,31 @@ struct Manifest {
   std::string command;
   std::vector<std::string> files;
 };
+
+// A run killed between naming a finished file and renaming it over its
+// target (AtomicFileWriter::Commit, a few microseconds) leaves a whole copy
+// named `<file>.tmp.<pid>`. Such temporaries of a process that is gone are
+// removed when the folder is claimed again: only regular files whose name
+// is exactly that form, never through a symbolic link.
+void RemoveStaleTemporaries(const fs::path& dir) {
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (!it->is_regular_file(ec) || it->is_symlink(ec)) continue;
+    const std::string name = it->path().filename().string();
+    const std::size_t at = name.rfind(".tmp.");
+    if (at == std::string::npos || at == 0 || at + 5 == name.size()) continue;
+    const std::string digits = name.substr(at + 5);
+    if (digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      continue;
+    }
+    const long pid = std::stol(digits);
+    if (pid <= 0 || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    stale.push_back(it->path());
+  }
+  for (const fs::path& f : stale) fs::remove(f, ec);
+}
 
 Manifest ReadManifest(const fs::path& dir) {
   Manifest m;
@@ -85,6 +113,7 @@ OutputFolder OutputFolder::Claim(const std::string& command, const std::string& 
     if (ec && !IsPathMistake(ec.value())) throw OutputError(message);
     throw InputError(message);
   }
+  RemoveStaleTemporaries(d);
   // Written now (which also proves the folder writable): an interrupted run
   // leaves a folder that the next run of this command takes, and that run
   // still knows the earlier files.

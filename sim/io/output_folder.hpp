@@ -13,7 +13,10 @@
 /// process wrote into the folder with WriteFileAtomically since the claim,
 /// and those the caller names (the plotting tool's figures). Files the
 /// manifest does not list (a user's notes, even one edited during the run)
-/// are never removed, nor anything reached through a symbolic link.
+/// are never removed, nor anything reached through a symbolic link, except
+/// the temporaries `<file>.tmp.<pid>` of a uavsec process that is gone (a
+/// kill between naming a finished file and renaming it leaves one): the
+/// claim removes those.
 
 #include <cstddef>
 #include <string>

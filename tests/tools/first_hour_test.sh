@@ -141,6 +141,17 @@ case "$CASE" in
     has err.txt "holds the output of uavsec run"
     run 0 "$UAVSEC" montecarlo --planners direct --samples 10 --no-plots --out r --quiet --force
     [ ! -e r/plan.csv ] && [ -s r/montecarlo.json ] || fail "--force kept the earlier run's files: $(ls r)"
+    # A kill between naming a finished file and renaming it leaves FILE.tmp.PID:
+    # the next claim removes those of a process that is gone, and nothing else.
+    true & dead=$!; wait "$dead"
+    cp r/montecarlo.json "r/montecarlo.json.tmp.$dead"; cp r/montecarlo.json "r/.uavsec-output.json.tmp.$dead"
+    cp r/montecarlo.json "r/trials.csv.tmp.$$"  # a live process's (this shell's): kept
+    echo "mine" >r/notes.tmp.1x; echo "mine" >"r/notes.tmp.$dead.txt"  # not of that form: kept
+    run 0 "$UAVSEC" montecarlo --planners direct --samples 10 --no-plots --out r --quiet --force
+    [ ! -e "r/montecarlo.json.tmp.$dead" ] && [ ! -e "r/.uavsec-output.json.tmp.$dead" ] ||
+      fail "a dead run's temporaries were left: $(ls -A r)"
+    [ -e "r/trials.csv.tmp.$$" ] && [ -e r/notes.tmp.1x ] && [ -e "r/notes.tmp.$dead.txt" ] ||
+      fail "the claim removed a file that is not a dead run's temporary: $(ls -A r)"
     ;;
   # 2. "worst" means one thing per name: "worst case (per slot)" in eval and
   # compare, "worst trial" in montecarlo, each said under its table; the

@@ -8,8 +8,12 @@ complete version an uninterrupted run writes, ACTUAL the folder after the
 kill. Every file of ACTUAL must be OLD's version of that file or NEW's,
 whole: a CSV or JSON file equal to one of them once the wall times are
 left out (columns and keys ending in time_s: no two runs share them), any
-other file (a figure) byte for byte. A file in neither, or a temporary,
-is a torn output. The manifest (.uavsec-output.json) must be whole and name
+other file (a figure) byte for byte. A file in neither is a torn
+output. A named temporary FILE.tmp.PID (AtomicFileWriter names a finished,
+synced file so just before renaming it over FILE: a kill in that moment
+leaves one) must be a whole version of FILE, and there is none at all
+after a run that finished (OLD '-'): the next claim of the folder removes
+them. The manifest (.uavsec-output.json) must be whole and name
 only files of the two runs. run-info.json, the run's own record (its wall times, the
 trials or points it took from a checkpoint), must be whole JSON.
 
@@ -28,6 +32,7 @@ import csv
 import io
 import json
 import os
+import re
 import sys
 
 SKIP = "time_s"
@@ -35,16 +40,19 @@ RUN_INFO = "run-info.json"
 MANIFEST = ".uavsec-output.json"
 
 
-def normalized(path):
-    """The file's content without wall times, or its bytes; None if unreadable."""
+def normalized(path, name=None):
+    """The file's content without wall times, or its bytes; None if
+    unreadable. `name`: the file name that decides its kind (a temporary's
+    target), else the path's."""
     with open(path, "rb") as f:
         data = f.read()
-    if path.endswith(".json"):
+    name = name or path
+    if name.endswith(".json"):
         try:
             return ("json", strip(json.loads(data.decode("utf-8"))))
         except (ValueError, UnicodeDecodeError):
             return ("torn", data)
-    if path.endswith(".csv"):
+    if name.endswith(".csv"):
         try:
             text = data.decode("utf-8")
         except UnicodeDecodeError:
@@ -138,7 +146,14 @@ def main(argv):
         for rel in files(actual):
             if rel in ignore:
                 continue
-            got = normalized(os.path.join(actual, rel))
+            where = os.path.join(actual, rel)
+            temporary = re.fullmatch(r"(.+)\.tmp\.[0-9]+", rel)
+            if temporary:
+                if old == "-":
+                    bad.append(f"{where}: a temporary left by a run that finished")
+                    continue
+                rel = temporary.group(1)  # checked as the file it was about to become
+            got = normalized(where, rel)
             if rel == MANIFEST:
                 # The folder's record of its files: whole, naming only
                 # files of the earlier or the new run (after a failed
@@ -149,19 +164,19 @@ def main(argv):
                     if v != "-" and os.path.isfile(m):
                         known.update(json.load(open(m, encoding="utf-8"))["files"])
                 if got[0] != "json" or not set(got[1].get("files", [None])) <= known:
-                    bad.append(f"{os.path.join(actual, rel)}: torn, or names a file of neither run")
+                    bad.append(f"{where}: torn, or names a file of neither run")
                 continue
             if os.path.basename(rel) == RUN_INFO:
                 # The run's own record (wall times, trials taken from the
                 # checkpoint): whole, whatever the run did.
                 if got[0] != "json":
-                    bad.append(f"{os.path.join(actual, rel)}: torn")
+                    bad.append(f"{where}: torn")
                 continue
             versions = [normalized(os.path.join(v, rel)) for v in (old, new)
                         if v != "-" and os.path.isfile(os.path.join(v, rel))]
             if got not in versions:
                 kind = "torn" if got[0] == "torn" else "in neither version"
-                bad.append(f"{os.path.join(actual, rel)}: {kind} ({len(versions)} complete version(s) to match)")
+                bad.append(f"{where}: {kind} ({len(versions)} complete version(s) to match)")
     if journal is not None and os.path.exists(journal[0]):
         check_journal(journal[0], journal[1], bad)
     for b in bad:

@@ -48,6 +48,21 @@ run 0 "$UAVSEC" "${cmd[@]}" "${old[@]}" --out old
 # The faster of the two (the first pays for cold caches).
 [ $(($(date +%s%N) - t0)) -ge "$run_ns" ] || run_ns=$(($(date +%s%N) - t0))
 reset() { rm -rf work work.ckpt; cp -a old work; }
+
+# The checker's rule for a named temporary FILE.tmp.PID (a kill between
+# naming a finished file and renaming it), on made-up folders: a whole copy
+# of a version passes after a kill; a torn one, or any after a run that
+# finished, does not.
+kc() { /usr/bin/python3 "$SRC/tests/tools/kill_check.py" "$@" >check.txt; }
+f=$(cd ref && find . -name '*.json' ! -name run-info.json ! -name .uavsec-output.json | head -1)
+[ -n "$f" ] || fail "no JSON output to try the checker's temporaries on"
+rm -rf t && cp -a old t && cp "ref/$f" "t/$f.tmp.12345"
+kc old ref t || { cat check.txt; fail "kill_check refused a whole temporary after a kill"; }
+head -c 20 "ref/$f" >"t/$f.tmp.12345"
+! kc old ref t || fail "kill_check took a torn temporary"
+rm -rf t && cp -a ref t && cp "ref/$f" "t/$f.tmp.12345"
+! kc - ref t || fail "kill_check took a temporary left by a run that finished"
+rm -rf t
 reset
 
 # Kill moments: pseudo-random in (0, 1 x the uninterrupted run], a fixed
