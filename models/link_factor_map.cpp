@@ -154,14 +154,10 @@ bool LinkFactorMap::NearColumnsOf(double x_m, double y_m, double radius_m,
   if (near_runs_.empty()) return false;
   // The cells of the square's corners, as Lookup finds a point's: a point
   // between them in x and in y lies in the same cell (the index is monotone).
-  auto cell = [&](double x, double y, std::size_t& i) {
-    const double fx = (x - x0_m_) * inv_cell_, fy = (y - y0_m_) * inv_cell_;
-    if (!(fx >= 0.0 && fx < side_ && fy >= 0.0 && fy < side_)) return false;
-    i = static_cast<std::size_t>(fx) * side_ + static_cast<std::size_t>(fy);
-    return true;
-  };
   std::size_t lo = 0, hi = 0;
-  if (!cell(x_m - radius_m, y_m - radius_m, lo) || !cell(x_m + radius_m, y_m + radius_m, hi) || lo != hi) return false;
+  if (!CellOf(x_m - radius_m, y_m - radius_m, lo) || !CellOf(x_m + radius_m, y_m + radius_m, hi) || lo != hi) {
+    return false;
+  }
   const auto [begin, end] = near_runs_[lo];
   if (begin == end) return false;  // a decided cell, or none kept
   near = std::span<const std::uint32_t>(near_.data() + begin, end - begin);

@@ -76,10 +76,8 @@ class LinkFactorMap {
   /// The link's power factor from the node to (x, y, 0) when the map proves
   /// it (exactly Environment::LinkPowerFactor), else false.
   bool Lookup(double x_m, double y_m, double& factor) const {
-    const double fx = (x_m - x0_m_) * inv_cell_, fy = (y_m - y0_m_) * inv_cell_;
-    // Also false for NaN (every comparison with NaN is false).
-    if (!(fx >= 0.0 && fx < side_ && fy >= 0.0 && fy < side_)) return false;
-    const std::size_t i = static_cast<std::size_t>(fx) * side_ + static_cast<std::size_t>(fy);
+    std::size_t i;
+    if (!CellOf(x_m, y_m, i)) return false;
     const unsigned s = (states_[i >> 5] >> (2 * (i & 31))) & 3u;
     if (s == kUnknown) return false;
     factor = s == kClear ? 1.0 : blocked_factor_;
@@ -122,6 +120,14 @@ class LinkFactorMap {
   struct Core {
     Eigen::Vector3d lo, hi;
   };
+  // The raster cell (i * side_ + j) that holds (x, y); false outside the
+  // raster, and for NaN (every comparison with NaN is false).
+  bool CellOf(double x_m, double y_m, std::size_t& cell) const {
+    const double fx = (x_m - x0_m_) * inv_cell_, fy = (y_m - y0_m_) * inv_cell_;
+    if (!(fx >= 0.0 && fx < side_ && fy >= 0.0 && fy < side_)) return false;
+    cell = static_cast<std::size_t>(fx) * side_ + static_cast<std::size_t>(fy);
+    return true;
+  }
   void Build(const Environment& env, int i0, int j0, int size);
   bool Shadowed(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
   void Fill(int i0, int j0, int size, unsigned state);
