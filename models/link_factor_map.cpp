@@ -41,6 +41,11 @@ LinkFactorMap::LinkFactorMap(const Environment& environment, const Eigen::Vector
 void LinkFactorMap::Rebuild(const Environment& environment, const Eigen::Vector3d& node,
                             const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m,
                             bool near_columns) {
+  Rebuild(environment, node, center_xy_m, half_width_m, cell_m, near_columns ? Near::kEager : Near::kNone);
+}
+
+void LinkFactorMap::Rebuild(const Environment& environment, const Eigen::Vector3d& node,
+                            const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m, Near near) {
   if (!node.allFinite() || !center_xy_m.allFinite() || !(node.z() > 0.0) || !(half_width_m > 0.0) ||
       !(cell_m > 0.0) || !std::isfinite(half_width_m) || !std::isfinite(cell_m)) {
     throw std::invalid_argument("LinkFactorMap: needs a finite node above the ground and a positive size and cell (got "
@@ -62,9 +67,9 @@ void LinkFactorMap::Rebuild(const Environment& environment, const Eigen::Vector3
   x0_m_ = center_xy_m.x() - half_width_m;
   y0_m_ = center_xy_m.y() - half_width_m;
   states_.assign((static_cast<std::size_t>(side_) * side_ + 31) / 32, 0);  // keeps its capacity
-  keep_near_ = near_columns;
+  keep_near_ = near;
   near_.clear();
-  near_runs_.assign(near_columns ? static_cast<std::size_t>(side_) * side_ : 0, {0, 0});
+  near_runs_.assign(near != Near::kNone ? static_cast<std::size_t>(side_) * side_ : 0, {0, 0});
 
   // Blocked proofs need a fixed loss per blocked link (a per-metre loss
   // needs each ray's length inside the buildings) and the scenario's solids.
@@ -134,7 +139,9 @@ void LinkFactorMap::Build(const Environment& env, int i0, int j0, int size) {
   if (env.HullClear(node_, lo, hi)) return Fill(i0, j0, size, kClear);
   if (Shadowed(lo, hi)) return Fill(i0, j0, size, kBlocked);
   if (size == 1) {  // unknown: its points take the ray, over its near columns if kept
-    if (keep_near_) {
+    if (keep_near_ == Near::kLazy) {
+      near_runs_[static_cast<std::size_t>(i0) * side_ + j0] = {kNotYet, 0};
+    } else if (keep_near_ == Near::kEager) {
       const auto begin = static_cast<std::uint32_t>(near_.size());
       if (env.NearColumns(node_, lo, hi, near_)) {
         near_runs_[static_cast<std::size_t>(i0) * side_ + j0] = {begin, static_cast<std::uint32_t>(near_.size())};
@@ -149,7 +156,7 @@ void LinkFactorMap::Build(const Environment& env, int i0, int j0, int size) {
   Build(env, i0 + h, j0 + h, h);
 }
 
-bool LinkFactorMap::NearColumnsOf(double x_m, double y_m, double radius_m,
+bool LinkFactorMap::NearColumnsOf(const Environment& environment, double x_m, double y_m, double radius_m,
                                   std::span<const std::uint32_t>& near) const {
   if (near_runs_.empty()) return false;
   // The cells of the square's corners, as Lookup finds a point's: a point
@@ -157,6 +164,17 @@ bool LinkFactorMap::NearColumnsOf(double x_m, double y_m, double radius_m,
   std::size_t lo = 0, hi = 0;
   if (!CellOf(x_m - radius_m, y_m - radius_m, lo) || !CellOf(x_m + radius_m, y_m + radius_m, hi) || lo != hi) {
     return false;
+  }
+  if (near_runs_[lo].first == kNotYet) {
+    // The cell Build left undecided, with the rectangle it tested.
+    const auto i0 = static_cast<int>(lo / side_), j0 = static_cast<int>(lo % side_);
+    const Eigen::Vector2d c_lo(x0_m_ + i0 * cell_m_ - kCellPadding_m, y0_m_ + j0 * cell_m_ - kCellPadding_m);
+    const Eigen::Vector2d c_hi(x0_m_ + (i0 + 1) * cell_m_ + kCellPadding_m, y0_m_ + (j0 + 1) * cell_m_ + kCellPadding_m);
+    const auto begin = static_cast<std::uint32_t>(near_.size());
+    near_runs_[lo] = {0, 0};
+    if (environment.NearColumns(node_, c_lo, c_hi, near_)) {
+      near_runs_[lo] = {begin, static_cast<std::uint32_t>(near_.size())};
+    }
   }
   const auto [begin, end] = near_runs_[lo];
   if (begin == end) return false;  // a decided cell, or none kept

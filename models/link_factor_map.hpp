@@ -29,7 +29,9 @@
 /// kCellPadding_m), so a point that rounding puts in the neighbouring cell
 /// is still inside the tested rectangle.
 ///
-/// Immutable after construction; Lookup() is const and thread safe.
+/// Immutable after construction, Lookup() const and thread safe; except that
+/// a lazy map (Near::kLazy) fills in its lists in NearColumnsOf and Factor:
+/// one thread at a time (the worst-case search's per-slot UAV map).
 
 #include <cstdint>
 #include <span>
@@ -68,10 +70,16 @@ class LinkFactorMap {
   ///   or a non-finite input.
   LinkFactorMap(const Environment& environment, const Eigen::Vector3d& node, const Eigen::Vector2d& center_xy_m,
                 double half_width_m, double cell_m, bool near_columns = false);
+  /// How a map keeps near columns: none; every undecided cell's, at
+  /// construction; or a cell's on its first NearColumnsOf (a map rebuilt
+  /// every slot, whose rays land in few of its cells: not thread safe).
+  enum class Near { kNone, kEager, kLazy };
   /// The same as constructing anew, reusing this map's storage (a search
   /// that maps every slot allocates nothing after its first).
   void Rebuild(const Environment& environment, const Eigen::Vector3d& node, const Eigen::Vector2d& center_xy_m,
                double half_width_m, double cell_m, bool near_columns = false);
+  void Rebuild(const Environment& environment, const Eigen::Vector3d& node, const Eigen::Vector2d& center_xy_m,
+               double half_width_m, double cell_m, Near near);
 
   /// The link's power factor from the node to (x, y, 0) when the map proves
   /// it (exactly Environment::LinkPowerFactor), else false.
@@ -96,13 +104,16 @@ class LinkFactorMap {
     if (Lookup(x_m, y_m, f)) return f;
     const Eigen::Vector3d p(x_m, y_m, 0.0);
     std::span<const std::uint32_t> near;
-    return NearColumnsOf(x_m, y_m, 0.0, near) ? environment.LinkPowerFactor(node_, p, near)
-                                               : environment.LinkPowerFactor(node_, p);
+    return NearColumnsOf(environment, x_m, y_m, 0.0, near) ? environment.LinkPowerFactor(node_, p, near)
+                                                            : environment.LinkPowerFactor(node_, p);
   }
   /// The near columns (Environment::NearColumns) of the undecided cell that
   /// holds the whole square [x - r, x + r] x [y - r, y + r]; false when the
   /// square is not in one such cell or the map keeps no lists.
-  bool NearColumnsOf(double x_m, double y_m, double radius_m, std::span<const std::uint32_t>& near) const;
+  /// A lazy map computes the cell's list here: the span holds until the
+  /// next call.
+  bool NearColumnsOf(const Environment& environment, double x_m, double y_m, double radius_m,
+                     std::span<const std::uint32_t>& near) const;
 
   /// Shares of the raster's cells proven clear and blocked (0 when empty).
   double clear_fraction() const { return Fraction(kClear); }
@@ -142,9 +153,10 @@ class LinkFactorMap {
   double blocked_factor_{1.0};
   std::vector<Core> cores_;
   std::vector<std::uint64_t> states_;  // 2 bits per cell, cell (i, j) at i * side_ + j
-  bool keep_near_{false};
-  std::vector<std::uint32_t> near_;  // the undecided cells' near columns, one run per cell
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> near_runs_;  // per cell [begin, end) in near_; empty: none
+  Near keep_near_{Near::kNone};
+  static constexpr std::uint32_t kNotYet = 0xffffffffu;  // a lazy undecided cell's run, before its first use
+  mutable std::vector<std::uint32_t> near_;  // the undecided cells' near columns, one run per cell
+  mutable std::vector<std::pair<std::uint32_t, std::uint32_t>> near_runs_;  // per cell [begin, end) in near_; empty: none
 };
 
 }  // namespace uavsec

@@ -324,7 +324,7 @@ void WorstCaseSearch::CityStencil(const SlotState& slot, Point center, const std
     if (near.state == 0) {
       // Over the map cell's near columns when the whole square is in one.
       std::span<const std::uint32_t> columns;
-      const bool listed = mapped && map->NearColumnsOf(center.x, center.y, radius_m, columns);
+      const bool listed = mapped && map->NearColumnsOf(env, center.x, center.y, radius_m, columns);
       near.state = env.LinkPowerFactorNear(node, c, radius_m, near.factor, listed ? &columns : nullptr) ? 1 : -1;
     }
     if (near.state > 0) return near.factor;
@@ -644,7 +644,8 @@ WorstCaseResult WorstCaseSearch::Find(const SlotState& slot) {
   // (A UAV on or below the ground, which no valid plan has, keeps the rays.)
   if (const Environment* env = scorer_.environment();
       env != nullptr && options_.link_maps && slot.q_J_m.allFinite() && slot.q_J_m.z() > 0.0) {
-    uav_links_.Rebuild(*env, slot.q_J_m, center_, LinkMapHalfWidth_m(), LinkMapCell_m(kUavLinkMapCells));
+    uav_links_.Rebuild(*env, slot.q_J_m, center_, LinkMapHalfWidth_m(), LinkMapCell_m(kUavLinkMapCells),
+                      LinkFactorMap::Near::kLazy);
     uav_mapped_ = true;
   }
   // This slot's stride on the cached grid: as coarse as the UAV's actual

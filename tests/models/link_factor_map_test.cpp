@@ -159,7 +159,7 @@ TEST(LinkFactorMapTest, RandomCitiesAgreeWithTheRay) {
 // there too (Factor, and the list of a square inside one cell): random
 // points, and points on the shadow edges of the buildings' corners, which
 // is where the undecided cells are. The decided cells are those of the map
-// without lists.
+// without lists. A lazy map's lists and factors are the eager map's.
 TEST(LinkFactorMapTest, KeptNearColumnsGiveTheRaysFactorInUndecidedCells) {
   const Environment env(Urban());
   const EnvironmentParams p = Urban();
@@ -170,8 +170,12 @@ TEST(LinkFactorMapTest, KeptNearColumnsGiveTheRaysFactorInUndecidedCells) {
   const Eigen::Vector3d nodes[] = {{0.0, 0.0, 12.5}, {160.0, 20.0, 50.0}, {100.0, 60.0, 50.0}, {55.0, 0.0, 80.0}};
   for (const Eigen::Vector3d& node : nodes) {
     const LinkFactorMap plain(env, node, center, half, 2.0), kept(env, node, center, half, 2.0, true);
+    LinkFactorMap lazy;
+    lazy.Rebuild(env, node, center, half, 2.0, LinkFactorMap::Near::kLazy);
     EXPECT_EQ(kept.clear_fraction(), plain.clear_fraction());
     EXPECT_EQ(kept.blocked_fraction(), plain.blocked_fraction());
+    EXPECT_EQ(lazy.clear_fraction(), plain.clear_fraction());
+    EXPECT_EQ(lazy.blocked_fraction(), plain.blocked_fraction());
     std::vector<Eigen::Vector2d> points;
     for (int k = 0; k < 6000; ++k) points.emplace_back(center.x() + u(rng), center.y() + u(rng));
     for (const BoxObstacle& b : p.boxes) {
@@ -190,13 +194,20 @@ TEST(LinkFactorMapTest, KeptNearColumnsGiveTheRaysFactorInUndecidedCells) {
     for (const Eigen::Vector2d& q : points) {
       const double ray = env.LinkPowerFactor(node, {q.x(), q.y(), 0.0});
       ASSERT_EQ(kept.Factor(env, q.x(), q.y()), ray) << "node " << node.transpose() << ", point " << q.transpose();
+      ASSERT_EQ(lazy.Factor(env, q.x(), q.y()), ray) << "node " << node.transpose() << ", point " << q.transpose();
+      // A lazy map's list, made on a cell's first use, is the eager one.
       std::span<const std::uint32_t> near;
-      if (!kept.NearColumnsOf(q.x(), q.y(), 0.0, near)) continue;
+      const bool lazy_listed = lazy.NearColumnsOf(env, q.x(), q.y(), 0.0, near);
+      const std::vector<std::uint32_t> lazy_near(near.begin(), near.end());
+      const bool kept_listed = kept.NearColumnsOf(env, q.x(), q.y(), 0.0, near);
+      ASSERT_EQ(lazy_listed, kept_listed) << "node " << node.transpose() << ", point " << q.transpose();
+      if (!kept_listed) continue;
+      ASSERT_EQ(lazy_near, std::vector<std::uint32_t>(near.begin(), near.end()));
       ++listed;
       double f;
       EXPECT_FALSE(plain.Lookup(q.x(), q.y(), f));  // lists only where the map does not decide
       const double r = 1e-3;
-      if (!kept.NearColumnsOf(q.x(), q.y(), r, near)) continue;
+      if (!kept.NearColumnsOf(env, q.x(), q.y(), r, near)) continue;
       if (!env.LinkPowerFactorNear(node, {q.x(), q.y(), 0.0}, r, f, &near)) continue;
       for (const double dx : {-r, r}) {
         for (const double dy : {-r, r}) {
