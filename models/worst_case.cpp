@@ -519,17 +519,26 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
   double value = log_sinr(p);
   double trust = step_m;
   const double tol = options_.tolerance_m;
+  double f[6] = {};  // the last stencil's values, at (stencil_x, stencil_y) with step stencil_h
+  double stencil_x = std::numeric_limits<double>::quiet_NaN(), stencil_y = stencil_x, stencil_h = stencil_x;
   for (int phase = 0; phase < 4; ++phase) {
     bool hit_boundary = false;
     for (int it = 0; it < 100 && trust >= tol; ++it) {
       // Difference step well below the trust radius: at a needle peak the
       // curvature changes on the scale of the peak itself.
       const double h = std::max(0.1 * tol, 1e-3 * trust);
-      double f[6];
-      log_stencil(p,
-                  {Point{p.x + h, p.y}, Point{p.x - h, p.y}, Point{p.x, p.y + h}, Point{p.x, p.y - h},
-                   Point{p.x + h, p.y + h}, Point{p.x - h, p.y - h}},
-                  f);
+      // Once the trust radius is below 100 tol, h stops shrinking, and a
+      // rejected trial leaves p as it was: the same stencil again, whose
+      // values are the last ones.
+      if (!(p.x == stencil_x && p.y == stencil_y && h == stencil_h)) {
+        log_stencil(p,
+                    {Point{p.x + h, p.y}, Point{p.x - h, p.y}, Point{p.x, p.y + h}, Point{p.x, p.y - h},
+                     Point{p.x + h, p.y + h}, Point{p.x - h, p.y - h}},
+                    f);
+        stencil_x = p.x;
+        stencil_y = p.y;
+        stencil_h = h;
+      }
       const double fxp = f[0], fxm = f[1], fyp = f[2], fym = f[3], fpp = f[4], fmm = f[5];
       const double gx = (fxp - fxm) / (2 * h), gy = (fyp - fym) / (2 * h);
       const double hxx = (fxp - 2 * value + fxm) / (h * h), hyy = (fyp - 2 * value + fym) / (h * h);
