@@ -673,33 +673,36 @@ bool HullMeetsBox(const Eigen::Vector3d& apex, const Eigen::Vector2d& lo, const 
 
 }  // namespace
 
-// The x extent [xl, xh] of the convex hull of `pts` within the band
-// y in [ya, yb]; false when the band misses it. The extremes of a convex
-// polygon cut by a band lie on its edges, and its edges are among the
-// segments between its points.
-template <std::size_t N>
-bool HullXRange(const std::array<Eigen::Vector2d, N>& pts, double ya, double yb, double& xl, double& xh) {
+// The x extent [xl, xh] of the shadow of a hull (the convex hull of apex
+// and the rectangle [lo, hi]) within the band y in [ya, yb]; false when the
+// band misses it. The extremes of a convex polygon cut by a band lie on its
+// edges: the rectangle's, which the band cuts to [lo.x, hi.x] where it
+// meets [lo.y, hi.y], and the apex's tangents, among its segments to the
+// four corners.
+bool ShadowXRange(const Eigen::Vector2d& apex, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double ya,
+                  double yb, double& xl, double& xh) {
   xl = std::numeric_limits<double>::infinity();
   xh = -xl;
-  for (std::size_t a = 0; a < N; ++a) {
-    for (std::size_t b = a; b < N; ++b) {
-      const Eigen::Vector2d& p = pts[a];
-      const Eigen::Vector2d& q = pts[b];
-      const double dy = q.y() - p.y();
-      double t0 = 0.0, t1 = 1.0;
-      if (dy == 0.0) {
-        if (p.y() < ya || p.y() > yb) continue;
-      } else {
-        double ta = (ya - p.y()) / dy, tb = (yb - p.y()) / dy;
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-        if (t0 > t1) continue;
-      }
-      const double x_a = p.x() + t0 * (q.x() - p.x()), x_b = p.x() + t1 * (q.x() - p.x());
-      xl = std::min({xl, x_a, x_b});
-      xh = std::max({xh, x_a, x_b});
+  if (lo.y() <= yb && hi.y() >= ya) {
+    xl = lo.x();
+    xh = hi.x();
+  }
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d q(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y());
+    const double dy = q.y() - apex.y();
+    double t0 = 0.0, t1 = 1.0;
+    if (dy == 0.0) {
+      if (apex.y() < ya || apex.y() > yb) continue;
+    } else {
+      double ta = (ya - apex.y()) / dy, tb = (yb - apex.y()) / dy;
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      if (t0 > t1) continue;
     }
+    const double x_a = apex.x() + t0 * (q.x() - apex.x()), x_b = apex.x() + t1 * (q.x() - apex.x());
+    xl = std::min({xl, x_a, x_b});
+    xh = std::max({xh, x_a, x_b});
   }
   return xl <= xh;
 }
@@ -722,24 +725,33 @@ bool Environment::Columns::VisitHullColumns(const Eigen::Vector3d& apex, const E
   // extent in the row's band widened by twice the margin, so that no column
   // the box test would take is skipped, and the box test alone decides, as
   // over the whole bounding box: the answers are the same.
-  const std::array<Eigen::Vector2d, 5> shadow = {apex.head<2>(), lo, hi, Eigen::Vector2d(lo.x(), hi.y()),
-                                                 Eigen::Vector2d(hi.x(), lo.y())};
+  const Eigen::Vector2d apex_xy = apex.head<2>();
   const double pad = 2.0 * margin;
   const double bx0 = std::min(apex.x(), lo.x()) - margin, bx1 = std::max(apex.x(), hi.x()) + margin;
   const double by0 = std::min(apex.y(), lo.y()) - margin, by1 = std::max(apex.y(), hi.y()) + margin;
   const int tj0 = std::max(0, FloorToInt((by0 - y0) / tc)), tj1 = std::min(tny - 1, FloorToInt((by1 - y0) / tc));
   double xl = 0.0, xh = 0.0;
   for (int tj = tj0; tj <= tj1; ++tj) {
-    if (!HullXRange(shadow, y0 + tj * tc - pad, y0 + (tj + 1) * tc + pad, xl, xh)) continue;
+    if (!ShadowXRange(apex_xy, lo, hi, y0 + tj * tc - pad, y0 + (tj + 1) * tc + pad, xl, xh)) continue;
     const double xa = std::max(bx0, xl - pad), xb = std::min(bx1, xh + pad);
     if (xa > xb) continue;
     const int ti0 = std::max(0, FloorToInt((xa - x0) / tc)), ti1 = std::min(tnx - 1, FloorToInt((xb - x0) / tc));
+    // Each column row's extent, once per tile row (its tiles share them).
+    std::array<double, 2 * kTile> row_x;
+    unsigned rows_known = 0, rows_met = 0;
     for (int ti = ti0; ti <= ti1; ++ti) {
       const Span& t = tiles[static_cast<std::size_t>(tj) * tnx + ti];
       if (t.empty() || !meets(box(t, x0 + ti * tc, x0 + (ti + 1) * tc, y0 + tj * tc, y0 + (tj + 1) * tc))) continue;
       for (int j = tj * kTile; j < std::min(ny, (tj + 1) * kTile); ++j) {
-        if (!HullXRange(shadow, y0 + j * c - pad, y0 + (j + 1) * c + pad, xl, xh)) continue;
-        const double ca = std::max(bx0, xl - pad), cb = std::min(bx1, xh + pad);
+        const int r = j - tj * kTile;
+        if (!(rows_known >> r & 1U)) {
+          rows_known |= 1U << r;
+          if (ShadowXRange(apex_xy, lo, hi, y0 + j * c - pad, y0 + (j + 1) * c + pad, row_x[2 * r], row_x[2 * r + 1])) {
+            rows_met |= 1U << r;
+          }
+        }
+        if (!(rows_met >> r & 1U)) continue;
+        const double ca = std::max(bx0, row_x[2 * r] - pad), cb = std::min(bx1, row_x[2 * r + 1] + pad);
         if (ca > cb) continue;
         const int i_lo = std::max(ti * kTile, FloorToInt(std::clamp((ca - x0) / c, -1.0, double(nx))));
         const int i_hi =
