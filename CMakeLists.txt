@@ -130,6 +130,7 @@ add_library(uavsec_models
   models/nearest_name.cpp
   models/plan.cpp
   models/propulsion.cpp
+  models/ray_memo.cpp
   models/rates.cpp
   models/rotation.cpp
   models/rotor_dynamics.cpp

@@ -136,8 +136,10 @@ void LinkFactorMap::Build(const Environment& env, int i0, int j0, int size) {
   const Eigen::Vector2d lo(x0_m_ + i0 * cell_m_ - kCellPadding_m, y0_m_ + j0 * cell_m_ - kCellPadding_m);
   const Eigen::Vector2d hi(x0_m_ + (i0 + size) * cell_m_ + kCellPadding_m,
                            y0_m_ + (j0 + size) * cell_m_ + kCellPadding_m);
-  if (env.HullClear(node_, lo, hi)) return Fill(i0, j0, size, kClear);
+  // (A cell in a core's shadow is never clear, since the cores lie in
+  // occupied voxels: the cheap test first gives the same states.)
   if (Shadowed(lo, hi)) return Fill(i0, j0, size, kBlocked);
+  if (env.HullClear(node_, lo, hi)) return Fill(i0, j0, size, kClear);
   if (size == 1) {  // unknown: its points take the ray, over its near columns if kept
     if (keep_near_ == Near::kLazy) {
       near_runs_[static_cast<std::size_t>(i0) * side_ + j0] = {kNotYet, 0};

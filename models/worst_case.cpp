@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -141,6 +140,15 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
   for (int k = kCellsPerStep; k <= kCellsPerStep * kMaxStride; ++k) cache->lattices.push_back(MakeLattice(k, bs_links));
   cache_ = std::move(cache);
   bs_links_ = cache_->bs_links ? &*cache_->bs_links : nullptr;
+  memo_rays_ = scorer.environment() != nullptr && options_.link_maps;
+}
+
+double WorstCaseSearch::LinkFactor(const Eigen::Vector3d& node, const LinkFactorMap* map, RayMemo& memo, double x_m,
+                                   double y_m) const {
+  const Environment& env = *scorer_.environment();
+  if (memo_rays_) return memo.Factor(env, map, node, x_m, y_m);
+  return LinkFactorMap::Serves(map, node) ? map->Factor(env, x_m, y_m)
+                                          : env.LinkPowerFactor(node, Eigen::Vector3d(x_m, y_m, 0.0));
 }
 
 double WorstCaseSearch::GridStep(double uav_distance_m) const {
@@ -298,7 +306,12 @@ double WorstCaseSearch::Sinr(const SlotState& slot, Point p, WorstCaseResult& be
     JammingBatch(scorer_, slot, &p.x, &p.y, 1, &jam_w, nullptr, nullptr);
     return scorer_.EveSinrFrom(signal_w, jam_w);
   }
-  return scorer_.EveSinrFrom(scorer_.EveSignal_w(p.x, p.y, bs_links_), scorer_.JammingAt(slot, p.x, p.y, UavLinks()).power_w);
+  // EveSignal_w and JammingAt, with the memo's factors: the same numbers.
+  const double signal_w = scorer_.EveSignalLineOfSight_w(p.x, p.y) *
+                          LinkFactor(scorer_.scenario().base_station.position_m, bs_links_, bs_memo_, p.x, p.y);
+  const double jam_w =
+      scorer_.JammingLineOfSight(slot, p.x, p.y).power_w * LinkFactor(slot.q_J_m, UavLinks(), uav_memo_, p.x, p.y);
+  return scorer_.EveSinrFrom(signal_w, jam_w);
 }
 
 void WorstCaseSearch::CityStencil(const SlotState& slot, Point center, const std::array<Point, 6>& q, double* sinr,
@@ -317,7 +330,8 @@ void WorstCaseSearch::CityStencil(const SlotState& slot, Point center, const std
     int state{0};  // 0 not yet tested, 1 proven (factor), -1 not
     double factor{1.0};
   };
-  auto factor = [&](const Eigen::Vector3d& node, const LinkFactorMap* map, Near& near, const Point& x) {
+  auto factor = [&](const Eigen::Vector3d& node, const LinkFactorMap* map, Near& near, RayMemo& memo,
+                    const Point& x) {
     const bool mapped = LinkFactorMap::Serves(map, node);
     double f;
     if (mapped && map->Lookup(x.x, x.y, f)) return f;
@@ -328,15 +342,16 @@ void WorstCaseSearch::CityStencil(const SlotState& slot, Point center, const std
       near.state = env.LinkPowerFactorNear(node, c, radius_m, near.factor, listed ? &columns : nullptr) ? 1 : -1;
     }
     if (near.state > 0) return near.factor;
-    return mapped ? map->Factor(env, x.x, x.y) : env.LinkPowerFactor(node, Eigen::Vector3d(x.x, x.y, 0.0));
+    return LinkFactor(node, map, memo, x.x, x.y);
   };
   Near bs, uav;
   if (!options_.link_maps) bs.state = uav.state = -1;  // the reference: a ray per point
   for (int i = 0; i < 6; ++i) {
     ++best.evaluations;
-    const double signal_w = scorer_.EveSignalLineOfSight_w(q[i].x, q[i].y) * factor(q_B, bs_links_, bs, q[i]);
-    const double jam_w =
-        scorer_.JammingLineOfSight(slot, q[i].x, q[i].y).power_w * factor(slot.q_J_m, UavLinks(), uav, q[i]);
+    const double signal_w =
+        scorer_.EveSignalLineOfSight_w(q[i].x, q[i].y) * factor(q_B, bs_links_, bs, bs_memo_, q[i]);
+    const double jam_w = scorer_.JammingLineOfSight(slot, q[i].x, q[i].y).power_w *
+                         factor(slot.q_J_m, UavLinks(), uav, uav_memo_, q[i]);
     sinr[i] = scorer_.EveSinrFrom(signal_w, jam_w);
   }
 }

@@ -34,6 +34,7 @@
 #include <Eigen/Core>
 
 #include "models/link_factor_map.hpp"
+#include "models/ray_memo.hpp"
 #include "models/slot_scorer.hpp"
 #include "models/validation.hpp"
 
@@ -209,6 +210,14 @@ class WorstCaseSearch {
   LinkFactorMap uav_links_;
   bool uav_mapped_{false};
   const LinkFactorMap* UavLinks() const { return uav_mapped_ ? &uav_links_ : nullptr; }
+  // The last rays' factors (ray_memo.hpp), per node for fewer collisions:
+  // an instance's own, as its workspace.
+  mutable RayMemo bs_memo_, uav_memo_;
+  bool memo_rays_{false};  // in a city with link maps (the reference casts every ray)
+  /// The factor of the link from `node` to (x, y, 0): the map's, else the
+  /// memo's or the ray's (Environment::LinkPowerFactor's value, always).
+  double LinkFactor(const Eigen::Vector3d& node, const LinkFactorMap* map, RayMemo& memo, double x_m,
+                    double y_m) const;
   // Workspace reused across slots, indexed like the slot's lattice (only
   // its points with state != 0 are written and read).
   std::vector<double> sinr_;

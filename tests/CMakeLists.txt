@@ -12,6 +12,7 @@ add_executable(uavsec_tests
   models/keep_out_test.cpp
   models/plan_test.cpp
   models/propulsion_test.cpp
+  models/ray_memo_test.cpp
   models/rates_test.cpp
   models/rotation_test.cpp
   models/rotor_dynamics_test.cpp

@@ -466,6 +466,46 @@ TEST(EnvironmentTest, RaysFromAfarToAWallOrAlongAShadowEdgeEqualTheOctreeWalk) {
   EXPECT_TRUE(city.env->Blocked(a, b));
 }
 
+// A fixed-loss link's factor depends on its ends only through their float
+// coordinates, which the walk starts from and ends at: the worst-case
+// search keeps factors by those floats (WorstCaseSearch::RayMemo). Ends on
+// shadow edges, moved within their floats' rounding intervals.
+TEST(EnvironmentTest, ALinksFactorDependsOnItsEndsOnlyThroughTheirFloats) {
+  City city(1.0);
+  const Environment& env = *city.env;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::vector<Eigen::Vector2d> corners = BoxCorners(city);
+  // A double with the same float as v: within 0.49 of the float's spacing.
+  auto same_float = [&](double v) {
+    const float f = static_cast<float>(v);
+    const double spacing = std::nextafter(std::abs(f), std::numeric_limits<float>::infinity()) - std::abs(f);
+    const double w = static_cast<double>(f) + 0.98 * (u(rng) - 0.5) * spacing;
+    EXPECT_EQ(static_cast<float>(w), f);
+    return w;
+  };
+  int blocked = 0, differs = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const double phi = 2.0 * M_PI * u(rng), far = 60.0 + 150.0 * u(rng);
+    const Eigen::Vector3d a(20.0 + far * std::cos(phi), 30.0 + far * std::sin(phi), 30.0 + 40.0 * u(rng));
+    const Eigen::Vector2d c = corners[static_cast<std::size_t>(u(rng) * corners.size()) % corners.size()];
+    const double z_at_c = std::floor(u(rng) * 6.0) + 0.5 + 0.49 * (u(rng) - 0.5);
+    const EdgePoint e = ShadowEdge(a, c, z_at_c);
+    const Eigen::Vector3d b(e.at.x() + 1e-5 * (u(rng) - 0.5), e.at.y() + 1e-5 * (u(rng) - 0.5), 0.0);
+    const Eigen::Vector3d a2(same_float(a.x()), same_float(a.y()), same_float(a.z()));
+    const Eigen::Vector3d b2(same_float(b.x()), same_float(b.y()), 0.0);
+    const double f = env.LinkPowerFactor(a, b);
+    ASSERT_EQ(env.LinkPowerFactor(a2, b2), f) << a.transpose() << " -> " << b.transpose();
+    blocked += f < 1.0;
+    // A float's step further across the edge often changes it.
+    const Eigen::Vector3d b3(std::nextafter(static_cast<float>(b.x()), 1e9f), b.y(), 0.0);
+    differs += env.LinkPowerFactor(a, b3) != f;
+  }
+  EXPECT_GT(blocked, 400);
+  EXPECT_LT(blocked, 3600);
+  EXPECT_GT(differs, 0);  // the ends sit on the edges, to a float's step
+}
+
 // LinkPowerFactorNear decides all links from a node into a ground square at
 // once (the city's difference stencils): wherever it decides, every point of
 // the square has that factor by the ray and by the octree walk. Squares from

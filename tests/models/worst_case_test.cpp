@@ -298,5 +298,37 @@ TEST(WorstCaseTest, LinkMapsDoNotChangeTheSearchInACity) {
   EXPECT_GT(blocked_worst, 0);  // some worst eves hide from the UAV behind a building
 }
 
+// One search over many slots gives what a fresh search gives each slot: in
+// a city it keeps per slot what depends on the UAV (its link map, its rays'
+// memo), and what it keeps across slots depends on the BS only. The UAV
+// alternates between the two sides of a block beside the disk, so the same
+// points (the lattice's, where ascents start) change between shadowed and
+// clear from one slot to the next.
+TEST(WorstCaseTest, OneSearchOverManySlotsIsAFreshSearchPerSlot) {
+  Scenario city = PaperScenario();
+  city.environment.resolution_m = 1.0;
+  city.environment.blocked_loss_db = 20.0;
+  city.environment.boxes.push_back({{130.0, 35.0}, {190.0, 48.0}, 30.0});
+  city.environment.boxes.push_back({{105.0, 135.0}, {120.0, 160.0}, 25.0});
+  const SlotScorer scorer(MakeWorld(city));
+  WorstCaseSearch reused(scorer);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::VectorXcd w = RandomBeam(16, rng);
+  int changed = 0;
+  double last_sinr = 0.0;
+  for (int k = 0; k < 12; ++k) {
+    const Eigen::Vector3d q_J(150.0 + 2.0 * (k / 2), k % 2 == 0 ? 20.0 : 70.0, 40.0);
+    const SlotState slot = scorer.PrepareSlot(q_J, Eigen::Vector3d(0.1, 0.0, 0.3), w);
+    const WorstCaseResult a = reused.Find(slot), b = WorstCaseSearch(scorer).Find(slot);
+    EXPECT_EQ(a.sinr, b.sinr) << "slot " << k;
+    EXPECT_EQ(a.position_m, b.position_m) << "slot " << k;
+    EXPECT_EQ(a.evaluations, b.evaluations) << "slot " << k;
+    changed += k > 0 && a.sinr != last_sinr;
+    last_sinr = a.sinr;
+  }
+  EXPECT_GT(changed, 8);
+}
+
 }  // namespace
 }  // namespace uavsec
