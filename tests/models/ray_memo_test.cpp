@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <span>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -28,7 +29,9 @@ EnvironmentParams Block(double loss_db_per_m = 0.0) {
 TEST(RayMemoTest, EveryFactorIsTheRaysOnShadowEdgesFromNodesInTurn) {
   const Environment env(Block());
   const std::vector<Eigen::Vector3d> nodes = {{0.0, 0.0, 40.0}, {0.0, 0.5, 40.0}, {10.0, -3.0, 35.0}};
-  const LinkFactorMap map(env, nodes[0], {90.0, 0.0}, 20.0, 1.0);
+  // The first node's map over its shadow's edge (x = 120), with the near
+  // columns of its undecided cells: the memo in front of the map's rays.
+  const LinkFactorMap map(env, nodes[0], {120.0, 0.0}, 20.0, 1.0, /*near_columns=*/true);
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   RayMemo memo;
@@ -51,6 +54,9 @@ TEST(RayMemoTest, EveryFactorIsTheRaysOnShadowEdgesFromNodesInTurn) {
   EXPECT_LT(blocked, n - n / 10);
   EXPECT_GT(memo.hits(), n / 4);
   EXPECT_GT(memo.rays(), n / 4);
+  // The first node's edge points lie in the map's undecided cells.
+  std::span<const std::uint32_t> near;
+  EXPECT_TRUE(map.NearColumnsOf(env, 120.0, 0.0, 0.0, near));
 }
 
 // The node is part of the key: one ground point, blocked from the west and

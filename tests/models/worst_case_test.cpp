@@ -299,11 +299,12 @@ TEST(WorstCaseTest, LinkMapsDoNotChangeTheSearchInACity) {
 }
 
 // One search over many slots gives what a fresh search gives each slot: in
-// a city it keeps per slot what depends on the UAV (its link map, its rays'
-// memo), and what it keeps across slots depends on the BS only. The UAV
+// a city it carries its UAV link map's storage, its rays' memo and its
+// workspace from slot to slot, and none of it may change a result. The UAV
 // alternates between the two sides of a block beside the disk, so the same
 // points (the lattice's, where ascents start) change between shadowed and
-// clear from one slot to the next.
+// clear from one slot to the next. (The memo's key is tested directly in
+// ray_memo_test.cpp.)
 TEST(WorstCaseTest, OneSearchOverManySlotsIsAFreshSearchPerSlot) {
   Scenario city = PaperScenario();
   city.environment.resolution_m = 1.0;
