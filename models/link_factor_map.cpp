@@ -33,15 +33,8 @@ bool SegmentMeetsBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const E
 }  // namespace
 
 LinkFactorMap::LinkFactorMap(const Environment& environment, const Eigen::Vector3d& node,
-                             const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m,
-                             bool near_columns) {
-  Rebuild(environment, node, center_xy_m, half_width_m, cell_m, near_columns);
-}
-
-void LinkFactorMap::Rebuild(const Environment& environment, const Eigen::Vector3d& node,
-                            const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m,
-                            bool near_columns) {
-  Rebuild(environment, node, center_xy_m, half_width_m, cell_m, near_columns ? Near::kEager : Near::kNone);
+                             const Eigen::Vector2d& center_xy_m, double half_width_m, double cell_m, Near near) {
+  Rebuild(environment, node, center_xy_m, half_width_m, cell_m, near);
 }
 
 void LinkFactorMap::Rebuild(const Environment& environment, const Eigen::Vector3d& node,
@@ -133,9 +126,8 @@ void LinkFactorMap::Fill(int i0, int j0, int size, unsigned state) {
 
 void LinkFactorMap::Build(const Environment& env, int i0, int j0, int size) {
   ++cell_tests_;
-  const Eigen::Vector2d lo(x0_m_ + i0 * cell_m_ - kCellPadding_m, y0_m_ + j0 * cell_m_ - kCellPadding_m);
-  const Eigen::Vector2d hi(x0_m_ + (i0 + size) * cell_m_ + kCellPadding_m,
-                           y0_m_ + (j0 + size) * cell_m_ + kCellPadding_m);
+  Eigen::Vector2d lo, hi;
+  CellRectangle(i0, j0, size, lo, hi);
   // (A cell in a core's shadow is never clear, since the cores lie in
   // occupied voxels: the cheap test first gives the same states.)
   if (Shadowed(lo, hi)) return Fill(i0, j0, size, kBlocked);
@@ -169,9 +161,8 @@ bool LinkFactorMap::NearColumnsOf(const Environment& environment, double x_m, do
   }
   if (near_runs_[lo].first == kNotYet) {
     // The cell Build left undecided, with the rectangle it tested.
-    const auto i0 = static_cast<int>(lo / side_), j0 = static_cast<int>(lo % side_);
-    const Eigen::Vector2d c_lo(x0_m_ + i0 * cell_m_ - kCellPadding_m, y0_m_ + j0 * cell_m_ - kCellPadding_m);
-    const Eigen::Vector2d c_hi(x0_m_ + (i0 + 1) * cell_m_ + kCellPadding_m, y0_m_ + (j0 + 1) * cell_m_ + kCellPadding_m);
+    Eigen::Vector2d c_lo, c_hi;
+    CellRectangle(static_cast<int>(lo / side_), static_cast<int>(lo % side_), 1, c_lo, c_hi);
     const auto begin = static_cast<std::uint32_t>(near_.size());
     near_runs_[lo] = {0, 0};
     if (environment.NearColumns(node_, c_lo, c_hi, near_)) {

@@ -58,28 +58,26 @@ class LinkFactorMap {
   /// An empty map: Lookup() knows nothing (every point takes the ray).
   LinkFactorMap() = default;
 
+  /// How a map keeps, per undecided cell, the occupied columns that can
+  /// come near a link into it (Environment::NearColumns), so that Factor's
+  /// ray there tests only those: not at all; every cell's at construction
+  /// (a map built once and asked often: the worst-case search's and Monte
+  /// Carlo's BS maps); or a cell's on its first NearColumnsOf (a map rebuilt
+  /// every slot, whose rays land in few of its cells: not thread safe).
+  enum class Near { kNone, kEager, kLazy };
+
   /// The raster covers the square of half-width `half_width_m` around
   /// `center_xy_m` in cells of at most `cell_m` (the side is a power of two
   /// cells, at most 2^kMaxLevels, past which the cells grow); `node` is the
-  /// BS or the UAV (z > 0). `near_columns`: also keep, per undecided cell,
-  /// the occupied columns that can come near a link into it
-  /// (Environment::NearColumns), so that Factor's ray there tests only
-  /// those (a map built once and asked often: the worst-case search's BS
-  /// map).
+  /// BS or the UAV (z > 0); `near`: its near columns (above).
   /// @throws std::invalid_argument for a non-positive size or node height,
   ///   or a non-finite input.
   LinkFactorMap(const Environment& environment, const Eigen::Vector3d& node, const Eigen::Vector2d& center_xy_m,
-                double half_width_m, double cell_m, bool near_columns = false);
-  /// How a map keeps near columns: none; every undecided cell's, at
-  /// construction; or a cell's on its first NearColumnsOf (a map rebuilt
-  /// every slot, whose rays land in few of its cells: not thread safe).
-  enum class Near { kNone, kEager, kLazy };
+                double half_width_m, double cell_m, Near near = Near::kNone);
   /// The same as constructing anew, reusing this map's storage (a search
   /// that maps every slot allocates nothing after its first).
   void Rebuild(const Environment& environment, const Eigen::Vector3d& node, const Eigen::Vector2d& center_xy_m,
-               double half_width_m, double cell_m, bool near_columns = false);
-  void Rebuild(const Environment& environment, const Eigen::Vector3d& node, const Eigen::Vector2d& center_xy_m,
-               double half_width_m, double cell_m, Near near);
+               double half_width_m, double cell_m, Near near = Near::kNone);
 
   /// The link's power factor from the node to (x, y, 0) when the map proves
   /// it (exactly Environment::LinkPowerFactor), else false.
@@ -138,6 +136,12 @@ class LinkFactorMap {
     if (!(fx >= 0.0 && fx < side_ && fy >= 0.0 && fy < side_)) return false;
     cell = static_cast<std::size_t>(fx) * side_ + static_cast<std::size_t>(fy);
     return true;
+  }
+  // The rectangle Build tests for the size x size cells from (i0, j0):
+  // theirs, enlarged by kCellPadding_m.
+  void CellRectangle(int i0, int j0, int size, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const {
+    lo = {x0_m_ + i0 * cell_m_ - kCellPadding_m, y0_m_ + j0 * cell_m_ - kCellPadding_m};
+    hi = {x0_m_ + (i0 + size) * cell_m_ + kCellPadding_m, y0_m_ + (j0 + size) * cell_m_ + kCellPadding_m};
   }
   void Build(const Environment& env, int i0, int j0, int size);
   bool Shadowed(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;

@@ -132,7 +132,7 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
   if (const Environment* env = scorer.environment();
       env != nullptr && options_.link_maps && s.base_station.position_m.z() > 0.0) {
     cache->bs_links.emplace(*env, s.base_station.position_m, center_, LinkMapHalfWidth_m(),
-                            LinkMapCell_m(kBsLinkMapCells), /*near_columns=*/true);
+                            LinkMapCell_m(kBsLinkMapCells), LinkFactorMap::Near::kEager);
   }
   const LinkFactorMap* bs_links = cache->bs_links ? &*cache->bs_links : nullptr;
   // Every stride's lattice now, so that no copy of the search (one per
@@ -140,13 +140,12 @@ WorstCaseSearch::WorstCaseSearch(const SlotScorer& scorer, WorstCaseOptions opti
   for (int k = kCellsPerStep; k <= kCellsPerStep * kMaxStride; ++k) cache->lattices.push_back(MakeLattice(k, bs_links));
   cache_ = std::move(cache);
   bs_links_ = cache_->bs_links ? &*cache_->bs_links : nullptr;
-  memo_rays_ = scorer.environment() != nullptr && options_.link_maps;
 }
 
 double WorstCaseSearch::LinkFactor(const Eigen::Vector3d& node, const LinkFactorMap* map, RayMemo& memo, double x_m,
                                    double y_m) const {
   const Environment& env = *scorer_.environment();
-  if (memo_rays_) return memo.Factor(env, map, node, x_m, y_m);
+  if (options_.link_maps) return memo.Factor(env, map, node, x_m, y_m);  // (the reference casts every ray)
   return LinkFactorMap::Serves(map, node) ? map->Factor(env, x_m, y_m)
                                           : env.LinkPowerFactor(node, Eigen::Vector3d(x_m, y_m, 0.0));
 }

@@ -213,7 +213,6 @@ class WorstCaseSearch {
   // The last rays' factors (ray_memo.hpp), per node for fewer collisions:
   // an instance's own, as its workspace.
   mutable RayMemo bs_memo_, uav_memo_;
-  bool memo_rays_{false};  // in a city with link maps (the reference casts every ray)
   /// The factor of the link from `node` to (x, y, 0): the map's, else the
   /// memo's or the ray's (Environment::LinkPowerFactor's value, always).
   double LinkFactor(const Eigen::Vector3d& node, const LinkFactorMap* map, RayMemo& memo, double x_m,

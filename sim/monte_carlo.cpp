@@ -60,7 +60,7 @@ PointScorer::PointScorer(const World& world, const Plan& plan, bool link_maps) {
     // The BS map is built once per run: its undecided cells keep their near
     // columns (link_factor_map.hpp), which its rays there test alone. (A BS
     // on the ground gets no map: its points take the rays.)
-    if (q_B.z() > 0.0) p->bs_links.emplace(*env, q_B, center, half_m, cell_m, /*near_columns=*/true);
+    if (q_B.z() > 0.0) p->bs_links.emplace(*env, q_B, center, half_m, cell_m, LinkFactorMap::Near::kEager);
     for (const SlotState& slot : p->slots) {
       // A UAV on or below the ground (no valid plan has one) gets an empty
       // map: its points take the ray.

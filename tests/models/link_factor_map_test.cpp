@@ -169,7 +169,7 @@ TEST(LinkFactorMapTest, KeptNearColumnsGiveTheRaysFactorInUndecidedCells) {
   std::uniform_real_distribution<double> u(-half, half), unit(0.0, 1.0);
   const Eigen::Vector3d nodes[] = {{0.0, 0.0, 12.5}, {160.0, 20.0, 50.0}, {100.0, 60.0, 50.0}, {55.0, 0.0, 80.0}};
   for (const Eigen::Vector3d& node : nodes) {
-    const LinkFactorMap plain(env, node, center, half, 2.0), kept(env, node, center, half, 2.0, true);
+    const LinkFactorMap plain(env, node, center, half, 2.0), kept(env, node, center, half, 2.0, LinkFactorMap::Near::kEager);
     LinkFactorMap lazy;
     lazy.Rebuild(env, node, center, half, 2.0, LinkFactorMap::Near::kLazy);
     EXPECT_EQ(kept.clear_fraction(), plain.clear_fraction());

@@ -31,7 +31,7 @@ TEST(RayMemoTest, EveryFactorIsTheRaysOnShadowEdgesFromNodesInTurn) {
   const std::vector<Eigen::Vector3d> nodes = {{0.0, 0.0, 40.0}, {0.0, 0.5, 40.0}, {10.0, -3.0, 35.0}};
   // The first node's map over its shadow's edge (x = 120), with the near
   // columns of its undecided cells: the memo in front of the map's rays.
-  const LinkFactorMap map(env, nodes[0], {120.0, 0.0}, 20.0, 1.0, /*near_columns=*/true);
+  const LinkFactorMap map(env, nodes[0], {120.0, 0.0}, 20.0, 1.0, LinkFactorMap::Near::kEager);
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   RayMemo memo;
