@@ -127,6 +127,7 @@ add_library(uavsec_models
   models/environment.cpp
   models/eve_batch.cpp
   models/keep_out.cpp
+  models/line_maximum.cpp
   models/nearest_name.cpp
   models/plan.cpp
   models/propulsion.cpp

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "models/eve_batch.hpp"
+#include "models/line_maximum.hpp"
 #include "models/rates.hpp"
 
 namespace uavsec {
@@ -529,6 +530,7 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
     for (int i = 0; i < 6; ++i) f[i] = std::log(scorer_.EveSinrFrom(signal_w[i], jam_w[i]) + 1e-300);
     best.evaluations += 6;
   };
+  const bool city = scorer_.environment() != nullptr;
   Point p = ProjectToDisk(start);
   double value = log_sinr(p);
   double trust = step_m;
@@ -540,10 +542,18 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
     for (int it = 0; it < 100 && trust >= tol; ++it) {
       // Difference step well below the trust radius: at a needle peak the
       // curvature changes on the scale of the peak itself.
-      const double h = std::max(0.1 * tol, 1e-3 * trust);
-      // Once the trust radius is below 100 tol, h stops shrinking, and a
-      // rejected trial leaves p as it was: the same stencil again, whose
-      // values are the last ones.
+      double h = std::max(0.1 * tol, 1e-3 * trust);
+      // A rejected trial leaves p as it was. In a city the stencil stays
+      // too, as a trust-region method keeps its model and shrinks only its
+      // radius: there most rejections are a wall's step in the trial's way,
+      // which a smaller stencil does not see better (26 % fewer stencils on
+      // the urban plans; docs/performance.md). Over open ground the stencil
+      // shrinks with the radius, as before: the robust planner's oracle
+      // takes this path, and its cutting planes follow the last digits of
+      // every worst case (docs/performance.md, "The robust planner").
+      // Either way, once the trust radius is below 100 tol h stops
+      // shrinking: the same stencil again, whose values are the last ones.
+      if (city && p.x == stencil_x && p.y == stencil_y) h = stencil_h;
       if (!(p.x == stencil_x && p.y == stencil_y && h == stencil_h)) {
         log_stencil(p,
                     {Point{p.x + h, p.y}, Point{p.x - h, p.y}, Point{p.x, p.y + h}, Point{p.x, p.y - h},
@@ -586,6 +596,28 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
     };
     double arc = radius_m_ * std::atan2(p.y - center_.y(), p.x - center_.x());
     double arc_trust = std::max(trust, 10 * tol);
+    if (city) {
+      // Uphill by the central differences, then by values alone
+      // (MaximizeAlongRay: doubling steps, then Brent's method): one value
+      // per step where the Newton steps below take three. A city's
+      // boundary maxima are mostly a wall's shadow along the circle, where
+      // differences say nothing and those steps crept onto the wall in
+      // factors of 4 (37 % fewer values on the urban plans).
+      const double h = std::max(0.1 * tol, 1e-3 * arc_trust);
+      const double g = (log_sinr(circle_point(arc + h)) - log_sinr(circle_point(arc - h))) / (2 * h);
+      if (std::isfinite(g) && g != 0) {
+        const double dir = g > 0 ? 1.0 : -1.0;
+        LineMaximumOptions line;
+        line.max_step = kPi * radius_m_;  // half the circle either way
+        line.first_step = std::min(arc_trust, line.max_step);
+        line.tolerance = tol;
+        const LineMaximum m =
+            MaximizeAlongRay([&](double t) { return log_sinr(circle_point(arc + dir * t)); }, value, line);
+        arc += dir * m.t;
+        value = m.value;
+      }
+      arc_trust = 0.0;  // done: the steps below are open ground's
+    }
     for (int it = 0; it < 100 && arc_trust >= tol; ++it) {
       const double h = std::max(0.1 * tol, 1e-3 * arc_trust);
       const double fp = log_sinr(circle_point(arc + h)), fm = log_sinr(circle_point(arc - h));

@@ -10,6 +10,7 @@ add_executable(uavsec_tests
   models/environment_test.cpp
   models/eve_batch_test.cpp
   models/keep_out_test.cpp
+  models/line_maximum_test.cpp
   models/plan_test.cpp
   models/propulsion_test.cpp
   models/ray_memo_test.cpp

@@ -333,3 +333,49 @@ TEST(WorstCaseTest, OneSearchOverManySlotsIsAFreshSearchPerSlot) {
 
 }  // namespace
 }  // namespace uavsec
+
+namespace uavsec {
+namespace {
+
+// Without jamming, a city's worst eve stands on the circle at the edge of
+// the block's BS shadow (ShadowedDisk): the rate rises along the circle
+// toward the point nearest the BS and drops by the blockage loss inside
+// the shadow. The search along the circle climbs onto that edge from the
+// clear side: the edge, found by bisecting the ray's verdict to 1e-12 m,
+// lies within 4 tolerances ahead of the result (the final bracket of the
+// line search), and the result sees the BS.
+TEST(WorstCaseTest, InACityTheWorstCaseOnTheCircleIsAShadowsEdgeToTheTolerance) {
+  const Scenario city = ShadowedDisk();
+  const SlotScorer scorer(MakeWorld(city));
+  const Environment& env = *scorer.environment();
+  const Eigen::Vector3d q_B = city.base_station.position_m;
+  const Eigen::Vector2d c = city.eve.nominal_position_m.head<2>();
+  const double r = city.eve.radius_m;
+  auto on_circle = [&](double arc_m) {
+    return Eigen::Vector3d(c.x() + r * std::cos(arc_m / r), c.y() + r * std::sin(arc_m / r), 0.0);
+  };
+  for (const double tol : {1e-6, 1e-4}) {
+    WorstCaseOptions o;
+    o.tolerance_m = tol;
+    WorstCaseSearch search(scorer, o);
+    for (const Eigen::Vector3d& q_J : {Eigen::Vector3d(-100, 0, 50), Eigen::Vector3d(150, 30, 50)}) {
+      const SlotState slot = scorer.PrepareSlot(q_J, Eigen::Vector3d::Zero(), Eigen::VectorXcd::Zero(16));
+      const WorstCaseResult w = search.Find(slot);
+      ASSERT_NEAR((w.position_m - c).norm(), r, 1e-9);
+      const double arc = r * std::atan2(w.position_m.y() - c.y(), w.position_m.x() - c.x());
+      ASSERT_FALSE(env.Blocked(q_B, on_circle(arc)));
+      // Which way the shadow lies: a step of 1 cm either way along the circle.
+      const double dir = env.Blocked(q_B, on_circle(arc + 0.01)) ? 1.0 : -1.0;
+      ASSERT_TRUE(env.Blocked(q_B, on_circle(arc + dir * 0.01))) << "no shadow within 1 cm of the result";
+      double clear = 0.0, blocked = 0.01;  // along the circle from the result
+      while (blocked - clear > 1e-12) {
+        const double mid = 0.5 * (clear + blocked);
+        (env.Blocked(q_B, on_circle(arc + dir * mid)) ? blocked : clear) = mid;
+      }
+      EXPECT_LE(clear, 4.0 * tol) << "tolerance " << tol << ", UAV at " << q_J.transpose();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace uavsec
