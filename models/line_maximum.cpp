@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "models/validation.hpp"
 
@@ -19,6 +20,7 @@ void LineMaximumOptions::Validate() const { ValidateByCheck("LineMaximumOptions"
 
 LineMaximum MaximizeAlongRay(const std::function<double(double)>& f, double f0, const LineMaximumOptions& options) {
   options.Validate();
+  if (std::isnan(f0)) throw std::invalid_argument("MaximizeAlongRay: the start's value f0 is nan");
   LineMaximum best{0.0, f0, 0};
   auto value = [&](double t) {
     ++best.evaluations;

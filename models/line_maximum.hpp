@@ -15,8 +15,12 @@
 /// no derivative says anything) the golden sections still shrink the
 /// bracket by 0.618 per value.
 ///
-/// The result is a local maximum to the tolerance, never below the start:
-/// t = 0 and the start's value when no value tried was higher.
+/// The result is a local maximum to within 2 tolerances (the termination
+/// test of Brent's method), never below the start: t = 0 and the start's
+/// value when no value tried was higher. The tolerance is absolute, in t's
+/// units, and should stay well above sqrt(machine epsilon) times the scale
+/// of t over which f changes: below that, rounding of f blurs where its
+/// maximum is (the city's 1e-6 m on arcs of at most pi * 50 m is far above).
 
 #include <functional>
 #include <limits>
@@ -25,10 +29,11 @@ namespace uavsec {
 
 class FieldChecker;
 
+/// All lengths in t's units.
 struct LineMaximumOptions {
   double first_step{1.0};                                    ///< the first trial's t; > 0
   double max_step{std::numeric_limits<double>::infinity()};  ///< no t beyond it; >= first_step
-  double tolerance{1e-6};  ///< the final bracket is at most 4 tolerance wide; > 0
+  double tolerance{1e-6};  ///< the final bracket is at most 4 tolerances wide; > 0
   int max_evaluations{200};  ///< a bound on the values asked for; >= 1
   /// The rules, for Validate() (models/validation.hpp).
   void Check(const FieldChecker& c) const;
@@ -44,7 +49,9 @@ struct LineMaximum {
 
 /// The maximum of f along t >= 0 from f(0) = f0 (f is not called at 0).
 /// f may return -inf or nan for a point it cannot score: neither is ever
-/// higher than a value, so such a point ends a climb.
+/// higher than a value, so such a point ends a climb. f0 may be -inf (any
+/// value is higher) but not nan, which nothing is higher than: throws
+/// std::invalid_argument, as for invalid options.
 LineMaximum MaximizeAlongRay(const std::function<double(double)>& f, double f0, const LineMaximumOptions& options);
 
 }  // namespace uavsec

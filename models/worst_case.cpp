@@ -546,8 +546,12 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
       // A rejected trial leaves p as it was. In a city the stencil stays
       // too, as a trust-region method keeps its model and shrinks only its
       // radius: there most rejections are a wall's step in the trial's way,
-      // which a smaller stencil does not see better (26 % fewer stencils on
-      // the urban plans; docs/performance.md). Over open ground the stencil
+      // which a smaller stencil does not see better (29 % fewer stencils on
+      // the committed urban proposed plan; docs/performance.md). After five
+      // rejections in a row the kept h (1e-3 of the radius it was made at)
+      // reaches the radius: the differences then span the trust region, a
+      // coarser model of the function there, not a wrong one.
+      // Over open ground the stencil
       // shrinks with the radius, as before: the robust planner's oracle
       // takes this path, and its cutting planes follow the last digits of
       // every worst case (docs/performance.md, "The robust planner").
@@ -599,10 +603,11 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
     if (city) {
       // Uphill by the central differences, then by values alone
       // (MaximizeAlongRay: doubling steps, then Brent's method): one value
-      // per step where the Newton steps below take three. A city's
+      // per step where open ground's Newton steps take three. A city's
       // boundary maxima are mostly a wall's shadow along the circle, where
       // differences say nothing and those steps crept onto the wall in
-      // factors of 4 (37 % fewer values on the urban plans).
+      // factors of 4 (57 % fewer values along the circle on the committed
+      // urban proposed plan; docs/performance.md).
       const double h = std::max(0.1 * tol, 1e-3 * arc_trust);
       const double g = (log_sinr(circle_point(arc + h)) - log_sinr(circle_point(arc - h))) / (2 * h);
       if (std::isfinite(g) && g != 0) {
@@ -616,9 +621,8 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
         arc += dir * m.t;
         value = m.value;
       }
-      arc_trust = 0.0;  // done: the steps below are open ground's
     }
-    for (int it = 0; it < 100 && arc_trust >= tol; ++it) {
+    for (int it = 0; !city && it < 100 && arc_trust >= tol; ++it) {  // open ground
       const double h = std::max(0.1 * tol, 1e-3 * arc_trust);
       const double fp = log_sinr(circle_point(arc + h)), fm = log_sinr(circle_point(arc - h));
       const double g = (fp - fm) / (2 * h), curv = (fp - 2 * value + fm) / (h * h);

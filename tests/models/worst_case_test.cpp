@@ -331,19 +331,14 @@ TEST(WorstCaseTest, OneSearchOverManySlotsIsAFreshSearchPerSlot) {
   EXPECT_GT(changed, 8);
 }
 
-}  // namespace
-}  // namespace uavsec
-
-namespace uavsec {
-namespace {
-
 // Without jamming, a city's worst eve stands on the circle at the edge of
 // the block's BS shadow (ShadowedDisk): the rate rises along the circle
 // toward the point nearest the BS and drops by the blockage loss inside
 // the shadow. The search along the circle climbs onto that edge from the
 // clear side: the edge, found by bisecting the ray's verdict to 1e-12 m,
-// lies within 4 tolerances ahead of the result (the final bracket of the
-// line search), and the result sees the BS.
+// lies within 2 tolerances ahead of the result (the line search's best
+// point is at most 2 tolerances from its final bracket's blocked end), and
+// the result sees the BS.
 TEST(WorstCaseTest, InACityTheWorstCaseOnTheCircleIsAShadowsEdgeToTheTolerance) {
   const Scenario city = ShadowedDisk();
   const SlotScorer scorer(MakeWorld(city));
@@ -372,7 +367,7 @@ TEST(WorstCaseTest, InACityTheWorstCaseOnTheCircleIsAShadowsEdgeToTheTolerance) 
         const double mid = 0.5 * (clear + blocked);
         (env.Blocked(q_B, on_circle(arc + dir * mid)) ? blocked : clear) = mid;
       }
-      EXPECT_LE(clear, 4.0 * tol) << "tolerance " << tol << ", UAV at " << q_J.transpose();
+      EXPECT_LE(clear, 2.0 * tol + 1e-9) << "tolerance " << tol << ", UAV at " << q_J.transpose();
     }
   }
 }
