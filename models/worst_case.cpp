@@ -511,10 +511,11 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
   // (docs/model.md); analytic derivatives and the circle-basin memo lose
   // peaks there (measured: up to 0.48 bit/s/Hz on a committed urban plan's
   // slot), so the city keeps this.
+  const bool city = scorer_.environment() != nullptr;
   auto log_sinr = [&](Point q) { return std::log(Sinr(slot, q, best) + 1e-300); };
   // The stencil: over open ground in one batch (the same values as one by one).
   auto log_stencil = [&](Point center, const std::array<Point, 6>& q, double* f) {
-    if (scorer_.environment() != nullptr) {
+    if (city) {
       double sinr[6];
       CityStencil(slot, center, q, sinr, best);
       for (int i = 0; i < 6; ++i) f[i] = std::log(sinr[i] + 1e-300);
@@ -530,7 +531,6 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
     for (int i = 0; i < 6; ++i) f[i] = std::log(scorer_.EveSinrFrom(signal_w[i], jam_w[i]) + 1e-300);
     best.evaluations += 6;
   };
-  const bool city = scorer_.environment() != nullptr;
   Point p = ProjectToDisk(start);
   double value = log_sinr(p);
   double trust = step_m;
@@ -550,13 +550,13 @@ void WorstCaseSearch::RefineByDifferences(const SlotState& slot, Point start, do
       // the committed urban proposed plan; docs/performance.md). After five
       // rejections in a row the kept h (1e-3 of the radius it was made at)
       // reaches the radius: the differences then span the trust region, a
-      // coarser model of the function there, not a wrong one.
-      // Over open ground the stencil
-      // shrinks with the radius, as before: the robust planner's oracle
-      // takes this path, and its cutting planes follow the last digits of
-      // every worst case (docs/performance.md, "The robust planner").
-      // Either way, once the trust radius is below 100 tol h stops
-      // shrinking: the same stencil again, whose values are the last ones.
+      // coarser model of the function there, not a wrong one. Over open
+      // ground the stencil shrinks with the radius, as before: the robust
+      // planner's oracle takes this path, and its cutting planes follow the
+      // last digits of every worst case (docs/performance.md, "The robust
+      // planner"). Either way, once the trust radius is below 100 tol h
+      // stops shrinking: the same stencil again, whose values are the last
+      // ones.
       if (city && p.x == stencil_x && p.y == stencil_y) h = stencil_h;
       if (!(p.x == stencil_x && p.y == stencil_y && h == stencil_h)) {
         log_stencil(p,
